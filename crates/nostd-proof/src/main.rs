@@ -1,0 +1,63 @@
+//! Exercises the no_std crates in f32 and f64 and exits 0 when the results are sane.
+#![no_std]
+#![no_main]
+
+use core::panic::PanicInfo;
+
+use slidemode_core::controllers::{Pid, PidParams, TrackingInput, Twisting, TwistingParams};
+use slidemode_core::differentiators::BackwardDifference;
+use slidemode_core::DiscreteBlock;
+use slidemode_plants::{Pendulum, Plant};
+
+#[panic_handler]
+fn panic(_info: &PanicInfo) -> ! {
+    loop {}
+}
+
+/// The precompiled `core` references the unwinding personality even under panic = "abort";
+/// nothing here unwinds, so an empty one satisfies the linker.
+#[no_mangle]
+pub extern "C" fn rust_eh_personality() {}
+
+#[link(name = "c")]
+extern "C" {}
+
+/// Closes a PD loop around the pendulum with explicit Euler in f32 (as a microcontroller would).
+fn pendulum_pd_f32() -> f32 {
+    let plant = Pendulum::<f32>::salgado2014();
+    let h = 1e-3_f32;
+    let mut pd = match Pid::new(PidParams { kp: 110.0, ki: 0.0, kd: 85.0, output_limit: None, sample_time: h }) {
+        Ok(pd) => pd,
+        Err(_) => return f32::NAN,
+    };
+    let mut diff = match BackwardDifference::new(h) {
+        Ok(d) => d,
+        Err(_) => return f32::NAN,
+    };
+    let mut x = [-1.0_f32, 3.0];
+    let mut dx = [0.0_f32; 2];
+    for _ in 0..5000 {
+        let e = x[0];
+        let d = diff.step(e).derivative;
+        let u = 1.1 * pd.step(TrackingInput { error: e, error_rate: d }).u;
+        plant.rhs(0.0, &x, &[u], &[0.0], &mut dx);
+        x[0] += h * dx[0];
+        x[1] += h * dx[1];
+    }
+    x[0]
+}
+
+#[no_mangle]
+pub extern "C" fn main(_argc: isize, _argv: *const *const u8) -> isize {
+    let final_angle = pendulum_pd_f32();
+    let twisting = Twisting::<f64>::new(TwistingParams { r1: 2.0, r2: 1.0, sample_time: 1e-3 });
+    let twisting_ok = match twisting {
+        Ok(mut t) => t.step(TrackingInput { error: 1.0, error_rate: 1.0 }).u == -3.0,
+        Err(_) => false,
+    };
+    if final_angle.is_finite() && final_angle.abs() < 1e-2 && twisting_ok {
+        0
+    } else {
+        1
+    }
+}

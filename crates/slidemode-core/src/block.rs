@@ -1,0 +1,51 @@
+//! The two roles a block can play in a loop.
+//!
+//! * [`DiscreteBlock`]: advanced once per sample instant by `step`, which cannot fail (everything
+//!   is validated in the constructor). Its state can be read and set, for checkpoints.
+//! * [`ContinuousBlock`]: a block with continuous-time dynamics `x' = f(t, x, input)` and an output
+//!   map. The simulator integrates its state together with the plant (the papers' continuous
+//!   closed loop, control evaluated at every RK4 stage); its `DiscreteBlock` form is the named
+//!   discretization chosen in its parameters.
+//!
+//! State dimensions are runtime values and states are slices, so the traits need no allocation
+//! and a block's dimension may depend on its parameters (e.g. a differentiator's order).
+
+use crate::Real;
+
+/// A discrete-time block, stepped at its sample time.
+pub trait DiscreteBlock<T: Real> {
+    /// What the block reads at a sample instant.
+    type Input: Copy;
+    /// The result and the internals a tuner needs.
+    type Output: Copy;
+    /// Everything `step` depends on besides the parameters (checkpointable).
+    type State: Copy + PartialEq + core::fmt::Debug;
+
+    /// Advances one sample period.
+    fn step(&mut self, input: Self::Input) -> Self::Output;
+    /// Restores the initial state given at construction.
+    fn reset(&mut self);
+    /// The block's period `Ts` [s].
+    fn sample_time(&self) -> T;
+    /// The current state.
+    fn state(&self) -> Self::State;
+    /// Replaces the state (from a checkpoint).
+    fn set_state(&mut self, state: Self::State);
+}
+
+/// A block with continuous-time dynamics.
+pub trait ContinuousBlock<T: Real> {
+    /// What the block reads at time `t`.
+    type Input: Copy;
+    /// The result and its internals.
+    type Output: Copy;
+
+    /// Number of continuous states (0 for a static law).
+    fn state_dim(&self) -> usize;
+    /// Writes the initial state into `x` (`x.len() == state_dim()`).
+    fn initial_state(&self, x: &mut [T]);
+    /// `dx = f(t, x, input)`.
+    fn derivative(&self, t: T, x: &[T], input: &Self::Input, dx: &mut [T]);
+    /// The output at `(t, x, input)`.
+    fn output(&self, t: T, x: &[T], input: &Self::Input) -> Self::Output;
+}

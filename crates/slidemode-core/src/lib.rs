@@ -1,0 +1,16 @@
+#![doc = include_str!("../README.md")]
+#![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod block;
+pub mod controllers;
+pub mod diagnostics;
+pub mod differentiators;
+pub mod error;
+pub mod functions;
+pub mod real;
+
+pub use block::{ContinuousBlock, DiscreteBlock};
+pub use error::ParamError;
+pub use real::Real;

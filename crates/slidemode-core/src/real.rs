@@ -1,0 +1,37 @@
+//! The one floating-point trait every algorithm is generic over.
+//!
+//! `f32` runs on a microcontroller and `f64` in the simulator, in the same build. Transcendental
+//! functions come from `num-traits` with `libm`, so nothing here needs `std`.
+
+use core::fmt::{Debug, Display};
+use num_traits::{Float, FloatConst};
+
+/// A real scalar: `f32` or `f64`.
+pub trait Real: Float + FloatConst + Debug + Display + Default + Send + Sync + 'static {
+    /// Converts a literal constant (gains, tuning rules) to this type.
+    fn lit(value: f64) -> Self;
+    /// Widens to `f64`, for error messages and diagnostics.
+    fn as_f64(self) -> f64;
+}
+
+impl Real for f32 {
+    #[inline]
+    fn lit(value: f64) -> Self {
+        value as f32
+    }
+    #[inline]
+    fn as_f64(self) -> f64 {
+        self as f64
+    }
+}
+
+impl Real for f64 {
+    #[inline]
+    fn lit(value: f64) -> Self {
+        value
+    }
+    #[inline]
+    fn as_f64(self) -> f64 {
+        self
+    }
+}

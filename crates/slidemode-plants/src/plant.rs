@@ -1,0 +1,53 @@
+//! The plant trait: `x' = rhs(t, x, u, w)`, `y = output(t, x, u)`.
+//!
+//! Besides STYLE.md's `rhs(t, x, u)`, plants take an explicit disturbance vector `w`: each paper
+//! puts its disturbance at a specific place of the model (seed 000's η in the pendulum's
+//! acceleration, seed 001's load torque Z, the arm's p(t)), and a plant documents where its `w`
+//! enters instead of the simulator guessing. Dimensions are the lengths of the signal tables.
+
+use slidemode_core::Real;
+
+/// Name and unit of one state, input, output or disturbance channel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SignalInfo {
+    /// ASCII name, e.g. `theta`.
+    pub name: &'static str,
+    /// SI unit, ASCII, e.g. `rad/s`.
+    pub unit: &'static str,
+}
+
+impl SignalInfo {
+    /// Shorthand for the plants' tables.
+    pub const fn new(name: &'static str, unit: &'static str) -> Self {
+        SignalInfo { name, unit }
+    }
+}
+
+/// A continuous-time plant.
+pub trait Plant<T: Real> {
+    /// State channels; `x.len() == states().len()`.
+    fn states(&self) -> &'static [SignalInfo];
+    /// Control input channels.
+    fn inputs(&self) -> &'static [SignalInfo];
+    /// Measured output channels.
+    fn outputs(&self) -> &'static [SignalInfo];
+    /// Disturbance channels `w` (possibly none).
+    fn disturbances(&self) -> &'static [SignalInfo];
+
+    /// `dx = f(t, x, u, w)`.
+    fn rhs(&self, t: T, x: &[T], u: &[T], w: &[T], dx: &mut [T]);
+    /// `y = h(t, x, u)`.
+    fn output(&self, t: T, x: &[T], u: &[T], y: &mut [T]);
+    /// The exact `dy/dt` along the state (an ideal velocity sensor, marked as an idealization
+    /// wherever a scenario uses it).
+    fn output_rate(&self, t: T, x: &[T], u: &[T], dy: &mut [T]);
+
+    /// The nominal input matrix `B(y)` (row-major, outputs × inputs) that turns a desired output
+    /// acceleration `a` into an input, `u = B(y) a`: `J` for the pendulum, `M(q)` for the arm.
+    /// Controllers premultiplied by "J" or "M(q)" (seed 000) use it. Returns `false` when the
+    /// plant has none.
+    fn input_matrix(&self, y: &[T], b: &mut [T]) -> bool {
+        let _ = (y, b);
+        false
+    }
+}
