@@ -1,1 +1,66 @@
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
+mod figure;
+mod raster;
+mod svg;
+mod ticks;
+
+pub use figure::{Figure, Panel, Series};
+
+impl Figure {
+    /// The figure as an RGB PNG file.
+    pub fn to_png(&self) -> Result<Vec<u8>, String> {
+        raster::render_png(self)
+    }
+
+    /// The figure as an SVG document.
+    pub fn to_svg(&self) -> String {
+        svg::render_svg(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn figure() -> Figure {
+        let x: Vec<f64> = (0..20_000).map(|k| k as f64 * 1e-3).collect();
+        let y: Vec<f64> = x.iter().map(|t| (3.0 * t).sin()).collect();
+        Figure {
+            title: "test".into(),
+            x_label: "time [s]".into(),
+            panels: vec![Panel {
+                y_label: "theta [rad]".into(),
+                series: vec![
+                    Series { label: "y".into(), x: x.clone(), y, dashed: false },
+                    Series { label: "r".into(), x, y: vec![0.0; 20_000], dashed: true },
+                ],
+            }],
+            width: 900,
+            height: 500,
+        }
+    }
+
+    #[test]
+    fn png_is_valid_and_deterministic() {
+        let a = figure().to_png().unwrap();
+        assert_eq!(&a[..8], b"\x89PNG\r\n\x1a\n");
+        assert_eq!(a, figure().to_png().unwrap());
+        // Decode it back: the line colour must appear somewhere.
+        let decoder = png::Decoder::new(std::io::Cursor::new(a));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        reader.next_frame(&mut buf).unwrap();
+        assert!(buf.chunks(3).any(|p| p == [31, 119, 180]));
+    }
+
+    #[test]
+    fn svg_has_labels_and_bounded_size() {
+        let s = figure().to_svg();
+        assert!(s.starts_with("<svg") && s.contains("theta [rad]") && s.contains("time [s]"));
+        // 20 000 points are reduced to at most four per pixel column.
+        assert!(s.len() < 200_000, "{} bytes", s.len());
+    }
+}

@@ -1,1 +1,30 @@
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
+mod actuator;
+mod build;
+pub mod catalog;
+mod closed_loop;
+mod controller;
+mod derivative;
+pub mod error;
+mod fft;
+pub mod integrator;
+pub mod metrics;
+pub mod recorder;
+pub mod rng;
+pub mod scenario;
+mod sensor;
+pub mod signal;
+pub mod simulation;
+
+pub use build::{build, DEFAULT_DIVERGENCE_BOUND};
+pub use error::{DivergenceError, ScenarioError};
+pub use scenario::Scenario;
+pub use simulation::{Metrics, Simulation, SimulationResult};
+
+/// Parses, validates and builds a scenario from TOML text.
+pub fn load(text: &str) -> Result<Simulation, ScenarioError> {
+    build(&Scenario::from_toml(text)?)
+}

@@ -1,0 +1,489 @@
+//! Scenario → [`Simulation`]: every value, rate and dimension is checked here, before step 0.
+
+use std::collections::VecDeque;
+
+use slidemode_core::controllers::{
+    BoundaryLayer, Pid, PidParams, SlidingModeController, SlidingModeParams, Twisting, TwistingParams,
+};
+use slidemode_core::differentiators::BackwardDifference;
+use slidemode_core::ParamError;
+use slidemode_plants::{
+    DcMotorPendulum, DcMotorPendulumParams, Pendulum, PendulumParams, Plant, TwoLinkArm, TwoLinkArmParams,
+};
+
+use crate::actuator::{Actuator, Dynamics};
+use crate::closed_loop::{ClosedLoop, ReferenceChannel};
+use crate::controller::{Controller, InputGain, Law, Mode};
+use crate::derivative::DerivativeSource;
+use crate::error::ScenarioError;
+use crate::integrator::Integrator;
+use crate::metrics::MetricsSettings;
+use crate::rng::Rng;
+use crate::scenario::*;
+use crate::sensor::{Noise, NoiseKind, Sampling, Sensor};
+use crate::signal::SignalSpec;
+use crate::simulation::Simulation;
+
+/// Default `simulation.divergence_bound`.
+pub const DEFAULT_DIVERGENCE_BOUND: f64 = 1e6;
+
+fn err(path: impl Into<String>, message: impl Into<String>) -> ScenarioError {
+    ScenarioError::new(path, message)
+}
+
+fn finite(path: &str, v: f64) -> Result<f64, ScenarioError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(err(path, format!("must be a finite number, got {v}")))
+    }
+}
+
+fn positive(path: &str, v: f64) -> Result<f64, ScenarioError> {
+    finite(path, v)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(err(path, format!("must be positive (> 0), got {v}")))
+    }
+}
+
+/// `period` as a whole number of steps of `dt`.
+fn steps_of(path: &str, period: f64, dt: f64) -> Result<u64, ScenarioError> {
+    positive(path, period)?;
+    let n = (period / dt).round();
+    if n < 1.0 || (n * dt - period).abs() > 1e-9 * period {
+        let lower = (period / dt).floor().max(1.0);
+        return Err(err(
+            path,
+            format!(
+                "{period} s is not an integer multiple of simulation.dt = {dt} s; \
+                 valid: k·dt, e.g. {} or {}",
+                lower * dt,
+                (lower + 1.0) * dt
+            ),
+        ));
+    }
+    Ok(n as u64)
+}
+
+fn param(section: &str) -> impl Fn(ParamError) -> ScenarioError + '_ {
+    move |e| ScenarioError::from_param(section, e)
+}
+
+fn per_channel<'a>(path: &str, values: &'a [f64], n: usize) -> Result<&'a [f64], ScenarioError> {
+    if values.len() != n {
+        return Err(err(
+            path,
+            format!("must have {n} entries (one per plant output), got {}", values.len()),
+        ));
+    }
+    Ok(values)
+}
+
+struct BuiltPlant {
+    plant: Box<dyn Plant<f64> + Send + Sync>,
+    x0: Vec<f64>,
+}
+
+fn build_plant(spec: &PlantSpec) -> Result<BuiltPlant, ScenarioError> {
+    let s = "plant";
+    let (plant, x0): (Box<dyn Plant<f64> + Send + Sync>, &Vec<f64>) = match spec {
+        PlantSpec::Pendulum { mass, length, gravity, viscous_friction, inertia, initial_state } => (
+            Box::new(
+                Pendulum::new(PendulumParams {
+                    mass: *mass,
+                    length: *length,
+                    gravity: *gravity,
+                    viscous_friction: *viscous_friction,
+                    inertia: *inertia,
+                })
+                .map_err(param(s))?,
+            ),
+            initial_state,
+        ),
+        PlantSpec::TwoLinkArm {
+            mass1,
+            mass2,
+            inertia1,
+            inertia2,
+            length1,
+            com1,
+            com2,
+            gravity,
+            initial_state,
+        } => (
+            Box::new(
+                TwoLinkArm::new(TwoLinkArmParams {
+                    mass1: *mass1,
+                    mass2: *mass2,
+                    inertia1: *inertia1,
+                    inertia2: *inertia2,
+                    length1: *length1,
+                    com1: *com1,
+                    com2: *com2,
+                    gravity: *gravity,
+                })
+                .map_err(param(s))?,
+            ),
+            initial_state,
+        ),
+        PlantSpec::DcMotorPendulum {
+            viscous_coefficient,
+            coulomb_coefficient,
+            gravity_coefficient,
+            input_gain,
+            initial_state,
+        } => (
+            Box::new(
+                DcMotorPendulum::new(DcMotorPendulumParams {
+                    viscous_coefficient: *viscous_coefficient,
+                    coulomb_coefficient: *coulomb_coefficient,
+                    gravity_coefficient: *gravity_coefficient,
+                    input_gain: *input_gain,
+                })
+                .map_err(param(s))?,
+            ),
+            initial_state,
+        ),
+    };
+    let names: Vec<&str> = plant.states().iter().map(|s| s.name).collect();
+    if x0.len() != names.len() {
+        return Err(err(
+            "plant.initial_state",
+            format!("must have {} entries ({}), got {}", names.len(), names.join(", "), x0.len()),
+        ));
+    }
+    for (i, v) in x0.iter().enumerate() {
+        finite(&format!("plant.initial_state[{i}]"), *v)?;
+    }
+    Ok(BuiltPlant { plant, x0: x0.clone() })
+}
+
+fn build_sensor(spec: &SensorSpec, seed: u64, ny: usize, dt: f64) -> Result<Sensor, ScenarioError> {
+    let noise = match &spec.noise {
+        None => None,
+        Some(n) => {
+            let (kind, period, path) = match n {
+                NoiseSpec::Uniform { amplitude, sample_time } => {
+                    (NoiseKind::Uniform(nonneg("sensor.noise.amplitude", *amplitude)?), *sample_time, "uniform")
+                }
+                NoiseSpec::Gaussian { std_dev, sample_time } => {
+                    (NoiseKind::Gaussian(nonneg("sensor.noise.std_dev", *std_dev)?), *sample_time, "gaussian")
+                }
+            };
+            let _ = path;
+            Some(Noise {
+                kind,
+                period_steps: steps_of("sensor.noise.sample_time", period, dt)?,
+                streams: (0..ny).map(|i| Rng::new(seed, i as u64)).collect(),
+                held: vec![0.0; ny],
+            })
+        }
+    };
+    if let Some(q) = spec.quantization {
+        positive("sensor.quantization", q)?;
+    }
+    let sampling = match spec.sample_time {
+        None => {
+            if spec.delay_samples > 0 {
+                return Err(err(
+                    "sensor.delay_samples",
+                    "a delay in samples needs a sensor sample time: set sensor.sample_time",
+                ));
+            }
+            None
+        }
+        Some(ts) => Some(Sampling {
+            period_steps: steps_of("sensor.sample_time", ts, dt)?,
+            delay: spec.delay_samples as usize,
+            buffers: vec![VecDeque::new(); ny],
+            held: vec![0.0; ny],
+        }),
+    };
+    Ok(Sensor { noise, quantization: spec.quantization, sampling })
+}
+
+fn nonneg(path: &str, v: f64) -> Result<f64, ScenarioError> {
+    finite(path, v)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(err(path, format!("must be non-negative (>= 0), got {v}")))
+    }
+}
+
+fn build_laws(spec: &LawSpec, ny: usize, sample_time: f64) -> Result<Vec<Law>, ScenarioError> {
+    let base = "controller.law";
+    let mut laws = Vec::with_capacity(ny);
+    for i in 0..ny {
+        let channel = |e: ParamError| {
+            ScenarioError::new(format!("{base}.{}[{i}]", e.name()), e.describe().to_string())
+        };
+        let law = match spec {
+            LawSpec::Pid { kp, ki, kd, output_limit } => {
+                let kp = per_channel(&format!("{base}.kp"), kp, ny)?;
+                let kd = per_channel(&format!("{base}.kd"), kd, ny)?;
+                let ki = match ki {
+                    Some(v) => per_channel(&format!("{base}.ki"), v, ny)?[i],
+                    None => 0.0,
+                };
+                let limit = match output_limit {
+                    Some(v) => Some(per_channel(&format!("{base}.output_limit"), v, ny)?[i]),
+                    None => None,
+                };
+                Law::Pid(
+                    Pid::new(PidParams { kp: kp[i], ki, kd: kd[i], output_limit: limit, sample_time })
+                        .map_err(channel)?,
+                )
+            }
+            LawSpec::SlidingMode { gain, surface_slope, boundary_layer } => {
+                let gain = per_channel(&format!("{base}.gain"), gain, ny)?;
+                let slope = per_channel(&format!("{base}.surface_slope"), surface_slope, ny)?;
+                let layer = match boundary_layer {
+                    None => BoundaryLayer::None,
+                    Some(BoundaryLayerSpec::Saturation { width }) => BoundaryLayer::Saturation {
+                        width: per_channel(&format!("{base}.boundary_layer.width"), width, ny)?[i],
+                    },
+                    Some(BoundaryLayerSpec::Tanh { width }) => BoundaryLayer::Tanh {
+                        width: per_channel(&format!("{base}.boundary_layer.width"), width, ny)?[i],
+                    },
+                };
+                let layer_err = |e: ParamError| {
+                    if e.name() == "width" {
+                        ScenarioError::new(format!("{base}.boundary_layer.width[{i}]"), e.describe().to_string())
+                    } else {
+                        channel(e)
+                    }
+                };
+                Law::SlidingMode(
+                    SlidingModeController::new(SlidingModeParams {
+                        gain: gain[i],
+                        surface_slope: slope[i],
+                        boundary_layer: layer,
+                        sample_time,
+                    })
+                    .map_err(layer_err)?,
+                )
+            }
+            LawSpec::Twisting { r1, r2 } => {
+                let r1 = per_channel(&format!("{base}.r1"), r1, ny)?;
+                let r2 = per_channel(&format!("{base}.r2"), r2, ny)?;
+                Law::Twisting(Twisting::new(TwistingParams { r1: r1[i], r2: r2[i], sample_time }).map_err(channel)?)
+            }
+        };
+        laws.push(law);
+    }
+    Ok(laws)
+}
+
+fn build_actuator(spec: &ActuatorSpec, nu: usize, dt: f64) -> Result<Actuator, ScenarioError> {
+    if let Some(s) = spec.saturation {
+        positive("actuator.saturation", s)?;
+    }
+    if let Some(r) = spec.rate_limit {
+        positive("actuator.rate_limit", r)?;
+    }
+    let dynamics = match &spec.dynamics {
+        None => None,
+        Some(DynamicsSpec::FirstOrder { time_constant }) => {
+            Some(Dynamics::FirstOrder { time_constant: positive("actuator.dynamics.time_constant", *time_constant)? })
+        }
+        Some(DynamicsSpec::SecondOrder { natural_frequency, damping }) => Some(Dynamics::SecondOrder {
+            natural_frequency: positive("actuator.dynamics.natural_frequency", *natural_frequency)?,
+            damping: positive("actuator.dynamics.damping", *damping)?,
+        }),
+    };
+    Ok(Actuator { saturation: spec.saturation, rate_limit: spec.rate_limit, dynamics, held: vec![0.0; nu], dt })
+}
+
+fn build_metrics(spec: &MetricsSpec, duration: f64, dt: f64) -> Result<MetricsSettings, ScenarioError> {
+    let window = match spec.window {
+        None => [0.0, duration],
+        Some([a, b]) => {
+            finite("metrics.window[0]", a)?;
+            finite("metrics.window[1]", b)?;
+            if a < 0.0 || b > duration + 1e-9 * duration || b - a < 2.0 * dt {
+                return Err(err(
+                    "metrics.window",
+                    format!(
+                        "[{a}, {b}] must satisfy 0 <= start < end <= simulation.duration = {duration} \
+                         and span at least two steps"
+                    ),
+                ));
+            }
+            [a, b]
+        }
+    };
+    let length = window[1] - window[0];
+    let band = spec.band.map(|b| positive("metrics.band", b)).transpose()?;
+    let final_window = match spec.final_window {
+        None => 0.1 * length,
+        Some(f) => {
+            positive("metrics.final_window", f)?;
+            if f > length {
+                return Err(err(
+                    "metrics.final_window",
+                    format!("{f} s is longer than the metric window ({length} s)"),
+                ));
+            }
+            f
+        }
+    };
+    let nyquist = 0.5 / dt;
+    let chattering_cutoff = match spec.chattering_cutoff {
+        None => None,
+        Some(fc) => {
+            positive("metrics.chattering_cutoff", fc)?;
+            if fc >= nyquist {
+                return Err(err(
+                    "metrics.chattering_cutoff",
+                    format!("{fc} Hz must be below the Nyquist frequency 1/(2 dt) = {nyquist} Hz"),
+                ));
+            }
+            Some(fc)
+        }
+    };
+    Ok(MetricsSettings { window, band, final_window, chattering_cutoff })
+}
+
+/// Validates a scenario and wires its simulation.
+pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
+    let sim = &s.simulation;
+    let dt = positive("simulation.dt", sim.dt)?;
+    let steps = steps_of("simulation.duration", sim.duration, dt)?;
+    let divergence_bound = match sim.divergence_bound {
+        Some(b) => positive("simulation.divergence_bound", b)?,
+        None => DEFAULT_DIVERGENCE_BOUND,
+    };
+
+    let BuiltPlant { plant, x0 } = build_plant(&s.plant)?;
+    let (ny, nu, nw) = (plant.outputs().len(), plant.inputs().len(), plant.disturbances().len());
+    let output_names: Vec<&str> = plant.outputs().iter().map(|o| o.name).collect();
+
+    if s.reference.len() != ny {
+        return Err(err(
+            "reference",
+            format!(
+                "needs one [[reference]] per plant output ({}: {}), got {}",
+                ny,
+                output_names.join(", "),
+                s.reference.len()
+            ),
+        ));
+    }
+    let mut references = Vec::with_capacity(ny);
+    let mut reference_x0 = Vec::new();
+    for (i, r) in s.reference.iter().enumerate() {
+        r.validate(&format!("reference[{i}]"), true)?;
+        references.push(match r {
+            SignalSpec::ThirdOrderFilter { pole, input, initial_state } => {
+                let offset = reference_x0.len();
+                reference_x0.extend(initial_state.unwrap_or([0.0; 3]));
+                ReferenceChannel::Filter { pole: *pole, input: (**input).clone(), offset }
+            }
+            other => ReferenceChannel::Signal(other.clone()),
+        });
+    }
+    if !s.disturbance.is_empty() && s.disturbance.len() != nw {
+        let names: Vec<String> = plant.disturbances().iter().map(|d| format!("{} [{}]", d.name, d.unit)).collect();
+        return Err(err(
+            "disturbance",
+            format!(
+                "the plant has {nw} disturbance channel(s) ({}); give one [[disturbance]] each, \
+                 or none for zero, got {}",
+                names.join(", "),
+                s.disturbance.len()
+            ),
+        ));
+    }
+    for (i, d) in s.disturbance.iter().enumerate() {
+        d.validate(&format!("disturbance[{i}]"), false)?;
+    }
+    let disturbances =
+        if s.disturbance.is_empty() { vec![SignalSpec::Constant { value: 0.0 }; nw] } else { s.disturbance.clone() };
+
+    let sensor = build_sensor(&s.sensor, s.seed, ny, dt)?;
+
+    let derivative = match &s.derivative {
+        DerivativeSpec::Measured {} => DerivativeSource::Measured,
+        DerivativeSpec::BackwardDifference { sample_time } => {
+            let period_steps = steps_of("derivative.sample_time", *sample_time, dt)?;
+            let blocks = (0..ny)
+                .map(|_| BackwardDifference::new(*sample_time).map_err(param("derivative")))
+                .collect::<Result<Vec<_>, _>>()?;
+            DerivativeSource::BackwardDifference { blocks, period_steps, held: vec![0.0; ny] }
+        }
+    };
+
+    let c = &s.controller;
+    let (mode, law_sample_time) = match c.sample_time {
+        None => (Mode::Continuous, dt),
+        Some(ts) => (Mode::Sampled { period_steps: steps_of("controller.sample_time", ts, dt)? }, ts),
+    };
+    let laws = build_laws(&c.law, ny, law_sample_time)?;
+    if nu != ny {
+        return Err(err(
+            "controller.law",
+            format!("per-channel laws need as many plant inputs as outputs; the plant has {nu} inputs and {ny} outputs"),
+        ));
+    }
+    let gain = match &c.input_gain {
+        None => InputGain::Identity,
+        Some(InputGainSpec::Constant { values }) => {
+            let v = per_channel("controller.input_gain.values", values, ny)?;
+            for (i, g) in v.iter().enumerate() {
+                finite(&format!("controller.input_gain.values[{i}]"), *g)?;
+            }
+            InputGain::Diagonal(v.to_vec())
+        }
+        Some(InputGainSpec::Plant {}) => {
+            let mut probe = vec![0.0; nu * ny];
+            let y0 = vec![0.0; ny];
+            if !plant.input_matrix(&y0, &mut probe) {
+                return Err(err("controller.input_gain", "this plant has no nominal input matrix; use kind = \"constant\""));
+            }
+            InputGain::Plant
+        }
+    };
+    let controller = Controller::new(laws, mode, gain, nu);
+    let actuator = build_actuator(&s.actuator, nu, dt)?;
+    let metrics = build_metrics(&s.metrics, sim.duration, dt)?;
+    if s.output.decimation == 0 {
+        return Err(err("output.decimation", "must be at least 1 (record every step)"));
+    }
+
+    let lp = ClosedLoop::new(plant, references, disturbances, sensor, derivative, controller, actuator, reference_x0.len());
+    let x0 = lp.initial_state(&x0, &reference_x0);
+    let state_names = state_names(&lp);
+    Ok(Simulation {
+        name: s.name.clone(),
+        integrator: Integrator::new(sim.integrator, x0.len()),
+        x0,
+        lp,
+        dt,
+        steps,
+        decimation: s.output.decimation as u64,
+        divergence_bound,
+        state_names,
+        metrics,
+    })
+}
+
+fn state_names(lp: &ClosedLoop) -> Vec<String> {
+    let mut names: Vec<String> = lp.plant.states().iter().map(|s| format!("plant.{}", s.name)).collect();
+    for (i, ch) in lp.references.iter().enumerate() {
+        if let ReferenceChannel::Filter { .. } = ch {
+            for d in ["xr", "xr_rate", "xr_accel"] {
+                names.push(format!("reference[{i}].{d}"));
+            }
+        }
+    }
+    for i in 0..lp.layout.controller.len() {
+        names.push(format!("controller.state[{i}]"));
+    }
+    for i in 0..lp.layout.actuator.len() {
+        names.push(format!("actuator.state[{i}]"));
+    }
+    names
+}

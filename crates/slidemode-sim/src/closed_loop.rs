@@ -1,0 +1,234 @@
+//! The closed loop: plant, reference, sensor, derivative source, controller and actuator wired
+//! in a fixed pipeline, integrated as one ODE.
+//!
+//! ```text
+//! r(t) ─┐
+//! x ─ plant.output ─ y ─ sensor ─ y_m ─(−r)─ e ─ derivative ─ ė
+//!                                            └──────────── controller(e, ė) ─ ν ─ input gain ─ u_c
+//! u_c ─ actuator ─ u_a ─ plant.rhs(t, x, u_a, w(t))
+//! ```
+//!
+//! Continuous states are stacked as `[plant | reference filters | controller | actuator]` and
+//! integrated together, every stage evaluated at every integrator stage. Discrete parts (noise,
+//! sampled sensor, backward difference, sampled controller, rate limiter) update at the start of
+//! the steps that are their sample instants, in pipeline order, and hold their values over the
+//! step: the integrator never steps over a sample instant because every sample time is an
+//! integer multiple of `dt`.
+
+use std::ops::Range;
+
+use slidemode_plants::Plant;
+
+use crate::actuator::Actuator;
+use crate::controller::Controller;
+use crate::derivative::DerivativeSource;
+use crate::integrator::OdeSystem;
+use crate::sensor::Sensor;
+use crate::signal::{Derivatives, SignalSpec};
+
+/// One reference channel.
+#[derive(Debug, Clone)]
+pub(crate) enum ReferenceChannel {
+    /// A stateless time function.
+    Signal(SignalSpec),
+    /// The aguilar2012 third-order filter; its three states sit at `offset` in the reference block.
+    Filter { pole: f64, input: SignalSpec, offset: usize },
+}
+
+/// Every signal of the loop at one instant.
+#[derive(Debug, Clone)]
+pub(crate) struct Signals {
+    pub r: Vec<Derivatives>,
+    pub y: Vec<f64>,
+    pub y_rate: Vec<f64>,
+    pub y_m: Vec<f64>,
+    pub e: Vec<f64>,
+    pub d: Vec<f64>,
+    pub u_c: Vec<f64>,
+    pub u_cmd: Vec<f64>,
+    pub u_a: Vec<f64>,
+    pub w: Vec<f64>,
+}
+
+impl Signals {
+    fn new(outputs: usize, inputs: usize, disturbances: usize) -> Self {
+        Signals {
+            r: vec![[0.0; 4]; outputs],
+            y: vec![0.0; outputs],
+            y_rate: vec![0.0; outputs],
+            y_m: vec![0.0; outputs],
+            e: vec![0.0; outputs],
+            d: vec![0.0; outputs],
+            u_c: vec![0.0; inputs],
+            u_cmd: vec![0.0; inputs],
+            u_a: vec![0.0; inputs],
+            w: vec![0.0; disturbances],
+        }
+    }
+}
+
+/// Where each block's continuous states sit in the stacked state vector.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Layout {
+    pub plant: Range<usize>,
+    pub reference: Range<usize>,
+    pub controller: Range<usize>,
+    pub actuator: Range<usize>,
+}
+
+impl Layout {
+    pub fn new(plant: usize, reference: usize, controller: usize, actuator: usize) -> Self {
+        let p = 0..plant;
+        let r = p.end..p.end + reference;
+        let c = r.end..r.end + controller;
+        let a = c.end..c.end + actuator;
+        Layout { plant: p, reference: r, controller: c, actuator: a }
+    }
+    pub fn total(&self) -> usize {
+        self.actuator.end
+    }
+}
+
+/// The wired loop.
+pub(crate) struct ClosedLoop {
+    pub plant: Box<dyn Plant<f64> + Send + Sync>,
+    pub references: Vec<ReferenceChannel>,
+    pub disturbances: Vec<SignalSpec>,
+    pub sensor: Sensor,
+    pub derivative: DerivativeSource,
+    pub controller: Controller,
+    pub actuator: Actuator,
+    pub layout: Layout,
+    pub sig: Signals,
+}
+
+impl ClosedLoop {
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        plant: Box<dyn Plant<f64> + Send + Sync>,
+        references: Vec<ReferenceChannel>,
+        disturbances: Vec<SignalSpec>,
+        sensor: Sensor,
+        derivative: DerivativeSource,
+        controller: Controller,
+        actuator: Actuator,
+        reference_states: usize,
+    ) -> Self {
+        let (nx, nu, ny, nw) = (
+            plant.states().len(),
+            plant.inputs().len(),
+            plant.outputs().len(),
+            plant.disturbances().len(),
+        );
+        let layout = Layout::new(nx, reference_states, controller.state_dim(), actuator.state_dim(nu));
+        ClosedLoop {
+            plant,
+            references,
+            disturbances,
+            sensor,
+            derivative,
+            controller,
+            actuator,
+            layout,
+            sig: Signals::new(ny, nu, nw),
+        }
+    }
+
+    /// Initial stacked state from the plant's initial state.
+    pub fn initial_state(&self, plant_x0: &[f64], reference_x0: &[f64]) -> Vec<f64> {
+        let mut x = vec![0.0; self.layout.total()];
+        x[self.layout.plant.clone()].copy_from_slice(plant_x0);
+        x[self.layout.reference.clone()].copy_from_slice(reference_x0);
+        self.controller.initial_state(&mut x[self.layout.controller.clone()]);
+        x
+    }
+
+    /// Fills `self.sig` at `(t, x)` with the held discrete values.
+    pub fn evaluate(&mut self, t: f64, x: &[f64]) {
+        let l = &self.layout;
+        let xp = &x[l.plant.clone()];
+        let xr = &x[l.reference.clone()];
+        let sig = &mut self.sig;
+        for (r, ch) in sig.r.iter_mut().zip(&self.references) {
+            *r = match ch {
+                ReferenceChannel::Signal(s) => s.eval(t),
+                ReferenceChannel::Filter { pole: a, input, offset } => {
+                    let z = &xr[*offset..offset + 3];
+                    let rho = input.eval(t)[0];
+                    let jerk = a * a * a * (rho - z[0]) - 3.0 * a * a * z[1] - 3.0 * a * z[2];
+                    [z[0], z[1], z[2], jerk]
+                }
+            };
+        }
+        self.plant.output(t, xp, &sig.u_a, &mut sig.y);
+        self.plant.output_rate(t, xp, &sig.u_a, &mut sig.y_rate);
+        self.sensor.measure(&sig.y, &mut sig.y_m);
+        for i in 0..sig.e.len() {
+            sig.e[i] = sig.y_m[i] - sig.r[i][0];
+        }
+        self.derivative.rate(&sig.y_rate, &sig.r, &mut sig.d);
+        self.controller.output(
+            t,
+            &x[l.controller.clone()],
+            &sig.e,
+            &sig.d,
+            self.plant.as_ref(),
+            &sig.y_m,
+            &mut sig.u_c,
+        );
+        self.actuator.command(&sig.u_c, &mut sig.u_cmd);
+        self.actuator.output(&x[l.actuator.clone()], &sig.u_cmd, &mut sig.u_a);
+        for (w, s) in sig.w.iter_mut().zip(&self.disturbances) {
+            *w = s.eval(t)[0];
+        }
+    }
+
+    /// Updates every discrete part whose instant is step `k`, in pipeline order.
+    pub fn sample(&mut self, k: u64, t: f64, x: &[f64]) {
+        if self.sensor.is_instant(k) {
+            self.evaluate(t, x);
+            let y = self.sig.y.clone();
+            self.sensor.sample(k, &y);
+        }
+        if self.derivative.is_instant(k) {
+            self.evaluate(t, x);
+            self.derivative.sample(k, &self.sig.e);
+        }
+        if self.controller.is_instant(k) {
+            self.evaluate(t, x);
+            let sig = &self.sig;
+            self.controller.sample(k, &sig.e, &sig.d, self.plant.as_ref(), &sig.y_m);
+        }
+        if self.actuator.rate_limit.is_some() {
+            self.evaluate(t, x);
+            self.actuator.sample(&self.sig.u_c);
+        }
+        self.evaluate(t, x);
+    }
+}
+
+impl OdeSystem for ClosedLoop {
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.evaluate(t, x);
+        let l = &self.layout;
+        let sig = &self.sig;
+        self.plant.rhs(t, &x[l.plant.clone()], &sig.u_a, &sig.w, &mut dx[l.plant.clone()]);
+        let xr = &x[l.reference.clone()];
+        let dxr = &mut dx[l.reference.clone()];
+        for (ch, r) in self.references.iter().zip(&sig.r) {
+            if let ReferenceChannel::Filter { offset, .. } = ch {
+                dxr[*offset] = xr[offset + 1];
+                dxr[offset + 1] = xr[offset + 2];
+                dxr[offset + 2] = r[3];
+            }
+        }
+        self.controller.derivative(
+            t,
+            &x[l.controller.clone()],
+            &sig.e,
+            &sig.d,
+            &mut dx[l.controller.clone()],
+        );
+        self.actuator.derivative(&x[l.actuator.clone()], &sig.u_cmd, &mut dx[l.actuator.clone()]);
+    }
+}

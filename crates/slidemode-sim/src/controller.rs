@@ -1,0 +1,211 @@
+//! The controller stage: one law per output channel, continuous or sampled-data, and the input
+//! gain that turns the channel laws `ν` into the plant input `u_c`.
+//!
+//! Continuous mode integrates the laws' states with the plant and evaluates them at every
+//! integrator stage (the papers' convention). Sampled mode steps each law's discrete form at its
+//! sample instants and holds `ν` and `u_c` in between (zero-order hold).
+
+use slidemode_core::controllers::{
+    Pid, PidOutput, SlidingModeController, SlidingModeOutput, TrackingInput, Twisting, TwistingOutput,
+};
+use slidemode_core::diagnostics::{Diagnostics, Field};
+use slidemode_core::{ContinuousBlock, DiscreteBlock};
+use slidemode_plants::Plant;
+
+/// One channel's law. By convention field 0 of every law's diagnostics is `u`.
+#[derive(Debug, Clone)]
+pub(crate) enum Law {
+    Pid(Pid<f64>),
+    SlidingMode(SlidingModeController<f64>),
+    Twisting(Twisting<f64>),
+}
+
+macro_rules! dispatch {
+    ($law:expr, $b:ident => $body:expr) => {
+        match $law {
+            Law::Pid($b) => $body,
+            Law::SlidingMode($b) => $body,
+            Law::Twisting($b) => $body,
+        }
+    };
+}
+
+impl Law {
+    pub fn fields(&self) -> &'static [Field] {
+        match self {
+            Law::Pid(_) => PidOutput::<f64>::FIELDS,
+            Law::SlidingMode(_) => SlidingModeOutput::<f64>::FIELDS,
+            Law::Twisting(_) => TwistingOutput::<f64>::FIELDS,
+        }
+    }
+    fn state_dim(&self) -> usize {
+        dispatch!(self, b => ContinuousBlock::state_dim(b))
+    }
+    fn initial_state(&self, x: &mut [f64]) {
+        dispatch!(self, b => ContinuousBlock::initial_state(b, x))
+    }
+    fn derivative(&self, t: f64, x: &[f64], input: &TrackingInput<f64>, dx: &mut [f64]) {
+        dispatch!(self, b => ContinuousBlock::derivative(b, t, x, input, dx))
+    }
+    fn output(&self, t: f64, x: &[f64], input: &TrackingInput<f64>, diag: &mut [f64]) {
+        dispatch!(self, b => ContinuousBlock::output(b, t, x, input).write(diag))
+    }
+    fn step(&mut self, input: TrackingInput<f64>, diag: &mut [f64]) {
+        dispatch!(self, b => DiscreteBlock::step(b, input).write(diag))
+    }
+}
+
+/// How `ν` becomes `u_c`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum InputGain {
+    Identity,
+    Diagonal(Vec<f64>),
+    /// The plant's nominal input matrix at the measured output.
+    Plant,
+}
+
+/// Continuous or sampled-data evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Mode {
+    Continuous,
+    Sampled { period_steps: u64 },
+}
+
+/// The controller stage.
+#[derive(Debug, Clone)]
+pub(crate) struct Controller {
+    pub laws: Vec<Law>,
+    pub mode: Mode,
+    pub gain: InputGain,
+    /// Diagnostics per channel, `laws.len() × fields().len()`; held in sampled mode.
+    pub held_diag: Vec<f64>,
+    /// `u_c` held in sampled mode.
+    pub held_u: Vec<f64>,
+    /// Scratch for `ν` and the input matrix.
+    nu: Vec<f64>,
+    matrix: Vec<f64>,
+}
+
+impl Controller {
+    pub fn new(laws: Vec<Law>, mode: Mode, gain: InputGain, inputs: usize) -> Self {
+        let n = laws.len();
+        let width = laws[0].fields().len();
+        Controller {
+            laws,
+            mode,
+            gain,
+            held_diag: vec![0.0; n * width],
+            held_u: vec![0.0; inputs],
+            nu: vec![0.0; n],
+            matrix: vec![0.0; n * inputs],
+        }
+    }
+
+    pub fn width(&self) -> usize {
+        self.laws[0].fields().len()
+    }
+
+    /// Continuous states (none in sampled mode: the laws keep their own discrete state).
+    pub fn state_dim(&self) -> usize {
+        match self.mode {
+            Mode::Continuous => self.laws.iter().map(Law::state_dim).sum(),
+            Mode::Sampled { .. } => 0,
+        }
+    }
+
+    pub fn initial_state(&self, x: &mut [f64]) {
+        if self.mode == Mode::Continuous {
+            let mut off = 0;
+            for law in &self.laws {
+                let n = law.state_dim();
+                law.initial_state(&mut x[off..off + n]);
+                off += n;
+            }
+        }
+    }
+
+    fn apply_gain(&mut self, plant: &dyn Plant<f64>, y_m: &[f64], u: &mut [f64]) {
+        let w = self.width();
+        for (i, nu) in self.nu.iter_mut().enumerate() {
+            *nu = self.held_diag[i * w];
+        }
+        match &self.gain {
+            InputGain::Identity => u.copy_from_slice(&self.nu),
+            InputGain::Diagonal(g) => {
+                for i in 0..u.len() {
+                    u[i] = g[i] * self.nu[i];
+                }
+            }
+            InputGain::Plant => {
+                // Validated at build time: the plant has a square input matrix.
+                plant.input_matrix(y_m, &mut self.matrix);
+                let n = self.nu.len();
+                for (i, ui) in u.iter_mut().enumerate() {
+                    *ui = (0..n).map(|j| self.matrix[i * n + j] * self.nu[j]).sum();
+                }
+            }
+        }
+    }
+
+    /// Continuous mode: evaluates the laws into `held_diag` and `u_c`; sampled mode: copies the
+    /// held values.
+    #[allow(clippy::too_many_arguments)]
+    pub fn output(
+        &mut self,
+        t: f64,
+        xc: &[f64],
+        e: &[f64],
+        d: &[f64],
+        plant: &dyn Plant<f64>,
+        y_m: &[f64],
+        u_c: &mut [f64],
+    ) {
+        match self.mode {
+            Mode::Sampled { .. } => u_c.copy_from_slice(&self.held_u),
+            Mode::Continuous => {
+                let w = self.width();
+                let mut off = 0;
+                for i in 0..self.laws.len() {
+                    let n = self.laws[i].state_dim();
+                    let input = TrackingInput { error: e[i], error_rate: d[i] };
+                    let (law, diag) = (&self.laws[i], &mut self.held_diag[i * w..(i + 1) * w]);
+                    law.output(t, &xc[off..off + n], &input, diag);
+                    off += n;
+                }
+                self.apply_gain(plant, y_m, u_c);
+            }
+        }
+    }
+
+    pub fn derivative(&self, t: f64, xc: &[f64], e: &[f64], d: &[f64], dxc: &mut [f64]) {
+        if self.mode != Mode::Continuous {
+            return;
+        }
+        let mut off = 0;
+        for (i, law) in self.laws.iter().enumerate() {
+            let n = law.state_dim();
+            let input = TrackingInput { error: e[i], error_rate: d[i] };
+            law.derivative(t, &xc[off..off + n], &input, &mut dxc[off..off + n]);
+            off += n;
+        }
+    }
+
+    pub fn is_instant(&self, k: u64) -> bool {
+        matches!(self.mode, Mode::Sampled { period_steps } if k % period_steps == 0)
+    }
+
+    /// Sampled mode, at an instant: steps every law and holds `u_c`.
+    pub fn sample(&mut self, k: u64, e: &[f64], d: &[f64], plant: &dyn Plant<f64>, y_m: &[f64]) {
+        if !self.is_instant(k) {
+            return;
+        }
+        let w = self.width();
+        for i in 0..self.laws.len() {
+            let input = TrackingInput { error: e[i], error_rate: d[i] };
+            self.laws[i].step(input, &mut self.held_diag[i * w..(i + 1) * w]);
+        }
+        let mut u = std::mem::take(&mut self.held_u);
+        self.apply_gain(plant, y_m, &mut u);
+        self.held_u = u;
+    }
+}

@@ -1,0 +1,75 @@
+//! Errors of the simulator: bad scenarios (with the key path) and divergence (with time and state).
+
+use std::fmt;
+
+use slidemode_core::ParamError;
+
+/// A scenario the simulator refuses, before step 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioError {
+    /// Key path in the scenario file, e.g. `controller.law.kp[1]` (empty for the whole file).
+    pub path: String,
+    /// Why, and what would be valid.
+    pub message: String,
+}
+
+impl ScenarioError {
+    /// An error at `path`.
+    pub fn new(path: impl Into<String>, message: impl Into<String>) -> Self {
+        ScenarioError { path: path.into(), message: message.into() }
+    }
+
+    /// A block's [`ParamError`] whose parameter sits in the scenario section `section`.
+    pub fn from_param(section: &str, err: ParamError) -> Self {
+        let path = if section.is_empty() {
+            err.name().to_string()
+        } else {
+            format!("{section}.{}", err.name())
+        };
+        ScenarioError { path, message: err.describe().to_string() }
+    }
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.path.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "`{}`: {}", self.path, self.message)
+        }
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+/// A run that stopped because a state left the admissible region.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DivergenceError {
+    /// Time of the first bad state [s].
+    pub time: f64,
+    /// Integration step index at that time.
+    pub step: u64,
+    /// Which state, e.g. `plant.omega`.
+    pub state: String,
+    /// Its value (non-finite or beyond the bound).
+    pub value: f64,
+    /// The configured bound `simulation.divergence_bound`.
+    pub bound: f64,
+}
+
+impl fmt::Display for DivergenceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let why = if self.value.is_finite() {
+            format!("exceeded simulation.divergence_bound = {}", self.bound)
+        } else {
+            "became non-finite".to_string()
+        };
+        write!(
+            f,
+            "simulation diverged at t = {} s (step {}): state `{}` = {} {why}",
+            self.time, self.step, self.state, self.value
+        )
+    }
+}
+
+impl std::error::Error for DivergenceError {}

@@ -1,0 +1,419 @@
+//! Scenario files (TOML): the data a simulation is built from.
+//!
+//! Every table refuses unknown keys; every tagged choice is written `kind = "..."`. Parsing
+//! checks syntax and types ([`Scenario::from_toml`]); [`crate::build`] checks values and
+//! dimensions. Both report the key path. See `scenarios/*.toml` for complete examples.
+
+use serde::Deserialize;
+
+use crate::error::ScenarioError;
+use crate::signal::SignalSpec;
+
+/// The schema version this build reads.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A whole scenario.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Must equal [`SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// Short identifier, used in reports.
+    pub name: String,
+    /// One or two sentences on what the scenario shows.
+    #[serde(default)]
+    pub description: String,
+    /// Seed of every random stream (sensor noise).
+    pub seed: u64,
+    /// Time base and integrator.
+    pub simulation: SimulationSpec,
+    /// The plant and its initial state.
+    pub plant: PlantSpec,
+    /// One signal per plant disturbance channel (`[[disturbance]]`); absent means zero.
+    #[serde(default)]
+    pub disturbance: Vec<SignalSpec>,
+    /// One signal per plant output (`[[reference]]`).
+    pub reference: Vec<SignalSpec>,
+    /// Measurement chain; absent means ideal.
+    #[serde(default)]
+    pub sensor: SensorSpec,
+    /// Where the controller's error rate comes from.
+    pub derivative: DerivativeSpec,
+    /// The control law and how it is wired.
+    pub controller: ControllerSpec,
+    /// Actuator chain; absent means ideal.
+    #[serde(default)]
+    pub actuator: ActuatorSpec,
+    /// Metric settings.
+    #[serde(default)]
+    pub metrics: MetricsSpec,
+    /// Recording settings.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// `[simulation]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// `rk4` (the papers' convention) or `euler`.
+    pub integrator: IntegratorKind,
+    /// Integration step `dt` [s].
+    pub dt: f64,
+    /// Simulated time [s]; an integer multiple of `dt`.
+    pub duration: f64,
+    /// A state whose magnitude exceeds this stops the run as diverged (default 1e6).
+    #[serde(default)]
+    pub divergence_bound: Option<f64>,
+}
+
+/// Fixed-step integrators.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorKind {
+    /// Classic fourth-order Runge–Kutta.
+    Rk4,
+    /// Explicit (forward) Euler.
+    Euler,
+}
+
+/// `[plant]`: which model, its parameters and initial state.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PlantSpec {
+    /// P1, seed 000 (42).
+    Pendulum {
+        /// `M` [kg].
+        mass: f64,
+        /// `L` [m].
+        length: f64,
+        /// `g` [m/s^2].
+        gravity: f64,
+        /// `Vs` [N m s/rad].
+        viscous_friction: f64,
+        /// `J` [kg m^2].
+        inertia: f64,
+        /// `(theta, omega)` at t = 0.
+        initial_state: Vec<f64>,
+    },
+    /// P2, seed 000 (49)–(51).
+    TwoLinkArm {
+        /// `m1` [kg].
+        mass1: f64,
+        /// `m2` [kg].
+        mass2: f64,
+        /// `Iz1` [kg m^2].
+        inertia1: f64,
+        /// `Iz2` [kg m^2].
+        inertia2: f64,
+        /// `l1` [m].
+        length1: f64,
+        /// `r1` [m].
+        com1: f64,
+        /// `r2` [m].
+        com2: f64,
+        /// `g` [m/s^2].
+        gravity: f64,
+        /// `(q1, q2, q1', q2')` at t = 0.
+        initial_state: Vec<f64>,
+    },
+    /// P3, seed 001 (1)–(4).
+    DcMotorPendulum {
+        /// `f0` [1/s].
+        viscous_coefficient: f64,
+        /// `fc/J` [rad/s^2].
+        coulomb_coefficient: f64,
+        /// `gmL/J` [rad/s^2].
+        gravity_coefficient: f64,
+        /// `ku/J` [rad/(s^2 V)].
+        input_gain: f64,
+        /// `(theta, omega)` at t = 0.
+        initial_state: Vec<f64>,
+    },
+}
+
+/// `[sensor]`: `y_m = delay(hold(quantize(y + noise)))`.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSpec {
+    /// Additive noise, held between its own sample instants.
+    #[serde(default)]
+    pub noise: Option<NoiseSpec>,
+    /// Quantization step [output unit] (an encoder: 2π/counts).
+    #[serde(default)]
+    pub quantization: Option<f64>,
+    /// Sample-and-hold period [s]; absent means a continuous measurement.
+    #[serde(default)]
+    pub sample_time: Option<f64>,
+    /// Delay in whole sensor samples (needs `sample_time`).
+    #[serde(default)]
+    pub delay_samples: u32,
+}
+
+/// Sensor noise.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum NoiseSpec {
+    /// Uniform in `[−amplitude, amplitude)`.
+    Uniform {
+        /// [output unit].
+        amplitude: f64,
+        /// A new value every `sample_time` [s].
+        sample_time: f64,
+    },
+    /// Zero-mean Gaussian.
+    Gaussian {
+        /// Standard deviation [output unit].
+        std_dev: f64,
+        /// A new value every `sample_time` [s].
+        sample_time: f64,
+    },
+}
+
+/// `[derivative]`: the error-rate source.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DerivativeSpec {
+    /// The plant's exact output rate minus the reference rate (an idealization: no sensor).
+    Measured {},
+    /// A4 backward difference of the measured error at `sample_time`, held between samples.
+    BackwardDifference {
+        /// [s].
+        sample_time: f64,
+    },
+}
+
+/// `[controller]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// Sampled-data period with zero-order hold [s]; absent means continuous (evaluated at
+    /// every integrator stage, the papers' convention).
+    #[serde(default)]
+    pub sample_time: Option<f64>,
+    /// Premultiplication of the per-channel laws; absent means none.
+    #[serde(default)]
+    pub input_gain: Option<InputGainSpec>,
+    /// The law, one channel per plant output.
+    pub law: LawSpec,
+}
+
+/// How the channel laws `ν` become the plant input `u`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum InputGainSpec {
+    /// `u_i = values_i ν_i`.
+    Constant {
+        /// One gain per channel.
+        values: Vec<f64>,
+    },
+    /// `u = B(y_m) ν` with the plant's nominal input matrix (J, M(q), J/ku): seed 000's "−J(...)"
+    /// and "M(q)(...)".
+    Plant {},
+}
+
+/// `[controller.law]`: per-channel gain vectors (one entry per plant output).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum LawSpec {
+    /// C1: `u = −kp e − kd ė − ki ∫e`.
+    Pid {
+        /// `kp`.
+        kp: Vec<f64>,
+        /// `ki` (absent: no integral action).
+        #[serde(default)]
+        ki: Option<Vec<f64>>,
+        /// `kd`.
+        kd: Vec<f64>,
+        /// Symmetric output limit with clamping anti-windup.
+        #[serde(default)]
+        output_limit: Option<Vec<f64>>,
+    },
+    /// C2: `u = −K sign(ė + c e)` or with a boundary layer.
+    SlidingMode {
+        /// `K`.
+        gain: Vec<f64>,
+        /// `c` [1/s].
+        surface_slope: Vec<f64>,
+        /// Absent: ideal relay.
+        #[serde(default)]
+        boundary_layer: Option<BoundaryLayerSpec>,
+    },
+    /// C3: `u = −r1 sign(e) − r2 sign(ė)`.
+    Twisting {
+        /// `r1` (> r2).
+        r1: Vec<f64>,
+        /// `r2` (> 0).
+        r2: Vec<f64>,
+    },
+}
+
+/// Boundary layer of the first-order SMC.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum BoundaryLayerSpec {
+    /// `sat(s/width)`.
+    Saturation {
+        /// One width per channel.
+        width: Vec<f64>,
+    },
+    /// `tanh(s/width)`.
+    Tanh {
+        /// One width per channel.
+        width: Vec<f64>,
+    },
+}
+
+/// `[actuator]`: `u_a = dynamics(rate_limit(saturate(u_c)))`.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorSpec {
+    /// Symmetric limit `|u| ≤ saturation` [input unit].
+    #[serde(default)]
+    pub saturation: Option<f64>,
+    /// `|du/dt| ≤ rate_limit` [input unit/s], applied once per integration step.
+    #[serde(default)]
+    pub rate_limit: Option<f64>,
+    /// Actuator dynamics (unit DC gain).
+    #[serde(default)]
+    pub dynamics: Option<DynamicsSpec>,
+}
+
+/// Actuator dynamics.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DynamicsSpec {
+    /// `1/(τ s + 1)`.
+    FirstOrder {
+        /// `τ` [s].
+        time_constant: f64,
+    },
+    /// `ωn²/(s² + 2ζωn s + ωn²)`.
+    SecondOrder {
+        /// `ωn` [rad/s].
+        natural_frequency: f64,
+        /// `ζ` [-].
+        damping: f64,
+    },
+}
+
+/// `[metrics]`.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MetricsSpec {
+    /// `[start, end]` [s]; default the whole run.
+    #[serde(default)]
+    pub window: Option<[f64; 2]>,
+    /// Band `|e| < band` [output unit] for time-to-band and settling time.
+    #[serde(default)]
+    pub band: Option<f64>,
+    /// Length of the final window for steady-state error [s]; default 10 % of the window.
+    #[serde(default)]
+    pub final_window: Option<f64>,
+    /// Frequency above which u's power counts as chattering [Hz].
+    #[serde(default)]
+    pub chattering_cutoff: Option<f64>,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Record every `decimation`-th integration step (default 1).
+    #[serde(default = "one")]
+    pub decimation: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec { decimation: 1 }
+    }
+}
+
+impl Scenario {
+    /// Parses TOML; errors carry the key path and the line.
+    pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
+        let deserializer = toml::Deserializer::new(text);
+        let scenario: Scenario = serde_path_to_error::deserialize(deserializer).map_err(|err| {
+            let path = err.path().to_string();
+            let path = if path == "." { String::new() } else { path };
+            let message = err.into_inner().to_string();
+            // toml's message carries a source excerpt; keep it on separate lines.
+            ScenarioError::new(path, message.trim_end().to_string())
+        })?;
+        if scenario.schema_version != SCHEMA_VERSION {
+            return Err(ScenarioError::new(
+                "schema_version",
+                format!(
+                    "this build reads schema_version = {SCHEMA_VERSION}, got {}",
+                    scenario.schema_version
+                ),
+            ));
+        }
+        Ok(scenario)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+schema_version = 1
+name = "t"
+seed = 1
+[simulation]
+integrator = "rk4"
+dt = 1e-3
+duration = 1.0
+[plant]
+kind = "pendulum"
+mass = 1.1
+length = 1.0
+gravity = 9.81
+viscous_friction = 0.18
+inertia = 1.1
+initial_state = [-1.0, 3.0]
+[[reference]]
+kind = "constant"
+value = 0.0
+[derivative]
+kind = "measured"
+[controller.law]
+kind = "pid"
+kp = [110.0]
+kd = [85.0]
+"#;
+
+    #[test]
+    fn parses_minimal() {
+        let s = Scenario::from_toml(MINIMAL).unwrap();
+        assert_eq!(s.output.decimation, 1);
+        assert!(matches!(s.controller.law, LawSpec::Pid { .. }));
+    }
+
+    #[test]
+    fn unknown_key_is_named_with_its_path() {
+        let text = MINIMAL.replace("kd = [85.0]", "kd = [85.0]\nkpp = [1.0]");
+        let err = Scenario::from_toml(&text).unwrap_err();
+        assert!(err.path.starts_with("controller.law"), "{err}");
+        assert!(err.message.contains("kpp"), "{err}");
+        let text = MINIMAL.replace("mass = 1.1", "mas = 1.1");
+        let err = Scenario::from_toml(&text).unwrap_err();
+        assert!(err.path.starts_with("plant"), "{err}");
+        assert!(err.message.contains("mas"), "{err}");
+        let text = MINIMAL.replace("dt = 1e-3", "dt = 1e-3\nstep = 2");
+        let err = Scenario::from_toml(&text).unwrap_err();
+        assert!(err.path.starts_with("simulation"), "{err}");
+    }
+
+    #[test]
+    fn wrong_schema_version() {
+        let text = MINIMAL.replace("schema_version = 1", "schema_version = 7");
+        assert_eq!(Scenario::from_toml(&text).unwrap_err().path, "schema_version");
+    }
+}

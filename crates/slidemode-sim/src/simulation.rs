@@ -1,0 +1,199 @@
+//! A built, validated simulation and its run loop.
+//!
+//! Building ([`crate::build`]) validates everything; running cannot fail on configuration, only
+//! by divergence, which stops the run with the time, the step and the state.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+use slidemode_core::diagnostics::Quantity;
+
+use crate::closed_loop::ClosedLoop;
+use crate::error::DivergenceError;
+use crate::integrator::Integrator;
+use crate::metrics::{control_metrics, error_metrics, ControlMetrics, ErrorMetrics, MetricsCollector, MetricsSettings};
+use crate::recorder::{Column, TimeSeries};
+
+/// Everything a run produces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationResult {
+    /// The decimated record.
+    pub series: TimeSeries,
+    /// Metrics over the window, at full resolution.
+    pub metrics: Metrics,
+}
+
+/// `metrics.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Scenario name.
+    pub scenario: String,
+    /// `[start, end]` [s] of the metric window.
+    pub window: [f64; 2],
+    /// `[start, end]` [s] of the final (steady-state) window.
+    pub final_window: [f64; 2],
+    /// Band used for time-to-band and settling, if any [output unit].
+    pub band: Option<f64>,
+    /// Chattering cutoff, if any [Hz].
+    pub chattering_cutoff: Option<f64>,
+    /// Per output channel, metrics of the tracking error `e = y_m − r`.
+    pub errors: BTreeMap<String, ErrorMetrics>,
+    /// Per input channel, metrics of the applied input.
+    pub inputs: BTreeMap<String, ControlMetrics>,
+    /// Integration steps taken.
+    pub steps: u64,
+}
+
+/// A ready-to-run simulation.
+pub struct Simulation {
+    pub(crate) name: String,
+    pub(crate) lp: ClosedLoop,
+    pub(crate) integrator: Integrator,
+    pub(crate) x0: Vec<f64>,
+    pub(crate) dt: f64,
+    pub(crate) steps: u64,
+    pub(crate) decimation: u64,
+    pub(crate) divergence_bound: f64,
+    pub(crate) state_names: Vec<String>,
+    pub(crate) metrics: MetricsSettings,
+}
+
+impl Simulation {
+    /// Integration steps of the run.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The recorded columns, in order.
+    pub fn columns(&self) -> Vec<Column> {
+        let p = self.lp.plant.as_ref();
+        let col = |name: String, unit: &str| Column { name, unit: unit.to_string() };
+        let mut cols = vec![col("time".into(), "s")];
+        cols.extend(p.states().iter().map(|s| col(format!("state.{}", s.name), s.unit)));
+        cols.extend(p.inputs().iter().map(|s| col(format!("input.{}", s.name), s.unit)));
+        cols.extend(p.outputs().iter().map(|s| col(format!("output.{}", s.name), s.unit)));
+        cols.extend(p.outputs().iter().map(|s| col(format!("reference.{}", s.name), s.unit)));
+        cols.extend(p.outputs().iter().map(|s| col(format!("measured.{}", s.name), s.unit)));
+        cols.extend(p.outputs().iter().map(|s| col(format!("error.{}", s.name), s.unit)));
+        cols.extend(p.outputs().iter().map(|s| col(format!("error_rate.{}", s.name), &format!("{}/s", s.unit))));
+        cols.extend(p.inputs().iter().map(|s| col(format!("command.{}", s.name), s.unit)));
+        let law_unit = self.law_unit_suffix();
+        for (i, out) in p.outputs().iter().enumerate() {
+            let input_unit = law_unit(i);
+            for f in self.lp.controller.laws[i].fields() {
+                let unit = match f.quantity {
+                    Quantity::Input => input_unit.clone(),
+                    Quantity::Output => out.unit.to_string(),
+                    Quantity::OutputRate => format!("{}/s", out.unit),
+                    Quantity::OutputIntegral => format!("{} s", out.unit),
+                    Quantity::Dimensionless => "-".to_string(),
+                };
+                cols.push(Column { name: format!("controller.{}.{}", out.name, f.name), unit });
+            }
+        }
+        cols.extend(p.disturbances().iter().map(|s| col(format!("disturbance.{}", s.name), s.unit)));
+        cols
+    }
+
+    /// Unit of the channel laws' outputs ν: the input unit, unless an input gain converts them.
+    fn law_unit_suffix(&self) -> impl Fn(usize) -> String + '_ {
+        use crate::controller::InputGain;
+        move |i| {
+            let p = self.lp.plant.as_ref();
+            let input = p.inputs().get(i).map_or("-", |s| s.unit);
+            match self.lp.controller.gain {
+                InputGain::Identity => input.to_string(),
+                InputGain::Plant => format!("{}/s^2", p.outputs()[i].unit),
+                InputGain::Diagonal(_) => format!("({input})/gain"),
+            }
+        }
+    }
+
+    fn record_row(&self, t: f64, x: &[f64], out: &mut Vec<f64>) {
+        let sig = &self.lp.sig;
+        out.push(t);
+        out.extend_from_slice(&x[self.lp.layout.plant.clone()]);
+        out.extend_from_slice(&sig.u_a);
+        out.extend_from_slice(&sig.y);
+        out.extend(sig.r.iter().map(|r| r[0]));
+        out.extend_from_slice(&sig.y_m);
+        out.extend_from_slice(&sig.e);
+        out.extend_from_slice(&sig.d);
+        out.extend_from_slice(&sig.u_c);
+        out.extend_from_slice(&self.lp.controller.held_diag);
+        out.extend_from_slice(&sig.w);
+    }
+
+    fn check(&self, k: u64, x: &[f64]) -> Result<(), DivergenceError> {
+        for (i, v) in x.iter().enumerate() {
+            if !v.is_finite() || v.abs() > self.divergence_bound {
+                return Err(DivergenceError {
+                    time: k as f64 * self.dt,
+                    step: k,
+                    state: self.state_names[i].clone(),
+                    value: *v,
+                    bound: self.divergence_bound,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs from the initial state; `progress(k, steps)` is called now and then.
+    pub fn run(mut self, progress: &mut dyn FnMut(u64, u64)) -> Result<SimulationResult, DivergenceError> {
+        let columns = self.columns();
+        let mut series = TimeSeries::new(columns);
+        let ny = self.lp.plant.outputs().len();
+        let nu = self.lp.plant.inputs().len();
+        let mut collector = MetricsCollector::new(ny, nu);
+        let mut x = self.x0.clone();
+        let report_every = (self.steps / 200).max(1);
+        let [w0, w1] = self.metrics.window;
+        let half = 0.5 * self.dt;
+        for k in 0..=self.steps {
+            let t = k as f64 * self.dt;
+            self.lp.sample(k, t, &x);
+            if k % self.decimation == 0 || k == self.steps {
+                let mut row = Vec::with_capacity(series.columns.len());
+                self.record_row(t, &x, &mut row);
+                series.data.extend(row);
+            }
+            if t >= w0 - half && t <= w1 + half {
+                collector.push(t, &self.lp.sig.e, &self.lp.sig.u_a);
+            }
+            if k % report_every == 0 {
+                progress(k, self.steps);
+            }
+            if k == self.steps {
+                break;
+            }
+            self.integrator.step(&mut self.lp, t, self.dt, &mut x);
+            self.check(k + 1, &x)?;
+        }
+        progress(self.steps, self.steps);
+        let p = self.lp.plant.as_ref();
+        let errors = p
+            .outputs()
+            .iter()
+            .zip(&collector.errors)
+            .map(|(s, e)| (s.name.to_string(), error_metrics(&collector.time, e, &self.metrics)))
+            .collect();
+        let inputs = p
+            .inputs()
+            .iter()
+            .zip(&collector.inputs)
+            .map(|(s, u)| (s.name.to_string(), control_metrics(&collector.time, u, &self.metrics)))
+            .collect();
+        let metrics = Metrics {
+            scenario: self.name.clone(),
+            window: self.metrics.window,
+            final_window: [w1 - self.metrics.final_window, w1],
+            band: self.metrics.band,
+            chattering_cutoff: self.metrics.chattering_cutoff,
+            errors,
+            inputs,
+            steps: self.steps,
+        };
+        Ok(SimulationResult { series, metrics })
+    }
+}
