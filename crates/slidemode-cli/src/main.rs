@@ -1,1 +1,138 @@
-fn main() {}
+//! `slidemode`: parsing and I/O only; the work is done by slidemode-sim and slidemode-plot.
+
+mod output;
+mod progress;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use slidemode_sim::catalog::CATALOG;
+use slidemode_sim::{Scenario, ScenarioError};
+
+/// Closed-loop simulation of sliding-mode control.
+#[derive(Debug, Parser)]
+#[command(name = "slidemode", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a scenario; write timeseries.csv, metrics.json and plots (PNG and SVG) into DIR.
+    Run {
+        /// The scenario file (TOML).
+        file: PathBuf,
+        /// Output folder (created; existing files of the same names are replaced).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Check a scenario without running it.
+    Validate {
+        /// The scenario file (TOML).
+        file: PathBuf,
+    },
+    /// List every plant, controller, derivative source, signal and option a scenario can name.
+    List,
+}
+
+/// Exit codes: 2 for a refused scenario, 3 for a diverged run, 1 for I/O.
+enum Failure {
+    Scenario(String),
+    Diverged(String),
+    Io(String),
+}
+
+fn read_scenario(file: &Path) -> Result<(String, Scenario), Failure> {
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| Failure::Io(format!("cannot read {}: {e}", file.display())))?;
+    let scenario = Scenario::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
+    Ok((text, scenario))
+}
+
+fn scenario_failure(file: &Path, e: ScenarioError) -> Failure {
+    Failure::Scenario(format!("{}: invalid scenario: {e}", file.display()))
+}
+
+fn run(file: &Path, out: &Path, quiet: bool) -> Result<(), Failure> {
+    let (text, scenario) = read_scenario(file)?;
+    let sim = slidemode_sim::build(&scenario).map_err(|e| scenario_failure(file, e))?;
+    let mut bar = progress::Bar::new(!quiet);
+    let result = sim.run(&mut |k, n| bar.update(k, n));
+    bar.finish();
+    let result = result.map_err(|e| Failure::Diverged(format!("{}: {e}", file.display())))?;
+    let mut files = vec![
+        ("scenario.toml".to_string(), text.into_bytes()),
+        (
+            "timeseries.csv".to_string(),
+            result.series.to_csv().into_bytes(),
+        ),
+        ("metrics.json".to_string(), {
+            let mut json = serde_json::to_string_pretty(&result.metrics)
+                .map_err(|e| Failure::Io(format!("cannot encode metrics: {e}")))?;
+            json.push('\n');
+            json.into_bytes()
+        }),
+    ];
+    for (stem, fig) in slidemode_plot::standard_figures(&result.series, &scenario.name) {
+        let png = fig
+            .to_png()
+            .map_err(|e| Failure::Io(format!("cannot encode {stem}.png: {e}")))?;
+        files.push((format!("{stem}.png"), png));
+        files.push((format!("{stem}.svg"), fig.to_svg().into_bytes()));
+    }
+    output::write_all(out, &files).map_err(Failure::Io)?;
+    if !quiet {
+        eprintln!("wrote {} files to {}", files.len(), out.display());
+    }
+    Ok(())
+}
+
+fn validate(file: &Path) -> Result<(), Failure> {
+    let (_, scenario) = read_scenario(file)?;
+    let sim = slidemode_sim::build(&scenario).map_err(|e| scenario_failure(file, e))?;
+    println!("{}: valid ({} steps)", file.display(), sim.steps());
+    Ok(())
+}
+
+fn list() {
+    let mut key = "";
+    for e in CATALOG {
+        if e.key != key {
+            println!("{}:", e.key);
+            key = e.key;
+        }
+        println!("  {:<22} {}", e.kind, e.summary);
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run { file, out, quiet } => run(&file, &out, quiet),
+        Command::Validate { file } => validate(&file),
+        Command::List => {
+            list();
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Scenario(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Diverged(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(3)
+        }
+        Err(Failure::Io(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -25,7 +25,7 @@ pub trait DiscreteBlock<T: Real> {
     fn step(&mut self, input: Self::Input) -> Self::Output;
     /// Restores the initial state given at construction.
     fn reset(&mut self);
-    /// The block's period `Ts` [s].
+    /// The block's period `Ts` \[s\].
     fn sample_time(&self) -> T;
     /// The current state.
     fn state(&self) -> Self::State;

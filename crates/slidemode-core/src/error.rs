@@ -27,13 +27,31 @@ pub enum ParamError {
     /// Must be `≥ 0`.
     Negative { name: &'static str, value: f64 },
     /// Must lie in `[min, max]`.
-    OutOfRange { name: &'static str, min: f64, max: f64, value: f64 },
+    OutOfRange {
+        name: &'static str,
+        min: f64,
+        max: f64,
+        value: f64,
+    },
     /// Must be strictly greater than another parameter (e.g. twisting `r1 > r2`).
-    NotGreaterThan { name: &'static str, value: f64, other: &'static str, other_value: f64 },
+    NotGreaterThan {
+        name: &'static str,
+        value: f64,
+        other: &'static str,
+        other_value: f64,
+    },
     /// A vector parameter of the wrong length.
-    WrongLength { name: &'static str, expected: usize, found: usize },
+    WrongLength {
+        name: &'static str,
+        expected: usize,
+        found: usize,
+    },
     /// A choice this block does not offer (e.g. a discretization it has no form for).
-    Unsupported { name: &'static str, value: &'static str, valid: &'static str },
+    Unsupported {
+        name: &'static str,
+        value: &'static str,
+        valid: &'static str,
+    },
 }
 
 impl ParamError {
@@ -66,21 +84,36 @@ impl fmt::Display for Description<'_> {
                 write!(f, "must be a finite number, got {value}; give a real value")
             }
             ParamError::NonPositive { value, .. } => {
-                write!(f, "must be positive (> 0), got {value}; give a value greater than zero")
+                write!(
+                    f,
+                    "must be positive (> 0), got {value}; give a value greater than zero"
+                )
             }
             ParamError::Negative { value, .. } => {
                 write!(f, "must be non-negative (>= 0), got {value}")
             }
-            ParamError::OutOfRange { min, max, value, .. } => {
+            ParamError::OutOfRange {
+                min, max, value, ..
+            } => {
                 write!(f, "must lie in [{min}, {max}], got {value}")
             }
-            ParamError::NotGreaterThan { value, other, other_value, .. } => write!(
+            ParamError::NotGreaterThan {
+                value,
+                other,
+                other_value,
+                ..
+            } => write!(
                 f,
                 "must be greater than `{other}` = {other_value}, got {value}; \
                  raise it or lower `{other}`"
             ),
-            ParamError::WrongLength { expected, found, .. } => {
-                write!(f, "must have {expected} entries (one per channel), got {found}")
+            ParamError::WrongLength {
+                expected, found, ..
+            } => {
+                write!(
+                    f,
+                    "must have {expected} entries (one per channel), got {found}"
+                )
             }
             ParamError::Unsupported { value, valid, .. } => {
                 write!(f, "`{value}` is not offered here; valid: {valid}")
@@ -102,7 +135,10 @@ pub fn ensure_finite<T: Real>(name: &'static str, value: T) -> Result<T, ParamEr
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(ParamError::NotFinite { name, value: value.as_f64() })
+        Err(ParamError::NotFinite {
+            name,
+            value: value.as_f64(),
+        })
     }
 }
 
@@ -112,7 +148,10 @@ pub fn ensure_positive<T: Real>(name: &'static str, value: T) -> Result<T, Param
     if value > T::zero() {
         Ok(value)
     } else {
-        Err(ParamError::NonPositive { name, value: value.as_f64() })
+        Err(ParamError::NonPositive {
+            name,
+            value: value.as_f64(),
+        })
     }
 }
 
@@ -122,7 +161,10 @@ pub fn ensure_non_negative<T: Real>(name: &'static str, value: T) -> Result<T, P
     if value >= T::zero() {
         Ok(value)
     } else {
-        Err(ParamError::Negative { name, value: value.as_f64() })
+        Err(ParamError::Negative {
+            name,
+            value: value.as_f64(),
+        })
     }
 }
 
@@ -138,7 +180,12 @@ pub fn ensure_in_range<T: Real>(
     if v >= min && v <= max {
         Ok(value)
     } else {
-        Err(ParamError::OutOfRange { name, min, max, value: v })
+        Err(ParamError::OutOfRange {
+            name,
+            min,
+            max,
+            value: v,
+        })
     }
 }
 
@@ -148,13 +195,19 @@ mod tests {
 
     #[test]
     fn helpers_refuse_with_the_expected_variant() {
-        assert_eq!(
-            ensure_finite("x", f64::NAN).unwrap_err().name(),
-            "x"
-        );
-        assert!(matches!(ensure_positive("k", 0.0_f64), Err(ParamError::NonPositive { .. })));
-        assert!(matches!(ensure_positive("k", f64::INFINITY), Err(ParamError::NotFinite { .. })));
-        assert!(matches!(ensure_non_negative("k", -1e-9_f64), Err(ParamError::Negative { .. })));
+        assert_eq!(ensure_finite("x", f64::NAN).unwrap_err().name(), "x");
+        assert!(matches!(
+            ensure_positive("k", 0.0_f64),
+            Err(ParamError::NonPositive { .. })
+        ));
+        assert!(matches!(
+            ensure_positive("k", f64::INFINITY),
+            Err(ParamError::NotFinite { .. })
+        ));
+        assert!(matches!(
+            ensure_non_negative("k", -1e-9_f64),
+            Err(ParamError::Negative { .. })
+        ));
         assert!(matches!(
             ensure_in_range("beta", 1.0_f64, 0.5, 0.999),
             Err(ParamError::OutOfRange { .. })

@@ -14,9 +14,9 @@
 //! | `gmL/J` | `gravity_coefficient` | [rad/s^2] | ≥ 0 | 14.03 | 14.21 |
 //! | `ku/J` | `input_gain` | [rad/(s^2 V)] | > 0 | 5.4 | 18.56 |
 //!
-//! Input: the amplifier voltage `τ` [V] (seed 001's `u = (ku/J) τ` is the input in acceleration
+//! Input: the amplifier voltage `τ` \[V\] (seed 001's `u = (ku/J) τ` is the input in acceleration
 //! units). Disturbance `w = Z/J` [rad/s^2], the load torque per unit inertia (§4.1:
-//! `0.84 + 0.2 sin(t/5)`, §4.2: `−0.17`). Output `y = x1` [rad]; velocity is not measured.
+//! `0.84 + 0.2 sin(t/5)`, §4.2: `−0.17`). Output `y = x1` \[rad\]; velocity is not measured.
 //!
 //! Reference solutions: [`DcMotorPendulum::energy`] is conserved when friction, load and input
 //! vanish; [`DcMotorPendulum::small_angle_solution`] solves the linearization without Coulomb
@@ -56,7 +56,10 @@ pub struct DcMotorPendulum<T: Real> {
     params: DcMotorPendulumParams<T>,
 }
 
-const STATES: &[SignalInfo] = &[SignalInfo::new("theta", "rad"), SignalInfo::new("omega", "rad/s")];
+const STATES: &[SignalInfo] = &[
+    SignalInfo::new("theta", "rad"),
+    SignalInfo::new("omega", "rad/s"),
+];
 const INPUTS: &[SignalInfo] = &[SignalInfo::new("voltage", "V")];
 const OUTPUTS: &[SignalInfo] = &[SignalInfo::new("theta", "rad")];
 const DISTURBANCES: &[SignalInfo] = &[SignalInfo::new("load", "rad/s^2")];
@@ -105,7 +108,12 @@ impl<T: Real> DcMotorPendulum<T> {
     /// Exact solution of the linearization without Coulomb friction, load or input; `None`
     /// unless underdamped.
     pub fn small_angle_solution(&self, x0: [T; 2], t: T) -> Option<[T; 2]> {
-        damped_oscillator(self.params.gravity_coefficient, self.params.viscous_coefficient, x0, t)
+        damped_oscillator(
+            self.params.gravity_coefficient,
+            self.params.viscous_coefficient,
+            x0,
+            t,
+        )
     }
 }
 
@@ -125,7 +133,8 @@ impl<T: Real> Plant<T> for DcMotorPendulum<T> {
     fn rhs(&self, _t: T, x: &[T], u: &[T], w: &[T], dx: &mut [T]) {
         let p = &self.params;
         dx[0] = x[1];
-        dx[1] = -p.viscous_coefficient * x[1] - p.coulomb_coefficient * sign(x[1])
+        dx[1] = -p.viscous_coefficient * x[1]
+            - p.coulomb_coefficient * sign(x[1])
             - p.gravity_coefficient * x[0].sin()
             + w[0]
             + p.input_gain * u[0];
@@ -151,10 +160,29 @@ mod tests {
     #[test]
     fn refuses_bad_parameters() {
         let good = *DcMotorPendulum::<f64>::aguilar2012_laboratory().params();
-        let e = DcMotorPendulum::new(DcMotorPendulumParams { input_gain: 0.0, ..good }).unwrap_err();
-        assert_eq!(e, ParamError::NonPositive { name: "input_gain", value: 0.0 });
-        let e = DcMotorPendulum::new(DcMotorPendulumParams { coulomb_coefficient: -1.0, ..good });
-        assert!(matches!(e, Err(ParamError::Negative { name: "coulomb_coefficient", .. })));
+        let e = DcMotorPendulum::new(DcMotorPendulumParams {
+            input_gain: 0.0,
+            ..good
+        })
+        .unwrap_err();
+        assert_eq!(
+            e,
+            ParamError::NonPositive {
+                name: "input_gain",
+                value: 0.0
+            }
+        );
+        let e = DcMotorPendulum::new(DcMotorPendulumParams {
+            coulomb_coefficient: -1.0,
+            ..good
+        });
+        assert!(matches!(
+            e,
+            Err(ParamError::Negative {
+                name: "coulomb_coefficient",
+                ..
+            })
+        ));
     }
 
     #[test]

@@ -22,24 +22,42 @@ mod test_support {
     use crate::Plant;
 
     /// Integrates `x' = f(t, x, 0, 0)` from `x0` over `[0, duration]` with classic RK4.
-    pub fn integrate<P: Plant<f64>>(plant: &P, x0: &[f64], duration: f64, dt: f64) -> std::vec::Vec<f64> {
+    pub fn integrate<P: Plant<f64>>(
+        plant: &P,
+        x0: &[f64],
+        duration: f64,
+        dt: f64,
+    ) -> std::vec::Vec<f64> {
         let n = x0.len();
         let u = vec![0.0; plant.inputs().len()];
         let w = vec![0.0; plant.disturbances().len()];
         let mut x = x0.to_vec();
-        let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
-            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+        );
         let steps = (duration / dt).round() as usize;
         for k in 0..steps {
             let t = k as f64 * dt;
             plant.rhs(t, &x, &u, &w, &mut k1);
-            for i in 0..n { tmp[i] = x[i] + 0.5 * dt * k1[i]; }
+            for i in 0..n {
+                tmp[i] = x[i] + 0.5 * dt * k1[i];
+            }
             plant.rhs(t + 0.5 * dt, &tmp, &u, &w, &mut k2);
-            for i in 0..n { tmp[i] = x[i] + 0.5 * dt * k2[i]; }
+            for i in 0..n {
+                tmp[i] = x[i] + 0.5 * dt * k2[i];
+            }
             plant.rhs(t + 0.5 * dt, &tmp, &u, &w, &mut k3);
-            for i in 0..n { tmp[i] = x[i] + dt * k3[i]; }
+            for i in 0..n {
+                tmp[i] = x[i] + dt * k3[i];
+            }
             plant.rhs(t + dt, &tmp, &u, &w, &mut k4);
-            for i in 0..n { x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]); }
+            for i in 0..n {
+                x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
         }
         x
     }

@@ -7,14 +7,14 @@
 //!
 //! | symbol | field | unit | constraint | source |
 //! |---|---|---|---|---|
-//! | `M` | `mass` | [kg] | > 0 | seed 000: 1.1 |
-//! | `L` | `length` | [m] | > 0 | seed 000: 1 |
+//! | `M` | `mass` | \[kg\] | > 0 | seed 000: 1.1 |
+//! | `L` | `length` | \[m\] | > 0 | seed 000: 1 |
 //! | `g` | `gravity` | [m/s^2] | ≥ 0 | 9.81 |
 //! | `Vs` | `viscous_friction` | [N m s/rad] | ≥ 0 | seed 000: 0.18 |
-//! | `J` | `inertia` | [kg m^2] | > 0 | **[S]** `M L²` = 1.1 (not given) |
+//! | `J` | `inertia` | [kg m^2] | > 0 | **\[S\]** `M L²` = 1.1 (not given) |
 //!
 //! Disturbance `w = η` [rad/s^2] enters the acceleration (seed 000: `0.5 sin 2t + 0.5 cos 5t`).
-//! Input `u` is a torque [N m]; output `y = x1` [rad].
+//! Input `u` is a torque [N m]; output `y = x1` \[rad\].
 //!
 //! Reference solutions: [`Pendulum::energy`] is conserved when `Vs = u = η = 0`, and
 //! [`Pendulum::small_angle_solution`] is the exact solution of the linearization.
@@ -35,9 +35,9 @@ use crate::plant::{Plant, SignalInfo};
 /// Physical parameters of [`Pendulum`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PendulumParams<T: Real> {
-    /// Mass `M` [kg], > 0.
+    /// Mass `M` \[kg\], > 0.
     pub mass: T,
-    /// Length `L` [m], > 0 (centre of mass at `L/2`).
+    /// Length `L` \[m\], > 0 (centre of mass at `L/2`).
     pub length: T,
     /// Gravity `g` [m/s^2], ≥ 0.
     pub gravity: T,
@@ -53,7 +53,10 @@ pub struct Pendulum<T: Real> {
     params: PendulumParams<T>,
 }
 
-const STATES: &[SignalInfo] = &[SignalInfo::new("theta", "rad"), SignalInfo::new("omega", "rad/s")];
+const STATES: &[SignalInfo] = &[
+    SignalInfo::new("theta", "rad"),
+    SignalInfo::new("omega", "rad/s"),
+];
 const INPUTS: &[SignalInfo] = &[SignalInfo::new("torque", "N m")];
 const OUTPUTS: &[SignalInfo] = &[SignalInfo::new("theta", "rad")];
 const DISTURBANCES: &[SignalInfo] = &[SignalInfo::new("eta", "rad/s^2")];
@@ -69,7 +72,7 @@ impl<T: Real> Pendulum<T> {
         Ok(Pendulum { params })
     }
 
-    /// Seed 000's values with the **[S]** substitute `J = M L² = 1.1`.
+    /// Seed 000's values with the **\[S\]** substitute `J = M L² = 1.1`.
     pub fn salgado2014() -> Self {
         Pendulum {
             params: PendulumParams {
@@ -93,11 +96,12 @@ impl<T: Real> Pendulum<T> {
         p.mass * p.gravity * p.length / (T::lit(2.0) * p.inertia)
     }
 
-    /// Mechanical energy `½ J ω² + (M g L/2)(1 − cos θ)` [J].
+    /// Mechanical energy `½ J ω² + (M g L/2)(1 − cos θ)` \[J\].
     pub fn energy(&self, x: &[T]) -> T {
         let p = &self.params;
         let half = T::lit(0.5);
-        half * p.inertia * x[1] * x[1] + half * p.mass * p.gravity * p.length * (T::one() - x[0].cos())
+        half * p.inertia * x[1] * x[1]
+            + half * p.mass * p.gravity * p.length * (T::one() - x[0].cos())
     }
 
     /// Exact solution `(θ, ω)` at `t` of the linearization `θ'' = −ω0² θ − (Vs/J) θ'` (u = η = 0)
@@ -142,7 +146,8 @@ impl<T: Real> Plant<T> for Pendulum<T> {
     fn rhs(&self, _t: T, x: &[T], u: &[T], w: &[T], dx: &mut [T]) {
         let p = &self.params;
         dx[0] = x[1];
-        dx[1] = u[0] / p.inertia - self.gravity_coefficient() * x[0].sin()
+        dx[1] = u[0] / p.inertia
+            - self.gravity_coefficient() * x[0].sin()
             - p.viscous_friction / p.inertia * x[1]
             + w[0];
     }
@@ -168,11 +173,37 @@ mod tests {
     fn refuses_bad_parameters() {
         let good = *Pendulum::<f64>::salgado2014().params();
         let e = Pendulum::new(PendulumParams { mass: -1.1, ..good }).unwrap_err();
-        assert_eq!(e, ParamError::NonPositive { name: "mass", value: -1.1 });
-        let e = Pendulum::new(PendulumParams { inertia: f64::NAN, ..good }).unwrap_err();
-        assert!(matches!(e, ParamError::NotFinite { name: "inertia", .. }));
-        let e = Pendulum::new(PendulumParams { viscous_friction: -0.1, ..good }).unwrap_err();
-        assert!(matches!(e, ParamError::Negative { name: "viscous_friction", .. }));
+        assert_eq!(
+            e,
+            ParamError::NonPositive {
+                name: "mass",
+                value: -1.1
+            }
+        );
+        let e = Pendulum::new(PendulumParams {
+            inertia: f64::NAN,
+            ..good
+        })
+        .unwrap_err();
+        assert!(matches!(
+            e,
+            ParamError::NotFinite {
+                name: "inertia",
+                ..
+            }
+        ));
+        let e = Pendulum::new(PendulumParams {
+            viscous_friction: -0.1,
+            ..good
+        })
+        .unwrap_err();
+        assert!(matches!(
+            e,
+            ParamError::Negative {
+                name: "viscous_friction",
+                ..
+            }
+        ));
     }
 
     #[test]

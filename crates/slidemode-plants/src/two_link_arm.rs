@@ -7,18 +7,18 @@
 //! G = [m1 g r1 c1 + m2 g (l1 c1 + r2 c12),  m2 g r2 c12]
 //! α = Iz1 + Iz2 + m1 r1² + m2 (l1² + r2²),  β = m2 l1 r2,  δ = Iz2 + m2 r2²
 //! ```
-//! **[R]** seed 000 prints `m2 (l1 + r2²)` in α; `l1²` is the dimensionally consistent term.
+//! **\[R\]** seed 000 prints `m2 (l1 + r2²)` in α; `l1²` is the dimensionally consistent term.
 //!
 //! | symbol | field | unit | constraint | seed 000 Table 1 |
 //! |---|---|---|---|---|
-//! | `m1, m2` | `mass1`, `mass2` | [kg] | > 0 | 3, 2 |
+//! | `m1, m2` | `mass1`, `mass2` | \[kg\] | > 0 | 3, 2 |
 //! | `Iz1, Iz2` | `inertia1`, `inertia2` | [kg m^2] | > 0 | 0.231, 0.0071 |
-//! | `l1` | `length1` | [m] | > 0 | 0.3 |
-//! | `r1, r2` | `com1`, `com2` | [m] | > 0 | 0.15, 0.1 |
+//! | `l1` | `length1` | \[m\] | > 0 | 0.3 |
+//! | `r1, r2` | `com1`, `com2` | \[m\] | > 0 | 0.15, 0.1 |
 //! | `g` | `gravity` | [m/s^2] | ≥ 0 | 9.81 |
 //!
 //! The second link's length (0.2 m) does not enter the dynamics. State `(q1, q2, q1', q2')`,
-//! inputs the joint torques [N m], outputs `q` [rad]; disturbance `w = p(t)` [N m] (**[S]** 0 in
+//! inputs the joint torques [N m], outputs `q` \[rad\]; disturbance `w = p(t)` [N m] (**\[S\]** 0 in
 //! seed 000). Angles are measured from the horizontal (gravity acts through `cos q1`).
 //!
 //! Reference solution: [`TwoLinkArm::energy`] is conserved when `u = p = 0` (this also checks
@@ -40,19 +40,19 @@ use crate::plant::{Plant, SignalInfo};
 /// Physical parameters of [`TwoLinkArm`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TwoLinkArmParams<T: Real> {
-    /// Link 1 mass `m1` [kg], > 0.
+    /// Link 1 mass `m1` \[kg\], > 0.
     pub mass1: T,
-    /// Link 2 mass `m2` [kg], > 0.
+    /// Link 2 mass `m2` \[kg\], > 0.
     pub mass2: T,
     /// Link 1 inertia about its centre of mass `Iz1` [kg m^2], > 0.
     pub inertia1: T,
     /// Link 2 inertia about its centre of mass `Iz2` [kg m^2], > 0.
     pub inertia2: T,
-    /// Link 1 length `l1` [m], > 0.
+    /// Link 1 length `l1` \[m\], > 0.
     pub length1: T,
-    /// Distance from joint 1 to link 1's centre of mass `r1` [m], > 0.
+    /// Distance from joint 1 to link 1's centre of mass `r1` \[m\], > 0.
     pub com1: T,
-    /// Distance from joint 2 to link 2's centre of mass `r2` [m], > 0.
+    /// Distance from joint 2 to link 2's centre of mass `r2` \[m\], > 0.
     pub com2: T,
     /// Gravity `g` [m/s^2], ≥ 0.
     pub gravity: T,
@@ -73,7 +73,10 @@ const STATES: &[SignalInfo] = &[
     SignalInfo::new("q1_rate", "rad/s"),
     SignalInfo::new("q2_rate", "rad/s"),
 ];
-const INPUTS: &[SignalInfo] = &[SignalInfo::new("tau1", "N m"), SignalInfo::new("tau2", "N m")];
+const INPUTS: &[SignalInfo] = &[
+    SignalInfo::new("tau1", "N m"),
+    SignalInfo::new("tau2", "N m"),
+];
 const OUTPUTS: &[SignalInfo] = &[SignalInfo::new("q1", "rad"), SignalInfo::new("q2", "rad")];
 const DISTURBANCES: &[SignalInfo] = &[SignalInfo::new("p1", "N m"), SignalInfo::new("p2", "N m")];
 
@@ -95,7 +98,12 @@ impl<T: Real> TwoLinkArm<T> {
             + p.mass2 * (p.length1 * p.length1 + p.com2 * p.com2);
         let beta = p.mass2 * p.length1 * p.com2;
         let delta = p.inertia2 + p.mass2 * p.com2 * p.com2;
-        Ok(TwoLinkArm { params, alpha, beta, delta })
+        Ok(TwoLinkArm {
+            params,
+            alpha,
+            beta,
+            delta,
+        })
     }
 
     /// Seed 000's Table 1.
@@ -135,17 +143,19 @@ impl<T: Real> TwoLinkArm<T> {
         let c12 = (q1 + q2).cos();
         let coriolis1 = -self.beta * s2 * w2 * w1 - self.beta * s2 * (w1 + w2) * w2;
         let coriolis2 = self.beta * s2 * w1 * w1;
-        let g1 = p.mass1 * p.gravity * p.com1 * c1 + p.mass2 * p.gravity * (p.length1 * c1 + p.com2 * c12);
+        let g1 = p.mass1 * p.gravity * p.com1 * c1
+            + p.mass2 * p.gravity * (p.length1 * c1 + p.com2 * c12);
         let g2 = p.mass2 * p.gravity * p.com2 * c12;
         [coriolis1 + g1, coriolis2 + g2]
     }
 
-    /// Kinetic plus potential energy [J], potential `V = m1 g r1 sin q1 + m2 g (l1 sin q1 + r2 sin(q1+q2))`.
+    /// Kinetic plus potential energy \[J\], potential `V = m1 g r1 sin q1 + m2 g (l1 sin q1 + r2 sin(q1+q2))`.
     pub fn energy(&self, x: &[T]) -> T {
         let p = &self.params;
         let m = self.mass_matrix(x);
         let (w1, w2) = (x[2], x[3]);
-        let kinetic = T::lit(0.5) * (m[0] * w1 * w1 + T::lit(2.0) * m[1] * w1 * w2 + m[3] * w2 * w2);
+        let kinetic =
+            T::lit(0.5) * (m[0] * w1 * w1 + T::lit(2.0) * m[1] * w1 * w2 + m[3] * w2 * w2);
         let potential = p.mass1 * p.gravity * p.com1 * x[0].sin()
             + p.mass2 * p.gravity * (p.length1 * x[0].sin() + p.com2 * (x[0] + x[1]).sin());
         kinetic + potential
@@ -200,9 +210,23 @@ mod tests {
     #[test]
     fn refuses_bad_parameters() {
         let good = *TwoLinkArm::<f64>::salgado2014().params();
-        let e = TwoLinkArm::new(TwoLinkArmParams { mass2: -2.0, ..good }).unwrap_err();
-        assert_eq!(e, ParamError::NonPositive { name: "mass2", value: -2.0 });
-        let e = TwoLinkArm::new(TwoLinkArmParams { com1: f64::NAN, ..good }).unwrap_err();
+        let e = TwoLinkArm::new(TwoLinkArmParams {
+            mass2: -2.0,
+            ..good
+        })
+        .unwrap_err();
+        assert_eq!(
+            e,
+            ParamError::NonPositive {
+                name: "mass2",
+                value: -2.0
+            }
+        );
+        let e = TwoLinkArm::new(TwoLinkArmParams {
+            com1: f64::NAN,
+            ..good
+        })
+        .unwrap_err();
         assert!(matches!(e, ParamError::NotFinite { name: "com1", .. }));
     }
 
@@ -216,7 +240,10 @@ mod tests {
         assert_relative_eq!(m[3], 0.0271, epsilon = 1e-12);
         for k in 0..20 {
             let m = arm.mass_matrix(&[0.0, k as f64 * 0.33]);
-            assert!(m[0] > 0.0 && m[0] * m[3] - m[1] * m[2] > 0.0, "M must be positive definite");
+            assert!(
+                m[0] > 0.0 && m[0] * m[3] - m[1] * m[2] > 0.0,
+                "M must be positive definite"
+            );
         }
     }
 

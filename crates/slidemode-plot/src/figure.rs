@@ -5,7 +5,7 @@
 pub struct Series {
     /// Legend text.
     pub label: String,
-    /// Abscissae (time [s]).
+    /// Abscissae (time \[s\]).
     pub x: Vec<f64>,
     /// Ordinates.
     pub y: Vec<f64>,
@@ -16,7 +16,7 @@ pub struct Series {
 /// One stacked panel with its own y axis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Panel {
-    /// Y-axis label with unit, e.g. `theta [rad]`.
+    /// Y-axis label with unit, e.g. `theta \[rad\]`.
     pub y_label: String,
     /// Lines, drawn in order.
     pub series: Vec<Series>,
@@ -27,19 +27,25 @@ pub struct Panel {
 pub struct Figure {
     /// Title above the first panel.
     pub title: String,
-    /// X-axis label with unit, e.g. `time [s]`.
+    /// X-axis label with unit, e.g. `time \[s\]`.
     pub x_label: String,
     /// Panels, top to bottom.
     pub panels: Vec<Panel>,
-    /// Width [px].
+    /// Width \[px\].
     pub width: u32,
-    /// Height [px].
+    /// Height \[px\].
     pub height: u32,
 }
 
 /// Line colours (colour-blind-friendly tab10 subset).
-pub(crate) const PALETTE: [[u8; 3]; 6] =
-    [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [140, 86, 75]];
+pub(crate) const PALETTE: [[u8; 3]; 6] = [
+    [31, 119, 180],
+    [255, 127, 14],
+    [44, 160, 44],
+    [214, 39, 40],
+    [148, 103, 189],
+    [140, 86, 75],
+];
 /// Dashed lines (references) are drawn in dark grey.
 pub(crate) const DASHED: [u8; 3] = [60, 60, 60];
 
@@ -65,15 +71,18 @@ impl Frame {
         self.left + (x - self.x_range.0) / (self.x_range.1 - self.x_range.0) * self.width
     }
     pub fn py(&self, y: f64) -> f64 {
-        self.top + self.height - (y - self.y_range.0) / (self.y_range.1 - self.y_range.0) * self.height
+        self.top + self.height
+            - (y - self.y_range.0) / (self.y_range.1 - self.y_range.0) * self.height
     }
 }
 
 fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
-    values.filter(|v| v.is_finite()).fold(None, |acc, v| match acc {
-        None => Some((v, v)),
-        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
-    })
+    values
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
 }
 
 /// Widens a degenerate range and pads it by 5 %.
@@ -91,9 +100,14 @@ impl Figure {
     /// The frames of the panels, top to bottom.
     pub(crate) fn frames(&self) -> Vec<Frame> {
         let n = self.panels.len().max(1) as f64;
-        let x_range = finite_range(self.panels.iter().flat_map(|p| p.series.iter()).flat_map(|s| s.x.iter().copied()))
-            .map(|(a, b)| if b > a { (a, b) } else { (a, a + 1.0) })
-            .unwrap_or((0.0, 1.0));
+        let x_range = finite_range(
+            self.panels
+                .iter()
+                .flat_map(|p| p.series.iter())
+                .flat_map(|s| s.x.iter().copied()),
+        )
+        .map(|(a, b)| if b > a { (a, b) } else { (a, a + 1.0) })
+        .unwrap_or((0.0, 1.0));
         let width = self.width as f64 - MARGIN_LEFT - MARGIN_RIGHT;
         let height = (self.height as f64 - MARGIN_TOP - MARGIN_BOTTOM - PANEL_GAP * (n - 1.0)) / n;
         self.panels
@@ -105,7 +119,9 @@ impl Figure {
                 width,
                 height,
                 x_range,
-                y_range: padded(finite_range(p.series.iter().flat_map(|s| s.y.iter().copied()))),
+                y_range: padded(finite_range(
+                    p.series.iter().flat_map(|s| s.y.iter().copied()),
+                )),
             })
             .collect()
     }

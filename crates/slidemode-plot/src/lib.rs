@@ -4,10 +4,12 @@
 
 mod figure;
 mod raster;
+pub mod standard;
 mod svg;
 mod ticks;
 
 pub use figure::{Figure, Panel, Series};
+pub use standard::standard_figures;
 
 impl Figure {
     /// The figure as an RGB PNG file.
@@ -34,8 +36,18 @@ mod tests {
             panels: vec![Panel {
                 y_label: "theta [rad]".into(),
                 series: vec![
-                    Series { label: "y".into(), x: x.clone(), y, dashed: false },
-                    Series { label: "r".into(), x, y: vec![0.0; 20_000], dashed: true },
+                    Series {
+                        label: "y".into(),
+                        x: x.clone(),
+                        y,
+                        dashed: false,
+                    },
+                    Series {
+                        label: "r".into(),
+                        x,
+                        y: vec![0.0; 20_000],
+                        dashed: true,
+                    },
                 ],
             }],
             width: 900,

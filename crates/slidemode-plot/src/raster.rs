@@ -16,7 +16,11 @@ struct Canvas {
 
 impl Canvas {
     fn new(w: u32, h: u32) -> Self {
-        Canvas { w: w as i64, h: h as i64, px: vec![255; (w * h * 3) as usize] }
+        Canvas {
+            w: w as i64,
+            h: h as i64,
+            px: vec![255; (w * h * 3) as usize],
+        }
     }
 
     fn set(&mut self, x: i64, y: i64, c: [u8; 3]) {
@@ -36,7 +40,15 @@ impl Canvas {
 
     /// A line of width ~2 px, optionally dashed, clipped to `clip` (x0, y0, x1, y1).
     #[allow(clippy::too_many_arguments)]
-    fn line(&mut self, a: (f64, f64), b: (f64, f64), c: [u8; 3], dashed: bool, phase: &mut f64, clip: (i64, i64, i64, i64)) {
+    fn line(
+        &mut self,
+        a: (f64, f64),
+        b: (f64, f64),
+        c: [u8; 3],
+        dashed: bool,
+        phase: &mut f64,
+        clip: (i64, i64, i64, i64),
+    ) {
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let len = (dx * dx + dy * dy).sqrt();
         let n = (len * 2.0).ceil().max(1.0) as usize;
@@ -94,12 +106,17 @@ fn text_width(s: &str) -> i64 {
 }
 
 fn ascii(s: &str) -> String {
-    s.chars().map(|c| if c.is_ascii() { c } else { '?' }).collect()
+    s.chars()
+        .map(|c| if c.is_ascii() { c } else { '?' })
+        .collect()
 }
 
 fn draw_frame(cv: &mut Canvas, f: &Frame, y_label: &str, x_label: Option<&str>) {
     let (l, t) = (f.left.round() as i64, f.top.round() as i64);
-    let (r, b) = ((f.left + f.width).round() as i64, (f.top + f.height).round() as i64);
+    let (r, b) = (
+        (f.left + f.width).round() as i64,
+        (f.top + f.height).round() as i64,
+    );
     let grid = [230, 230, 230];
     let axis = [0, 0, 0];
     let (xt, xs) = ticks(f.x_range.0, f.x_range.1, 8);
@@ -125,7 +142,12 @@ fn draw_frame(cv: &mut Canvas, f: &Frame, y_label: &str, x_label: Option<&str>) 
     cv.rect(l, t, l, b, axis);
     cv.rect(r, t, r, b, axis);
     let yl = ascii(y_label);
-    cv.text_up(6, ((t + b) / 2 + text_width(&yl) / 2).min(b + 40), &yl, axis);
+    cv.text_up(
+        6,
+        ((t + b) / 2 + text_width(&yl) / 2).min(b + 40),
+        &yl,
+        axis,
+    );
     if let Some(xl) = x_label {
         let xl = ascii(xl);
         cv.text((l + r) / 2 - text_width(&xl) / 2, b + 32, &xl, axis);
@@ -138,9 +160,19 @@ pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
     let frames = fig.frames();
     let last = frames.len().saturating_sub(1);
     let title = ascii(&fig.title);
-    cv.text((fig.width as i64 - text_width(&title)) / 2, 12, &title, [0, 0, 0]);
+    cv.text(
+        (fig.width as i64 - text_width(&title)) / 2,
+        12,
+        &title,
+        [0, 0, 0],
+    );
     for (i, (panel, f)) in fig.panels.iter().zip(&frames).enumerate() {
-        draw_frame(&mut cv, f, &panel.y_label, (i == last).then_some(fig.x_label.as_str()));
+        draw_frame(
+            &mut cv,
+            f,
+            &panel.y_label,
+            (i == last).then_some(fig.x_label.as_str()),
+        );
         let clip = (
             f.left.round() as i64 + 1,
             f.top.round() as i64 + 1,
@@ -149,7 +181,11 @@ pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
         );
         let mut colour = 0;
         for s in &panel.series {
-            let c = if s.dashed { DASHED } else { PALETTE[colour % PALETTE.len()] };
+            let c = if s.dashed {
+                DASHED
+            } else {
+                PALETTE[colour % PALETTE.len()]
+            };
             if !s.dashed {
                 colour += 1;
             }
@@ -162,22 +198,44 @@ pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
             }
         }
         // Legend, top right inside the panel.
-        let widest = panel.series.iter().map(|s| text_width(&ascii(&s.label))).max().unwrap_or(0);
-        let lx = (f.left + f.width) as i64 - widest - 48;
+        let widest = panel
+            .series
+            .iter()
+            .map(|s| text_width(&ascii(&s.label)))
+            .max()
+            .unwrap_or(0);
+        let lx = (f.left + f.width) as i64 - widest - 56;
         let mut ly = f.top as i64 + 6;
         let mut colour = 0;
         if !panel.series.is_empty() {
             let h = panel.series.len() as i64 * (GLYPH + 4) + 4;
-            cv.rect(lx - 6, ly - 2, (f.left + f.width) as i64 - 4, ly + h - 2, [250, 250, 250]);
+            cv.rect(
+                lx - 6,
+                ly - 2,
+                (f.left + f.width) as i64 - 4,
+                ly + h - 2,
+                [250, 250, 250],
+            );
         }
         for s in &panel.series {
-            let c = if s.dashed { DASHED } else { PALETTE[colour % PALETTE.len()] };
+            let c = if s.dashed {
+                DASHED
+            } else {
+                PALETTE[colour % PALETTE.len()]
+            };
             if !s.dashed {
                 colour += 1;
             }
             let mut phase = 0.0;
             let y = (ly + GLYPH / 2) as f64;
-            cv.line((lx as f64, y), (lx as f64 + 30.0, y), c, s.dashed, &mut phase, (0, 0, i64::MAX, i64::MAX));
+            cv.line(
+                (lx as f64, y),
+                (lx as f64 + 30.0, y),
+                c,
+                s.dashed,
+                &mut phase,
+                (0, 0, i64::MAX, i64::MAX),
+            );
             cv.text(lx + 36, ly, &ascii(&s.label), [0, 0, 0]);
             ly += GLYPH + 4;
         }

@@ -6,7 +6,10 @@ use crate::figure::{envelope, Figure, DASHED, PALETTE};
 use crate::ticks::{label, ticks};
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn rgb(c: [u8; 3]) -> String {
@@ -22,7 +25,12 @@ pub(crate) fn render_svg(fig: &Figure) -> String {
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, Arial, sans-serif" font-size="13">"#
     );
     let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    let _ = writeln!(s, r#"<text x="{}" y="26" text-anchor="middle" font-size="16">{}</text>"#, w / 2, esc(&fig.title));
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="26" text-anchor="middle" font-size="16">{}</text>"#,
+        w / 2,
+        esc(&fig.title)
+    );
     let frames = fig.frames();
     let last = frames.len().saturating_sub(1);
     for (i, (panel, f)) in fig.panels.iter().zip(&frames).enumerate() {
@@ -30,18 +38,43 @@ pub(crate) fn render_svg(fig: &Figure) -> String {
         let (xt, xs) = ticks(f.x_range.0, f.x_range.1, 8);
         for v in &xt {
             let x = f.px(*v);
-            let _ = writeln!(s, r##"<line x1="{x:.1}" y1="{t:.1}" x2="{x:.1}" y2="{b:.1}" stroke="#e6e6e6"/>"##);
-            let _ = writeln!(s, r#"<line x1="{x:.1}" y1="{b:.1}" x2="{x:.1}" y2="{:.1}" stroke="black"/>"#, b + 5.0);
+            let _ = writeln!(
+                s,
+                r##"<line x1="{x:.1}" y1="{t:.1}" x2="{x:.1}" y2="{b:.1}" stroke="#e6e6e6"/>"##
+            );
+            let _ = writeln!(
+                s,
+                r#"<line x1="{x:.1}" y1="{b:.1}" x2="{x:.1}" y2="{:.1}" stroke="black"/>"#,
+                b + 5.0
+            );
             if i == last {
-                let _ = writeln!(s, r#"<text x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"#, b + 20.0, esc(&label(*v, xs)));
+                let _ = writeln!(
+                    s,
+                    r#"<text x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+                    b + 20.0,
+                    esc(&label(*v, xs))
+                );
             }
         }
         let (yt, ys) = ticks(f.y_range.0, f.y_range.1, 5);
         for v in &yt {
             let y = f.py(*v);
-            let _ = writeln!(s, r##"<line x1="{l:.1}" y1="{y:.1}" x2="{r:.1}" y2="{y:.1}" stroke="#e6e6e6"/>"##);
-            let _ = writeln!(s, r#"<line x1="{:.1}" y1="{y:.1}" x2="{l:.1}" y2="{y:.1}" stroke="black"/>"#, l - 5.0);
-            let _ = writeln!(s, r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#, l - 8.0, y + 4.5, esc(&label(*v, ys)));
+            let _ = writeln!(
+                s,
+                r##"<line x1="{l:.1}" y1="{y:.1}" x2="{r:.1}" y2="{y:.1}" stroke="#e6e6e6"/>"##
+            );
+            let _ = writeln!(
+                s,
+                r#"<line x1="{:.1}" y1="{y:.1}" x2="{l:.1}" y2="{y:.1}" stroke="black"/>"#,
+                l - 5.0
+            );
+            let _ = writeln!(
+                s,
+                r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#,
+                l - 8.0,
+                y + 4.5,
+                esc(&label(*v, ys))
+            );
         }
         let _ = writeln!(
             s,
@@ -63,11 +96,19 @@ pub(crate) fn render_svg(fig: &Figure) -> String {
                 esc(&fig.x_label)
             );
         }
-        let _ = writeln!(s, r#"<clipPath id="clip{i}"><rect x="{l:.1}" y="{t:.1}" width="{:.1}" height="{:.1}"/></clipPath>"#, f.width, f.height);
+        let _ = writeln!(
+            s,
+            r#"<clipPath id="clip{i}"><rect x="{l:.1}" y="{t:.1}" width="{:.1}" height="{:.1}"/></clipPath>"#,
+            f.width, f.height
+        );
         let mut colour = 0;
         let mut legend = Vec::new();
         for series in &panel.series {
-            let c = if series.dashed { DASHED } else { PALETTE[colour % PALETTE.len()] };
+            let c = if series.dashed {
+                DASHED
+            } else {
+                PALETTE[colour % PALETTE.len()]
+            };
             if !series.dashed {
                 colour += 1;
             }
@@ -75,7 +116,11 @@ pub(crate) fn render_svg(fig: &Figure) -> String {
             for (x, y) in envelope(series, f) {
                 let _ = write!(pts, "{:.1},{:.1} ", f.px(x), f.py(y));
             }
-            let dash = if series.dashed { r#" stroke-dasharray="7,5""# } else { "" };
+            let dash = if series.dashed {
+                r#" stroke-dasharray="7,5""#
+            } else {
+                ""
+            };
             let _ = writeln!(
                 s,
                 r#"<polyline clip-path="url(#clip{i})" fill="none" stroke="{}" stroke-width="1.6"{dash} points="{}"/>"#,

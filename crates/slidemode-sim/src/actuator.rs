@@ -12,7 +12,10 @@ pub(crate) enum Dynamics {
     /// `1/(τ s + 1)`, one state.
     FirstOrder { time_constant: f64 },
     /// `ωn²/(s² + 2ζωn s + ωn²)`, two states (position, rate).
-    SecondOrder { natural_frequency: f64, damping: f64 },
+    SecondOrder {
+        natural_frequency: f64,
+        damping: f64,
+    },
 }
 
 impl Dynamics {
@@ -37,7 +40,8 @@ pub(crate) struct Actuator {
 
 impl Actuator {
     pub fn state_dim(&self, channels: usize) -> usize {
-        self.dynamics.map_or(0, |d| d.states_per_channel() * channels)
+        self.dynamics
+            .map_or(0, |d| d.states_per_channel() * channels)
     }
 
     fn saturate(&self, v: f64) -> f64 {
@@ -79,7 +83,10 @@ impl Actuator {
                     dxa[i] = (u_cmd[i] - xa[i]) / time_constant;
                 }
             }
-            Some(Dynamics::SecondOrder { natural_frequency: wn, damping: z }) => {
+            Some(Dynamics::SecondOrder {
+                natural_frequency: wn,
+                damping: z,
+            }) => {
                 for i in 0..u_cmd.len() {
                     let (p, v) = (xa[2 * i], xa[2 * i + 1]);
                     dxa[2 * i] = v;
@@ -106,7 +113,13 @@ mod tests {
 
     #[test]
     fn saturation_then_rate_limit() {
-        let mut a = Actuator { saturation: Some(2.0), rate_limit: Some(10.0), dynamics: None, held: vec![0.0], dt: 0.05 };
+        let mut a = Actuator {
+            saturation: Some(2.0),
+            rate_limit: Some(10.0),
+            dynamics: None,
+            held: vec![0.0],
+            dt: 0.05,
+        };
         let mut cmd = [0.0];
         for expected in [0.5, 1.0, 1.5, 2.0, 2.0] {
             a.sample(&[100.0]);
@@ -120,7 +133,10 @@ mod tests {
         let a = Actuator {
             saturation: None,
             rate_limit: None,
-            dynamics: Some(Dynamics::SecondOrder { natural_frequency: 10.0, damping: 0.7 }),
+            dynamics: Some(Dynamics::SecondOrder {
+                natural_frequency: 10.0,
+                damping: 0.7,
+            }),
             held: vec![0.0],
             dt: 1e-3,
         };

@@ -3,12 +3,14 @@
 use std::collections::VecDeque;
 
 use slidemode_core::controllers::{
-    BoundaryLayer, Pid, PidParams, SlidingModeController, SlidingModeParams, Twisting, TwistingParams,
+    BoundaryLayer, Pid, PidParams, SlidingModeController, SlidingModeParams, Twisting,
+    TwistingParams,
 };
 use slidemode_core::differentiators::BackwardDifference;
 use slidemode_core::ParamError;
 use slidemode_plants::{
-    DcMotorPendulum, DcMotorPendulumParams, Pendulum, PendulumParams, Plant, TwoLinkArm, TwoLinkArmParams,
+    DcMotorPendulum, DcMotorPendulumParams, Pendulum, PendulumParams, Plant, TwoLinkArm,
+    TwoLinkArmParams,
 };
 
 use crate::actuator::{Actuator, Dynamics};
@@ -75,7 +77,10 @@ fn per_channel<'a>(path: &str, values: &'a [f64], n: usize) -> Result<&'a [f64],
     if values.len() != n {
         return Err(err(
             path,
-            format!("must have {n} entries (one per plant output), got {}", values.len()),
+            format!(
+                "must have {n} entries (one per plant output), got {}",
+                values.len()
+            ),
         ));
     }
     Ok(values)
@@ -89,7 +94,14 @@ struct BuiltPlant {
 fn build_plant(spec: &PlantSpec) -> Result<BuiltPlant, ScenarioError> {
     let s = "plant";
     let (plant, x0): (Box<dyn Plant<f64> + Send + Sync>, &Vec<f64>) = match spec {
-        PlantSpec::Pendulum { mass, length, gravity, viscous_friction, inertia, initial_state } => (
+        PlantSpec::Pendulum {
+            mass,
+            length,
+            gravity,
+            viscous_friction,
+            inertia,
+            initial_state,
+        } => (
             Box::new(
                 Pendulum::new(PendulumParams {
                     mass: *mass,
@@ -151,13 +163,21 @@ fn build_plant(spec: &PlantSpec) -> Result<BuiltPlant, ScenarioError> {
     if x0.len() != names.len() {
         return Err(err(
             "plant.initial_state",
-            format!("must have {} entries ({}), got {}", names.len(), names.join(", "), x0.len()),
+            format!(
+                "must have {} entries ({}), got {}",
+                names.len(),
+                names.join(", "),
+                x0.len()
+            ),
         ));
     }
     for (i, v) in x0.iter().enumerate() {
         finite(&format!("plant.initial_state[{i}]"), *v)?;
     }
-    Ok(BuiltPlant { plant, x0: x0.clone() })
+    Ok(BuiltPlant {
+        plant,
+        x0: x0.clone(),
+    })
 }
 
 fn build_sensor(spec: &SensorSpec, seed: u64, ny: usize, dt: f64) -> Result<Sensor, ScenarioError> {
@@ -165,12 +185,22 @@ fn build_sensor(spec: &SensorSpec, seed: u64, ny: usize, dt: f64) -> Result<Sens
         None => None,
         Some(n) => {
             let (kind, period, path) = match n {
-                NoiseSpec::Uniform { amplitude, sample_time } => {
-                    (NoiseKind::Uniform(nonneg("sensor.noise.amplitude", *amplitude)?), *sample_time, "uniform")
-                }
-                NoiseSpec::Gaussian { std_dev, sample_time } => {
-                    (NoiseKind::Gaussian(nonneg("sensor.noise.std_dev", *std_dev)?), *sample_time, "gaussian")
-                }
+                NoiseSpec::Uniform {
+                    amplitude,
+                    sample_time,
+                } => (
+                    NoiseKind::Uniform(nonneg("sensor.noise.amplitude", *amplitude)?),
+                    *sample_time,
+                    "uniform",
+                ),
+                NoiseSpec::Gaussian {
+                    std_dev,
+                    sample_time,
+                } => (
+                    NoiseKind::Gaussian(nonneg("sensor.noise.std_dev", *std_dev)?),
+                    *sample_time,
+                    "gaussian",
+                ),
             };
             let _ = path;
             Some(Noise {
@@ -201,7 +231,11 @@ fn build_sensor(spec: &SensorSpec, seed: u64, ny: usize, dt: f64) -> Result<Sens
             held: vec![0.0; ny],
         }),
     };
-    Ok(Sensor { noise, quantization: spec.quantization, sampling })
+    Ok(Sensor {
+        noise,
+        quantization: spec.quantization,
+        sampling,
+    })
 }
 
 fn nonneg(path: &str, v: f64) -> Result<f64, ScenarioError> {
@@ -218,10 +252,18 @@ fn build_laws(spec: &LawSpec, ny: usize, sample_time: f64) -> Result<Vec<Law>, S
     let mut laws = Vec::with_capacity(ny);
     for i in 0..ny {
         let channel = |e: ParamError| {
-            ScenarioError::new(format!("{base}.{}[{i}]", e.name()), e.describe().to_string())
+            ScenarioError::new(
+                format!("{base}.{}[{i}]", e.name()),
+                e.describe().to_string(),
+            )
         };
         let law = match spec {
-            LawSpec::Pid { kp, ki, kd, output_limit } => {
+            LawSpec::Pid {
+                kp,
+                ki,
+                kd,
+                output_limit,
+            } => {
                 let kp = per_channel(&format!("{base}.kp"), kp, ny)?;
                 let kd = per_channel(&format!("{base}.kd"), kd, ny)?;
                 let ki = match ki {
@@ -233,11 +275,21 @@ fn build_laws(spec: &LawSpec, ny: usize, sample_time: f64) -> Result<Vec<Law>, S
                     None => None,
                 };
                 Law::Pid(
-                    Pid::new(PidParams { kp: kp[i], ki, kd: kd[i], output_limit: limit, sample_time })
-                        .map_err(channel)?,
+                    Pid::new(PidParams {
+                        kp: kp[i],
+                        ki,
+                        kd: kd[i],
+                        output_limit: limit,
+                        sample_time,
+                    })
+                    .map_err(channel)?,
                 )
             }
-            LawSpec::SlidingMode { gain, surface_slope, boundary_layer } => {
+            LawSpec::SlidingMode {
+                gain,
+                surface_slope,
+                boundary_layer,
+            } => {
                 let gain = per_channel(&format!("{base}.gain"), gain, ny)?;
                 let slope = per_channel(&format!("{base}.surface_slope"), surface_slope, ny)?;
                 let layer = match boundary_layer {
@@ -251,7 +303,10 @@ fn build_laws(spec: &LawSpec, ny: usize, sample_time: f64) -> Result<Vec<Law>, S
                 };
                 let layer_err = |e: ParamError| {
                     if e.name() == "width" {
-                        ScenarioError::new(format!("{base}.boundary_layer.width[{i}]"), e.describe().to_string())
+                        ScenarioError::new(
+                            format!("{base}.boundary_layer.width[{i}]"),
+                            e.describe().to_string(),
+                        )
                     } else {
                         channel(e)
                     }
@@ -269,7 +324,14 @@ fn build_laws(spec: &LawSpec, ny: usize, sample_time: f64) -> Result<Vec<Law>, S
             LawSpec::Twisting { r1, r2 } => {
                 let r1 = per_channel(&format!("{base}.r1"), r1, ny)?;
                 let r2 = per_channel(&format!("{base}.r2"), r2, ny)?;
-                Law::Twisting(Twisting::new(TwistingParams { r1: r1[i], r2: r2[i], sample_time }).map_err(channel)?)
+                Law::Twisting(
+                    Twisting::new(TwistingParams {
+                        r1: r1[i],
+                        r2: r2[i],
+                        sample_time,
+                    })
+                    .map_err(channel)?,
+                )
             }
         };
         laws.push(law);
@@ -286,18 +348,31 @@ fn build_actuator(spec: &ActuatorSpec, nu: usize, dt: f64) -> Result<Actuator, S
     }
     let dynamics = match &spec.dynamics {
         None => None,
-        Some(DynamicsSpec::FirstOrder { time_constant }) => {
-            Some(Dynamics::FirstOrder { time_constant: positive("actuator.dynamics.time_constant", *time_constant)? })
-        }
-        Some(DynamicsSpec::SecondOrder { natural_frequency, damping }) => Some(Dynamics::SecondOrder {
+        Some(DynamicsSpec::FirstOrder { time_constant }) => Some(Dynamics::FirstOrder {
+            time_constant: positive("actuator.dynamics.time_constant", *time_constant)?,
+        }),
+        Some(DynamicsSpec::SecondOrder {
+            natural_frequency,
+            damping,
+        }) => Some(Dynamics::SecondOrder {
             natural_frequency: positive("actuator.dynamics.natural_frequency", *natural_frequency)?,
             damping: positive("actuator.dynamics.damping", *damping)?,
         }),
     };
-    Ok(Actuator { saturation: spec.saturation, rate_limit: spec.rate_limit, dynamics, held: vec![0.0; nu], dt })
+    Ok(Actuator {
+        saturation: spec.saturation,
+        rate_limit: spec.rate_limit,
+        dynamics,
+        held: vec![0.0; nu],
+        dt,
+    })
 }
 
-fn build_metrics(spec: &MetricsSpec, duration: f64, dt: f64) -> Result<MetricsSettings, ScenarioError> {
+fn build_metrics(
+    spec: &MetricsSpec,
+    duration: f64,
+    dt: f64,
+) -> Result<MetricsSettings, ScenarioError> {
     let window = match spec.window {
         None => [0.0, duration],
         Some([a, b]) => {
@@ -344,7 +419,12 @@ fn build_metrics(spec: &MetricsSpec, duration: f64, dt: f64) -> Result<MetricsSe
             Some(fc)
         }
     };
-    Ok(MetricsSettings { window, band, final_window, chattering_cutoff })
+    Ok(MetricsSettings {
+        window,
+        band,
+        final_window,
+        chattering_cutoff,
+    })
 }
 
 /// Validates a scenario and wires its simulation.
@@ -358,7 +438,11 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
     };
 
     let BuiltPlant { plant, x0 } = build_plant(&s.plant)?;
-    let (ny, nu, nw) = (plant.outputs().len(), plant.inputs().len(), plant.disturbances().len());
+    let (ny, nu, nw) = (
+        plant.outputs().len(),
+        plant.inputs().len(),
+        plant.disturbances().len(),
+    );
     let output_names: Vec<&str> = plant.outputs().iter().map(|o| o.name).collect();
 
     if s.reference.len() != ny {
@@ -377,16 +461,28 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
     for (i, r) in s.reference.iter().enumerate() {
         r.validate(&format!("reference[{i}]"), true)?;
         references.push(match r {
-            SignalSpec::ThirdOrderFilter { pole, input, initial_state } => {
+            SignalSpec::ThirdOrderFilter {
+                pole,
+                input,
+                initial_state,
+            } => {
                 let offset = reference_x0.len();
                 reference_x0.extend(initial_state.unwrap_or([0.0; 3]));
-                ReferenceChannel::Filter { pole: *pole, input: (**input).clone(), offset }
+                ReferenceChannel::Filter {
+                    pole: *pole,
+                    input: (**input).clone(),
+                    offset,
+                }
             }
             other => ReferenceChannel::Signal(other.clone()),
         });
     }
     if !s.disturbance.is_empty() && s.disturbance.len() != nw {
-        let names: Vec<String> = plant.disturbances().iter().map(|d| format!("{} [{}]", d.name, d.unit)).collect();
+        let names: Vec<String> = plant
+            .disturbances()
+            .iter()
+            .map(|d| format!("{} [{}]", d.name, d.unit))
+            .collect();
         return Err(err(
             "disturbance",
             format!(
@@ -400,8 +496,11 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
     for (i, d) in s.disturbance.iter().enumerate() {
         d.validate(&format!("disturbance[{i}]"), false)?;
     }
-    let disturbances =
-        if s.disturbance.is_empty() { vec![SignalSpec::Constant { value: 0.0 }; nw] } else { s.disturbance.clone() };
+    let disturbances = if s.disturbance.is_empty() {
+        vec![SignalSpec::Constant { value: 0.0 }; nw]
+    } else {
+        s.disturbance.clone()
+    };
 
     let sensor = build_sensor(&s.sensor, s.seed, ny, dt)?;
 
@@ -412,14 +511,23 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
             let blocks = (0..ny)
                 .map(|_| BackwardDifference::new(*sample_time).map_err(param("derivative")))
                 .collect::<Result<Vec<_>, _>>()?;
-            DerivativeSource::BackwardDifference { blocks, period_steps, held: vec![0.0; ny] }
+            DerivativeSource::BackwardDifference {
+                blocks,
+                period_steps,
+                held: vec![0.0; ny],
+            }
         }
     };
 
     let c = &s.controller;
     let (mode, law_sample_time) = match c.sample_time {
         None => (Mode::Continuous, dt),
-        Some(ts) => (Mode::Sampled { period_steps: steps_of("controller.sample_time", ts, dt)? }, ts),
+        Some(ts) => (
+            Mode::Sampled {
+                period_steps: steps_of("controller.sample_time", ts, dt)?,
+            },
+            ts,
+        ),
     };
     let laws = build_laws(&c.law, ny, law_sample_time)?;
     if nu != ny {
@@ -441,7 +549,10 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
             let mut probe = vec![0.0; nu * ny];
             let y0 = vec![0.0; ny];
             if !plant.input_matrix(&y0, &mut probe) {
-                return Err(err("controller.input_gain", "this plant has no nominal input matrix; use kind = \"constant\""));
+                return Err(err(
+                    "controller.input_gain",
+                    "this plant has no nominal input matrix; use kind = \"constant\"",
+                ));
             }
             InputGain::Plant
         }
@@ -450,10 +561,22 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
     let actuator = build_actuator(&s.actuator, nu, dt)?;
     let metrics = build_metrics(&s.metrics, sim.duration, dt)?;
     if s.output.decimation == 0 {
-        return Err(err("output.decimation", "must be at least 1 (record every step)"));
+        return Err(err(
+            "output.decimation",
+            "must be at least 1 (record every step)",
+        ));
     }
 
-    let lp = ClosedLoop::new(plant, references, disturbances, sensor, derivative, controller, actuator, reference_x0.len());
+    let lp = ClosedLoop::new(
+        plant,
+        references,
+        disturbances,
+        sensor,
+        derivative,
+        controller,
+        actuator,
+        reference_x0.len(),
+    );
     let x0 = lp.initial_state(&x0, &reference_x0);
     let state_names = state_names(&lp);
     Ok(Simulation {
@@ -471,7 +594,12 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
 }
 
 fn state_names(lp: &ClosedLoop) -> Vec<String> {
-    let mut names: Vec<String> = lp.plant.states().iter().map(|s| format!("plant.{}", s.name)).collect();
+    let mut names: Vec<String> = lp
+        .plant
+        .states()
+        .iter()
+        .map(|s| format!("plant.{}", s.name))
+        .collect();
     for (i, ch) in lp.references.iter().enumerate() {
         if let ReferenceChannel::Filter { .. } = ch {
             for d in ["xr", "xr_rate", "xr_accel"] {

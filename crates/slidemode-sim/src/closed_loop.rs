@@ -32,7 +32,11 @@ pub(crate) enum ReferenceChannel {
     /// A stateless time function.
     Signal(SignalSpec),
     /// The aguilar2012 third-order filter; its three states sit at `offset` in the reference block.
-    Filter { pole: f64, input: SignalSpec, offset: usize },
+    Filter {
+        pole: f64,
+        input: SignalSpec,
+        offset: usize,
+    },
 }
 
 /// Every signal of the loop at one instant.
@@ -82,7 +86,12 @@ impl Layout {
         let r = p.end..p.end + reference;
         let c = r.end..r.end + controller;
         let a = c.end..c.end + actuator;
-        Layout { plant: p, reference: r, controller: c, actuator: a }
+        Layout {
+            plant: p,
+            reference: r,
+            controller: c,
+            actuator: a,
+        }
     }
     pub fn total(&self) -> usize {
         self.actuator.end
@@ -120,7 +129,12 @@ impl ClosedLoop {
             plant.outputs().len(),
             plant.disturbances().len(),
         );
-        let layout = Layout::new(nx, reference_states, controller.state_dim(), actuator.state_dim(nu));
+        let layout = Layout::new(
+            nx,
+            reference_states,
+            controller.state_dim(),
+            actuator.state_dim(nu),
+        );
         ClosedLoop {
             plant,
             references,
@@ -139,7 +153,8 @@ impl ClosedLoop {
         let mut x = vec![0.0; self.layout.total()];
         x[self.layout.plant.clone()].copy_from_slice(plant_x0);
         x[self.layout.reference.clone()].copy_from_slice(reference_x0);
-        self.controller.initial_state(&mut x[self.layout.controller.clone()]);
+        self.controller
+            .initial_state(&mut x[self.layout.controller.clone()]);
         x
     }
 
@@ -152,7 +167,11 @@ impl ClosedLoop {
         for (r, ch) in sig.r.iter_mut().zip(&self.references) {
             *r = match ch {
                 ReferenceChannel::Signal(s) => s.eval(t),
-                ReferenceChannel::Filter { pole: a, input, offset } => {
+                ReferenceChannel::Filter {
+                    pole: a,
+                    input,
+                    offset,
+                } => {
                     let z = &xr[*offset..offset + 3];
                     let rho = input.eval(t)[0];
                     let jerk = a * a * a * (rho - z[0]) - 3.0 * a * a * z[1] - 3.0 * a * z[2];
@@ -177,7 +196,8 @@ impl ClosedLoop {
             &mut sig.u_c,
         );
         self.actuator.command(&sig.u_c, &mut sig.u_cmd);
-        self.actuator.output(&x[l.actuator.clone()], &sig.u_cmd, &mut sig.u_a);
+        self.actuator
+            .output(&x[l.actuator.clone()], &sig.u_cmd, &mut sig.u_a);
         for (w, s) in sig.w.iter_mut().zip(&self.disturbances) {
             *w = s.eval(t)[0];
         }
@@ -197,7 +217,8 @@ impl ClosedLoop {
         if self.controller.is_instant(k) {
             self.evaluate(t, x);
             let sig = &self.sig;
-            self.controller.sample(k, &sig.e, &sig.d, self.plant.as_ref(), &sig.y_m);
+            self.controller
+                .sample(k, &sig.e, &sig.d, self.plant.as_ref(), &sig.y_m);
         }
         if self.actuator.rate_limit.is_some() {
             self.evaluate(t, x);
@@ -212,7 +233,13 @@ impl OdeSystem for ClosedLoop {
         self.evaluate(t, x);
         let l = &self.layout;
         let sig = &self.sig;
-        self.plant.rhs(t, &x[l.plant.clone()], &sig.u_a, &sig.w, &mut dx[l.plant.clone()]);
+        self.plant.rhs(
+            t,
+            &x[l.plant.clone()],
+            &sig.u_a,
+            &sig.w,
+            &mut dx[l.plant.clone()],
+        );
         let xr = &x[l.reference.clone()];
         let dxr = &mut dx[l.reference.clone()];
         for (ch, r) in self.references.iter().zip(&sig.r) {
@@ -229,6 +256,10 @@ impl OdeSystem for ClosedLoop {
             &sig.d,
             &mut dx[l.controller.clone()],
         );
-        self.actuator.derivative(&x[l.actuator.clone()], &sig.u_cmd, &mut dx[l.actuator.clone()]);
+        self.actuator.derivative(
+            &x[l.actuator.clone()],
+            &sig.u_cmd,
+            &mut dx[l.actuator.clone()],
+        );
     }
 }

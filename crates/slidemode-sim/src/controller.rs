@@ -6,7 +6,8 @@
 //! sample instants and holds `ν` and `u_c` in between (zero-order hold).
 
 use slidemode_core::controllers::{
-    Pid, PidOutput, SlidingModeController, SlidingModeOutput, TrackingInput, Twisting, TwistingOutput,
+    Pid, PidOutput, SlidingModeController, SlidingModeOutput, TrackingInput, Twisting,
+    TwistingOutput,
 };
 use slidemode_core::diagnostics::{Diagnostics, Field};
 use slidemode_core::{ContinuousBlock, DiscreteBlock};
@@ -167,7 +168,10 @@ impl Controller {
                 let mut off = 0;
                 for i in 0..self.laws.len() {
                     let n = self.laws[i].state_dim();
-                    let input = TrackingInput { error: e[i], error_rate: d[i] };
+                    let input = TrackingInput {
+                        error: e[i],
+                        error_rate: d[i],
+                    };
                     let (law, diag) = (&self.laws[i], &mut self.held_diag[i * w..(i + 1) * w]);
                     law.output(t, &xc[off..off + n], &input, diag);
                     off += n;
@@ -184,7 +188,10 @@ impl Controller {
         let mut off = 0;
         for (i, law) in self.laws.iter().enumerate() {
             let n = law.state_dim();
-            let input = TrackingInput { error: e[i], error_rate: d[i] };
+            let input = TrackingInput {
+                error: e[i],
+                error_rate: d[i],
+            };
             law.derivative(t, &xc[off..off + n], &input, &mut dxc[off..off + n]);
             off += n;
         }
@@ -201,7 +208,10 @@ impl Controller {
         }
         let w = self.width();
         for i in 0..self.laws.len() {
-            let input = TrackingInput { error: e[i], error_rate: d[i] };
+            let input = TrackingInput {
+                error: e[i],
+                error_rate: d[i],
+            };
             self.laws[i].step(input, &mut self.held_diag[i * w..(i + 1) * w]);
         }
         let mut u = std::mem::take(&mut self.held_u);

@@ -11,7 +11,11 @@ pub(crate) enum DerivativeSource {
     /// `ė = ẏ − ṙ` from the plant state: an ideal velocity sensor (an idealization).
     Measured,
     /// A4 on the measured error, held between its samples.
-    BackwardDifference { blocks: Vec<BackwardDifference<f64>>, period_steps: u64, held: Vec<f64> },
+    BackwardDifference {
+        blocks: Vec<BackwardDifference<f64>>,
+        period_steps: u64,
+        held: Vec<f64>,
+    },
 }
 
 impl DerivativeSource {
@@ -33,7 +37,12 @@ impl DerivativeSource {
 
     /// Steps the discrete differentiators on the error `e(t_k)`.
     pub fn sample(&mut self, k: u64, e: &[f64]) {
-        if let DerivativeSource::BackwardDifference { blocks, period_steps, held } = self {
+        if let DerivativeSource::BackwardDifference {
+            blocks,
+            period_steps,
+            held,
+        } = self
+        {
             if k % *period_steps == 0 {
                 for i in 0..e.len() {
                     held[i] = blocks[i].step(e[i]).derivative;

@@ -16,7 +16,10 @@ pub struct ScenarioError {
 impl ScenarioError {
     /// An error at `path`.
     pub fn new(path: impl Into<String>, message: impl Into<String>) -> Self {
-        ScenarioError { path: path.into(), message: message.into() }
+        ScenarioError {
+            path: path.into(),
+            message: message.into(),
+        }
     }
 
     /// A block's [`ParamError`] whose parameter sits in the scenario section `section`.
@@ -26,7 +29,10 @@ impl ScenarioError {
         } else {
             format!("{section}.{}", err.name())
         };
-        ScenarioError { path, message: err.describe().to_string() }
+        ScenarioError {
+            path,
+            message: err.describe().to_string(),
+        }
     }
 }
 
@@ -45,7 +51,7 @@ impl std::error::Error for ScenarioError {}
 /// A run that stopped because a state left the admissible region.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DivergenceError {
-    /// Time of the first bad state [s].
+    /// Time of the first bad state \[s\].
     pub time: f64,
     /// Integration step index at that time.
     pub step: u64,

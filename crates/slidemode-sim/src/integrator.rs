@@ -20,7 +20,11 @@ pub struct Integrator {
 impl Integrator {
     /// For a state of dimension `n`.
     pub fn new(kind: IntegratorKind, n: usize) -> Self {
-        Integrator { kind, k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]], tmp: vec![0.0; n] }
+        Integrator {
+            kind,
+            k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            tmp: vec![0.0; n],
+        }
     }
 
     /// Advances `x` from `t` to `t + dt` in place.
@@ -84,7 +88,8 @@ mod tests {
         // Halving dt divides the error by 2^p: p = 4 for RK4, 1 for Euler.
         let r4 = error_at_one(IntegratorKind::Rk4, 0.02) / error_at_one(IntegratorKind::Rk4, 0.01);
         assert!((r4 - 16.0).abs() < 0.5, "RK4 ratio {r4}");
-        let r1 = error_at_one(IntegratorKind::Euler, 0.002) / error_at_one(IntegratorKind::Euler, 0.001);
+        let r1 =
+            error_at_one(IntegratorKind::Euler, 0.002) / error_at_one(IntegratorKind::Euler, 0.001);
         assert!((r1 - 2.0).abs() < 0.01, "Euler ratio {r1}");
     }
 }

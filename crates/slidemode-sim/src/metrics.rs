@@ -27,13 +27,13 @@ use crate::fft::fft;
 /// Settings resolved from `[metrics]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MetricsSettings {
-    /// `[start, end]` [s].
+    /// `[start, end]` \[s\].
     pub window: [f64; 2],
     /// Band for time-to-band and settling [output unit].
     pub band: Option<f64>,
-    /// Final window length [s].
+    /// Final window length \[s\].
     pub final_window: f64,
-    /// Chattering cutoff [Hz].
+    /// Chattering cutoff \[Hz\].
     pub chattering_cutoff: Option<f64>,
 }
 
@@ -92,7 +92,11 @@ pub(crate) struct MetricsCollector {
 
 impl MetricsCollector {
     pub fn new(outputs: usize, inputs: usize) -> Self {
-        MetricsCollector { time: Vec::new(), errors: vec![Vec::new(); outputs], inputs: vec![Vec::new(); inputs] }
+        MetricsCollector {
+            time: Vec::new(),
+            errors: vec![Vec::new(); outputs],
+            inputs: vec![Vec::new(); inputs],
+        }
     }
 
     pub fn push(&mut self, t: f64, e: &[f64], u: &[f64]) {
@@ -107,7 +111,9 @@ impl MetricsCollector {
 }
 
 fn trapezoid(t: &[f64], f: impl Fn(usize) -> f64) -> f64 {
-    (1..t.len()).map(|i| 0.5 * (f(i) + f(i - 1)) * (t[i] - t[i - 1])).sum()
+    (1..t.len())
+        .map(|i| 0.5 * (f(i) + f(i - 1)) * (t[i] - t[i - 1]))
+        .sum()
 }
 
 /// Error metrics of one channel.
@@ -133,7 +139,12 @@ pub fn error_metrics(t: &[f64], e: &[f64], settings: &MetricsSettings) -> ErrorM
         None => (None, None),
     };
     let final_start = settings.window[1] - settings.final_window;
-    let tail: Vec<f64> = t.iter().zip(e).filter(|(ti, _)| **ti >= final_start).map(|(_, v)| v.abs()).collect();
+    let tail: Vec<f64> = t
+        .iter()
+        .zip(e)
+        .filter(|(ti, _)| **ti >= final_start)
+        .map(|(_, v)| v.abs())
+        .collect();
     let steady_state_mean_abs = tail.iter().sum::<f64>() / tail.len().max(1) as f64;
     let steady_state_max_abs = tail.iter().fold(0.0_f64, |m, v| m.max(*v));
     let s0 = slidemode_core::functions::sign(e[0]);
@@ -165,10 +176,15 @@ pub fn control_metrics(t: &[f64], u: &[f64], settings: &MetricsSettings) -> Cont
         let dt = t[1] - t[0];
         high_frequency_share(u, dt, fc)
     });
-    ControlMetrics { energy, peak, total_variation_per_second: tv / length, high_frequency_power_share }
+    ControlMetrics {
+        energy,
+        peak,
+        total_variation_per_second: tv / length,
+        high_frequency_power_share,
+    }
 }
 
-/// Share of the (mean-removed) power of `u` above `cutoff` [Hz], from a zero-padded periodogram.
+/// Share of the (mean-removed) power of `u` above `cutoff` \[Hz\], from a zero-padded periodogram.
 pub fn high_frequency_share(u: &[f64], dt: f64, cutoff: f64) -> f64 {
     let n = u.len().next_power_of_two();
     let mean = u.iter().sum::<f64>() / u.len() as f64;
@@ -198,7 +214,12 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn settings(band: Option<f64>) -> MetricsSettings {
-        MetricsSettings { window: [0.0, 1.0], band, final_window: 0.1, chattering_cutoff: Some(50.0) }
+        MetricsSettings {
+            window: [0.0, 1.0],
+            band,
+            final_window: 0.1,
+            chattering_cutoff: Some(50.0),
+        }
     }
 
     #[test]
@@ -223,12 +244,21 @@ mod tests {
     fn chattering_share_separates_frequencies() {
         let dt = 1e-3;
         let t: Vec<f64> = (0..4096).map(|k| k as f64 * dt).collect();
-        let slow: Vec<f64> = t.iter().map(|t| (std::f64::consts::TAU * 2.0 * t).sin()).collect();
-        let fast: Vec<f64> = t.iter().map(|t| (std::f64::consts::TAU * 200.0 * t).sin()).collect();
+        let slow: Vec<f64> = t
+            .iter()
+            .map(|t| (std::f64::consts::TAU * 2.0 * t).sin())
+            .collect();
+        let fast: Vec<f64> = t
+            .iter()
+            .map(|t| (std::f64::consts::TAU * 200.0 * t).sin())
+            .collect();
         assert!(high_frequency_share(&slow, dt, 50.0) < 0.01);
         assert!(high_frequency_share(&fast, dt, 50.0) > 0.99);
         // Total variation of a unit sine: 4 per period; 10 Hz sampled 100 times a period.
-        let medium: Vec<f64> = t.iter().map(|t| (std::f64::consts::TAU * 10.0 * t).sin()).collect();
+        let medium: Vec<f64> = t
+            .iter()
+            .map(|t| (std::f64::consts::TAU * 10.0 * t).sin())
+            .collect();
         let c = control_metrics(&t, &medium, &settings(None));
         assert_relative_eq!(c.total_variation_per_second, 40.0, max_relative = 1e-2);
     }
@@ -237,7 +267,14 @@ mod tests {
     fn overshoot_and_unsettled() {
         let t = [0.0, 1.0, 2.0, 3.0];
         let e = [1.0, -0.3, 0.2, 0.5];
-        let m = error_metrics(&t, &e, &MetricsSettings { window: [0.0, 3.0], ..settings(Some(0.25)) });
+        let m = error_metrics(
+            &t,
+            &e,
+            &MetricsSettings {
+                window: [0.0, 3.0],
+                ..settings(Some(0.25))
+            },
+        );
         assert_relative_eq!(m.overshoot, 0.3);
         assert_eq!(m.time_to_band, Some(2.0));
         assert_eq!(m.settling_time, None);

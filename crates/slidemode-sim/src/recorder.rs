@@ -1,6 +1,6 @@
 //! The recorded time series: named columns with units, python-control vocabulary, and CSV.
 //!
-//! Column names are `group.channel[unit]`: `time[s]`, `state.*` (plant states), `input.*` (the
+//! Column names are `group.channel\[unit\]`: `time\[s\]`, `state.*` (plant states), `input.*` (the
 //! input applied to the plant, after the actuator), `output.*` (true plant outputs),
 //! `reference.*`, `measured.*` (after the sensor), `error.*`, `error_rate.*`, `command.*` (the
 //! controller's `u_c`, before the actuator), `controller.<channel>.<field>`, `disturbance.*`.
@@ -27,7 +27,10 @@ pub struct TimeSeries {
 
 impl TimeSeries {
     pub(crate) fn new(columns: Vec<Column>) -> Self {
-        TimeSeries { columns, data: Vec::new() }
+        TimeSeries {
+            columns,
+            data: Vec::new(),
+        }
     }
 
     /// Number of rows.
@@ -51,10 +54,14 @@ impl TimeSeries {
         Some((0..self.rows()).map(|i| self.data[i * w + j]).collect())
     }
 
-    /// CSV with a header `name[unit]`; numbers in the shortest form that reads back exactly.
+    /// CSV with a header `name\[unit\]`; numbers in the shortest form that reads back exactly.
     pub fn to_csv(&self) -> String {
         let mut out = String::with_capacity(self.data.len() * 12);
-        let header: Vec<String> = self.columns.iter().map(|c| format!("{}[{}]", c.name, c.unit)).collect();
+        let header: Vec<String> = self
+            .columns
+            .iter()
+            .map(|c| format!("{}[{}]", c.name, c.unit))
+            .collect();
         out.push_str(&header.join(","));
         out.push('\n');
         for row in self.data.chunks(self.columns.len().max(1)) {
@@ -88,7 +95,16 @@ mod tests {
 
     #[test]
     fn numbers_round_trip() {
-        for &v in &[0.0, -0.0, 1.0, -2.5e-9, 3.141592653589793, 1e300, 12345678.9, 1e-4] {
+        for &v in &[
+            0.0,
+            -0.0,
+            1.0,
+            -2.5e-9,
+            std::f64::consts::PI,
+            1e300,
+            12345678.9,
+            1e-4,
+        ] {
             let mut s = String::new();
             write_number(&mut s, v);
             assert_eq!(s.parse::<f64>().unwrap(), v, "{s}");
@@ -98,8 +114,14 @@ mod tests {
     #[test]
     fn csv_layout() {
         let mut ts = TimeSeries::new(vec![
-            Column { name: "time".into(), unit: "s".into() },
-            Column { name: "state.x".into(), unit: "m".into() },
+            Column {
+                name: "time".into(),
+                unit: "s".into(),
+            },
+            Column {
+                name: "state.x".into(),
+                unit: "m".into(),
+            },
         ]);
         ts.data.extend([0.0, 1.5, 0.1, -2.0]);
         assert_eq!(ts.to_csv(), "time[s],state.x[m]\n0,1.5\n0.1,-2\n");

@@ -4,6 +4,8 @@
 //! checks syntax and types ([`Scenario::from_toml`]); [`crate::build`] checks values and
 //! dimensions. Both report the key path. See `scenarios/*.toml` for complete examples.
 
+use std::collections::BTreeMap;
+
 use serde::Deserialize;
 
 use crate::error::ScenarioError;
@@ -29,10 +31,10 @@ pub struct Scenario {
     pub simulation: SimulationSpec,
     /// The plant and its initial state.
     pub plant: PlantSpec,
-    /// One signal per plant disturbance channel (`[[disturbance]]`); absent means zero.
+    /// One signal per plant disturbance channel (`[\[disturbance\]]`); absent means zero.
     #[serde(default)]
     pub disturbance: Vec<SignalSpec>,
-    /// One signal per plant output (`[[reference]]`).
+    /// One signal per plant output (`[\[reference\]]`).
     pub reference: Vec<SignalSpec>,
     /// Measurement chain; absent means ideal.
     #[serde(default)]
@@ -58,9 +60,9 @@ pub struct Scenario {
 pub struct SimulationSpec {
     /// `rk4` (the papers' convention) or `euler`.
     pub integrator: IntegratorKind,
-    /// Integration step `dt` [s].
+    /// Integration step `dt` \[s\].
     pub dt: f64,
-    /// Simulated time [s]; an integer multiple of `dt`.
+    /// Simulated time \[s\]; an integer multiple of `dt`.
     pub duration: f64,
     /// A state whose magnitude exceeds this stops the run as diverged (default 1e6).
     #[serde(default)]
@@ -79,13 +81,13 @@ pub enum IntegratorKind {
 
 /// `[plant]`: which model, its parameters and initial state.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum PlantSpec {
     /// P1, seed 000 (42).
     Pendulum {
-        /// `M` [kg].
+        /// `M` \[kg\].
         mass: f64,
-        /// `L` [m].
+        /// `L` \[m\].
         length: f64,
         /// `g` [m/s^2].
         gravity: f64,
@@ -98,19 +100,19 @@ pub enum PlantSpec {
     },
     /// P2, seed 000 (49)–(51).
     TwoLinkArm {
-        /// `m1` [kg].
+        /// `m1` \[kg\].
         mass1: f64,
-        /// `m2` [kg].
+        /// `m2` \[kg\].
         mass2: f64,
         /// `Iz1` [kg m^2].
         inertia1: f64,
         /// `Iz2` [kg m^2].
         inertia2: f64,
-        /// `l1` [m].
+        /// `l1` \[m\].
         length1: f64,
-        /// `r1` [m].
+        /// `r1` \[m\].
         com1: f64,
-        /// `r2` [m].
+        /// `r2` \[m\].
         com2: f64,
         /// `g` [m/s^2].
         gravity: f64,
@@ -142,7 +144,7 @@ pub struct SensorSpec {
     /// Quantization step [output unit] (an encoder: 2π/counts).
     #[serde(default)]
     pub quantization: Option<f64>,
-    /// Sample-and-hold period [s]; absent means a continuous measurement.
+    /// Sample-and-hold period \[s\]; absent means a continuous measurement.
     #[serde(default)]
     pub sample_time: Option<f64>,
     /// Delay in whole sensor samples (needs `sample_time`).
@@ -152,33 +154,33 @@ pub struct SensorSpec {
 
 /// Sensor noise.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum NoiseSpec {
     /// Uniform in `[−amplitude, amplitude)`.
     Uniform {
         /// [output unit].
         amplitude: f64,
-        /// A new value every `sample_time` [s].
+        /// A new value every `sample_time` \[s\].
         sample_time: f64,
     },
     /// Zero-mean Gaussian.
     Gaussian {
         /// Standard deviation [output unit].
         std_dev: f64,
-        /// A new value every `sample_time` [s].
+        /// A new value every `sample_time` \[s\].
         sample_time: f64,
     },
 }
 
 /// `[derivative]`: the error-rate source.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum DerivativeSpec {
     /// The plant's exact output rate minus the reference rate (an idealization: no sensor).
     Measured {},
     /// A4 backward difference of the measured error at `sample_time`, held between samples.
     BackwardDifference {
-        /// [s].
+        /// \[s\].
         sample_time: f64,
     },
 }
@@ -187,7 +189,7 @@ pub enum DerivativeSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
-    /// Sampled-data period with zero-order hold [s]; absent means continuous (evaluated at
+    /// Sampled-data period with zero-order hold \[s\]; absent means continuous (evaluated at
     /// every integrator stage, the papers' convention).
     #[serde(default)]
     pub sample_time: Option<f64>,
@@ -200,7 +202,7 @@ pub struct ControllerSpec {
 
 /// How the channel laws `ν` become the plant input `u`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum InputGainSpec {
     /// `u_i = values_i ν_i`.
     Constant {
@@ -214,7 +216,7 @@ pub enum InputGainSpec {
 
 /// `[controller.law]`: per-channel gain vectors (one entry per plant output).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum LawSpec {
     /// C1: `u = −kp e − kd ė − ki ∫e`.
     Pid {
@@ -250,7 +252,7 @@ pub enum LawSpec {
 
 /// Boundary layer of the first-order SMC.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum BoundaryLayerSpec {
     /// `sat(s/width)`.
     Saturation {
@@ -281,11 +283,11 @@ pub struct ActuatorSpec {
 
 /// Actuator dynamics.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum DynamicsSpec {
     /// `1/(τ s + 1)`.
     FirstOrder {
-        /// `τ` [s].
+        /// `τ` \[s\].
         time_constant: f64,
     },
     /// `ωn²/(s² + 2ζωn s + ωn²)`.
@@ -301,16 +303,16 @@ pub enum DynamicsSpec {
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MetricsSpec {
-    /// `[start, end]` [s]; default the whole run.
+    /// `[start, end]` \[s\]; default the whole run.
     #[serde(default)]
     pub window: Option<[f64; 2]>,
     /// Band `|e| < band` [output unit] for time-to-band and settling time.
     #[serde(default)]
     pub band: Option<f64>,
-    /// Length of the final window for steady-state error [s]; default 10 % of the window.
+    /// Length of the final window for steady-state error \[s\]; default 10 % of the window.
     #[serde(default)]
     pub final_window: Option<f64>,
-    /// Frequency above which u's power counts as chattering [Hz].
+    /// Frequency above which u's power counts as chattering \[Hz\].
     #[serde(default)]
     pub chattering_cutoff: Option<f64>,
 }
@@ -335,15 +337,35 @@ impl Default for OutputSpec {
 }
 
 impl Scenario {
-    /// Parses TOML; errors carry the key path and the line.
+    /// Parses TOML; errors carry the key path.
     pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
-        let deserializer = toml::Deserializer::new(text);
-        let scenario: Scenario = serde_path_to_error::deserialize(deserializer).map_err(|err| {
-            let path = err.path().to_string();
-            let path = if path == "." { String::new() } else { path };
-            let message = err.into_inner().to_string();
-            // toml's message carries a source excerpt; keep it on separate lines.
-            ScenarioError::new(path, message.trim_end().to_string())
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            ScenarioError::new(
+                "",
+                format!("TOML syntax error: {}", e.to_string().trim_end()),
+            )
+        })?;
+        let mut tables = BTreeMap::new();
+        let value = retag(toml::Value::Table(table), String::new(), &mut tables);
+        let scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|err| {
+            let mut path = key_path(err.path());
+            let raw = err.into_inner().to_string();
+            // toml appends "in `key`" lines; the path already says where.
+            let mut message = raw.split("\nin `").next().unwrap_or_default().trim_end().to_string();
+            let enum_error = message.starts_with("unknown variant") || message.contains("wanted exactly 1 element");
+            match tables.get(&path) {
+                Some(true) if enum_error => path.push_str(".kind"),
+                Some(false) if enum_error => {
+                    let valid = message.split_once("expected").map_or("", |(_, v)| v).trim().to_string();
+                    message = if valid.is_empty() {
+                        "missing `kind`: this table is a tagged choice; `slidemode list` shows the kinds".into()
+                    } else {
+                        format!("missing `kind`: this table is a tagged choice; valid kinds: {valid}")
+                    };
+                }
+                _ => {}
+            }
+            ScenarioError::new(path, message)
         })?;
         if scenario.schema_version != SCHEMA_VERSION {
             return Err(ScenarioError::new(
@@ -356,6 +378,74 @@ impl Scenario {
         }
         Ok(scenario)
     }
+}
+
+/// Rewrites every table `{ kind = "k", rest... }` as `{ k = { rest... } }`.
+///
+/// Scenario files write tagged choices internally tagged (`kind = "pid"`), which reads well;
+/// serde's internally tagged enums buffer their content and lose the key path of any error
+/// inside. Externally tagged enums keep it, so the text is retagged before deserializing and
+/// the variant segment is dropped from error paths ([`key_path`]).
+fn retag(value: toml::Value, path: String, tables: &mut BTreeMap<String, bool>) -> toml::Value {
+    match value {
+        toml::Value::Table(table) => {
+            let join = |k: &str| {
+                if path.is_empty() {
+                    k.to_string()
+                } else {
+                    format!("{path}.{k}")
+                }
+            };
+            let mut table: toml::Table = table
+                .into_iter()
+                .map(|(k, v)| (k.clone(), retag(v, join(&k), tables)))
+                .collect();
+            match table.remove("kind") {
+                Some(toml::Value::String(kind)) => {
+                    tables.insert(path, true);
+                    let mut outer = toml::Table::new();
+                    outer.insert(kind, toml::Value::Table(table));
+                    toml::Value::Table(outer)
+                }
+                Some(other) => {
+                    tables.insert(path, true);
+                    table.insert("kind".to_string(), other);
+                    toml::Value::Table(table)
+                }
+                None => {
+                    tables.insert(path, false);
+                    toml::Value::Table(table)
+                }
+            }
+        }
+        toml::Value::Array(items) => toml::Value::Array(
+            items
+                .into_iter()
+                .enumerate()
+                .map(|(i, v)| retag(v, format!("{path}[{i}]"), tables))
+                .collect(),
+        ),
+        other => other,
+    }
+}
+
+/// `controller.law.kp[1]`: map keys joined by dots, indices in brackets, variants left out.
+fn key_path(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    for segment in path.iter() {
+        match segment {
+            Segment::Seq { index } => out.push_str(&format!("[{index}]")),
+            Segment::Map { key } => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(key);
+            }
+            Segment::Enum { .. } | Segment::Unknown => {}
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -409,11 +499,28 @@ kd = [85.0]
         let text = MINIMAL.replace("dt = 1e-3", "dt = 1e-3\nstep = 2");
         let err = Scenario::from_toml(&text).unwrap_err();
         assert!(err.path.starts_with("simulation"), "{err}");
+        let text = MINIMAL.replace("kd = [85.0]", "kd = [85.0, \"x\"]");
+        let err = Scenario::from_toml(&text).unwrap_err();
+        assert_eq!(err.path, "controller.law.kd[1]", "{err}");
+        let text = MINIMAL.replace("kind = \"pid\"", "kind = \"pidd\"");
+        let err = Scenario::from_toml(&text).unwrap_err();
+        assert_eq!(err.path, "controller.law.kind", "{err}");
+        assert!(err.message.contains("twisting"), "{err}");
+        let text = MINIMAL.replace("kind = \"pid\"\n", "");
+        let err = Scenario::from_toml(&text).unwrap_err();
+        assert_eq!(err.path, "controller.law", "{err}");
+        assert!(err.message.contains("missing `kind`"), "{err}");
+        let text = MINIMAL.replace("integrator = \"rk4\"", "integrator = \"rk5\"");
+        let err = Scenario::from_toml(&text).unwrap_err();
+        assert_eq!(err.path, "simulation.integrator", "{err}");
     }
 
     #[test]
     fn wrong_schema_version() {
         let text = MINIMAL.replace("schema_version = 1", "schema_version = 7");
-        assert_eq!(Scenario::from_toml(&text).unwrap_err().path, "schema_version");
+        assert_eq!(
+            Scenario::from_toml(&text).unwrap_err().path,
+            "schema_version"
+        );
     }
 }

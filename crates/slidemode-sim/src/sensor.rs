@@ -71,7 +71,10 @@ impl Sensor {
     /// Whether anything happens at step `k`.
     pub fn is_instant(&self, k: u64) -> bool {
         self.noise.as_ref().is_some_and(|n| k % n.period_steps == 0)
-            || self.sampling.as_ref().is_some_and(|s| k % s.period_steps == 0)
+            || self
+                .sampling
+                .as_ref()
+                .is_some_and(|s| k % s.period_steps == 0)
     }
 
     /// Updates noise and samples at step `k`, given the true output `y(t_k)`.
@@ -86,11 +89,17 @@ impl Sensor {
                 }
             }
         }
-        let Some(period) = self.sampling.as_ref().map(|s| s.period_steps) else { return };
+        let Some(period) = self.sampling.as_ref().map(|s| s.period_steps) else {
+            return;
+        };
         if k % period != 0 {
             return;
         }
-        let values: Vec<f64> = y.iter().enumerate().map(|(i, v)| self.noisy(i, *v)).collect();
+        let values: Vec<f64> = y
+            .iter()
+            .enumerate()
+            .map(|(i, v)| self.noisy(i, *v))
+            .collect();
         let s = self.sampling.as_mut().expect("checked above");
         for (i, v) in values.into_iter().enumerate() {
             let buf = &mut s.buffers[i];
@@ -114,7 +123,12 @@ mod tests {
         let mut s = Sensor {
             noise: None,
             quantization: Some(0.5),
-            sampling: Some(Sampling { period_steps: 2, delay: 1, buffers: vec![VecDeque::new()], held: vec![0.0] }),
+            sampling: Some(Sampling {
+                period_steps: 2,
+                delay: 1,
+                buffers: vec![VecDeque::new()],
+                held: vec![0.0],
+            }),
         };
         let mut out = [0.0];
         let ys = [0.1, 0.9, 1.2, 1.8, 2.6];

@@ -5,8 +5,8 @@
 //! | `constant` | `value` | `value` |
 //! | `step` | `initial` before `time`, `final` after | `time`, `initial`, `final` |
 //! | `ramp` | `slope · max(t − start, 0)` | `slope`, `start` |
-//! | `sine` | `offset + amplitude · sin(angular_frequency · t + phase)` | `amplitude`, `angular_frequency` [rad/s], `phase` [rad], `offset` |
-//! | `square` | `offset ± amplitude`, `+` on the first half of each period after `delay` | `amplitude`, `period` [s], `offset`, `delay` [s] |
+//! | `sine` | `offset + amplitude · sin(angular_frequency · t + phase)` | `amplitude`, `angular_frequency` [rad/s], `phase` \[rad\], `offset` |
+//! | `square` | `offset ± amplitude`, `+` on the first half of each period after `delay` | `amplitude`, `period` \[s\], `offset`, `delay` \[s\] |
 //! | `sum` | sum of `terms` | `terms` |
 //! | `third_order_filter` | `xr''' + 3a xr'' + 3a² xr' + a³ xr = a³ ρ(t)` (aguilar2012 §2) | `pole` a [1/s], `input` ρ, `initial_state` |
 //!
@@ -20,7 +20,7 @@ use crate::error::ScenarioError;
 
 /// A signal as written in a scenario (`kind = "sine"`, ...).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum SignalSpec {
     /// A constant.
     Constant {
@@ -29,7 +29,7 @@ pub enum SignalSpec {
     },
     /// A step at `time`.
     Step {
-        /// Step instant [s].
+        /// Step instant \[s\].
         time: f64,
         /// Value before the step.
         initial: f64,
@@ -41,7 +41,7 @@ pub enum SignalSpec {
     Ramp {
         /// Slope [signal unit/s].
         slope: f64,
-        /// Start time [s].
+        /// Start time \[s\].
         #[serde(default)]
         start: f64,
     },
@@ -51,7 +51,7 @@ pub enum SignalSpec {
         amplitude: f64,
         /// Angular frequency [rad/s].
         angular_frequency: f64,
-        /// Phase [rad].
+        /// Phase \[rad\].
         #[serde(default)]
         phase: f64,
         /// Offset [signal unit].
@@ -62,12 +62,12 @@ pub enum SignalSpec {
     Square {
         /// Half peak-to-peak [signal unit].
         amplitude: f64,
-        /// Period [s].
+        /// Period \[s\].
         period: f64,
         /// Offset [signal unit].
         #[serde(default)]
         offset: f64,
-        /// Start of the first positive half period [s].
+        /// Start of the first positive half period \[s\].
         #[serde(default)]
         delay: f64,
     },
@@ -95,7 +95,10 @@ fn finite(path: &str, key: &str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(ScenarioError::new(format!("{path}.{key}"), format!("must be a finite number, got {v}")))
+        Err(ScenarioError::new(
+            format!("{path}.{key}"),
+            format!("must be a finite number, got {v}"),
+        ))
     }
 }
 
@@ -104,7 +107,10 @@ fn positive(path: &str, key: &str, v: f64) -> Result<(), ScenarioError> {
     if v > 0.0 {
         Ok(())
     } else {
-        Err(ScenarioError::new(format!("{path}.{key}"), format!("must be positive (> 0), got {v}")))
+        Err(ScenarioError::new(
+            format!("{path}.{key}"),
+            format!("must be positive (> 0), got {v}"),
+        ))
     }
 }
 
@@ -113,7 +119,11 @@ impl SignalSpec {
     pub fn validate(&self, path: &str, allow_filter: bool) -> Result<(), ScenarioError> {
         match self {
             SignalSpec::Constant { value } => finite(path, "value", *value),
-            SignalSpec::Step { time, initial, final_value } => {
+            SignalSpec::Step {
+                time,
+                initial,
+                final_value,
+            } => {
                 finite(path, "time", *time)?;
                 finite(path, "initial", *initial)?;
                 finite(path, "final", *final_value)
@@ -122,13 +132,23 @@ impl SignalSpec {
                 finite(path, "slope", *slope)?;
                 finite(path, "start", *start)
             }
-            SignalSpec::Sine { amplitude, angular_frequency, phase, offset } => {
+            SignalSpec::Sine {
+                amplitude,
+                angular_frequency,
+                phase,
+                offset,
+            } => {
                 finite(path, "amplitude", *amplitude)?;
                 finite(path, "angular_frequency", *angular_frequency)?;
                 finite(path, "phase", *phase)?;
                 finite(path, "offset", *offset)
             }
-            SignalSpec::Square { amplitude, period, offset, delay } => {
+            SignalSpec::Square {
+                amplitude,
+                period,
+                offset,
+                delay,
+            } => {
                 finite(path, "amplitude", *amplitude)?;
                 positive(path, "period", *period)?;
                 finite(path, "offset", *offset)?;
@@ -146,7 +166,11 @@ impl SignalSpec {
                 }
                 Ok(())
             }
-            SignalSpec::ThirdOrderFilter { pole, input, initial_state } => {
+            SignalSpec::ThirdOrderFilter {
+                pole,
+                input,
+                initial_state,
+            } => {
                 if !allow_filter {
                     return Err(ScenarioError::new(
                         path,
@@ -170,9 +194,16 @@ impl SignalSpec {
     pub fn eval(&self, t: f64) -> Derivatives {
         match self {
             SignalSpec::Constant { value } => [*value, 0.0, 0.0, 0.0],
-            SignalSpec::Step { time, initial, final_value } => {
-                [if t < *time { *initial } else { *final_value }, 0.0, 0.0, 0.0]
-            }
+            SignalSpec::Step {
+                time,
+                initial,
+                final_value,
+            } => [
+                if t < *time { *initial } else { *final_value },
+                0.0,
+                0.0,
+                0.0,
+            ],
             SignalSpec::Ramp { slope, start } => {
                 if t < *start {
                     [0.0; 4]
@@ -180,11 +211,26 @@ impl SignalSpec {
                     [slope * (t - start), *slope, 0.0, 0.0]
                 }
             }
-            SignalSpec::Sine { amplitude: a, angular_frequency: w, phase, offset } => {
+            SignalSpec::Sine {
+                amplitude: a,
+                angular_frequency: w,
+                phase,
+                offset,
+            } => {
                 let (s, c) = (w * t + phase).sin_cos();
-                [offset + a * s, a * w * c, -a * w * w * s, -a * w * w * w * c]
+                [
+                    offset + a * s,
+                    a * w * c,
+                    -a * w * w * s,
+                    -a * w * w * w * c,
+                ]
             }
-            SignalSpec::Square { amplitude, period, offset, delay } => {
+            SignalSpec::Square {
+                amplitude,
+                period,
+                offset,
+                delay,
+            } => {
                 let phase = ((t - delay) / period).rem_euclid(1.0);
                 let v = if phase < 0.5 { *amplitude } else { -amplitude };
                 [offset + v, 0.0, 0.0, 0.0]
@@ -212,7 +258,12 @@ mod tests {
 
     #[test]
     fn sine_derivatives_match_finite_differences() {
-        let s = SignalSpec::Sine { amplitude: 0.5, angular_frequency: 2.0, phase: 0.3, offset: 1.0 };
+        let s = SignalSpec::Sine {
+            amplitude: 0.5,
+            angular_frequency: 2.0,
+            phase: 0.3,
+            offset: 1.0,
+        };
         let h = 1e-5;
         for &t in &[0.0, 0.7, 3.1] {
             let d = s.eval(t);
@@ -225,11 +276,20 @@ mod tests {
 
     #[test]
     fn square_and_step_levels() {
-        let sq = SignalSpec::Square { amplitude: 0.03, period: 4.0, offset: 0.0, delay: 0.0 };
+        let sq = SignalSpec::Square {
+            amplitude: 0.03,
+            period: 4.0,
+            offset: 0.0,
+            delay: 0.0,
+        };
         assert_eq!(sq.eval(1.0)[0], 0.03);
         assert_eq!(sq.eval(3.0)[0], -0.03);
         assert_eq!(sq.eval(5.0)[0], 0.03);
-        let st = SignalSpec::Step { time: 1.0, initial: 0.0, final_value: 2.0 };
+        let st = SignalSpec::Step {
+            time: 1.0,
+            initial: 0.0,
+            final_value: 2.0,
+        };
         assert_eq!(st.eval(0.999)[0], 0.0);
         assert_eq!(st.eval(1.0)[0], 2.0);
     }
@@ -239,7 +299,10 @@ mod tests {
         let s = SignalSpec::Sum {
             terms: vec![
                 SignalSpec::Constant { value: 1.0 },
-                SignalSpec::Ramp { slope: 2.0, start: 0.0 },
+                SignalSpec::Ramp {
+                    slope: 2.0,
+                    start: 0.0,
+                },
             ],
         };
         assert_eq!(s.eval(0.5), [2.0, 2.0, 0.0, 0.0]);
@@ -252,7 +315,15 @@ mod tests {
         };
         let err = nested.validate("reference[0]", true).unwrap_err();
         assert_eq!(err.path, "reference[0].terms[0]");
-        let bad = SignalSpec::Square { amplitude: 1.0, period: -1.0, offset: 0.0, delay: 0.0 };
-        assert_eq!(bad.validate("reference[1]", true).unwrap_err().path, "reference[1].period");
+        let bad = SignalSpec::Square {
+            amplitude: 1.0,
+            period: -1.0,
+            offset: 0.0,
+            delay: 0.0,
+        };
+        assert_eq!(
+            bad.validate("reference[1]", true).unwrap_err().path,
+            "reference[1].period"
+        );
     }
 }

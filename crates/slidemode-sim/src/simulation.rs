@@ -11,7 +11,9 @@ use slidemode_core::diagnostics::Quantity;
 use crate::closed_loop::ClosedLoop;
 use crate::error::DivergenceError;
 use crate::integrator::Integrator;
-use crate::metrics::{control_metrics, error_metrics, ControlMetrics, ErrorMetrics, MetricsCollector, MetricsSettings};
+use crate::metrics::{
+    control_metrics, error_metrics, ControlMetrics, ErrorMetrics, MetricsCollector, MetricsSettings,
+};
 use crate::recorder::{Column, TimeSeries};
 
 /// Everything a run produces.
@@ -28,13 +30,13 @@ pub struct SimulationResult {
 pub struct Metrics {
     /// Scenario name.
     pub scenario: String,
-    /// `[start, end]` [s] of the metric window.
+    /// `[start, end]` \[s\] of the metric window.
     pub window: [f64; 2],
-    /// `[start, end]` [s] of the final (steady-state) window.
+    /// `[start, end]` \[s\] of the final (steady-state) window.
     pub final_window: [f64; 2],
     /// Band used for time-to-band and settling, if any [output unit].
     pub band: Option<f64>,
-    /// Chattering cutoff, if any [Hz].
+    /// Chattering cutoff, if any \[Hz\].
     pub chattering_cutoff: Option<f64>,
     /// Per output channel, metrics of the tracking error `e = y_m − r`.
     pub errors: BTreeMap<String, ErrorMetrics>,
@@ -67,16 +69,51 @@ impl Simulation {
     /// The recorded columns, in order.
     pub fn columns(&self) -> Vec<Column> {
         let p = self.lp.plant.as_ref();
-        let col = |name: String, unit: &str| Column { name, unit: unit.to_string() };
+        let col = |name: String, unit: &str| Column {
+            name,
+            unit: unit.to_string(),
+        };
         let mut cols = vec![col("time".into(), "s")];
-        cols.extend(p.states().iter().map(|s| col(format!("state.{}", s.name), s.unit)));
-        cols.extend(p.inputs().iter().map(|s| col(format!("input.{}", s.name), s.unit)));
-        cols.extend(p.outputs().iter().map(|s| col(format!("output.{}", s.name), s.unit)));
-        cols.extend(p.outputs().iter().map(|s| col(format!("reference.{}", s.name), s.unit)));
-        cols.extend(p.outputs().iter().map(|s| col(format!("measured.{}", s.name), s.unit)));
-        cols.extend(p.outputs().iter().map(|s| col(format!("error.{}", s.name), s.unit)));
-        cols.extend(p.outputs().iter().map(|s| col(format!("error_rate.{}", s.name), &format!("{}/s", s.unit))));
-        cols.extend(p.inputs().iter().map(|s| col(format!("command.{}", s.name), s.unit)));
+        cols.extend(
+            p.states()
+                .iter()
+                .map(|s| col(format!("state.{}", s.name), s.unit)),
+        );
+        cols.extend(
+            p.inputs()
+                .iter()
+                .map(|s| col(format!("input.{}", s.name), s.unit)),
+        );
+        cols.extend(
+            p.outputs()
+                .iter()
+                .map(|s| col(format!("output.{}", s.name), s.unit)),
+        );
+        cols.extend(
+            p.outputs()
+                .iter()
+                .map(|s| col(format!("reference.{}", s.name), s.unit)),
+        );
+        cols.extend(
+            p.outputs()
+                .iter()
+                .map(|s| col(format!("measured.{}", s.name), s.unit)),
+        );
+        cols.extend(
+            p.outputs()
+                .iter()
+                .map(|s| col(format!("error.{}", s.name), s.unit)),
+        );
+        cols.extend(
+            p.outputs()
+                .iter()
+                .map(|s| col(format!("error_rate.{}", s.name), &format!("{}/s", s.unit))),
+        );
+        cols.extend(
+            p.inputs()
+                .iter()
+                .map(|s| col(format!("command.{}", s.name), s.unit)),
+        );
         let law_unit = self.law_unit_suffix();
         for (i, out) in p.outputs().iter().enumerate() {
             let input_unit = law_unit(i);
@@ -88,10 +125,17 @@ impl Simulation {
                     Quantity::OutputIntegral => format!("{} s", out.unit),
                     Quantity::Dimensionless => "-".to_string(),
                 };
-                cols.push(Column { name: format!("controller.{}.{}", out.name, f.name), unit });
+                cols.push(Column {
+                    name: format!("controller.{}.{}", out.name, f.name),
+                    unit,
+                });
             }
         }
-        cols.extend(p.disturbances().iter().map(|s| col(format!("disturbance.{}", s.name), s.unit)));
+        cols.extend(
+            p.disturbances()
+                .iter()
+                .map(|s| col(format!("disturbance.{}", s.name), s.unit)),
+        );
         cols
     }
 
@@ -140,7 +184,10 @@ impl Simulation {
     }
 
     /// Runs from the initial state; `progress(k, steps)` is called now and then.
-    pub fn run(mut self, progress: &mut dyn FnMut(u64, u64)) -> Result<SimulationResult, DivergenceError> {
+    pub fn run(
+        mut self,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<SimulationResult, DivergenceError> {
         let columns = self.columns();
         let mut series = TimeSeries::new(columns);
         let ny = self.lp.plant.outputs().len();
@@ -176,13 +223,23 @@ impl Simulation {
             .outputs()
             .iter()
             .zip(&collector.errors)
-            .map(|(s, e)| (s.name.to_string(), error_metrics(&collector.time, e, &self.metrics)))
+            .map(|(s, e)| {
+                (
+                    s.name.to_string(),
+                    error_metrics(&collector.time, e, &self.metrics),
+                )
+            })
             .collect();
         let inputs = p
             .inputs()
             .iter()
             .zip(&collector.inputs)
-            .map(|(s, u)| (s.name.to_string(), control_metrics(&collector.time, u, &self.metrics)))
+            .map(|(s, u)| {
+                (
+                    s.name.to_string(),
+                    control_metrics(&collector.time, u, &self.metrics),
+                )
+            })
             .collect();
         let metrics = Metrics {
             scenario: self.name.clone(),

@@ -11,7 +11,9 @@ mod sliding_mode;
 mod twisting;
 
 pub use pid::{Pid, PidOutput, PidParams, PidState};
-pub use sliding_mode::{BoundaryLayer, SlidingModeController, SlidingModeOutput, SlidingModeParams};
+pub use sliding_mode::{
+    BoundaryLayer, SlidingModeController, SlidingModeOutput, SlidingModeParams,
+};
 pub use twisting::{Twisting, TwistingOutput, TwistingParams};
 
 use crate::Real;

@@ -14,8 +14,8 @@
 //! | `kp` | `kp` | [u/e] | ≥ 0 |
 //! | `ki` | `ki` | [u/(e·s)] | ≥ 0 |
 //! | `kd` | `kd` | [u·s/e] | ≥ 0 |
-//! | `ū` | `output_limit` | [u] | > 0 or none |
-//! | `h` | `sample_time` | [s] | > 0 |
+//! | `ū` | `output_limit` | \[u\] | > 0 or none |
+//! | `h` | `sample_time` | \[s\] | > 0 |
 //!
 //! Guarantee: for a linear second-order plant `ë = v/J`, `kp, kd > 0` place the closed-loop
 //! poles at the roots of `J s² + kd s + kp`; nothing is guaranteed against unmatched bounded
@@ -47,9 +47,9 @@ pub struct PidParams<T: Real> {
     pub ki: T,
     /// Derivative gain `kd` [u·s/e], ≥ 0.
     pub kd: T,
-    /// Symmetric output limit `ū` [u], > 0; `None` for no limit (and no anti-windup).
+    /// Symmetric output limit `ū` \[u\], > 0; `None` for no limit (and no anti-windup).
     pub output_limit: Option<T>,
-    /// Period `h` [s] of `step`, > 0 (unused by the continuous form).
+    /// Period `h` \[s\] of `step`, > 0 (unused by the continuous form).
     pub sample_time: T,
 }
 
@@ -64,13 +64,13 @@ pub struct PidState<T: Real> {
 /// The control and its terms.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PidOutput<T: Real> {
-    /// Control `u` after the output limit [u].
+    /// Control `u` after the output limit \[u\].
     pub u: T,
-    /// `−kp e` [u].
+    /// `−kp e` \[u\].
     pub proportional: T,
-    /// `−ki I` [u].
+    /// `−ki I` \[u\].
     pub integral: T,
-    /// `−kd d` [u].
+    /// `−kd d` \[u\].
     pub derivative: T,
     /// Whether the output limit is active.
     pub saturated: bool,
@@ -110,7 +110,10 @@ impl<T: Real> Pid<T> {
             ensure_positive("output_limit", limit)?;
         }
         ensure_positive("sample_time", params.sample_time)?;
-        Ok(Pid { params, state: PidState::default() })
+        Ok(Pid {
+            params,
+            state: PidState::default(),
+        })
     }
 
     /// The parameters.
@@ -131,7 +134,13 @@ impl<T: Real> Pid<T> {
         };
         // Integrating e changes u by −ki·e: stop when that pushes a saturated output further out.
         let winding_up = saturated && (-p.ki * input.error) * raw > T::zero();
-        let out = PidOutput { u, proportional, integral: integral_term, derivative, saturated };
+        let out = PidOutput {
+            u,
+            proportional,
+            integral: integral_term,
+            derivative,
+            saturated,
+        };
         (out, !winding_up)
     }
 }
@@ -187,25 +196,68 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn params() -> PidParams<f64> {
-        PidParams { kp: 4.0, ki: 2.0, kd: 1.0, output_limit: None, sample_time: 0.01 }
+        PidParams {
+            kp: 4.0,
+            ki: 2.0,
+            kd: 1.0,
+            output_limit: None,
+            sample_time: 0.01,
+        }
     }
 
     #[test]
     fn refuses_bad_gains() {
-        let e = Pid::new(PidParams { kp: -1.0, ..params() }).unwrap_err();
-        assert_eq!(e, ParamError::Negative { name: "kp", value: -1.0 });
-        let e = Pid::new(PidParams { kd: f64::NAN, ..params() }).unwrap_err();
+        let e = Pid::new(PidParams {
+            kp: -1.0,
+            ..params()
+        })
+        .unwrap_err();
+        assert_eq!(
+            e,
+            ParamError::Negative {
+                name: "kp",
+                value: -1.0
+            }
+        );
+        let e = Pid::new(PidParams {
+            kd: f64::NAN,
+            ..params()
+        })
+        .unwrap_err();
         assert!(matches!(e, ParamError::NotFinite { name: "kd", .. }));
-        let e = Pid::new(PidParams { output_limit: Some(0.0), ..params() }).unwrap_err();
-        assert!(matches!(e, ParamError::NonPositive { name: "output_limit", .. }));
-        let e = Pid::new(PidParams { sample_time: 0.0, ..params() }).unwrap_err();
-        assert!(matches!(e, ParamError::NonPositive { name: "sample_time", .. }));
+        let e = Pid::new(PidParams {
+            output_limit: Some(0.0),
+            ..params()
+        })
+        .unwrap_err();
+        assert!(matches!(
+            e,
+            ParamError::NonPositive {
+                name: "output_limit",
+                ..
+            }
+        ));
+        let e = Pid::new(PidParams {
+            sample_time: 0.0,
+            ..params()
+        })
+        .unwrap_err();
+        assert!(matches!(
+            e,
+            ParamError::NonPositive {
+                name: "sample_time",
+                ..
+            }
+        ));
     }
 
     #[test]
     fn hand_computed_steps() {
         let mut pid = Pid::new(params()).unwrap();
-        let input = TrackingInput { error: 0.5, error_rate: -1.0 };
+        let input = TrackingInput {
+            error: 0.5,
+            error_rate: -1.0,
+        };
         // k = 0: I = 0 → u = −4·0.5 + 1 = −1.
         assert_relative_eq!(pid.step(input).u, -1.0, epsilon = 1e-15);
         // k = 1: I = 0.005 → u = −2 + 1 − 0.01.
@@ -216,22 +268,39 @@ mod tests {
     #[test]
     fn clamping_stops_windup() {
         let limit = 1.0;
-        let mut pid = Pid::new(PidParams { output_limit: Some(limit), ..params() }).unwrap();
-        let input = TrackingInput { error: -10.0, error_rate: 0.0 };
+        let mut pid = Pid::new(PidParams {
+            output_limit: Some(limit),
+            ..params()
+        })
+        .unwrap();
+        let input = TrackingInput {
+            error: -10.0,
+            error_rate: 0.0,
+        };
         for _ in 0..100 {
             let out = pid.step(input);
             assert!(out.u <= limit && out.saturated);
         }
-        assert_eq!(pid.state().integral, 0.0, "integrator must not wind up while saturated");
+        assert_eq!(
+            pid.state().integral,
+            0.0,
+            "integrator must not wind up while saturated"
+        );
         // Back inside the limit: the integrator runs again.
-        pid.step(TrackingInput { error: 0.1, error_rate: 0.0 });
+        pid.step(TrackingInput {
+            error: 0.1,
+            error_rate: 0.0,
+        });
         assert!(pid.state().integral > 0.0);
     }
 
     #[test]
     fn continuous_form_matches_law() {
         let pid = Pid::new(params()).unwrap();
-        let input = TrackingInput { error: 1.0, error_rate: 2.0 };
+        let input = TrackingInput {
+            error: 1.0,
+            error_rate: 2.0,
+        };
         let out = ContinuousBlock::output(&pid, 0.0, &[0.5], &input);
         assert_relative_eq!(out.u, -4.0 - 1.0 - 2.0, epsilon = 1e-15);
         let mut dx = [0.0];

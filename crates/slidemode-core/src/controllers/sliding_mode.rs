@@ -8,10 +8,10 @@
 //!
 //! | symbol | field | unit | constraint |
 //! |---|---|---|---|
-//! | `K` | `gain` | [u] | > 0 |
+//! | `K` | `gain` | \[u\] | > 0 |
 //! | `c` | `surface_slope` | [1/s] | ≥ 0 |
 //! | `φ` | `boundary_layer` width | [e/s] | > 0 |
-//! | `h` | `sample_time` | [s] | > 0 |
+//! | `h` | `sample_time` | \[s\] | > 0 |
 //!
 //! Guarantee: for `ë = b v + δ` with `b ≥ b_m > 0` and `|δ − c ė| ≤ D` (velocity-level terms
 //! included), `b_m K > D` makes `s = 0` reached in finite time and invariant (ideal sign); the
@@ -58,20 +58,20 @@ pub enum BoundaryLayer<T: Real> {
 /// Parameters of [`SlidingModeController`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlidingModeParams<T: Real> {
-    /// Switching gain `K` [u], > 0.
+    /// Switching gain `K` \[u\], > 0.
     pub gain: T,
     /// Surface slope `c` [1/s] in `s = ė + c e`, ≥ 0.
     pub surface_slope: T,
     /// Smoothing of the relay.
     pub boundary_layer: BoundaryLayer<T>,
-    /// Period `h` [s] of `step`, > 0.
+    /// Period `h` \[s\] of `step`, > 0.
     pub sample_time: T,
 }
 
 /// The control and its internals.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlidingModeOutput<T: Real> {
-    /// Control `u` [u].
+    /// Control `u` \[u\].
     pub u: T,
     /// Sliding variable `s = ė + c e` [e/s].
     pub sliding_variable: T,
@@ -126,7 +126,11 @@ impl<T: Real> SlidingModeController<T> {
             BoundaryLayer::Saturation { width } => sat(s / width),
             BoundaryLayer::Tanh { width } => (s / width).tanh(),
         };
-        SlidingModeOutput { u: -p.gain * switching, sliding_variable: s, switching }
+        SlidingModeOutput {
+            u: -p.gain * switching,
+            sliding_variable: s,
+            switching,
+        }
     }
 }
 
@@ -176,23 +180,52 @@ mod tests {
 
     #[test]
     fn refuses_bad_parameters() {
-        let e = SlidingModeController::new(SlidingModeParams { gain: 0.0, ..params() });
-        assert!(matches!(e, Err(ParamError::NonPositive { name: "gain", .. })));
-        let e = SlidingModeController::new(SlidingModeParams { surface_slope: -1.0, ..params() });
-        assert!(matches!(e, Err(ParamError::Negative { name: "surface_slope", .. })));
+        let e = SlidingModeController::new(SlidingModeParams {
+            gain: 0.0,
+            ..params()
+        });
+        assert!(matches!(
+            e,
+            Err(ParamError::NonPositive { name: "gain", .. })
+        ));
+        let e = SlidingModeController::new(SlidingModeParams {
+            surface_slope: -1.0,
+            ..params()
+        });
+        assert!(matches!(
+            e,
+            Err(ParamError::Negative {
+                name: "surface_slope",
+                ..
+            })
+        ));
         let e = SlidingModeController::new(SlidingModeParams {
             boundary_layer: BoundaryLayer::Tanh { width: f64::NAN },
             ..params()
         });
-        assert!(matches!(e, Err(ParamError::NotFinite { name: "width", .. })));
+        assert!(matches!(
+            e,
+            Err(ParamError::NotFinite { name: "width", .. })
+        ));
     }
 
     #[test]
     fn relay_and_layers() {
         let mut relay = SlidingModeController::new(params()).unwrap();
-        let i = TrackingInput { error: 0.01, error_rate: -0.02 };
+        let i = TrackingInput {
+            error: 0.01,
+            error_rate: -0.02,
+        };
         assert_eq!(relay.step(i).u, 2.0); // s = −0.01 < 0
-        assert_eq!(relay.step(TrackingInput { error: 0.0, error_rate: 0.0 }).u, 0.0);
+        assert_eq!(
+            relay
+                .step(TrackingInput {
+                    error: 0.0,
+                    error_rate: 0.0
+                })
+                .u,
+            0.0
+        );
         let mut tanh = SlidingModeController::new(SlidingModeParams {
             boundary_layer: BoundaryLayer::Tanh { width: 0.1 },
             ..params()
@@ -210,7 +243,12 @@ mod tests {
         .unwrap();
         for k in -50..50 {
             let x = k as f64 * 0.1;
-            let u = smc.step(TrackingInput { error: x, error_rate: x * x }).u;
+            let u = smc
+                .step(TrackingInput {
+                    error: x,
+                    error_rate: x * x,
+                })
+                .u;
             assert!(u.abs() <= 2.0);
         }
     }

@@ -9,9 +9,9 @@
 //!
 //! | symbol | field | unit | constraint |
 //! |---|---|---|---|
-//! | `r1` | `r1` | [u] | > r2 |
-//! | `r2` | `r2` | [u] | > 0 |
-//! | `h` | `sample_time` | [s] | > 0 |
+//! | `r1` | `r1` | \[u\] | > r2 |
+//! | `r2` | `r2` | \[u\] | > 0 |
+//! | `h` | `sample_time` | \[s\] | > 0 |
 //!
 //! Guarantee (Levant 1993): for `ë = c + φ u` with `|c| ≤ C`, `0 < φ_m ≤ φ ≤ φ_M`, the conditions
 //! `φ_m (r1 + r2) − C > φ_M (r1 − r2) + C` and `φ_m (r1 − r2) > C` give `e = ė = 0` in finite
@@ -37,11 +37,11 @@ use crate::{ContinuousBlock, DiscreteBlock, Real};
 /// Parameters of [`Twisting`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TwistingParams<T: Real> {
-    /// Gain on `sign(e)`, `r1` [u], > r2.
+    /// Gain on `sign(e)`, `r1` \[u\], > r2.
     pub r1: T,
-    /// Gain on `sign(ė)`, `r2` [u], > 0.
+    /// Gain on `sign(ė)`, `r2` \[u\], > 0.
     pub r2: T,
-    /// Period `h` [s] of `step`, > 0.
+    /// Period `h` \[s\] of `step`, > 0.
     pub sample_time: T,
 }
 
@@ -51,18 +51,22 @@ impl<T: Real> TwistingParams<T> {
         ensure_positive("gain", gain)?;
         // [0.5, 1): the largest f64 below 1 as the inclusive upper end.
         ensure_in_range("beta", beta, 0.5, 1.0 - f64::EPSILON / 2.0)?;
-        Ok(TwistingParams { r1: gain, r2: beta * gain, sample_time })
+        Ok(TwistingParams {
+            r1: gain,
+            r2: beta * gain,
+            sample_time,
+        })
     }
 }
 
 /// The control and its two relay terms.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TwistingOutput<T: Real> {
-    /// Control `u` [u].
+    /// Control `u` \[u\].
     pub u: T,
-    /// `−r1 sign(e)` [u].
+    /// `−r1 sign(e)` \[u\].
     pub position_term: T,
-    /// `−r2 sign(ė)` [u].
+    /// `−r2 sign(ė)` \[u\].
     pub rate_term: T,
 }
 
@@ -110,7 +114,11 @@ impl<T: Real> Twisting<T> {
     fn law(&self, input: &TrackingInput<T>) -> TwistingOutput<T> {
         let position_term = -self.params.r1 * sign(input.error);
         let rate_term = -self.params.r2 * sign(input.error_rate);
-        TwistingOutput { u: position_term + rate_term, position_term, rate_term }
+        TwistingOutput {
+            u: position_term + rate_term,
+            position_term,
+            rate_term,
+        }
     }
 }
 
@@ -150,12 +158,26 @@ mod tests {
 
     #[test]
     fn refuses_r1_not_above_r2() {
-        let e = Twisting::new(TwistingParams { r1: 5.0, r2: 5.0, sample_time: 1e-3 }).unwrap_err();
+        let e = Twisting::new(TwistingParams {
+            r1: 5.0,
+            r2: 5.0,
+            sample_time: 1e-3,
+        })
+        .unwrap_err();
         assert_eq!(
             e,
-            ParamError::NotGreaterThan { name: "r1", value: 5.0, other: "r2", other_value: 5.0 }
+            ParamError::NotGreaterThan {
+                name: "r1",
+                value: 5.0,
+                other: "r2",
+                other_value: 5.0
+            }
         );
-        let e = Twisting::new(TwistingParams { r1: 5.0, r2: -1.0, sample_time: 1e-3 });
+        let e = Twisting::new(TwistingParams {
+            r1: 5.0,
+            r2: -1.0,
+            sample_time: 1e-3,
+        });
         assert!(matches!(e, Err(ParamError::NonPositive { name: "r2", .. })));
     }
 
@@ -173,10 +195,25 @@ mod tests {
 
     #[test]
     fn law_is_odd() {
-        let mut t = Twisting::new(TwistingParams { r1: 3.0, r2: 1.0, sample_time: 1e-3 }).unwrap();
+        let mut t = Twisting::new(TwistingParams {
+            r1: 3.0,
+            r2: 1.0,
+            sample_time: 1e-3,
+        })
+        .unwrap();
         for &(e, d) in &[(1.0, 1.0), (1.0, -1.0), (-0.5, 2.0), (0.0, 1.0)] {
-            let a = t.step(TrackingInput { error: e, error_rate: d }).u;
-            let b = t.step(TrackingInput { error: -e, error_rate: -d }).u;
+            let a = t
+                .step(TrackingInput {
+                    error: e,
+                    error_rate: d,
+                })
+                .u;
+            let b = t
+                .step(TrackingInput {
+                    error: -e,
+                    error_rate: -d,
+                })
+                .u;
             assert_eq!(a, -b);
         }
     }

@@ -4,7 +4,7 @@
 //!
 //! | symbol | field | unit | constraint |
 //! |---|---|---|---|
-//! | `h` | `sample_time` | [s] | > 0 |
+//! | `h` | `sample_time` | \[s\] | > 0 |
 //!
 //! Accuracy: for `|f''| ≤ L` the truncation error is `≤ L h / 2`; measurement noise of size ε is
 //! amplified to `2ε/h` — the reason the papers compare it with sliding-mode differentiators.
@@ -55,10 +55,13 @@ pub struct BackwardDifference<T: Real> {
 }
 
 impl<T: Real> BackwardDifference<T> {
-    /// `sample_time` [s] > 0.
+    /// `sample_time` \[s\] > 0.
     pub fn new(sample_time: T) -> Result<Self, ParamError> {
         ensure_positive("sample_time", sample_time)?;
-        Ok(BackwardDifference { sample_time, state: BackwardDifferenceState::default() })
+        Ok(BackwardDifference {
+            sample_time,
+            state: BackwardDifferenceState::default(),
+        })
     }
 }
 
@@ -73,7 +76,10 @@ impl<T: Real> DiscreteBlock<T> for BackwardDifference<T> {
         } else {
             T::zero()
         };
-        self.state = BackwardDifferenceState { previous: f, primed: true };
+        self.state = BackwardDifferenceState {
+            previous: f,
+            primed: true,
+        };
         BackwardDifferenceOutput { derivative }
     }
     fn reset(&mut self) {
@@ -99,11 +105,17 @@ mod tests {
     fn refuses_non_positive_sample_time() {
         assert!(matches!(
             BackwardDifference::new(0.0_f64),
-            Err(ParamError::NonPositive { name: "sample_time", .. })
+            Err(ParamError::NonPositive {
+                name: "sample_time",
+                ..
+            })
         ));
         assert!(matches!(
             BackwardDifference::new(f64::NAN),
-            Err(ParamError::NotFinite { name: "sample_time", .. })
+            Err(ParamError::NotFinite {
+                name: "sample_time",
+                ..
+            })
         ));
     }
 

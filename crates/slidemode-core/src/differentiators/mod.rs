@@ -8,4 +8,6 @@
 
 mod backward_difference;
 
-pub use backward_difference::{BackwardDifference, BackwardDifferenceOutput, BackwardDifferenceState};
+pub use backward_difference::{
+    BackwardDifference, BackwardDifferenceOutput, BackwardDifferenceState,
+};

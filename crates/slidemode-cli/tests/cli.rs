@@ -1,0 +1,262 @@
+//! The `slidemode` binary end to end: golden metrics of every shipped scenario, refused
+//! scenarios (exit code, message, no panic, no files), determinism, list and validate.
+//!
+//! Golden files (`scenarios/golden/NAME.metrics.json`) are snapshots of this program's own
+//! output, kept to catch unintended changes; they are not independent references (those are
+//! the analytic tests in the crates). Regenerate after an intended change with
+//! `SLIDEMODE_UPDATE_GOLDEN=1 cargo test -p slidemode-cli --test cli` and review the diff.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap()
+}
+
+fn slidemode(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_slidemode"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("slidemode-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn scenarios() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("scenarios"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Numbers agree to 1e-9 relative (1e-12 absolute); everything else exactly.
+fn same(a: &Value, b: &Value, path: &str) -> Result<(), String> {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            if (x - y).abs() <= 1e-12 + 1e-9 * x.abs().max(y.abs()) {
+                Ok(())
+            } else {
+                Err(format!("{path}: {x} != golden {y}"))
+            }
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            if x.keys().ne(y.keys()) {
+                return Err(format!("{path}: keys differ"));
+            }
+            x.iter()
+                .try_for_each(|(k, v)| same(v, &y[k], &format!("{path}.{k}")))
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .try_for_each(|(i, (u, v))| same(u, v, &format!("{path}[{i}]"))),
+        _ if a == b => Ok(()),
+        _ => Err(format!("{path}: {a} != golden {b}")),
+    }
+}
+
+#[test]
+fn shipped_scenarios_match_their_golden_metrics() {
+    let update = std::env::var_os("SLIDEMODE_UPDATE_GOLDEN").is_some();
+    let list = scenarios();
+    assert!(list.len() >= 3, "scenarios/ must ship the examples");
+    for file in list {
+        let stem = file.file_stem().unwrap().to_str().unwrap().to_string();
+        let out = tmp(&stem);
+        let o = slidemode(&[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(
+            o.status.success(),
+            "{stem}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        for f in [
+            "timeseries.csv",
+            "metrics.json",
+            "scenario.toml",
+            "outputs.png",
+            "outputs.svg",
+            "control.png",
+            "control.svg",
+            "errors.png",
+            "errors.svg",
+        ] {
+            assert!(out.join(f).is_file(), "{stem}: missing {f}");
+        }
+        let metrics = std::fs::read_to_string(out.join("metrics.json")).unwrap();
+        let golden_path = root()
+            .join("scenarios/golden")
+            .join(format!("{stem}.metrics.json"));
+        if update {
+            std::fs::write(&golden_path, &metrics).unwrap();
+        }
+        let golden = std::fs::read_to_string(&golden_path)
+            .unwrap_or_else(|_| panic!("no golden file {}", golden_path.display()));
+        let (m, g): (Value, Value) = (
+            serde_json::from_str(&metrics).unwrap(),
+            serde_json::from_str(&golden).unwrap(),
+        );
+        if let Err(e) = same(&m, &g, &stem) {
+            panic!("{e}");
+        }
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+}
+
+#[test]
+fn same_scenario_twice_gives_identical_bytes() {
+    let file = root().join("scenarios/pendulum_pd.toml");
+    let (a, b) = (tmp("det-a"), tmp("det-b"));
+    for d in [&a, &b] {
+        let o = slidemode(&[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            d.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(o.status.success());
+    }
+    for f in [
+        "timeseries.csv",
+        "metrics.json",
+        "outputs.png",
+        "outputs.svg",
+    ] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+/// Writes a broken copy of the pendulum scenario and checks the refusal.
+fn refused(name: &str, from: &str, to: &str, expect: &[&str]) {
+    let text = std::fs::read_to_string(root().join("scenarios/pendulum_pd.toml")).unwrap();
+    assert!(text.contains(from), "{name}: pattern not in the scenario");
+    let dir = tmp(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, text.replacen(from, to, 1)).unwrap();
+    let out = dir.join("out");
+    let o = slidemode(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{name}: {stderr}");
+    for word in expect {
+        assert!(stderr.contains(word), "{name}: `{word}` not in: {stderr}");
+    }
+    assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+    assert!(!out.exists(), "{name}: output folder was created");
+    let v = slidemode(&["validate", file.to_str().unwrap()]);
+    assert_eq!(v.status.code(), Some(2), "{name}: validate must refuse too");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn misspelled_key_is_refused_with_its_path() {
+    refused(
+        "misspelled",
+        "viscous_friction = 0.18",
+        "viscous_fricton = 0.18",
+        &["plant", "viscous_fricton", "expected"],
+    );
+}
+
+#[test]
+fn negative_mass_is_refused_with_the_range() {
+    refused(
+        "negative-mass",
+        "mass = 1.1",
+        "mass = -1.1",
+        &["plant.mass", "must be positive (> 0)", "-1.1"],
+    );
+}
+
+#[test]
+fn sample_time_off_the_grid_is_refused() {
+    refused(
+        "off-grid",
+        "sample_time = 1e-3",
+        "sample_time = 1.05e-3",
+        &[
+            "derivative.sample_time",
+            "not an integer multiple of simulation.dt",
+            "valid",
+        ],
+    );
+}
+
+#[test]
+fn nan_parameter_is_refused() {
+    refused(
+        "nan",
+        "inertia = 1.1",
+        "inertia = nan",
+        &["plant.inertia", "finite"],
+    );
+}
+
+#[test]
+fn list_names_every_kind() {
+    let o = slidemode(&["list"]);
+    assert!(o.status.success());
+    let s = String::from_utf8_lossy(&o.stdout);
+    for kind in [
+        "pendulum",
+        "two_link_arm",
+        "dc_motor_pendulum",
+        "pid",
+        "sliding_mode",
+        "twisting",
+        "backward_difference",
+        "third_order_filter",
+        "uniform",
+        "second_order",
+    ] {
+        assert!(s.contains(kind), "list lacks {kind}");
+    }
+}
+
+#[test]
+fn validate_accepts_the_examples_and_help_works() {
+    for file in scenarios() {
+        let o = slidemode(&["validate", file.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    for args in [
+        &["--help"][..],
+        &["run", "--help"],
+        &["validate", "--help"],
+        &["list", "--help"],
+    ] {
+        assert!(slidemode(args).status.success());
+    }
+}

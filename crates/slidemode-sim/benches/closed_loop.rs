@@ -1,0 +1,37 @@
+//! Throughput of the closed loop: one simulated second of each shipped scenario's loop
+//! (10 000 RK4 steps at dt = 1e-4), recording every 20th step, metrics included.
+//! Run with `cargo bench -p slidemode-sim` (CI only compiles it).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+
+fn one_second(path: &str) -> String {
+    let text = std::fs::read_to_string(format!(
+        "{}/../../scenarios/{path}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    text.replace("duration = 20.0", "duration = 1.0")
+        .replace("final_window = 5.0", "final_window = 0.5")
+}
+
+fn bench(c: &mut Criterion) {
+    let mut group = c.benchmark_group("closed_loop_1s");
+    group.sample_size(20);
+    for name in ["pendulum_pd", "two_link_arm_pd", "dc_motor_pendulum_pd"] {
+        let text = one_second(&format!("{name}.toml"));
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                slidemode_sim::load(&text)
+                    .unwrap()
+                    .run(&mut |_, _| {})
+                    .unwrap()
+                    .metrics
+                    .steps
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
