@@ -42,7 +42,7 @@ pub trait Plant<T: Real> {
     /// wherever a scenario uses it).
     fn output_rate(&self, t: T, x: &[T], u: &[T], dy: &mut [T]);
 
-    /// The nominal input matrix `B(y)` (row-major, outputs × inputs) that turns a desired output
+    /// The nominal input matrix `B(y)` (row-major, inputs × outputs) that turns a desired output
     /// acceleration `a` into an input, `u = B(y) a`: `J` for the pendulum, `M(q)` for the arm.
     /// Controllers premultiplied by "J" or "M(q)" (seed 000) use it. Returns `false` when the
     /// plant has none.

@@ -76,12 +76,13 @@ pub fn standard_figures(ts: &TimeSeries, scenario: &str) -> Vec<(String, Figure)
         .iter()
         .map(|c| {
             let ch = channel(&c.name);
+            // The command (before the actuator) underneath, when the actuator changes it.
             let mut s = vec![];
-            s.extend(series(ts, &time, &c.name, &format!("{ch} applied"), false));
             let cmd = format!("command.{ch}");
             if ts.column(&cmd) != ts.column(&c.name) {
                 s.extend(series(ts, &time, &cmd, "command", false));
             }
+            s.extend(series(ts, &time, &c.name, &format!("{ch} applied"), false));
             Panel {
                 y_label: format!("{ch} [{}]", c.unit),
                 series: s,

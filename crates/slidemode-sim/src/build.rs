@@ -184,14 +184,13 @@ fn build_sensor(spec: &SensorSpec, seed: u64, ny: usize, dt: f64) -> Result<Sens
     let noise = match &spec.noise {
         None => None,
         Some(n) => {
-            let (kind, period, path) = match n {
+            let (kind, period) = match n {
                 NoiseSpec::Uniform {
                     amplitude,
                     sample_time,
                 } => (
                     NoiseKind::Uniform(nonneg("sensor.noise.amplitude", *amplitude)?),
                     *sample_time,
-                    "uniform",
                 ),
                 NoiseSpec::Gaussian {
                     std_dev,
@@ -199,10 +198,8 @@ fn build_sensor(spec: &SensorSpec, seed: u64, ny: usize, dt: f64) -> Result<Sens
                 } => (
                     NoiseKind::Gaussian(nonneg("sensor.noise.std_dev", *std_dev)?),
                     *sample_time,
-                    "gaussian",
                 ),
             };
-            let _ = path;
             Some(Noise {
                 kind,
                 period_steps: steps_of("sensor.noise.sample_time", period, dt)?,
