@@ -22,6 +22,8 @@ pub enum Quantity {
     Output,
     /// Output unit per second (a velocity, a derivative estimate).
     OutputRate,
+    /// Output unit per second^k, k ≥ 2 (higher derivative estimates).
+    OutputDerivative(u8),
     /// Output unit times second (an integral of the error).
     OutputIntegral,
     /// A pure number (flags, switching functions).

@@ -3,12 +3,15 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod block;
 pub mod controllers;
 pub mod diagnostics;
 pub mod differentiators;
+pub mod discretization;
 pub mod error;
 pub mod functions;
+pub mod observers;
 pub mod real;
 
 pub use block::{ContinuousBlock, DiscreteBlock};

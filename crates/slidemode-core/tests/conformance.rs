@@ -9,13 +9,35 @@ use slidemode_core::controllers::{
     Twisting, TwistingParams,
 };
 use slidemode_core::diagnostics::Diagnostics;
-use slidemode_core::differentiators::BackwardDifference;
+use slidemode_core::differentiators::{
+    BackwardDifference, FilteredDerivative, LevantDifferentiator, LevantDifferentiatorParams,
+    SuperTwistingDifferentiator,
+};
+use slidemode_core::discretization::Discretization;
+use slidemode_core::observers::{
+    DisturbanceObserverInput, ExtendedStateObserver, ExtendedStateObserverParams, ObserverInput,
+    PracticalFiniteTimeObserver, PracticalFiniteTimeObserverParams, SuperTwistingObserver,
+    SuperTwistingObserverParams, ViscousModel,
+};
 use slidemode_core::{DiscreteBlock, Real};
 
 /// A block under test: how to build it for any `Real`, and a deterministic input sequence.
 trait Subject {
     type Block<T: Real>: DiscreteBlock<T, Output: Diagnostics>;
     const NAME: &'static str;
+    /// f32/f64 agreement, relative to the output's scale. 1e-4 for smooth blocks (f32 has ~6e-8
+    /// resolution; derivative blocks amplify rounding by 1/h); relay blocks whose sign decisions
+    /// near zero may differ get the size of one relay step relative to the scale.
+    const F32_TOLERANCE: f64 = 1e-4;
+    /// Plus an absolute allowance: one increment of the block's relay (`h λ0 L`, `h k2`), by
+    /// which a single sign decision taken differently near zero moves the top state.
+    const RELAY_STEP: f64 = 0.0;
+    /// Samples averaged before comparing f32 with f64 (1: every sample).
+    const F32_WINDOW: usize = 1;
+    /// Allowed |f64 − f32| for output field `field`.
+    fn f32_allowance(_field: usize, scale: f64) -> f64 {
+        Self::F32_TOLERANCE * scale + Self::RELAY_STEP
+    }
     fn make<T: Real>() -> Self::Block<T>;
     /// Input at step k, scaled by `scale` (for the finite-in → finite-out sweep).
     fn input<T: Real>(k: usize, scale: f64) -> <Self::Block<T> as DiscreteBlock<T>>::Input;
@@ -80,19 +102,31 @@ fn conforms<S: Subject>() {
     );
     let again = run(&mut resumed, (n / 2..n).map(|k| S::input::<f64>(k, 1.0)));
     assert_eq!(rest, again, "{}: resumed run differs", S::NAME);
-    // f32 agrees with f64: relative 1e-4 of the output's scale (f32 has ~6e-8 resolution;
-    // the derivative blocks amplify rounding by 1/h).
+    // f32 agrees with f64 within the subject's tolerance, relative to the output's scale. Relay
+    // blocks are compared on means over `F32_WINDOW` samples: their chattering is a sequence of
+    // sign decisions that f32 and f64 take differently once |e| is below f32 resolution.
     let c = run(
         &mut S::make::<f32>(),
         (0..n).map(|k| S::input::<f32>(k, 1.0)),
     );
     let scale = a.iter().fold(1e-12_f64, |m, v| m.max(v.abs()));
-    for (i, (x, y)) in a.iter().zip(&c).enumerate() {
-        assert!(
-            (x - y).abs() <= 1e-4 * scale,
-            "{}: f32/f64 differ at {i}: {x} vs {y}",
-            S::NAME
-        );
+    let width = a.len() / n;
+    let window = S::F32_WINDOW;
+    for start in (0..n - window + 1).step_by(window) {
+        for field in 0..width {
+            let mean = |v: &[f64]| {
+                (start..start + window)
+                    .map(|k| v[k * width + field])
+                    .sum::<f64>()
+                    / window as f64
+            };
+            let (x, y) = (mean(&a), mean(&c));
+            assert!(
+                (x - y).abs() <= S::f32_allowance(field, scale),
+                "{}: f32/f64 differ at step {start}, field {field}: {x} vs {y}",
+                S::NAME
+            );
+        }
     }
     // Finite in, finite out, across magnitudes.
     for scale in [0.0, 1e-30, 1e-6, 1e6, 1e12] {
@@ -179,8 +213,189 @@ impl Subject for BackwardDifferenceSubject {
     }
 }
 
+/// A smooth signal for the differentiators (f = wave).
+fn signal<T: Real>(k: usize, scale: f64) -> T {
+    T::lit(scale * wave(k))
+}
+
+struct StdSubject<const IMPLICIT: bool>;
+impl<const IMPLICIT: bool> Subject for StdSubject<IMPLICIT> {
+    type Block<T: Real> = SuperTwistingDifferentiator<T>;
+    const NAME: &'static str = "SuperTwistingDifferentiator";
+    const F32_TOLERANCE: f64 = 1e-3;
+    const RELAY_STEP: f64 = 1e-3 * 1.1 * 60.0;
+    const F32_WINDOW: usize = 50;
+    /// Field 4 is the relay value in [−1, 1]: see the observer's note.
+    fn f32_allowance(field: usize, scale: f64) -> f64 {
+        if field == 4 {
+            0.25 * 2.0
+        } else {
+            Self::F32_TOLERANCE * scale + Self::RELAY_STEP
+        }
+    }
+    fn make<T: Real>() -> SuperTwistingDifferentiator<T> {
+        let d = if IMPLICIT {
+            Discretization::ImplicitEuler
+        } else {
+            Discretization::ExplicitEuler
+        };
+        SuperTwistingDifferentiator::from_lipschitz(T::lit(60.0), T::lit(1e-3), d, [T::zero(); 2])
+            .unwrap()
+    }
+    fn input<T: Real>(k: usize, scale: f64) -> T {
+        signal(k, scale)
+    }
+}
+
+struct LevantSubject<const ORDER: usize, const TAYLOR: bool>;
+impl<const ORDER: usize, const TAYLOR: bool> Subject for LevantSubject<ORDER, TAYLOR> {
+    type Block<T: Real> = LevantDifferentiator<T>;
+    const NAME: &'static str = "LevantDifferentiator";
+    const F32_TOLERANCE: f64 = 1e-3;
+    /// A few relay increments `h λ0 L`: near convergence f32 and f64 take some sign decisions
+    /// differently.
+    const RELAY_STEP: f64 = 1e-3 * 1.1 * 600.0;
+    const F32_WINDOW: usize = 50;
+    /// f32 rounds the samples by ε32 |f| ≈ 6e-8 · 0.71; the differentiator turns that into an
+    /// error of Levant's noise law `L^(i/(n+1)) ε^((n+1−i)/(n+1))` in `z_i` (field 6 is z0 − f).
+    fn f32_allowance(field: usize, scale: f64) -> f64 {
+        let i = if field > ORDER { 0 } else { field };
+        let (n1, eps) = ((ORDER + 1) as f64, f32::EPSILON as f64 * 0.713);
+        let noise_law = 600.0_f64.powf(i as f64 / n1) * eps.powf((n1 - i as f64) / n1);
+        Self::F32_TOLERANCE * scale + Self::RELAY_STEP + 4.0 * noise_law
+    }
+    fn make<T: Real>() -> LevantDifferentiator<T> {
+        let discretization = if TAYLOR {
+            Discretization::TaylorAugmented
+        } else {
+            Discretization::ExplicitEuler
+        };
+        LevantDifferentiator::new(LevantDifferentiatorParams {
+            order: ORDER,
+            lipschitz: T::lit(600.0),
+            lambdas: None,
+            sample_time: T::lit(1e-3),
+            discretization,
+            initial_state: [T::zero(); 6],
+        })
+        .unwrap()
+    }
+    /// f = 0.7 sin 3t + 0.013: |f^(6)| ≤ 510 ≤ L for every order.
+    fn input<T: Real>(k: usize, scale: f64) -> T {
+        T::lit(scale * (0.7 * (3e-3 * k as f64).sin() + 0.013))
+    }
+}
+
+struct FilteredDerivativeSubject;
+impl Subject for FilteredDerivativeSubject {
+    type Block<T: Real> = FilteredDerivative<T>;
+    const NAME: &'static str = "FilteredDerivative";
+    fn make<T: Real>() -> FilteredDerivative<T> {
+        FilteredDerivative::new(T::lit(0.02), T::lit(1e-3), T::zero()).unwrap()
+    }
+    fn input<T: Real>(k: usize, scale: f64) -> T {
+        signal(k, scale)
+    }
+}
+
+struct StoSubject;
+impl Subject for StoSubject {
+    type Block<T: Real> = SuperTwistingObserver<T, ViscousModel<T>>;
+    const NAME: &'static str = "SuperTwistingObserver";
+    const F32_TOLERANCE: f64 = 1e-3;
+    const RELAY_STEP: f64 = 1e-3 * 60.0;
+    const F32_WINDOW: usize = 50;
+    /// Field 4 is the relay `−a2 sign(e1)` itself: up to a quarter of the decisions in a window
+    /// may differ once |e1| is below f32 resolution.
+    fn f32_allowance(field: usize, scale: f64) -> f64 {
+        if field == 4 {
+            0.25 * 2.0 * 60.0
+        } else {
+            Self::F32_TOLERANCE * scale + Self::RELAY_STEP
+        }
+    }
+    fn make<T: Real>() -> SuperTwistingObserver<T, ViscousModel<T>> {
+        SuperTwistingObserver::new(
+            SuperTwistingObserverParams {
+                a1: T::lit(20.0),
+                a2: T::lit(60.0),
+                sample_time: T::lit(1e-3),
+                discretization: Discretization::ExplicitEuler,
+                initial_state: [T::zero(); 2],
+            },
+            ViscousModel {
+                damping: T::lit(0.1),
+                input_gain: T::lit(5.4),
+            },
+        )
+        .unwrap()
+    }
+    fn input<T: Real>(k: usize, scale: f64) -> ObserverInput<T> {
+        ObserverInput {
+            time: T::lit(k as f64 * 1e-3),
+            measured: signal(k, scale),
+            input: signal(k + 11, scale),
+        }
+    }
+}
+
+struct EsoSubject;
+impl Subject for EsoSubject {
+    type Block<T: Real> = ExtendedStateObserver<T>;
+    const NAME: &'static str = "ExtendedStateObserver";
+    fn make<T: Real>() -> ExtendedStateObserver<T> {
+        ExtendedStateObserver::new(ExtendedStateObserverParams {
+            bandwidth: T::lit(150.0),
+            sample_time: T::lit(1e-3),
+            initial_state: [T::zero(); 2],
+        })
+        .unwrap()
+    }
+    fn input<T: Real>(k: usize, scale: f64) -> DisturbanceObserverInput<T> {
+        DisturbanceObserverInput {
+            measured: signal(k, scale),
+            known: signal(k + 5, scale),
+        }
+    }
+}
+
+struct PftoSubject;
+impl Subject for PftoSubject {
+    type Block<T: Real> = PracticalFiniteTimeObserver<T>;
+    const NAME: &'static str = "PracticalFiniteTimeObserver";
+    const F32_TOLERANCE: f64 = 1e-3;
+    fn make<T: Real>() -> PracticalFiniteTimeObserver<T> {
+        PracticalFiniteTimeObserver::new(PracticalFiniteTimeObserverParams {
+            kf1: T::lit(100.0),
+            kf2: T::lit(50.0),
+            r: T::lit(3.0),
+            omega1: T::lit(110.0),
+            omega2: T::lit(225.0),
+            sample_time: T::lit(1e-3),
+            initial_state: [T::zero(); 2],
+        })
+        .unwrap()
+    }
+    fn input<T: Real>(k: usize, scale: f64) -> DisturbanceObserverInput<T> {
+        DisturbanceObserverInput {
+            measured: signal(k, scale),
+            known: signal(k + 5, scale),
+        }
+    }
+}
+
 #[test]
 fn every_block_conforms() {
+    conforms::<StdSubject<false>>();
+    conforms::<StdSubject<true>>();
+    conforms::<LevantSubject<1, false>>();
+    conforms::<LevantSubject<3, false>>();
+    conforms::<LevantSubject<2, true>>();
+    conforms::<LevantSubject<5, true>>();
+    conforms::<FilteredDerivativeSubject>();
+    conforms::<StoSubject>();
+    conforms::<EsoSubject>();
+    conforms::<PftoSubject>();
     conforms::<PidSubject>();
     conforms::<SmcSubject<0>>();
     conforms::<SmcSubject<1>>();

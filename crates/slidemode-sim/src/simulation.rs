@@ -122,6 +122,7 @@ impl Simulation {
                     Quantity::Input => input_unit.clone(),
                     Quantity::Output => out.unit.to_string(),
                     Quantity::OutputRate => format!("{}/s", out.unit),
+                    Quantity::OutputDerivative(k) => format!("{}/s^{k}", out.unit),
                     Quantity::OutputIntegral => format!("{} s", out.unit),
                     Quantity::Dimensionless => "-".to_string(),
                 };

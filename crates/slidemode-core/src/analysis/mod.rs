@@ -1,0 +1,9 @@
+//! Analysis tools usable without std: gain rules and condition checkers.
+//!
+//! Every checker returns [`Condition`]s: which inequality, in words, its two sides evaluated,
+//! whether it holds, and the margin.
+
+pub mod condition;
+pub mod gains;
+
+pub use condition::Condition;
