@@ -8,7 +8,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use slidemode_sim::catalog::CATALOG;
-use slidemode_sim::{Scenario, ScenarioError};
+use slidemode_sim::{Job, ScenarioError};
 
 /// Closed-loop simulation of sliding-mode control.
 #[derive(Debug, Parser)]
@@ -47,11 +47,11 @@ enum Failure {
     Io(String),
 }
 
-fn read_scenario(file: &Path) -> Result<(String, Scenario), Failure> {
+fn read_job(file: &Path) -> Result<(String, Job), Failure> {
     let text = std::fs::read_to_string(file)
         .map_err(|e| Failure::Io(format!("cannot read {}: {e}", file.display())))?;
-    let scenario = Scenario::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
-    Ok((text, scenario))
+    let job = Job::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
+    Ok((text, job))
 }
 
 fn scenario_failure(file: &Path, e: ScenarioError) -> Failure {
@@ -59,26 +59,24 @@ fn scenario_failure(file: &Path, e: ScenarioError) -> Failure {
 }
 
 fn run(file: &Path, out: &Path, quiet: bool) -> Result<(), Failure> {
-    let (text, scenario) = read_scenario(file)?;
-    let sim = slidemode_sim::build(&scenario).map_err(|e| scenario_failure(file, e))?;
+    let (text, job) = read_job(file)?;
+    let name = job.name().to_string();
     let mut bar = progress::Bar::new(!quiet);
-    let result = sim.run(&mut |k, n| bar.update(k, n));
+    let result = job.run(&mut |k, n| bar.update(k, n));
     bar.finish();
     let result = result.map_err(|e| Failure::Diverged(format!("{}: {e}", file.display())))?;
     let mut files = vec![
         ("scenario.toml".to_string(), text.into_bytes()),
         (
             "timeseries.csv".to_string(),
-            result.series.to_csv().into_bytes(),
+            result.series().to_csv().into_bytes(),
         ),
-        ("metrics.json".to_string(), {
-            let mut json = serde_json::to_string_pretty(&result.metrics)
-                .map_err(|e| Failure::Io(format!("cannot encode metrics: {e}")))?;
-            json.push('\n');
-            json.into_bytes()
-        }),
+        (
+            "metrics.json".to_string(),
+            result.metrics_json().into_bytes(),
+        ),
     ];
-    for (stem, fig) in slidemode_plot::standard_figures(&result.series, &scenario.name) {
+    for (stem, fig) in slidemode_plot::figures(&result, &name) {
         let png = fig
             .to_png()
             .map_err(|e| Failure::Io(format!("cannot encode {stem}.png: {e}")))?;
@@ -93,9 +91,8 @@ fn run(file: &Path, out: &Path, quiet: bool) -> Result<(), Failure> {
 }
 
 fn validate(file: &Path) -> Result<(), Failure> {
-    let (_, scenario) = read_scenario(file)?;
-    let sim = slidemode_sim::build(&scenario).map_err(|e| scenario_failure(file, e))?;
-    println!("{}: valid ({} steps)", file.display(), sim.steps());
+    let (_, job) = read_job(file)?;
+    println!("{}: valid ({} steps)", file.display(), job.steps());
     Ok(())
 }
 

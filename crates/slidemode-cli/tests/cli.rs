@@ -90,18 +90,22 @@ fn shipped_scenarios_match_their_golden_metrics() {
             "{stem}: {}",
             String::from_utf8_lossy(&o.stderr)
         );
-        for f in [
-            "timeseries.csv",
-            "metrics.json",
-            "scenario.toml",
-            "outputs.png",
-            "outputs.svg",
-            "control.png",
-            "control.svg",
-            "errors.png",
-            "errors.svg",
-        ] {
+        for f in ["timeseries.csv", "metrics.json", "scenario.toml"] {
             assert!(out.join(f).is_file(), "{stem}: missing {f}");
+        }
+        // Closed loops plot outputs, control and errors; studies plot estimates and errors.
+        let figures: &[&str] = if stem.starts_with("differentiation") {
+            &["estimates", "estimation_errors"]
+        } else {
+            &["outputs", "control", "errors"]
+        };
+        for fig in figures {
+            for ext in ["png", "svg"] {
+                assert!(
+                    out.join(format!("{fig}.{ext}")).is_file(),
+                    "{stem}: missing {fig}.{ext}"
+                );
+            }
         }
         let metrics = std::fs::read_to_string(out.join("metrics.json")).unwrap();
         let golden_path = root()

@@ -257,9 +257,14 @@ impl<const ORDER: usize, const TAYLOR: bool> Subject for LevantSubject<ORDER, TA
     const RELAY_STEP: f64 = 1e-3 * 1.1 * 600.0;
     const F32_WINDOW: usize = 50;
     /// f32 rounds the samples by ε32 |f| ≈ 6e-8 · 0.71; the differentiator turns that into an
-    /// error of Levant's noise law `L^(i/(n+1)) ε^((n+1−i)/(n+1))` in `z_i` (field 6 is z0 − f).
+    /// error of Levant's noise law `L^(i/(n+1)) ε^((n+1−i)/(n+1))` in `z_i` (field 0 is z0 − f,
+    /// field i + 1 is z_i).
     fn f32_allowance(field: usize, scale: f64) -> f64 {
-        let i = if field > ORDER { 0 } else { field };
+        let i = if field == 0 || field > ORDER + 1 {
+            0
+        } else {
+            field - 1
+        };
         let (n1, eps) = ((ORDER + 1) as f64, f32::EPSILON as f64 * 0.713);
         let noise_law = 600.0_f64.powf(i as f64 / n1) * eps.powf((n1 - i as f64) / n1);
         Self::F32_TOLERANCE * scale + Self::RELAY_STEP + 4.0 * noise_law

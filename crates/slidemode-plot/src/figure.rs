@@ -11,6 +11,8 @@ pub struct Series {
     pub y: Vec<f64>,
     /// Drawn dashed (references).
     pub dashed: bool,
+    /// Palette index, to keep one colour per quantity across panels; `None`: next in turn.
+    pub colour: Option<usize>,
 }
 
 /// One stacked panel with its own y axis.
@@ -48,6 +50,24 @@ pub(crate) const PALETTE: [[u8; 3]; 6] = [
 ];
 /// Dashed lines (references) are drawn in dark grey.
 pub(crate) const DASHED: [u8; 3] = [60, 60, 60];
+
+/// The colour of each series of a panel: its own index, dark grey when dashed, else the next
+/// palette colour in turn.
+pub(crate) fn colours(panel: &Panel) -> Vec<[u8; 3]> {
+    let mut next = 0;
+    panel
+        .series
+        .iter()
+        .map(|s| match (s.colour, s.dashed) {
+            (Some(i), _) => PALETTE[i % PALETTE.len()],
+            (None, true) => DASHED,
+            (None, false) => {
+                next += 1;
+                PALETTE[(next - 1) % PALETTE.len()]
+            }
+        })
+        .collect()
+}
 
 pub(crate) const MARGIN_LEFT: f64 = 118.0;
 pub(crate) const MARGIN_RIGHT: f64 = 24.0;

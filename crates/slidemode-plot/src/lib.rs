@@ -9,7 +9,7 @@ mod svg;
 mod ticks;
 
 pub use figure::{Figure, Panel, Series};
-pub use standard::standard_figures;
+pub use standard::{differentiation_figures, figures, standard_figures};
 
 impl Figure {
     /// The figure as an RGB PNG file.
@@ -41,12 +41,14 @@ mod tests {
                         x: x.clone(),
                         y,
                         dashed: false,
+                        colour: None,
                     },
                     Series {
                         label: "r".into(),
                         x,
                         y: vec![0.0; 20_000],
                         dashed: true,
+                        colour: None,
                     },
                 ],
             }],

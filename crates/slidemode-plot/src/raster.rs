@@ -2,7 +2,7 @@
 
 use font8x8::legacy::BASIC_LEGACY;
 
-use crate::figure::{envelope, Figure, Frame, DASHED, PALETTE};
+use crate::figure::{colours, envelope, Figure, Frame};
 use crate::ticks::{label, ticks};
 
 const SCALE: i64 = 2;
@@ -84,16 +84,18 @@ impl Canvas {
         }
     }
 
-    /// Text rotated 90° counter-clockwise, starting at the bottom (x, y) and reading upwards.
-    fn text_up(&mut self, x: i64, y: i64, s: &str, c: [u8; 3]) {
+    /// Text rotated 90° counter-clockwise, starting at the bottom (x, y) and reading upwards,
+    /// with glyphs `scale` times 8 px.
+    fn text_up(&mut self, x: i64, y: i64, s: &str, c: [u8; 3], scale: i64) {
+        let advance = 8 * scale;
         for (k, ch) in s.chars().enumerate() {
             let glyph = BASIC_LEGACY[(ch as usize).min(127)];
             for (gy, row) in glyph.iter().enumerate() {
                 for gx in 0..8 {
                     if row >> gx & 1 == 1 {
-                        let px = x + gy as i64 * SCALE;
-                        let py = y - k as i64 * GLYPH - gx * SCALE;
-                        self.rect(px, py - SCALE + 1, px + SCALE - 1, py, c);
+                        let px = x + gy as i64 * scale;
+                        let py = y - k as i64 * advance - gx * scale;
+                        self.rect(px, py - scale + 1, px + scale - 1, py, c);
                     }
                 }
             }
@@ -142,12 +144,10 @@ fn draw_frame(cv: &mut Canvas, f: &Frame, y_label: &str, x_label: Option<&str>) 
     cv.rect(l, t, l, b, axis);
     cv.rect(r, t, r, b, axis);
     let yl = ascii(y_label);
-    cv.text_up(
-        6,
-        ((t + b) / 2 + text_width(&yl) / 2).min(b + 40),
-        &yl,
-        axis,
-    );
+    // Full-size glyphs when the label fits the panel's height, half-size otherwise.
+    let scale = if text_width(&yl) <= b - t { SCALE } else { 1 };
+    let length = yl.chars().count() as i64 * 8 * scale;
+    cv.text_up(6, (t + b) / 2 + length / 2, &yl, axis, scale);
     if let Some(xl) = x_label {
         let xl = ascii(xl);
         cv.text((l + r) / 2 - text_width(&xl) / 2, b + 32, &xl, axis);
@@ -179,16 +179,8 @@ pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
             (f.left + f.width).round() as i64 - 1,
             (f.top + f.height).round() as i64 - 1,
         );
-        let mut colour = 0;
-        for s in &panel.series {
-            let c = if s.dashed {
-                DASHED
-            } else {
-                PALETTE[colour % PALETTE.len()]
-            };
-            if !s.dashed {
-                colour += 1;
-            }
+        let palette = colours(panel);
+        for (s, &c) in panel.series.iter().zip(&palette) {
             let pts = envelope(s, f);
             let mut phase = 0.0;
             for w in pts.windows(2) {
@@ -206,7 +198,6 @@ pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
             .unwrap_or(0);
         let lx = (f.left + f.width) as i64 - widest - 56;
         let mut ly = f.top as i64 + 6;
-        let mut colour = 0;
         if !panel.series.is_empty() {
             let h = panel.series.len() as i64 * (GLYPH + 4) + 4;
             cv.rect(
@@ -217,15 +208,7 @@ pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
                 [250, 250, 250],
             );
         }
-        for s in &panel.series {
-            let c = if s.dashed {
-                DASHED
-            } else {
-                PALETTE[colour % PALETTE.len()]
-            };
-            if !s.dashed {
-                colour += 1;
-            }
+        for (s, &c) in panel.series.iter().zip(&palette) {
             let mut phase = 0.0;
             let y = (ly + GLYPH / 2) as f64;
             cv.line(

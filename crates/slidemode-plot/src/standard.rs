@@ -20,6 +20,7 @@ fn series(ts: &TimeSeries, time: &[f64], name: &str, label: &str, dashed: bool) 
         x: time.to_vec(),
         y: ts.column(name)?,
         dashed,
+        colour: None,
     })
 }
 
@@ -149,4 +150,97 @@ pub fn standard_figures(ts: &TimeSeries, scenario: &str) -> Vec<(String, Figure)
         ));
     }
     out
+}
+
+/// The figures of a differentiation study: `estimates` (per derivative order, the exact
+/// derivative dashed and every differentiator's estimate) and `estimation_errors`.
+pub fn differentiation_figures(ts: &TimeSeries, scenario: &str) -> Vec<(String, Figure)> {
+    let Some(time) = ts.column("time") else {
+        return Vec::new();
+    };
+    let order_of = |name: &str| {
+        name.rsplit_once(".d")
+            .and_then(|(_, o)| o.parse::<usize>().ok())
+    };
+    let mut estimates: BTreeMap<usize, Vec<Series>> = BTreeMap::new();
+    let mut errors: BTreeMap<usize, Vec<Series>> = BTreeMap::new();
+    let mut units: BTreeMap<usize, String> = BTreeMap::new();
+    // One colour per differentiator in every panel, by order of appearance.
+    let mut labels: Vec<String> = Vec::new();
+    for c in &ts.columns {
+        let Some(order) = order_of(&c.name) else {
+            continue;
+        };
+        let label = c.name.split('.').nth(1).unwrap_or_default().to_string();
+        if !c.name.starts_with("signal.") && !labels.contains(&label) {
+            labels.push(label.clone());
+        }
+        let colour = labels.iter().position(|l| *l == label);
+        let series = |ts: &TimeSeries, time: &[f64], name: &str, label: &str, dashed: bool| {
+            series(ts, time, name, label, dashed).map(|s| Series { colour, ..s })
+        };
+        if c.name.starts_with("estimate.") {
+            estimates
+                .entry(order)
+                .or_default()
+                .extend(series(ts, &time, &c.name, &label, false));
+            units.insert(order, c.unit.clone());
+        } else if c.name.starts_with("error.") {
+            errors
+                .entry(order)
+                .or_default()
+                .extend(series(ts, &time, &c.name, &label, false));
+        }
+    }
+    let name = |order: usize| match order {
+        0 => "f".to_string(),
+        1 => "f'".to_string(),
+        k => format!("f^({k})"),
+    };
+    let panels = estimates
+        .into_iter()
+        .map(|(order, mut s)| {
+            s.extend(series(
+                ts,
+                &time,
+                &format!("signal.d{order}"),
+                "exact",
+                true,
+            ));
+            Panel {
+                y_label: format!("{} [{}]", name(order), units[&order]),
+                series: s,
+            }
+        })
+        .collect();
+    let error_panels = errors
+        .into_iter()
+        .map(|(order, s)| Panel {
+            y_label: format!("error {} [{}]", name(order), units[&order]),
+            series: s,
+        })
+        .collect();
+    vec![
+        (
+            "estimates".to_string(),
+            figure(
+                &format!("{scenario}: estimates and exact derivatives"),
+                panels,
+            ),
+        ),
+        (
+            "estimation_errors".to_string(),
+            figure(&format!("{scenario}: estimation errors"), error_panels),
+        ),
+    ]
+}
+
+/// The figures of any job's output.
+pub fn figures(output: &slidemode_sim::JobOutput, scenario: &str) -> Vec<(String, Figure)> {
+    match output {
+        slidemode_sim::JobOutput::ClosedLoop(r) => standard_figures(&r.series, scenario),
+        slidemode_sim::JobOutput::Differentiation(r) => {
+            differentiation_figures(&r.series, scenario)
+        }
+    }
 }

@@ -2,7 +2,7 @@
 
 use std::fmt::Write;
 
-use crate::figure::{envelope, Figure, DASHED, PALETTE};
+use crate::figure::{colours, envelope, Figure};
 use crate::ticks::{label, ticks};
 
 fn esc(s: &str) -> String {
@@ -101,17 +101,8 @@ pub(crate) fn render_svg(fig: &Figure) -> String {
             r#"<clipPath id="clip{i}"><rect x="{l:.1}" y="{t:.1}" width="{:.1}" height="{:.1}"/></clipPath>"#,
             f.width, f.height
         );
-        let mut colour = 0;
         let mut legend = Vec::new();
-        for series in &panel.series {
-            let c = if series.dashed {
-                DASHED
-            } else {
-                PALETTE[colour % PALETTE.len()]
-            };
-            if !series.dashed {
-                colour += 1;
-            }
+        for (series, &c) in panel.series.iter().zip(&colours(panel)) {
             let mut pts = String::new();
             for (x, y) in envelope(series, f) {
                 let _ = write!(pts, "{:.1},{:.1} ", f.px(x), f.py(y));

@@ -6,7 +6,12 @@ use slidemode_core::controllers::{
     BoundaryLayer, Pid, PidParams, SlidingModeController, SlidingModeParams, Twisting,
     TwistingParams,
 };
-use slidemode_core::differentiators::BackwardDifference;
+use slidemode_core::differentiators::{
+    BackwardDifference, FilteredDerivative, LevantDifferentiator, LevantDifferentiatorParams,
+    SuperTwistingDifferentiator, SuperTwistingDifferentiatorParams,
+};
+use slidemode_core::discretization::Discretization;
+use slidemode_core::observers::{SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel};
 use slidemode_core::ParamError;
 use slidemode_plants::{
     DcMotorPendulum, DcMotorPendulumParams, Pendulum, PendulumParams, Plant, TwoLinkArm,
@@ -16,7 +21,7 @@ use slidemode_plants::{
 use crate::actuator::{Actuator, Dynamics};
 use crate::closed_loop::{ClosedLoop, ReferenceChannel};
 use crate::controller::{Controller, InputGain, Law, Mode};
-use crate::derivative::DerivativeSource;
+use crate::derivative::{DerivativeBlock, DerivativeSource};
 use crate::error::ScenarioError;
 use crate::integrator::Integrator;
 use crate::metrics::MetricsSettings;
@@ -41,7 +46,7 @@ fn finite(path: &str, v: f64) -> Result<f64, ScenarioError> {
     }
 }
 
-fn positive(path: &str, v: f64) -> Result<f64, ScenarioError> {
+pub(crate) fn positive(path: &str, v: f64) -> Result<f64, ScenarioError> {
     finite(path, v)?;
     if v > 0.0 {
         Ok(v)
@@ -51,7 +56,7 @@ fn positive(path: &str, v: f64) -> Result<f64, ScenarioError> {
 }
 
 /// `period` as a whole number of steps of `dt`.
-fn steps_of(path: &str, period: f64, dt: f64) -> Result<u64, ScenarioError> {
+pub(crate) fn steps_of(path: &str, period: f64, dt: f64) -> Result<u64, ScenarioError> {
     positive(path, period)?;
     let n = (period / dt).round();
     if n < 1.0 || (n * dt - period).abs() > 1e-9 * period {
@@ -180,7 +185,12 @@ fn build_plant(spec: &PlantSpec) -> Result<BuiltPlant, ScenarioError> {
     })
 }
 
-fn build_sensor(spec: &SensorSpec, seed: u64, ny: usize, dt: f64) -> Result<Sensor, ScenarioError> {
+pub(crate) fn build_sensor(
+    spec: &SensorSpec,
+    seed: u64,
+    ny: usize,
+    dt: f64,
+) -> Result<Sensor, ScenarioError> {
     let noise = match &spec.noise {
         None => None,
         Some(n) => {
@@ -424,6 +434,170 @@ fn build_metrics(
     })
 }
 
+/// One derivative block from its spec at `path` (e.g. `derivative`, `differentiator[2]`), and
+/// whether it runs continuously or sampled; `None` for the ideal `measured` source.
+pub(crate) fn build_derivative_block(
+    spec: &DerivativeSpec,
+    path: &str,
+    dt: f64,
+) -> Result<Option<(DerivativeBlock, Mode)>, ScenarioError> {
+    let at = |key: &str| format!("{path}.{key}");
+    let in_section = |e: ParamError| ScenarioError::from_param(path, e);
+    // Continuous blocks get dt as their (unused) nominal sample time.
+    let timing = |sample_time: Option<f64>| -> Result<(Mode, f64), ScenarioError> {
+        match sample_time {
+            None => Ok((Mode::Continuous, dt)),
+            Some(ts) => Ok((
+                Mode::Sampled {
+                    period_steps: steps_of(&at("sample_time"), ts, dt)?,
+                },
+                ts,
+            )),
+        }
+    };
+    let discretization =
+        |sample_time: Option<f64>, d: Option<DiscretizationSpec>, valid: &str| match (
+            sample_time,
+            d,
+        ) {
+            (Some(_), Some(d)) => Ok(Discretization::from(d)),
+            (Some(_), None) => Err(err(
+                at("discretization"),
+                format!("needed with sample_time; valid: {valid}"),
+            )),
+            (None, Some(_)) => Err(err(
+                at("discretization"),
+                "applies only with sample_time: without it the block runs in continuous time, \
+                 integrated with the plant",
+            )),
+            (None, None) => Ok(Discretization::ExplicitEuler),
+        };
+    let block = match spec {
+        DerivativeSpec::Measured {} => return Ok(None),
+        DerivativeSpec::BackwardDifference { sample_time } => {
+            let (mode, ts) = timing(Some(*sample_time))?;
+            (
+                DerivativeBlock::Backward(BackwardDifference::new(ts).map_err(in_section)?),
+                mode,
+            )
+        }
+        DerivativeSpec::FilteredDerivative {
+            time_constant,
+            sample_time,
+        } => {
+            let (mode, ts) = timing(*sample_time)?;
+            (
+                DerivativeBlock::Filtered(
+                    FilteredDerivative::new(*time_constant, ts, 0.0).map_err(in_section)?,
+                ),
+                mode,
+            )
+        }
+        DerivativeSpec::SuperTwisting {
+            k1,
+            k2,
+            lipschitz,
+            estimate,
+            sample_time,
+            discretization: d,
+            initial_state,
+        } => {
+            let (mode, ts) = timing(*sample_time)?;
+            let disc = discretization(*sample_time, *d, "explicit_euler, implicit_euler")?;
+            let initial_state = initial_state.unwrap_or([0.0, 0.0]);
+            for (i, v) in initial_state.iter().enumerate() {
+                finite(&format!("{path}.initial_state[{i}]"), *v)?;
+            }
+            let block =
+                match (k1, k2, lipschitz) {
+                    (Some(k1), Some(k2), None) => {
+                        SuperTwistingDifferentiator::new(SuperTwistingDifferentiatorParams {
+                            k1: *k1,
+                            k2: *k2,
+                            sample_time: ts,
+                            discretization: disc,
+                            initial_state,
+                        })
+                    }
+                    (None, None, Some(l)) => {
+                        SuperTwistingDifferentiator::from_lipschitz(*l, ts, disc, initial_state)
+                    }
+                    _ => return Err(err(
+                        path,
+                        "give either both gains `k1` and `k2`, or a Lipschitz bound `lipschitz` \
+                         (k1 = 1.5 L^(1/2), k2 = 1.1 L), not both",
+                    )),
+                }
+                .map_err(in_section)?;
+            let use_z0_rate = *estimate == Some(SuperTwistingEstimate::Z0Rate);
+            (DerivativeBlock::SuperTwisting { block, use_z0_rate }, mode)
+        }
+        DerivativeSpec::Levant {
+            order,
+            lipschitz,
+            sample_time,
+            discretization: d,
+            initial_state,
+        } => {
+            let (mode, ts) = timing(*sample_time)?;
+            let disc = discretization(*sample_time, *d, "explicit_euler, taylor_augmented")?;
+            let mut x0 = [0.0; 6];
+            if let Some(v) = initial_state {
+                if v.len() != order + 1 {
+                    return Err(err(
+                        at("initial_state"),
+                        format!(
+                            "must have order + 1 = {} entries (z0 … z{order}), got {}",
+                            order + 1,
+                            v.len()
+                        ),
+                    ));
+                }
+                for (i, z) in v.iter().enumerate().take(6) {
+                    x0[i] = finite(&format!("{path}.initial_state[{i}]"), *z)?;
+                }
+            }
+            let block = LevantDifferentiator::new(LevantDifferentiatorParams {
+                order: *order,
+                lipschitz: *lipschitz,
+                lambdas: None,
+                sample_time: ts,
+                discretization: disc,
+                initial_state: x0,
+            })
+            .map_err(in_section)?;
+            (DerivativeBlock::Levant(block), mode)
+        }
+        DerivativeSpec::SuperTwistingObserver {
+            a1,
+            a2,
+            damping,
+            input_gain,
+            sample_time,
+            initial_state,
+        } => {
+            let (mode, ts) = timing(*sample_time)?;
+            let model = ViscousModel {
+                damping: nonneg(&at("damping"), *damping)?,
+                input_gain: finite(&at("input_gain"), *input_gain)?,
+            };
+            let block = SuperTwistingObserver::new(
+                SuperTwistingObserverParams {
+                    a1: *a1,
+                    a2: *a2,
+                    sample_time: ts,
+                    discretization: Discretization::ExplicitEuler,
+                    initial_state: initial_state.unwrap_or([0.0, 0.0]),
+                },
+                model,
+            )
+            .map_err(in_section)?;
+            (DerivativeBlock::Observer(block), mode)
+        }
+    };
+    Ok(Some(block))
+}
+
 /// Validates a scenario and wires its simulation.
 pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
     let sim = &s.simulation;
@@ -503,16 +677,16 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
 
     let derivative = match &s.derivative {
         DerivativeSpec::Measured {} => DerivativeSource::Measured,
-        DerivativeSpec::BackwardDifference { sample_time } => {
-            let period_steps = steps_of("derivative.sample_time", *sample_time, dt)?;
-            let blocks = (0..ny)
-                .map(|_| BackwardDifference::new(*sample_time).map_err(param("derivative")))
-                .collect::<Result<Vec<_>, _>>()?;
-            DerivativeSource::BackwardDifference {
-                blocks,
-                period_steps,
-                held: vec![0.0; ny],
+        spec => {
+            let mut blocks = Vec::with_capacity(ny);
+            let mut mode = Mode::Continuous;
+            for _ in 0..ny {
+                let (block, m) = build_derivative_block(spec, "derivative", dt)?
+                    .expect("`measured` is handled above");
+                blocks.push(block);
+                mode = m;
             }
+            DerivativeSource::blocks(blocks, mode)
         }
     };
 
@@ -603,6 +777,9 @@ fn state_names(lp: &ClosedLoop) -> Vec<String> {
                 names.push(format!("reference[{i}].{d}"));
             }
         }
+    }
+    for i in 0..lp.layout.derivative.len() {
+        names.push(format!("derivative.state[{i}]"));
     }
     for i in 0..lp.layout.controller.len() {
         names.push(format!("controller.state[{i}]"));

@@ -88,6 +88,17 @@ pub const CATALOG: &[Entry] = &[
         "square",
         "offset +/- amplitude with a period",
     ),
+    e(
+        "reference/disturbance kind",
+        "chirp",
+        "amplitude sin(w0 t + beta t^2/2 + phase)",
+    ),
+    e("reference/disturbance kind", "polynomial", "sum c_j t^j"),
+    e(
+        "reference/disturbance kind",
+        "piecewise_polynomial",
+        "polynomial pieces in local time t - start",
+    ),
     e("reference/disturbance kind", "sum", "sum of signals"),
     e(
         "reference kind",

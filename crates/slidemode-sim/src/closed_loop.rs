@@ -8,7 +8,8 @@
 //! u_c ─ actuator ─ u_a ─ plant.rhs(t, x, u_a, w(t))
 //! ```
 //!
-//! Continuous states are stacked as `[plant | reference filters | controller | actuator]` and
+//! Continuous states are stacked as `[plant | reference filters | derivative | controller |
+//! actuator]` and
 //! integrated together, every stage evaluated at every integrator stage. Discrete parts (noise,
 //! sampled sensor, backward difference, sampled controller, rate limiter) update at the start of
 //! the steps that are their sample instants, in pipeline order, and hold their values over the
@@ -24,7 +25,7 @@ use crate::controller::Controller;
 use crate::derivative::DerivativeSource;
 use crate::integrator::OdeSystem;
 use crate::sensor::Sensor;
-use crate::signal::{Derivatives, SignalSpec};
+use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
 
 /// One reference channel.
 #[derive(Debug, Clone)]
@@ -57,7 +58,7 @@ pub(crate) struct Signals {
 impl Signals {
     fn new(outputs: usize, inputs: usize, disturbances: usize) -> Self {
         Signals {
-            r: vec![[0.0; 4]; outputs],
+            r: vec![[0.0; MAX_DERIVATIVE + 1]; outputs],
             y: vec![0.0; outputs],
             y_rate: vec![0.0; outputs],
             y_m: vec![0.0; outputs],
@@ -76,19 +77,24 @@ impl Signals {
 pub(crate) struct Layout {
     pub plant: Range<usize>,
     pub reference: Range<usize>,
+    pub derivative: Range<usize>,
     pub controller: Range<usize>,
     pub actuator: Range<usize>,
 }
 
 impl Layout {
-    pub fn new(plant: usize, reference: usize, controller: usize, actuator: usize) -> Self {
+    /// Consecutive ranges of the given sizes.
+    pub fn new(sizes: [usize; 5]) -> Self {
+        let [plant, reference, derivative, controller, actuator] = sizes;
         let p = 0..plant;
         let r = p.end..p.end + reference;
-        let c = r.end..r.end + controller;
+        let d = r.end..r.end + derivative;
+        let c = d.end..d.end + controller;
         let a = c.end..c.end + actuator;
         Layout {
             plant: p,
             reference: r,
+            derivative: d,
             controller: c,
             actuator: a,
         }
@@ -129,12 +135,13 @@ impl ClosedLoop {
             plant.outputs().len(),
             plant.disturbances().len(),
         );
-        let layout = Layout::new(
+        let layout = Layout::new([
             nx,
             reference_states,
+            derivative.state_dim(),
             controller.state_dim(),
             actuator.state_dim(nu),
-        );
+        ]);
         ClosedLoop {
             plant,
             references,
@@ -153,6 +160,8 @@ impl ClosedLoop {
         let mut x = vec![0.0; self.layout.total()];
         x[self.layout.plant.clone()].copy_from_slice(plant_x0);
         x[self.layout.reference.clone()].copy_from_slice(reference_x0);
+        self.derivative
+            .initial_state(&mut x[self.layout.derivative.clone()]);
         self.controller
             .initial_state(&mut x[self.layout.controller.clone()]);
         x
@@ -175,7 +184,8 @@ impl ClosedLoop {
                     let z = &xr[*offset..offset + 3];
                     let rho = input.eval(t)[0];
                     let jerk = a * a * a * (rho - z[0]) - 3.0 * a * a * z[1] - 3.0 * a * z[2];
-                    [z[0], z[1], z[2], jerk]
+                    // The filter's states stop at the third derivative; higher ones are not defined.
+                    [z[0], z[1], z[2], jerk, 0.0, 0.0]
                 }
             };
         }
@@ -185,7 +195,16 @@ impl ClosedLoop {
         for i in 0..sig.e.len() {
             sig.e[i] = sig.y_m[i] - sig.r[i][0];
         }
-        self.derivative.rate(&sig.y_rate, &sig.r, &mut sig.d);
+        self.derivative.rate(
+            t,
+            &x[l.derivative.clone()],
+            &sig.e,
+            &sig.y_m,
+            &sig.u_a,
+            &sig.y_rate,
+            &sig.r,
+            &mut sig.d,
+        );
         self.controller.output(
             t,
             &x[l.controller.clone()],
@@ -212,7 +231,8 @@ impl ClosedLoop {
         }
         if self.derivative.is_instant(k) {
             self.evaluate(t, x);
-            self.derivative.sample(k, &self.sig.e);
+            let sig = &self.sig;
+            self.derivative.sample(k, t, &sig.e, &sig.y_m, &sig.u_a);
         }
         if self.controller.is_instant(k) {
             self.evaluate(t, x);
@@ -249,6 +269,14 @@ impl OdeSystem for ClosedLoop {
                 dxr[offset + 2] = r[3];
             }
         }
+        self.derivative.derivative(
+            t,
+            &x[l.derivative.clone()],
+            &sig.e,
+            &sig.y_m,
+            &sig.u_a,
+            &mut dx[l.derivative.clone()],
+        );
         self.controller.derivative(
             t,
             &x[l.controller.clone()],

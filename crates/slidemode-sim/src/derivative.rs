@@ -1,52 +1,343 @@
-//! Derivative sources: where the controller's error rate `ė` comes from.
+//! Derivative sources: where the controller's error rate `ė` comes from, and the blocks the
+//! differentiation studies compare.
+//!
+//! Differentiators (A1, A2, A4) act on the measured error `e = y_m − r` (seed 000's convention),
+//! so their estimate is `ė` directly. The observer (B1) needs the plant model, so it acts on the
+//! measurement `y_m` and the applied input, and `ė = x̂2 − ṙ`. Each block is continuous
+//! (integrated with the plant) or sampled at its own period and held.
 
-use slidemode_core::differentiators::BackwardDifference;
-use slidemode_core::DiscreteBlock;
+use slidemode_core::diagnostics::{Diagnostics, Field};
+use slidemode_core::differentiators::{
+    BackwardDifference, BackwardDifferenceOutput, FilteredDerivative, FilteredDerivativeOutput,
+    LevantDifferentiator, LevantDifferentiatorOutput, SuperTwistingDifferentiator,
+    SuperTwistingDifferentiatorOutput,
+};
+use slidemode_core::observers::{
+    ObserverInput, SuperTwistingObserver, SuperTwistingObserverOutput, ViscousModel,
+};
+use slidemode_core::{ContinuousBlock, DiscreteBlock};
 
+use crate::controller::Mode;
 use crate::signal::Derivatives;
 
-/// The derivative stage.
+/// What a derivative block reads at an instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct DerivativeInput {
+    pub time: f64,
+    /// The differentiated signal: the error (differentiators) or the measurement (observer).
+    pub signal: f64,
+    /// The plant input of this channel (the observer's nominal model uses it).
+    pub input: f64,
+}
+
+/// One channel's block.
+#[derive(Debug, Clone)]
+pub(crate) enum DerivativeBlock {
+    Backward(BackwardDifference<f64>),
+    /// `use_z0_rate`: seed 000's estimate `z0'` instead of Levant's `z1`.
+    SuperTwisting {
+        block: SuperTwistingDifferentiator<f64>,
+        use_z0_rate: bool,
+    },
+    Levant(LevantDifferentiator<f64>),
+    Filtered(FilteredDerivative<f64>),
+    Observer(SuperTwistingObserver<f64, ViscousModel<f64>>),
+}
+
+fn observer_input(i: &DerivativeInput) -> ObserverInput<f64> {
+    ObserverInput {
+        time: i.time,
+        measured: i.signal,
+        input: i.input,
+    }
+}
+
+impl DerivativeBlock {
+    /// The recorded fields.
+    pub fn fields(&self) -> &'static [Field] {
+        match self {
+            DerivativeBlock::Backward(_) => BackwardDifferenceOutput::<f64>::FIELDS,
+            DerivativeBlock::SuperTwisting { .. } => {
+                SuperTwistingDifferentiatorOutput::<f64>::FIELDS
+            }
+            DerivativeBlock::Levant(b) => {
+                &LevantDifferentiatorOutput::<f64>::FIELDS[..b.field_count()]
+            }
+            DerivativeBlock::Filtered(_) => FilteredDerivativeOutput::<f64>::FIELDS,
+            DerivativeBlock::Observer(_) => SuperTwistingObserverOutput::<f64>::FIELDS,
+        }
+    }
+
+    /// Whether the block differentiates the measurement (then `ė = estimate − ṙ`).
+    pub fn acts_on_output(&self) -> bool {
+        matches!(self, DerivativeBlock::Observer(_))
+    }
+
+    /// Index in `fields()` of the first-derivative estimate.
+    pub fn rate_field(&self) -> usize {
+        match self {
+            DerivativeBlock::Backward(_) | DerivativeBlock::Filtered(_) => 0,
+            DerivativeBlock::SuperTwisting { use_z0_rate, .. } => {
+                if *use_z0_rate {
+                    2
+                } else {
+                    1
+                }
+            }
+            // error, z0, z1, ...
+            DerivativeBlock::Levant(_) => 2,
+            DerivativeBlock::Observer(_) => 1,
+        }
+    }
+
+    /// The estimates of the signal's derivatives of order 0, 1, ... that this block provides,
+    /// as `(order, field index)`.
+    pub fn estimates(&self) -> Vec<(usize, usize)> {
+        match self {
+            DerivativeBlock::Backward(_) | DerivativeBlock::Filtered(_) => vec![(1, 0)],
+            DerivativeBlock::SuperTwisting { .. } => vec![(0, 0), (1, self.rate_field())],
+            DerivativeBlock::Levant(b) => (0..=b.order()).map(|i| (i, i + 1)).collect(),
+            DerivativeBlock::Observer(_) => vec![(0, 0), (1, 1)],
+        }
+    }
+
+    pub fn state_dim(&self) -> usize {
+        match self {
+            DerivativeBlock::Backward(_) => 0,
+            DerivativeBlock::SuperTwisting { block, .. } => ContinuousBlock::state_dim(block),
+            DerivativeBlock::Levant(b) => ContinuousBlock::state_dim(b),
+            DerivativeBlock::Filtered(b) => ContinuousBlock::state_dim(b),
+            DerivativeBlock::Observer(b) => ContinuousBlock::state_dim(b),
+        }
+    }
+
+    pub fn initial_state(&self, x: &mut [f64]) {
+        match self {
+            DerivativeBlock::Backward(_) => {}
+            DerivativeBlock::SuperTwisting { block, .. } => {
+                ContinuousBlock::initial_state(block, x)
+            }
+            DerivativeBlock::Levant(b) => ContinuousBlock::initial_state(b, x),
+            DerivativeBlock::Filtered(b) => ContinuousBlock::initial_state(b, x),
+            DerivativeBlock::Observer(b) => ContinuousBlock::initial_state(b, x),
+        }
+    }
+
+    pub fn derivative(&self, t: f64, x: &[f64], i: &DerivativeInput, dx: &mut [f64]) {
+        match self {
+            DerivativeBlock::Backward(_) => {}
+            DerivativeBlock::SuperTwisting { block, .. } => block.derivative(t, x, &i.signal, dx),
+            DerivativeBlock::Levant(b) => b.derivative(t, x, &i.signal, dx),
+            DerivativeBlock::Filtered(b) => b.derivative(t, x, &i.signal, dx),
+            DerivativeBlock::Observer(b) => b.derivative(t, x, &observer_input(i), dx),
+        }
+    }
+
+    /// Continuous form: writes the diagnostics at `(t, x)`.
+    pub fn output(&self, t: f64, x: &[f64], i: &DerivativeInput, diag: &mut [f64]) {
+        match self {
+            DerivativeBlock::Backward(_) => {}
+            DerivativeBlock::SuperTwisting { block, .. } => {
+                ContinuousBlock::output(block, t, x, &i.signal).write(diag)
+            }
+            DerivativeBlock::Levant(b) => {
+                write_prefix(&ContinuousBlock::output(b, t, x, &i.signal), diag)
+            }
+            DerivativeBlock::Filtered(b) => ContinuousBlock::output(b, t, x, &i.signal).write(diag),
+            DerivativeBlock::Observer(b) => {
+                ContinuousBlock::output(b, t, x, &observer_input(i)).write(diag)
+            }
+        }
+    }
+
+    /// Discrete form: one step on the sample.
+    pub fn step(&mut self, i: &DerivativeInput, diag: &mut [f64]) {
+        match self {
+            DerivativeBlock::Backward(b) => b.step(i.signal).write(diag),
+            DerivativeBlock::SuperTwisting { block, .. } => block.step(i.signal).write(diag),
+            DerivativeBlock::Levant(b) => write_prefix(&b.step(i.signal), diag),
+            DerivativeBlock::Filtered(b) => b.step(i.signal).write(diag),
+            DerivativeBlock::Observer(b) => b.step(observer_input(i)).write(diag),
+        }
+    }
+}
+
+/// Writes only as many fields as `diag` holds (Levant's unused higher orders are left out).
+fn write_prefix<D: Diagnostics>(out: &D, diag: &mut [f64]) {
+    let mut all = [0.0; 16];
+    out.write(&mut all[..D::FIELDS.len()]);
+    diag.copy_from_slice(&all[..diag.len()]);
+}
+
+/// The derivative stage of the loop.
 #[derive(Debug, Clone)]
 pub(crate) enum DerivativeSource {
     /// `ė = ẏ − ṙ` from the plant state: an ideal velocity sensor (an idealization).
     Measured,
-    /// A4 on the measured error, held between its samples.
-    BackwardDifference {
-        blocks: Vec<BackwardDifference<f64>>,
-        period_steps: u64,
+    /// One block per channel; `held` holds each channel's diagnostics (`width` each).
+    Blocks {
+        blocks: Vec<DerivativeBlock>,
+        mode: Mode,
         held: Vec<f64>,
+        width: usize,
     },
 }
 
 impl DerivativeSource {
-    /// The error rate now.
-    pub fn rate(&self, y_rate: &[f64], r: &[Derivatives], d: &mut [f64]) {
+    pub fn blocks(blocks: Vec<DerivativeBlock>, mode: Mode) -> Self {
+        let width = blocks[0].fields().len();
+        let held = vec![0.0; width * blocks.len()];
+        DerivativeSource::Blocks {
+            blocks,
+            mode,
+            held,
+            width,
+        }
+    }
+
+    /// The recorded fields per channel (none for the ideal sensor).
+    pub fn fields(&self) -> &'static [Field] {
+        match self {
+            DerivativeSource::Measured => &[],
+            DerivativeSource::Blocks { blocks, .. } => blocks[0].fields(),
+        }
+    }
+
+    /// The diagnostics of every channel (empty for the ideal sensor).
+    pub fn diagnostics(&self) -> &[f64] {
+        match self {
+            DerivativeSource::Measured => &[],
+            DerivativeSource::Blocks { held, .. } => held,
+        }
+    }
+
+    pub fn state_dim(&self) -> usize {
+        match self {
+            DerivativeSource::Blocks {
+                blocks,
+                mode: Mode::Continuous,
+                ..
+            } => blocks.iter().map(DerivativeBlock::state_dim).sum(),
+            _ => 0,
+        }
+    }
+
+    pub fn initial_state(&self, x: &mut [f64]) {
+        if let DerivativeSource::Blocks {
+            blocks,
+            mode: Mode::Continuous,
+            ..
+        } = self
+        {
+            let mut off = 0;
+            for b in blocks {
+                let n = b.state_dim();
+                b.initial_state(&mut x[off..off + n]);
+                off += n;
+            }
+        }
+    }
+
+    fn input(
+        block: &DerivativeBlock,
+        t: f64,
+        i: usize,
+        e: &[f64],
+        y_m: &[f64],
+        u: &[f64],
+    ) -> DerivativeInput {
+        let signal = if block.acts_on_output() { y_m[i] } else { e[i] };
+        DerivativeInput {
+            time: t,
+            signal,
+            input: u.get(i).copied().unwrap_or(0.0),
+        }
+    }
+
+    /// Evaluates (continuous) or reads (sampled) the estimates and writes the error rate `d`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn rate(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        e: &[f64],
+        y_m: &[f64],
+        u: &[f64],
+        y_rate: &[f64],
+        r: &[Derivatives],
+        d: &mut [f64],
+    ) {
         match self {
             DerivativeSource::Measured => {
                 for i in 0..d.len() {
                     d[i] = y_rate[i] - r[i][1];
                 }
             }
-            DerivativeSource::BackwardDifference { held, .. } => d.copy_from_slice(held),
+            DerivativeSource::Blocks {
+                blocks,
+                mode,
+                held,
+                width,
+            } => {
+                let mut off = 0;
+                for (i, b) in blocks.iter().enumerate() {
+                    let diag = &mut held[i * *width..(i + 1) * *width];
+                    if *mode == Mode::Continuous {
+                        let n = b.state_dim();
+                        b.output(t, &x[off..off + n], &Self::input(b, t, i, e, y_m, u), diag);
+                        off += n;
+                    }
+                    let estimate = diag[b.rate_field()];
+                    d[i] = if b.acts_on_output() {
+                        estimate - r[i][1]
+                    } else {
+                        estimate
+                    };
+                }
+            }
+        }
+    }
+
+    pub fn derivative(&self, t: f64, x: &[f64], e: &[f64], y_m: &[f64], u: &[f64], dx: &mut [f64]) {
+        if let DerivativeSource::Blocks {
+            blocks,
+            mode: Mode::Continuous,
+            ..
+        } = self
+        {
+            let mut off = 0;
+            for (i, b) in blocks.iter().enumerate() {
+                let n = b.state_dim();
+                b.derivative(
+                    t,
+                    &x[off..off + n],
+                    &Self::input(b, t, i, e, y_m, u),
+                    &mut dx[off..off + n],
+                );
+                off += n;
+            }
         }
     }
 
     pub fn is_instant(&self, k: u64) -> bool {
-        matches!(self, DerivativeSource::BackwardDifference { period_steps, .. } if k % period_steps == 0)
+        matches!(self, DerivativeSource::Blocks { mode: Mode::Sampled { period_steps }, .. } if k % period_steps == 0)
     }
 
-    /// Steps the discrete differentiators on the error `e(t_k)`.
-    pub fn sample(&mut self, k: u64, e: &[f64]) {
-        if let DerivativeSource::BackwardDifference {
+    /// Sampled mode, at an instant: steps every channel on `(e, y_m, u)` at `t_k`.
+    pub fn sample(&mut self, k: u64, t: f64, e: &[f64], y_m: &[f64], u: &[f64]) {
+        if !self.is_instant(k) {
+            return;
+        }
+        if let DerivativeSource::Blocks {
             blocks,
-            period_steps,
             held,
+            width,
+            ..
         } = self
         {
-            if k % *period_steps == 0 {
-                for i in 0..e.len() {
-                    held[i] = blocks[i].step(e[i]).derivative;
-                }
+            for (i, b) in blocks.iter_mut().enumerate() {
+                let input = Self::input(b, t, i, e, y_m, u);
+                b.step(&input, &mut held[i * *width..(i + 1) * *width]);
             }
         }
     }

@@ -8,9 +8,11 @@ pub mod catalog;
 mod closed_loop;
 mod controller;
 mod derivative;
+pub mod differentiation;
 pub mod error;
 mod fft;
 pub mod integrator;
+pub mod job;
 pub mod metrics;
 pub mod recorder;
 pub mod rng;
@@ -21,7 +23,8 @@ pub mod simulation;
 
 pub use build::{build, DEFAULT_DIVERGENCE_BOUND};
 pub use error::{DivergenceError, ScenarioError};
-pub use scenario::Scenario;
+pub use job::{Job, JobOutput};
+pub use scenario::{Scenario, ScenarioFile};
 pub use simulation::{Metrics, Simulation, SimulationResult};
 
 /// Parses, validates and builds a scenario from TOML text.

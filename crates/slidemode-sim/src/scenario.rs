@@ -172,17 +172,117 @@ pub enum NoiseSpec {
     },
 }
 
-/// `[derivative]`: the error-rate source.
+/// `[derivative]`: the error-rate source. Differentiators act on the measured error; the
+/// observer acts on the measurement and the plant input. Without `sample_time` a block runs in
+/// continuous time (integrated with the plant); with it, it is sampled and held.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum DerivativeSpec {
     /// The plant's exact output rate minus the reference rate (an idealization: no sensor).
     Measured {},
-    /// A4 backward difference of the measured error at `sample_time`, held between samples.
+    /// A4 backward difference at `sample_time`, held between samples.
     BackwardDifference {
         /// \[s\].
         sample_time: f64,
     },
+    /// A4 filtered derivative `s/(τ s + 1)`; Tustin when sampled.
+    FilteredDerivative {
+        /// `τ` \[s\].
+        time_constant: f64,
+        /// \[s\]; absent: continuous.
+        #[serde(default)]
+        sample_time: Option<f64>,
+    },
+    /// A1 super-twisting differentiator: gains `k1, k2`, or `lipschitz` for Levant's rule.
+    SuperTwisting {
+        /// `k1` (with `k2`).
+        #[serde(default)]
+        k1: Option<f64>,
+        /// `k2` (with `k1`).
+        #[serde(default)]
+        k2: Option<f64>,
+        /// `L ≥ |f''|` (instead of `k1, k2`).
+        #[serde(default)]
+        lipschitz: Option<f64>,
+        /// `z1` (Levant's, default) or `z0_rate` (seed 000's `d = z0'`).
+        #[serde(default)]
+        estimate: Option<SuperTwistingEstimate>,
+        /// \[s\]; absent: continuous.
+        #[serde(default)]
+        sample_time: Option<f64>,
+        /// Needed with `sample_time`: `explicit_euler` or `implicit_euler`.
+        #[serde(default)]
+        discretization: Option<DiscretizationSpec>,
+        /// `(z0, z1)` at t = 0; default zero.
+        #[serde(default)]
+        initial_state: Option<[f64; 2]>,
+    },
+    /// A2 arbitrary-order Levant differentiator; its `z1` is the rate.
+    Levant {
+        /// `n`, 1 … 5.
+        order: usize,
+        /// `L ≥ |f^(n+1)|`.
+        lipschitz: f64,
+        /// \[s\]; absent: continuous.
+        #[serde(default)]
+        sample_time: Option<f64>,
+        /// Needed with `sample_time`: `explicit_euler` or `taylor_augmented`.
+        #[serde(default)]
+        discretization: Option<DiscretizationSpec>,
+        /// `z_0 … z_n` at t = 0; default zero.
+        #[serde(default)]
+        initial_state: Option<Vec<f64>>,
+    },
+    /// B1 super-twisting observer with the nominal model `f_n = −damping x̂2 + input_gain u`.
+    SuperTwistingObserver {
+        /// `a1`.
+        a1: f64,
+        /// `a2`.
+        a2: f64,
+        /// `f0` \[1/s\].
+        damping: f64,
+        /// `b`: output acceleration per unit of plant input.
+        input_gain: f64,
+        /// \[s\]; absent: continuous. Sampled: explicit Euler.
+        #[serde(default)]
+        sample_time: Option<f64>,
+        /// `(x̂1, x̂2)` at t = 0; default zero (seed 001: the origin).
+        #[serde(default)]
+        initial_state: Option<[f64; 2]>,
+    },
+}
+
+/// Which A1 output is the derivative estimate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SuperTwistingEstimate {
+    /// Levant's `z1`.
+    Z1,
+    /// `z0' = z1 − k1 sig(z0 − f)^(1/2)`, seed 000's `d`.
+    Z0Rate,
+}
+
+/// Named discretizations (spec A3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DiscretizationSpec {
+    /// Explicit Euler.
+    ExplicitEuler,
+    /// Implicit Euler (A1's closed form).
+    ImplicitEuler,
+    /// Taylor-augmented explicit (A2).
+    TaylorAugmented,
+}
+
+impl From<DiscretizationSpec> for slidemode_core::discretization::Discretization {
+    fn from(d: DiscretizationSpec) -> Self {
+        use slidemode_core::discretization::Discretization as D;
+        match d {
+            DiscretizationSpec::ExplicitEuler => D::ExplicitEuler,
+            DiscretizationSpec::ImplicitEuler => D::ImplicitEuler,
+            DiscretizationSpec::TaylorAugmented => D::TaylorAugmented,
+        }
+    }
 }
 
 /// `[controller]`.
@@ -336,47 +436,215 @@ impl Default for OutputSpec {
     }
 }
 
-impl Scenario {
-    /// Parses TOML; errors carry the key path.
-    pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
-        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-            ScenarioError::new(
-                "",
-                format!("TOML syntax error: {}", e.to_string().trim_end()),
-            )
-        })?;
-        let mut tables = BTreeMap::new();
-        let value = retag(toml::Value::Table(table), String::new(), &mut tables);
-        let scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|err| {
-            let mut path = key_path(err.path());
-            let raw = err.into_inner().to_string();
-            // toml appends "in `key`" lines; the path already says where.
-            let mut message = raw.split("\nin `").next().unwrap_or_default().trim_end().to_string();
-            let enum_error = message.starts_with("unknown variant") || message.contains("wanted exactly 1 element");
-            match tables.get(&path) {
-                Some(true) if enum_error => path.push_str(".kind"),
-                Some(false) if enum_error => {
-                    let valid = message.split_once("expected").map_or("", |(_, v)| v).trim().to_string();
-                    message = if valid.is_empty() {
-                        "missing `kind`: this table is a tagged choice; `slidemode list` shows the kinds".into()
-                    } else {
-                        format!("missing `kind`: this table is a tagged choice; valid kinds: {valid}")
-                    };
-                }
-                _ => {}
+/// A differentiation study (`type = "differentiation"`): one test signal through a sensor
+/// chain, fed to several differentiators side by side, each compared with the signal's exact
+/// derivatives.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DifferentiationScenario {
+    /// Must equal [`SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// Short identifier.
+    pub name: String,
+    /// What the study shows.
+    #[serde(default)]
+    pub description: String,
+    /// Seed of the noise streams.
+    pub seed: u64,
+    /// Time base; continuous differentiators are integrated with this integrator at `dt`.
+    pub simulation: SimulationSpec,
+    /// The test signal (stateless).
+    pub signal: SignalSpec,
+    /// Unit of the signal, for column names and plots (default `-`).
+    #[serde(default)]
+    pub unit: Option<String>,
+    /// Measurement chain.
+    #[serde(default)]
+    pub sensor: SensorSpec,
+    /// The differentiators, each with a `label` (`[[differentiator]]`).
+    pub differentiator: Vec<LabelledDerivative>,
+    /// Metric window.
+    #[serde(default)]
+    pub metrics: StudyMetricsSpec,
+    /// Recording.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// One `[[differentiator]]`: a label and a derivative source (the label is read first, see
+/// [`ScenarioFile::from_toml`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LabelledDerivative {
+    /// Name in columns, plots and metrics.
+    pub label: String,
+    /// The block.
+    pub spec: DerivativeSpec,
+}
+
+impl<'de> Deserialize<'de> for LabelledDerivative {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        // Labels are lifted out of the tables before deserializing; here only the block remains.
+        let spec = DerivativeSpec::deserialize(d)?;
+        Ok(LabelledDerivative {
+            label: String::new(),
+            spec,
+        })
+    }
+}
+
+/// `[metrics]` of a differentiation study.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyMetricsSpec {
+    /// `[start, end]` \[s\]; default the whole run.
+    #[serde(default)]
+    pub window: Option<[f64; 2]>,
+}
+
+/// Any scenario file, by its top-level `type` (absent: `closed_loop`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ScenarioFile {
+    /// A plant in closed loop.
+    ClosedLoop(Scenario),
+    /// An open-loop differentiation study.
+    Differentiation(DifferentiationScenario),
+}
+
+fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
+    text.parse().map_err(|e: toml::de::Error| {
+        ScenarioError::new(
+            "",
+            format!("TOML syntax error: {}", e.to_string().trim_end()),
+        )
+    })
+}
+
+/// Deserializes a table with key paths in every error (see [`retag`]).
+fn deserialize_table<T: serde::de::DeserializeOwned>(
+    table: toml::Table,
+) -> Result<T, ScenarioError> {
+    let mut tables = BTreeMap::new();
+    let value = retag(toml::Value::Table(table), String::new(), &mut tables);
+    serde_path_to_error::deserialize(value).map_err(|err| {
+        let mut path = key_path(err.path());
+        let raw = err.into_inner().to_string();
+        // toml appends "in `key`" lines; the path already says where.
+        let mut message = raw.split("\nin `").next().unwrap_or_default().trim_end().to_string();
+        let enum_error =
+            message.starts_with("unknown variant") || message.contains("wanted exactly 1 element");
+        match tables.get(&path) {
+            Some(true) if enum_error => path.push_str(".kind"),
+            Some(false) if enum_error => {
+                let valid = message.split_once("expected").map_or("", |(_, v)| v).trim().to_string();
+                message = if valid.is_empty() {
+                    "missing `kind`: this table is a tagged choice; `slidemode list` shows the kinds".into()
+                } else {
+                    format!("missing `kind`: this table is a tagged choice; valid kinds: {valid}")
+                };
             }
-            ScenarioError::new(path, message)
-        })?;
-        if scenario.schema_version != SCHEMA_VERSION {
+            _ => {}
+        }
+        ScenarioError::new(path, message)
+    })
+}
+
+fn check_schema(version: u32) -> Result<(), ScenarioError> {
+    if version == SCHEMA_VERSION {
+        Ok(())
+    } else {
+        Err(ScenarioError::new(
+            "schema_version",
+            format!("this build reads schema_version = {SCHEMA_VERSION}, got {version}"),
+        ))
+    }
+}
+
+/// Lifts `label` out of every `[[differentiator]]` table.
+fn take_labels(table: &mut toml::Table) -> Result<Vec<String>, ScenarioError> {
+    let Some(toml::Value::Array(items)) = table.get_mut("differentiator") else {
+        return Err(ScenarioError::new(
+            "differentiator",
+            "a differentiation study needs at least one [[differentiator]] table",
+        ));
+    };
+    let mut labels: Vec<String> = Vec::with_capacity(items.len());
+    for (i, item) in items.iter_mut().enumerate() {
+        let path = format!("differentiator[{i}].label");
+        let label = match item.as_table_mut().and_then(|t| t.remove("label")) {
+            Some(toml::Value::String(l)) => l,
+            Some(other) => {
+                return Err(ScenarioError::new(
+                    path,
+                    format!("must be a string, got {other}"),
+                ))
+            }
+            None => {
+                return Err(ScenarioError::new(
+                    path,
+                    "missing: every differentiator needs a label",
+                ))
+            }
+        };
+        let ok = !label.is_empty()
+            && label
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_-+.=".contains(c));
+        if !ok {
             return Err(ScenarioError::new(
-                "schema_version",
-                format!(
-                    "this build reads schema_version = {SCHEMA_VERSION}, got {}",
-                    scenario.schema_version
-                ),
+                path,
+                format!("`{label}` must be non-empty ASCII letters, digits or _-+.= (it names CSV columns)"),
             ));
         }
-        Ok(scenario)
+        if labels.contains(&label) {
+            return Err(ScenarioError::new(
+                path,
+                format!("`{label}` is used twice; labels must differ"),
+            ));
+        }
+        labels.push(label);
+    }
+    Ok(labels)
+}
+
+impl ScenarioFile {
+    /// Parses any scenario file; errors carry the key path.
+    pub fn from_toml(text: &str) -> Result<ScenarioFile, ScenarioError> {
+        let mut table = parse_table(text)?;
+        match table.remove("type") {
+            None => {}
+            Some(toml::Value::String(t)) if t == "closed_loop" => {}
+            Some(toml::Value::String(t)) if t == "differentiation" => {
+                let labels = take_labels(&mut table)?;
+                let mut study: DifferentiationScenario = deserialize_table(table)?;
+                check_schema(study.schema_version)?;
+                for (d, label) in study.differentiator.iter_mut().zip(labels) {
+                    d.label = label;
+                }
+                return Ok(ScenarioFile::Differentiation(study));
+            }
+            Some(other) => {
+                return Err(ScenarioError::new(
+                    "type",
+                    format!("unknown scenario type {other}; valid: \"closed_loop\" (default), \"differentiation\""),
+                ))
+            }
+        }
+        let scenario: Scenario = deserialize_table(table)?;
+        check_schema(scenario.schema_version)?;
+        Ok(ScenarioFile::ClosedLoop(scenario))
+    }
+}
+
+impl Scenario {
+    /// Parses a closed-loop scenario; errors carry the key path.
+    pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
+        match ScenarioFile::from_toml(text)? {
+            ScenarioFile::ClosedLoop(s) => Ok(s),
+            ScenarioFile::Differentiation(_) => Err(ScenarioError::new(
+                "type",
+                "this file is a differentiation study, not a closed-loop scenario",
+            )),
+        }
     }
 }
 

@@ -1,4 +1,5 @@
-//! Time functions for references and disturbances, each with its first three derivatives.
+//! Time functions for references, disturbances and test signals, each with its first five
+//! derivatives.
 //!
 //! | kind | value | keys |
 //! |---|---|---|
@@ -7,12 +8,17 @@
 //! | `ramp` | `slope · max(t − start, 0)` | `slope`, `start` |
 //! | `sine` | `offset + amplitude · sin(angular_frequency · t + phase)` | `amplitude`, `angular_frequency` [rad/s], `phase` \[rad\], `offset` |
 //! | `square` | `offset ± amplitude`, `+` on the first half of each period after `delay` | `amplitude`, `period` \[s\], `offset`, `delay` \[s\] |
+//! | `chirp` | `amplitude · sin(ω0 t + ½ β t² + phase)` | `amplitude`, `initial_angular_frequency` ω0 [rad/s], `sweep_rate` β [rad/s^2], `phase` |
+//! | `polynomial` | `Σ c_j t^j` | `coefficients` (c_0 first) |
+//! | `piecewise_polynomial` | `Σ c_j (t − start)^j` on each piece, up to the next piece's start | `pieces = [{ start, coefficients }]` |
 //! | `sum` | sum of `terms` | `terms` |
 //! | `third_order_filter` | `xr''' + 3a xr'' + 3a² xr' + a³ xr = a³ ρ(t)` (aguilar2012 §2) | `pole` a [1/s], `input` ρ, `initial_state` |
 //!
-//! Derivatives of steps and squares are zero between jumps (the jumps are not differentiated).
-//! The filter has state; the loop integrates it with the plant, so it may only stand at the top
-//! of a reference, not inside a sum or a disturbance.
+//! Every stateless signal gives its value and first five derivatives exactly ([`Derivatives`]),
+//! enough to measure a fifth-order differentiator's error. Steps, squares and polynomial pieces
+//! are differentiated between their jumps (the jumps themselves are not). The filter has state;
+//! the loop integrates it with the plant, so it may only stand at the top of a reference, not
+//! inside a sum or a disturbance; it provides derivatives up to the third.
 
 use serde::Deserialize;
 
@@ -71,6 +77,28 @@ pub enum SignalSpec {
         #[serde(default)]
         delay: f64,
     },
+    /// A linear chirp: a sinusoid whose angular frequency grows linearly.
+    Chirp {
+        /// Amplitude [signal unit].
+        amplitude: f64,
+        /// Angular frequency at t = 0 [rad/s].
+        initial_angular_frequency: f64,
+        /// Growth of the angular frequency [rad/s^2].
+        sweep_rate: f64,
+        /// Phase \[rad\].
+        #[serde(default)]
+        phase: f64,
+    },
+    /// A polynomial in t.
+    Polynomial {
+        /// `c_0, c_1, ...` [signal unit/s^j].
+        coefficients: Vec<f64>,
+    },
+    /// Polynomial pieces, each in local time `t − start`, in increasing `start` order.
+    PiecewisePolynomial {
+        /// The pieces; the first also covers times before its start.
+        pieces: Vec<PolynomialPiece>,
+    },
     /// A sum of signals.
     Sum {
         /// The terms.
@@ -88,8 +116,73 @@ pub enum SignalSpec {
     },
 }
 
-/// `[value, first, second, third derivative]`.
-pub type Derivatives = [f64; 4];
+/// One piece of a `piecewise_polynomial`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolynomialPiece {
+    /// Start time \[s\].
+    pub start: f64,
+    /// Coefficients in local time `t − start`, c_0 first.
+    pub coefficients: Vec<f64>,
+}
+
+/// Highest derivative every stateless signal provides.
+pub const MAX_DERIVATIVE: usize = 5;
+
+/// Value and derivatives `[f, f', f'', f^(3), f^(4), f^(5)]`.
+pub type Derivatives = [f64; MAX_DERIVATIVE + 1];
+
+fn constant(v: f64) -> Derivatives {
+    let mut out = [0.0; MAX_DERIVATIVE + 1];
+    out[0] = v;
+    out
+}
+
+/// Value and derivatives of `Σ c_j τ^j` at τ (Horner form for each derivative).
+fn polynomial(coefficients: &[f64], tau: f64) -> Derivatives {
+    let mut out = [0.0; MAX_DERIVATIVE + 1];
+    for (order, o) in out.iter_mut().enumerate() {
+        let mut acc = 0.0;
+        for j in (order..coefficients.len()).rev() {
+            // j! / (j − order)!
+            let falling: f64 = ((j - order + 1)..=j).map(|m| m as f64).product();
+            acc = acc * tau + coefficients[j] * falling;
+        }
+        *o = acc;
+    }
+    out
+}
+
+/// Value and derivatives of `A sin(g(t))`, `g = phase + ω0 t + ½ β t²`, by Taylor-mode
+/// differentiation: with the Taylor coefficients g_k, s_k, c_k of g, sin g, cos g at t,
+/// `s_k = (1/k) Σ_{j=1..k} j g_j c_{k−j}`, `c_k = −(1/k) Σ j g_j s_{k−j}`, and `f^(k) = k! A s_k`.
+fn chirp(amplitude: f64, w0: f64, beta: f64, phase: f64, t: f64) -> Derivatives {
+    let g = [
+        phase + w0 * t + 0.5 * beta * t * t,
+        w0 + beta * t,
+        0.5 * beta,
+    ];
+    let (mut sc, mut cc) = ([0.0; MAX_DERIVATIVE + 1], [0.0; MAX_DERIVATIVE + 1]);
+    (sc[0], cc[0]) = g[0].sin_cos();
+    for k in 1..=MAX_DERIVATIVE {
+        let (mut sk, mut ck) = (0.0, 0.0);
+        for j in 1..=k.min(2) {
+            sk += j as f64 * g[j] * cc[k - j];
+            ck -= j as f64 * g[j] * sc[k - j];
+        }
+        sc[k] = sk / k as f64;
+        cc[k] = ck / k as f64;
+    }
+    let mut out = [0.0; MAX_DERIVATIVE + 1];
+    let mut factorial = 1.0;
+    for k in 0..=MAX_DERIVATIVE {
+        if k > 0 {
+            factorial *= k as f64;
+        }
+        out[k] = amplitude * factorial * sc[k];
+    }
+    out
+}
 
 fn finite(path: &str, key: &str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() {
@@ -112,6 +205,24 @@ fn positive(path: &str, key: &str, v: f64) -> Result<(), ScenarioError> {
             format!("must be positive (> 0), got {v}"),
         ))
     }
+}
+
+fn coefficients_ok(path: &str, c: &[f64]) -> Result<(), ScenarioError> {
+    if c.is_empty() {
+        return Err(ScenarioError::new(
+            path,
+            "needs at least one coefficient (c_0 first)",
+        ));
+    }
+    for (i, v) in c.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(ScenarioError::new(
+                format!("{path}[{i}]"),
+                format!("must be a finite number, got {v}"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 impl SignalSpec {
@@ -154,6 +265,48 @@ impl SignalSpec {
                 finite(path, "offset", *offset)?;
                 finite(path, "delay", *delay)
             }
+            SignalSpec::Chirp {
+                amplitude,
+                initial_angular_frequency,
+                sweep_rate,
+                phase,
+            } => {
+                finite(path, "amplitude", *amplitude)?;
+                finite(
+                    path,
+                    "initial_angular_frequency",
+                    *initial_angular_frequency,
+                )?;
+                finite(path, "sweep_rate", *sweep_rate)?;
+                finite(path, "phase", *phase)
+            }
+            SignalSpec::Polynomial { coefficients } => {
+                coefficients_ok(&format!("{path}.coefficients"), coefficients)
+            }
+            SignalSpec::PiecewisePolynomial { pieces } => {
+                if pieces.is_empty() {
+                    return Err(ScenarioError::new(
+                        format!("{path}.pieces"),
+                        "needs at least one piece",
+                    ));
+                }
+                for (i, piece) in pieces.iter().enumerate() {
+                    let at = format!("{path}.pieces[{i}]");
+                    finite(&at, "start", piece.start)?;
+                    coefficients_ok(&format!("{at}.coefficients"), &piece.coefficients)?;
+                    if i > 0 && piece.start <= pieces[i - 1].start {
+                        return Err(ScenarioError::new(
+                            format!("{at}.start"),
+                            format!(
+                                "pieces must start in increasing order; {} does not follow {}",
+                                piece.start,
+                                pieces[i - 1].start
+                            ),
+                        ));
+                    }
+                }
+                Ok(())
+            }
             SignalSpec::Sum { terms } => {
                 if terms.is_empty() {
                     return Err(ScenarioError::new(
@@ -175,7 +328,7 @@ impl SignalSpec {
                     return Err(ScenarioError::new(
                         path,
                         "a third_order_filter has state and may only be a whole reference channel \
-                         (not a term of a sum, a filter input, or a disturbance)",
+                         (not a term of a sum, a filter input, a disturbance or a test signal)",
                     ));
                 }
                 positive(path, "pole", *pole)?;
@@ -190,40 +343,31 @@ impl SignalSpec {
         }
     }
 
-    /// Value and derivatives at `t` of a stateless signal (a filter's are its loop states).
+    /// Value and derivatives at `t` of a stateless signal (a filter's come from its loop states).
     pub fn eval(&self, t: f64) -> Derivatives {
         match self {
-            SignalSpec::Constant { value } => [*value, 0.0, 0.0, 0.0],
+            SignalSpec::Constant { value } => constant(*value),
             SignalSpec::Step {
                 time,
                 initial,
                 final_value,
-            } => [
-                if t < *time { *initial } else { *final_value },
-                0.0,
-                0.0,
-                0.0,
-            ],
+            } => constant(if t < *time { *initial } else { *final_value }),
             SignalSpec::Ramp { slope, start } => {
                 if t < *start {
-                    [0.0; 4]
+                    constant(0.0)
                 } else {
-                    [slope * (t - start), *slope, 0.0, 0.0]
+                    polynomial(&[0.0, *slope], t - start)
                 }
             }
             SignalSpec::Sine {
-                amplitude: a,
-                angular_frequency: w,
+                amplitude,
+                angular_frequency,
                 phase,
                 offset,
             } => {
-                let (s, c) = (w * t + phase).sin_cos();
-                [
-                    offset + a * s,
-                    a * w * c,
-                    -a * w * w * s,
-                    -a * w * w * w * c,
-                ]
+                let mut out = chirp(*amplitude, *angular_frequency, 0.0, *phase, t);
+                out[0] += offset;
+                out
             }
             SignalSpec::Square {
                 amplitude,
@@ -232,14 +376,29 @@ impl SignalSpec {
                 delay,
             } => {
                 let phase = ((t - delay) / period).rem_euclid(1.0);
-                let v = if phase < 0.5 { *amplitude } else { -amplitude };
-                [offset + v, 0.0, 0.0, 0.0]
+                constant(offset + if phase < 0.5 { *amplitude } else { -amplitude })
+            }
+            SignalSpec::Chirp {
+                amplitude,
+                initial_angular_frequency,
+                sweep_rate,
+                phase,
+            } => chirp(
+                *amplitude,
+                *initial_angular_frequency,
+                *sweep_rate,
+                *phase,
+                t,
+            ),
+            SignalSpec::Polynomial { coefficients } => polynomial(coefficients, t),
+            SignalSpec::PiecewisePolynomial { pieces } => {
+                let i = pieces.iter().rposition(|p| p.start <= t).unwrap_or(0);
+                polynomial(&pieces[i].coefficients, t - pieces[i].start)
             }
             SignalSpec::Sum { terms } => {
-                let mut out = [0.0; 4];
+                let mut out = [0.0; MAX_DERIVATIVE + 1];
                 for term in terms {
-                    let d = term.eval(t);
-                    for (o, v) in out.iter_mut().zip(d) {
+                    for (o, v) in out.iter_mut().zip(term.eval(t)) {
                         *o += v;
                     }
                 }
@@ -256,22 +415,64 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    #[test]
-    fn sine_derivatives_match_finite_differences() {
-        let s = SignalSpec::Sine {
-            amplitude: 0.5,
-            angular_frequency: 2.0,
-            phase: 0.3,
-            offset: 1.0,
-        };
-        let h = 1e-5;
-        for &t in &[0.0, 0.7, 3.1] {
+    fn check_against_finite_differences(s: &SignalSpec, times: &[f64]) {
+        let h = 1e-4;
+        for &t in times {
             let d = s.eval(t);
-            for order in 0..3 {
+            for order in 0..MAX_DERIVATIVE {
                 let fd = (s.eval(t + h)[order] - s.eval(t - h)[order]) / (2.0 * h);
-                assert_relative_eq!(fd, d[order + 1], epsilon = 1e-6);
+                assert_relative_eq!(fd, d[order + 1], epsilon = 1e-5, max_relative = 1e-6);
             }
         }
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let signals = [
+            SignalSpec::Sine {
+                amplitude: 0.5,
+                angular_frequency: 2.0,
+                phase: 0.3,
+                offset: 1.0,
+            },
+            SignalSpec::Chirp {
+                amplitude: 0.3,
+                initial_angular_frequency: 1.0,
+                sweep_rate: 0.5,
+                phase: 0.2,
+            },
+            SignalSpec::Polynomial {
+                coefficients: vec![1.0, -2.0, 0.5, 0.25, -0.1, 0.03, 0.01],
+            },
+            SignalSpec::PiecewisePolynomial {
+                pieces: vec![
+                    PolynomialPiece {
+                        start: 0.0,
+                        coefficients: vec![0.0, 1.0, 0.5],
+                    },
+                    PolynomialPiece {
+                        start: 2.0,
+                        coefficients: vec![4.0, 3.0, 0.0, -0.2],
+                    },
+                ],
+            },
+        ];
+        for s in &signals {
+            check_against_finite_differences(s, &[0.6, 1.3, 2.7]);
+        }
+        // Local time in the second piece: f(2.5) = 4 + 3·0.5 − 0.2·0.125.
+        assert_relative_eq!(signals[3].eval(2.5)[0], 4.0 + 1.5 - 0.025, epsilon = 1e-12);
+        // Closed forms: the sine's fifth derivative, the chirp's first.
+        assert_relative_eq!(
+            signals[0].eval(0.7)[5],
+            0.5 * 32.0 * (1.4_f64 + 0.3).cos(),
+            epsilon = 1e-12
+        );
+        assert_relative_eq!(
+            signals[1].eval(0.0)[1],
+            0.3 * (0.2_f64).cos(),
+            epsilon = 1e-12
+        );
     }
 
     #[test]
@@ -295,7 +496,7 @@ mod tests {
     }
 
     #[test]
-    fn sum_adds_and_filters_are_refused_inside() {
+    fn sum_adds_and_bad_signals_are_refused_with_paths() {
         let s = SignalSpec::Sum {
             terms: vec![
                 SignalSpec::Constant { value: 1.0 },
@@ -305,7 +506,7 @@ mod tests {
                 },
             ],
         };
-        assert_eq!(s.eval(0.5), [2.0, 2.0, 0.0, 0.0]);
+        assert_eq!(s.eval(0.5), [2.0, 2.0, 0.0, 0.0, 0.0, 0.0]);
         let nested = SignalSpec::Sum {
             terms: vec![SignalSpec::ThirdOrderFilter {
                 pole: 20.0,
@@ -313,8 +514,10 @@ mod tests {
                 initial_state: None,
             }],
         };
-        let err = nested.validate("reference[0]", true).unwrap_err();
-        assert_eq!(err.path, "reference[0].terms[0]");
+        assert_eq!(
+            nested.validate("reference[0]", true).unwrap_err().path,
+            "reference[0].terms[0]"
+        );
         let bad = SignalSpec::Square {
             amplitude: 1.0,
             period: -1.0,
@@ -324,6 +527,29 @@ mod tests {
         assert_eq!(
             bad.validate("reference[1]", true).unwrap_err().path,
             "reference[1].period"
+        );
+        let unordered = SignalSpec::PiecewisePolynomial {
+            pieces: vec![
+                PolynomialPiece {
+                    start: 1.0,
+                    coefficients: vec![0.0],
+                },
+                PolynomialPiece {
+                    start: 1.0,
+                    coefficients: vec![1.0],
+                },
+            ],
+        };
+        assert_eq!(
+            unordered.validate("signal", false).unwrap_err().path,
+            "signal.pieces[1].start"
+        );
+        let empty = SignalSpec::Polynomial {
+            coefficients: vec![],
+        };
+        assert_eq!(
+            empty.validate("signal", false).unwrap_err().path,
+            "signal.coefficients"
         );
     }
 }

@@ -61,6 +61,11 @@ pub struct Simulation {
 }
 
 impl Simulation {
+    /// The scenario's `name`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
     /// Integration steps of the run.
     pub fn steps(&self) -> u64 {
         self.steps
@@ -114,6 +119,23 @@ impl Simulation {
                 .iter()
                 .map(|s| col(format!("command.{}", s.name), s.unit)),
         );
+        let unit_of = |q: Quantity, out: &str, input: &str| match q {
+            Quantity::Input => input.to_string(),
+            Quantity::Output => out.to_string(),
+            Quantity::OutputRate => format!("{out}/s"),
+            Quantity::OutputDerivative(k) => format!("{out}/s^{k}"),
+            Quantity::OutputIntegral => format!("{out} s"),
+            Quantity::Dimensionless => "-".to_string(),
+        };
+        for (i, out) in p.outputs().iter().enumerate() {
+            let input = p.inputs().get(i).map_or("-", |s| s.unit);
+            for f in self.lp.derivative.fields() {
+                cols.push(Column {
+                    name: format!("derivative.{}.{}", out.name, f.name),
+                    unit: unit_of(f.quantity, out.unit, input),
+                });
+            }
+        }
         let law_unit = self.law_unit_suffix();
         for (i, out) in p.outputs().iter().enumerate() {
             let input_unit = law_unit(i);
@@ -165,6 +187,7 @@ impl Simulation {
         out.extend_from_slice(&sig.e);
         out.extend_from_slice(&sig.d);
         out.extend_from_slice(&sig.u_c);
+        out.extend_from_slice(self.lp.derivative.diagnostics());
         out.extend_from_slice(&self.lp.controller.held_diag);
         out.extend_from_slice(&sig.w);
     }

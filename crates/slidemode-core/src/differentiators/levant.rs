@@ -104,20 +104,21 @@ pub struct LevantDifferentiatorOutput<T: Real> {
 }
 
 impl<T: Real> Diagnostics for LevantDifferentiatorOutput<T> {
+    /// `error` first, so the fields of order n are the first n + 2 ([`LevantDifferentiator::field_count`]).
     const FIELDS: &'static [Field] = &[
+        Field::new("error", Quantity::Output),
         Field::new("z0", Quantity::Output),
         Field::new("z1", Quantity::OutputRate),
         Field::new("z2", Quantity::OutputDerivative(2)),
         Field::new("z3", Quantity::OutputDerivative(3)),
         Field::new("z4", Quantity::OutputDerivative(4)),
         Field::new("z5", Quantity::OutputDerivative(5)),
-        Field::new("error", Quantity::Output),
     ];
     fn write(&self, out: &mut [f64]) {
-        for (o, z) in out.iter_mut().zip(self.z.iter()) {
+        out[0] = self.error.as_f64();
+        for (o, z) in out[1..].iter_mut().zip(self.z.iter()) {
             *o = z.as_f64();
         }
-        out[MAX_ORDER + 1] = self.error.as_f64();
     }
 }
 
@@ -190,6 +191,12 @@ impl<T: Real> LevantDifferentiator<T> {
     /// The order n.
     pub fn order(&self) -> usize {
         self.params.order
+    }
+
+    /// How many of the output's [`Diagnostics::FIELDS`] are meaningful at this order: `error`
+    /// and `z0 … z_n`.
+    pub fn field_count(&self) -> usize {
+        self.params.order + 2
     }
 
     /// `z_i' ` at state `z` with error `e` (the correction terms plus the chain).

@@ -1,0 +1,82 @@
+//! Any scenario file as one runnable job: a closed loop or a differentiation study.
+
+use crate::differentiation::{DifferentiationResult, DifferentiationStudy};
+use crate::error::{DivergenceError, ScenarioError};
+use crate::recorder::TimeSeries;
+use crate::scenario::ScenarioFile;
+use crate::simulation::{Simulation, SimulationResult};
+
+/// A validated scenario of either type.
+pub enum Job {
+    /// A plant in closed loop.
+    ClosedLoop(Simulation),
+    /// An open-loop differentiation study.
+    Differentiation(DifferentiationStudy),
+}
+
+/// What a job produced.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JobOutput {
+    /// From a closed loop.
+    ClosedLoop(SimulationResult),
+    /// From a differentiation study.
+    Differentiation(DifferentiationResult),
+}
+
+impl Job {
+    /// Parses and validates any scenario file.
+    pub fn from_toml(text: &str) -> Result<Job, ScenarioError> {
+        Ok(match ScenarioFile::from_toml(text)? {
+            ScenarioFile::ClosedLoop(s) => Job::ClosedLoop(crate::build(&s)?),
+            ScenarioFile::Differentiation(s) => {
+                Job::Differentiation(DifferentiationStudy::build(&s)?)
+            }
+        })
+    }
+
+    /// The scenario's `name`.
+    pub fn name(&self) -> &str {
+        match self {
+            Job::ClosedLoop(s) => s.name(),
+            Job::Differentiation(s) => s.name(),
+        }
+    }
+
+    /// Integration steps.
+    pub fn steps(&self) -> u64 {
+        match self {
+            Job::ClosedLoop(s) => s.steps(),
+            Job::Differentiation(s) => s.steps(),
+        }
+    }
+
+    /// Runs it.
+    pub fn run(self, progress: &mut dyn FnMut(u64, u64)) -> Result<JobOutput, DivergenceError> {
+        Ok(match self {
+            Job::ClosedLoop(s) => JobOutput::ClosedLoop(s.run(progress)?),
+            Job::Differentiation(s) => JobOutput::Differentiation(s.run(progress)?),
+        })
+    }
+}
+
+impl JobOutput {
+    /// The recorded time series.
+    pub fn series(&self) -> &TimeSeries {
+        match self {
+            JobOutput::ClosedLoop(r) => &r.series,
+            JobOutput::Differentiation(r) => &r.series,
+        }
+    }
+
+    /// `metrics.json`, pretty-printed, with a final newline.
+    pub fn metrics_json(&self) -> String {
+        let json = match self {
+            JobOutput::ClosedLoop(r) => serde_json::to_string_pretty(&r.metrics),
+            JobOutput::Differentiation(r) => serde_json::to_string_pretty(&r.metrics),
+        };
+        // Metrics are plain numbers, strings and maps: encoding cannot fail.
+        let mut json = json.expect("metrics serialize");
+        json.push('\n');
+        json
+    }
+}
