@@ -5,7 +5,11 @@
 use core::panic::PanicInfo;
 
 use slidemode_core::controllers::{Pid, PidParams, TrackingInput, Twisting, TwistingParams};
-use slidemode_core::differentiators::BackwardDifference;
+use slidemode_core::differentiators::{
+    BackwardDifference, LevantDifferentiator, LevantDifferentiatorParams, SuperTwistingDifferentiator,
+};
+use slidemode_core::discretization::Discretization;
+use slidemode_core::observers::{ObserverInput, SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel};
 use slidemode_core::DiscreteBlock;
 use slidemode_plants::{Pendulum, Plant};
 
@@ -47,6 +51,44 @@ fn pendulum_pd_f32() -> f32 {
     x[0]
 }
 
+/// The implicit A1 on a ramp (exact slope), A2 order 3 and the B1 observer, in f32.
+fn sliding_mode_blocks_f32() -> bool {
+    let h = 1e-3_f32;
+    let Ok(mut std) = SuperTwistingDifferentiator::from_lipschitz(4.0_f32, h, Discretization::ImplicitEuler, [0.0, 0.0])
+    else {
+        return false;
+    };
+    let Ok(mut levant) = LevantDifferentiator::new(LevantDifferentiatorParams {
+        order: 3,
+        lipschitz: 1.0_f32,
+        lambdas: None,
+        sample_time: h,
+        discretization: Discretization::TaylorAugmented,
+        initial_state: [0.0; 6],
+    }) else {
+        return false;
+    };
+    let model = ViscousModel { damping: 0.0_f32, input_gain: 1.0 };
+    let params = SuperTwistingObserverParams {
+        a1: 10.0,
+        a2: 20.0,
+        sample_time: h,
+        discretization: Discretization::ExplicitEuler,
+        initial_state: [0.0, 0.0],
+    };
+    let Ok(mut sto) = SuperTwistingObserver::new(params, model) else {
+        return false;
+    };
+    let (mut slope, mut z2, mut velocity) = (0.0_f32, 0.0_f32, 0.0_f32);
+    for k in 0..4000 {
+        let t = k as f32 * h;
+        slope = std.step(0.5 * t).z1;
+        z2 = levant.step(0.5 * t * t).z[2];
+        velocity = sto.step(ObserverInput { time: t, measured: 0.5 * t, input: 0.0 }).x2_hat;
+    }
+    (slope - 0.5).abs() < 1e-3 && (z2 - 1.0).abs() < 0.05 && (velocity - 0.5).abs() < 0.05
+}
+
 #[no_mangle]
 pub extern "C" fn main(_argc: isize, _argv: *const *const u8) -> isize {
     let final_angle = pendulum_pd_f32();
@@ -55,7 +97,7 @@ pub extern "C" fn main(_argc: isize, _argv: *const *const u8) -> isize {
         Ok(mut t) => t.step(TrackingInput { error: 1.0, error_rate: 1.0 }).u == -3.0,
         Err(_) => false,
     };
-    if final_angle.is_finite() && final_angle.abs() < 1e-2 && twisting_ok {
+    if final_angle.is_finite() && final_angle.abs() < 1e-2 && twisting_ok && sliding_mode_blocks_f32() {
         0
     } else {
         1

@@ -9,9 +9,9 @@ use crate::simulation::{Simulation, SimulationResult};
 /// A validated scenario of either type.
 pub enum Job {
     /// A plant in closed loop.
-    ClosedLoop(Simulation),
+    ClosedLoop(Box<Simulation>),
     /// An open-loop differentiation study.
-    Differentiation(DifferentiationStudy),
+    Differentiation(Box<DifferentiationStudy>),
 }
 
 /// What a job produced.
@@ -27,9 +27,9 @@ impl Job {
     /// Parses and validates any scenario file.
     pub fn from_toml(text: &str) -> Result<Job, ScenarioError> {
         Ok(match ScenarioFile::from_toml(text)? {
-            ScenarioFile::ClosedLoop(s) => Job::ClosedLoop(crate::build(&s)?),
+            ScenarioFile::ClosedLoop(s) => Job::ClosedLoop(Box::new(crate::build(&s)?)),
             ScenarioFile::Differentiation(s) => {
-                Job::Differentiation(DifferentiationStudy::build(&s)?)
+                Job::Differentiation(Box::new(DifferentiationStudy::build(&s)?))
             }
         })
     }

@@ -505,9 +505,9 @@ pub struct StudyMetricsSpec {
 #[derive(Debug, Clone, PartialEq)]
 pub enum ScenarioFile {
     /// A plant in closed loop.
-    ClosedLoop(Scenario),
+    ClosedLoop(Box<Scenario>),
     /// An open-loop differentiation study.
-    Differentiation(DifferentiationScenario),
+    Differentiation(Box<DifferentiationScenario>),
 }
 
 fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
@@ -620,7 +620,7 @@ impl ScenarioFile {
                 for (d, label) in study.differentiator.iter_mut().zip(labels) {
                     d.label = label;
                 }
-                return Ok(ScenarioFile::Differentiation(study));
+                return Ok(ScenarioFile::Differentiation(Box::new(study)));
             }
             Some(other) => {
                 return Err(ScenarioError::new(
@@ -631,7 +631,7 @@ impl ScenarioFile {
         }
         let scenario: Scenario = deserialize_table(table)?;
         check_schema(scenario.schema_version)?;
-        Ok(ScenarioFile::ClosedLoop(scenario))
+        Ok(ScenarioFile::ClosedLoop(Box::new(scenario)))
     }
 }
 
@@ -639,7 +639,7 @@ impl Scenario {
     /// Parses a closed-loop scenario; errors carry the key path.
     pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
         match ScenarioFile::from_toml(text)? {
-            ScenarioFile::ClosedLoop(s) => Ok(s),
+            ScenarioFile::ClosedLoop(s) => Ok(*s),
             ScenarioFile::Differentiation(_) => Err(ScenarioError::new(
                 "type",
                 "this file is a differentiation study, not a closed-loop scenario",
