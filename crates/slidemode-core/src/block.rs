@@ -49,3 +49,41 @@ pub trait ContinuousBlock<T: Real> {
     /// The output at `(t, x, input)`.
     fn output(&self, t: T, x: &[T], input: &Self::Input) -> Self::Output;
 }
+
+/// Implements [`DiscreteBlock`] and [`ContinuousBlock`] for a memoryless law: `step` and
+/// `output` both evaluate `self.law(&input)`, there is no state, and the period is
+/// `self.params.sample_time`. Used by the static controllers (SMC, twisting).
+macro_rules! impl_static_law {
+    ($block:ident, $input:ident, $output:ident) => {
+        impl<T: Real> $crate::DiscreteBlock<T> for $block<T> {
+            type Input = $input<T>;
+            type Output = $output<T>;
+            type State = ();
+
+            fn step(&mut self, input: $input<T>) -> $output<T> {
+                self.law(&input)
+            }
+            fn reset(&mut self) {}
+            fn sample_time(&self) -> T {
+                self.params.sample_time
+            }
+            fn state(&self) {}
+            fn set_state(&mut self, _state: ()) {}
+        }
+
+        impl<T: Real> $crate::ContinuousBlock<T> for $block<T> {
+            type Input = $input<T>;
+            type Output = $output<T>;
+
+            fn state_dim(&self) -> usize {
+                0
+            }
+            fn initial_state(&self, _x: &mut [T]) {}
+            fn derivative(&self, _t: T, _x: &[T], _input: &$input<T>, _dx: &mut [T]) {}
+            fn output(&self, _t: T, _x: &[T], input: &$input<T>) -> $output<T> {
+                self.law(input)
+            }
+        }
+    };
+}
+pub(crate) use impl_static_law;

@@ -118,18 +118,7 @@ impl<T: Real> DcMotorPendulum<T> {
 }
 
 impl<T: Real> Plant<T> for DcMotorPendulum<T> {
-    fn states(&self) -> &'static [SignalInfo] {
-        STATES
-    }
-    fn inputs(&self) -> &'static [SignalInfo] {
-        INPUTS
-    }
-    fn outputs(&self) -> &'static [SignalInfo] {
-        OUTPUTS
-    }
-    fn disturbances(&self) -> &'static [SignalInfo] {
-        DISTURBANCES
-    }
+    crate::plant::signal_tables!(STATES, INPUTS, OUTPUTS, DISTURBANCES);
     fn rhs(&self, _t: T, x: &[T], u: &[T], w: &[T], dx: &mut [T]) {
         let p = &self.params;
         dx[0] = x[1];

@@ -131,18 +131,7 @@ pub(crate) fn damped_oscillator<T: Real>(w2: T, c: T, x0: [T; 2], t: T) -> Optio
 }
 
 impl<T: Real> Plant<T> for Pendulum<T> {
-    fn states(&self) -> &'static [SignalInfo] {
-        STATES
-    }
-    fn inputs(&self) -> &'static [SignalInfo] {
-        INPUTS
-    }
-    fn outputs(&self) -> &'static [SignalInfo] {
-        OUTPUTS
-    }
-    fn disturbances(&self) -> &'static [SignalInfo] {
-        DISTURBANCES
-    }
+    crate::plant::signal_tables!(STATES, INPUTS, OUTPUTS, DISTURBANCES);
     fn rhs(&self, _t: T, x: &[T], u: &[T], w: &[T], dx: &mut [T]) {
         let p = &self.params;
         dx[0] = x[1];

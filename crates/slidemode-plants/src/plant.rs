@@ -51,3 +51,23 @@ pub trait Plant<T: Real> {
         false
     }
 }
+
+/// The four signal-table methods of [`Plant`] from four `const` tables, in the order states,
+/// inputs, outputs, disturbances.
+macro_rules! signal_tables {
+    ($states:ident, $inputs:ident, $outputs:ident, $disturbances:ident) => {
+        fn states(&self) -> &'static [SignalInfo] {
+            $states
+        }
+        fn inputs(&self) -> &'static [SignalInfo] {
+            $inputs
+        }
+        fn outputs(&self) -> &'static [SignalInfo] {
+            $outputs
+        }
+        fn disturbances(&self) -> &'static [SignalInfo] {
+            $disturbances
+        }
+    };
+}
+pub(crate) use signal_tables;

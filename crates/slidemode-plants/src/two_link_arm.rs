@@ -163,18 +163,7 @@ impl<T: Real> TwoLinkArm<T> {
 }
 
 impl<T: Real> Plant<T> for TwoLinkArm<T> {
-    fn states(&self) -> &'static [SignalInfo] {
-        STATES
-    }
-    fn inputs(&self) -> &'static [SignalInfo] {
-        INPUTS
-    }
-    fn outputs(&self) -> &'static [SignalInfo] {
-        OUTPUTS
-    }
-    fn disturbances(&self) -> &'static [SignalInfo] {
-        DISTURBANCES
-    }
+    crate::plant::signal_tables!(STATES, INPUTS, OUTPUTS, DISTURBANCES);
     fn rhs(&self, _t: T, x: &[T], u: &[T], w: &[T], dx: &mut [T]) {
         let m = self.mass_matrix(x);
         let bias = self.bias_torque(x);

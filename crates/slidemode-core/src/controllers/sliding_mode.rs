@@ -36,7 +36,7 @@ use crate::controllers::TrackingInput;
 use crate::diagnostics::{Diagnostics, Field, Quantity};
 use crate::error::{ensure_non_negative, ensure_positive, ParamError};
 use crate::functions::{sat, sign};
-use crate::{ContinuousBlock, DiscreteBlock, Real};
+use crate::Real;
 
 /// How the discontinuity is smoothed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,39 +134,12 @@ impl<T: Real> SlidingModeController<T> {
     }
 }
 
-impl<T: Real> DiscreteBlock<T> for SlidingModeController<T> {
-    type Input = TrackingInput<T>;
-    type Output = SlidingModeOutput<T>;
-    type State = ();
-
-    fn step(&mut self, input: TrackingInput<T>) -> SlidingModeOutput<T> {
-        self.law(&input)
-    }
-    fn reset(&mut self) {}
-    fn sample_time(&self) -> T {
-        self.params.sample_time
-    }
-    fn state(&self) {}
-    fn set_state(&mut self, _state: ()) {}
-}
-
-impl<T: Real> ContinuousBlock<T> for SlidingModeController<T> {
-    type Input = TrackingInput<T>;
-    type Output = SlidingModeOutput<T>;
-
-    fn state_dim(&self) -> usize {
-        0
-    }
-    fn initial_state(&self, _x: &mut [T]) {}
-    fn derivative(&self, _t: T, _x: &[T], _input: &TrackingInput<T>, _dx: &mut [T]) {}
-    fn output(&self, _t: T, _x: &[T], input: &TrackingInput<T>) -> SlidingModeOutput<T> {
-        self.law(input)
-    }
-}
+crate::block::impl_static_law!(SlidingModeController, TrackingInput, SlidingModeOutput);
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::DiscreteBlock;
     use approx::assert_relative_eq;
 
     fn params() -> SlidingModeParams<f64> {

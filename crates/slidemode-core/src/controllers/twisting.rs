@@ -32,7 +32,7 @@ use crate::controllers::TrackingInput;
 use crate::diagnostics::{Diagnostics, Field, Quantity};
 use crate::error::{ensure_in_range, ensure_positive, ParamError};
 use crate::functions::sign;
-use crate::{ContinuousBlock, DiscreteBlock, Real};
+use crate::Real;
 
 /// Parameters of [`Twisting`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -122,39 +122,12 @@ impl<T: Real> Twisting<T> {
     }
 }
 
-impl<T: Real> DiscreteBlock<T> for Twisting<T> {
-    type Input = TrackingInput<T>;
-    type Output = TwistingOutput<T>;
-    type State = ();
-
-    fn step(&mut self, input: TrackingInput<T>) -> TwistingOutput<T> {
-        self.law(&input)
-    }
-    fn reset(&mut self) {}
-    fn sample_time(&self) -> T {
-        self.params.sample_time
-    }
-    fn state(&self) {}
-    fn set_state(&mut self, _state: ()) {}
-}
-
-impl<T: Real> ContinuousBlock<T> for Twisting<T> {
-    type Input = TrackingInput<T>;
-    type Output = TwistingOutput<T>;
-
-    fn state_dim(&self) -> usize {
-        0
-    }
-    fn initial_state(&self, _x: &mut [T]) {}
-    fn derivative(&self, _t: T, _x: &[T], _input: &TrackingInput<T>, _dx: &mut [T]) {}
-    fn output(&self, _t: T, _x: &[T], input: &TrackingInput<T>) -> TwistingOutput<T> {
-        self.law(input)
-    }
-}
+crate::block::impl_static_law!(Twisting, TrackingInput, TwistingOutput);
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::DiscreteBlock;
 
     #[test]
     fn refuses_r1_not_above_r2() {
