@@ -1,5 +1,6 @@
-//! Throughput of the closed loop: one simulated second of each shipped scenario's loop
-//! (10 000 RK4 steps at dt = 1e-4), recording every 20th step, metrics included.
+//! Throughput of the closed loop: one simulated second of each shipped PD scenario's loop
+//! (10 000 RK4 steps at dt = 1e-4), recording every 20th step, metrics included; and the whole
+//! 20 s pendulum scenario.
 //! Run with `cargo bench -p slidemode-sim` (CI only compiles it).
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -31,6 +32,27 @@ fn bench(c: &mut Criterion) {
         });
     }
     group.finish();
+
+    // The foundation issue's target: the whole pendulum scenario, 20 s at dt = 1e-4
+    // (200 000 RK4 steps), recording and metrics included, well under a second.
+    let mut full = c.benchmark_group("scenario_full");
+    full.sample_size(10);
+    let text = std::fs::read_to_string(format!(
+        "{}/../../scenarios/pendulum_pd.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    full.bench_function("pendulum_pd_20s", |b| {
+        b.iter(|| {
+            slidemode_sim::load(&text)
+                .unwrap()
+                .run(&mut |_, _| {})
+                .unwrap()
+                .metrics
+                .steps
+        })
+    });
+    full.finish();
 }
 
 criterion_group!(benches, bench);
