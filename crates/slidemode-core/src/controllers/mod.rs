@@ -5,10 +5,40 @@
 //! | [`Pid`] | C1 | `u = −kp e − kd ė − ki ∫e`, clamping anti-windup |
 //! | [`SlidingModeController`] | C2 | `u = −K sign(s)`, `s = ė + c e`, optional boundary layer |
 //! | [`Twisting`] | C3 | `u = −r1 sign(e) − r2 sign(ė)`, `r1 > r2 > 0` |
+//! | [`SuperTwistingController`] | C4 | `u = −k1 sig(σ)^(1/2) + v`, `v' = −k2 sign(σ)`; explicit, implicit |
+//! | [`AdaptiveSuperTwisting`] | C5 | super-twisting with gains adapted to a real-sliding band |
+//! | [`AdaptiveTwisting`] | C6 | twisting with a detector, gradual law and leap, discrete at τ |
+//! | [`SlidingPd`] | C7 | `u = −(k1 e + k2 d + k3 sign(c1 e + c2 d))` (SPDSTA with A1) |
+//! | [`PdUncertaintyEstimator`] | C8 | PD + smooth uncertainty estimator ŵ |
+//! | [`projection`] | C10 | projection of an adaptive law onto a box |
 
+mod adaptive_super_twisting;
+mod adaptive_twisting;
+mod pd_uncertainty_estimator;
 mod pid;
+pub mod projection;
 mod sliding_mode;
+mod sliding_pd;
+mod super_twisting;
 mod twisting;
+
+pub use adaptive_super_twisting::{
+    pre_feedback, AdaptiveSuperTwisting, AdaptiveSuperTwistingOutput, AdaptiveSuperTwistingParams,
+    AdaptiveSuperTwistingState, GainAdaptation,
+};
+pub use adaptive_twisting::{
+    AdaptiveTwisting, AdaptiveTwistingOutput, AdaptiveTwistingParams, AdaptiveTwistingState,
+    RateSignSource, MAX_WINDOW,
+};
+pub use pd_uncertainty_estimator::{
+    EstimatorSign, PdUncertaintyEstimator, PdUncertaintyEstimatorOutput,
+    PdUncertaintyEstimatorParams, PdUncertaintyEstimatorState, ReferenceTrackingInput,
+};
+pub use sliding_pd::{SlidingPd, SlidingPdOutput, SlidingPdParams};
+pub use super_twisting::{
+    SuperTwistingController, SuperTwistingControllerOutput, SuperTwistingControllerParams,
+    SuperTwistingControllerState,
+};
 
 pub use pid::{Pid, PidOutput, PidParams, PidState};
 pub use sliding_mode::{
@@ -25,4 +55,44 @@ pub struct TrackingInput<T: Real> {
     pub error: T,
     /// `ė` estimate [output unit/s], from a derivative source (measured, backward difference, ...).
     pub error_rate: T,
+}
+
+/// A first-order sliding variable `σ = error_gain · e + rate_gain · ė`.
+///
+/// `(1, 0)` for a relative-degree-one loop (`σ = e`), `(c, 1)` for a mechanical loop
+/// (`σ = ė + c e`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlidingSurface<T: Real> {
+    /// Weight of `e` [1/s when rate_gain = 1], finite.
+    pub error_gain: T,
+    /// Weight of `ė`, finite.
+    pub rate_gain: T,
+}
+
+impl<T: Real> SlidingSurface<T> {
+    /// `σ = e`.
+    pub fn error() -> Self {
+        SlidingSurface {
+            error_gain: T::one(),
+            rate_gain: T::zero(),
+        }
+    }
+
+    /// `σ(e, ė)`.
+    pub fn evaluate(&self, input: &TrackingInput<T>) -> T {
+        self.error_gain * input.error + self.rate_gain * input.error_rate
+    }
+
+    /// Refuses non-finite weights and the all-zero surface.
+    pub fn validate(&self) -> Result<(), crate::ParamError> {
+        crate::error::ensure_finite("error_gain", self.error_gain)?;
+        crate::error::ensure_finite("rate_gain", self.rate_gain)?;
+        if self.error_gain == T::zero() && self.rate_gain == T::zero() {
+            return Err(crate::ParamError::NonPositive {
+                name: "error_gain",
+                value: 0.0,
+            });
+        }
+        Ok(())
+    }
 }
