@@ -5,8 +5,11 @@
 //! Adding a block = one `impl Subject` and one line in `every_block_conforms`.
 
 use slidemode_core::controllers::{
-    BoundaryLayer, Pid, PidParams, SlidingModeController, SlidingModeParams, TrackingInput,
-    Twisting, TwistingParams,
+    AdaptiveSuperTwisting, AdaptiveSuperTwistingParams, AdaptiveTwisting, AdaptiveTwistingParams,
+    BoundaryLayer, PdUncertaintyEstimator, PdUncertaintyEstimatorParams, Pid, PidParams,
+    RateSignSource, ReferenceTrackingInput, SlidingModeController, SlidingModeParams, SlidingPd,
+    SlidingPdParams, SlidingSurface, SuperTwistingController, SuperTwistingControllerParams,
+    TrackingInput, Twisting, TwistingParams,
 };
 use slidemode_core::diagnostics::Diagnostics;
 use slidemode_core::differentiators::{
@@ -389,8 +392,131 @@ impl Subject for PftoSubject {
     }
 }
 
+struct StaSubject<const IMPLICIT: bool>;
+impl<const IMPLICIT: bool> Subject for StaSubject<IMPLICIT> {
+    type Block<T: Real> = SuperTwistingController<T>;
+    const NAME: &'static str = "SuperTwistingController";
+    const F32_TOLERANCE: f64 = 1e-3;
+    const RELAY_STEP: f64 = 1e-3 * 1.1 * 10.0;
+    const F32_WINDOW: usize = 50;
+    /// Field 4 is the relay value in [−1, 1]: see the observer's note.
+    fn f32_allowance(field: usize, scale: f64) -> f64 {
+        if field == 4 {
+            0.5
+        } else {
+            Self::F32_TOLERANCE * scale + Self::RELAY_STEP
+        }
+    }
+    fn make<T: Real>() -> SuperTwistingController<T> {
+        let d = if IMPLICIT {
+            Discretization::ImplicitEuler
+        } else {
+            Discretization::ExplicitEuler
+        };
+        let surface = SlidingSurface {
+            error_gain: T::lit(2.0),
+            rate_gain: T::one(),
+        };
+        SuperTwistingController::new(
+            SuperTwistingControllerParams::from_bound(T::lit(10.0), surface, T::lit(1e-3), d)
+                .unwrap(),
+        )
+        .unwrap()
+    }
+    fn input<T: Real>(k: usize, scale: f64) -> TrackingInput<T> {
+        tracking(k, scale)
+    }
+}
+
+struct AstwSubject;
+impl Subject for AstwSubject {
+    type Block<T: Real> = AdaptiveSuperTwisting<T>;
+    const NAME: &'static str = "AdaptiveSuperTwisting";
+    const F32_TOLERANCE: f64 = 1e-3;
+    fn make<T: Real>() -> AdaptiveSuperTwisting<T> {
+        AdaptiveSuperTwisting::new(AdaptiveSuperTwistingParams::shtessel2012(
+            T::lit(1e-3),
+            SlidingSurface::error(),
+        ))
+        .unwrap()
+    }
+    fn input<T: Real>(k: usize, scale: f64) -> TrackingInput<T> {
+        tracking(k, scale)
+    }
+}
+
+struct AdaptiveTwistingSubject<const DIFFERENCE: bool>;
+impl<const DIFFERENCE: bool> Subject for AdaptiveTwistingSubject<DIFFERENCE> {
+    type Block<T: Real> = AdaptiveTwisting<T>;
+    const NAME: &'static str = "AdaptiveTwisting";
+    const F32_TOLERANCE: f64 = 1e-3;
+    fn make<T: Real>() -> AdaptiveTwisting<T> {
+        let rate_sign = if DIFFERENCE {
+            RateSignSource::Difference
+        } else {
+            RateSignSource::Rate
+        };
+        AdaptiveTwisting::new(AdaptiveTwistingParams {
+            rate_sign,
+            ..AdaptiveTwistingParams::taleb2013(T::lit(1e-3))
+        })
+        .unwrap()
+    }
+    fn input<T: Real>(k: usize, scale: f64) -> TrackingInput<T> {
+        tracking(k, scale)
+    }
+}
+
+struct SlidingPdSubject;
+impl Subject for SlidingPdSubject {
+    type Block<T: Real> = SlidingPd<T>;
+    const NAME: &'static str = "SlidingPd";
+    fn make<T: Real>() -> SlidingPd<T> {
+        SlidingPd::new(SlidingPdParams {
+            kp: T::lit(60.0),
+            kd: T::lit(49.0),
+            k_sign: T::lit(20.0),
+            surface: SlidingSurface::error(),
+            sample_time: T::lit(1e-3),
+        })
+        .unwrap()
+    }
+    fn input<T: Real>(k: usize, scale: f64) -> TrackingInput<T> {
+        tracking(k, scale)
+    }
+}
+
+struct PdEstimatorSubject;
+impl Subject for PdEstimatorSubject {
+    type Block<T: Real> = PdUncertaintyEstimator<T>;
+    const NAME: &'static str = "PdUncertaintyEstimator";
+    const F32_TOLERANCE: f64 = 1e-3;
+    fn make<T: Real>() -> PdUncertaintyEstimator<T> {
+        PdUncertaintyEstimator::new(PdUncertaintyEstimatorParams::aguilar2012_simulation(
+            T::lit(1e-5),
+        ))
+        .unwrap()
+    }
+    fn input<T: Real>(k: usize, scale: f64) -> ReferenceTrackingInput<T> {
+        let t = tracking::<T>(k, scale);
+        ReferenceTrackingInput {
+            error: t.error * T::lit(1e-2),
+            error_rate: t.error_rate * T::lit(1e-2),
+            reference_rate: T::lit(0.5 * scale),
+            reference_acceleration: T::lit(-0.1 * scale),
+        }
+    }
+}
+
 #[test]
 fn every_block_conforms() {
+    conforms::<StaSubject<false>>();
+    conforms::<StaSubject<true>>();
+    conforms::<AstwSubject>();
+    conforms::<AdaptiveTwistingSubject<false>>();
+    conforms::<AdaptiveTwistingSubject<true>>();
+    conforms::<SlidingPdSubject>();
+    conforms::<PdEstimatorSubject>();
     conforms::<StdSubject<false>>();
     conforms::<StdSubject<true>>();
     conforms::<LevantSubject<1, false>>();

@@ -4,6 +4,7 @@
 //! whether it holds, and the margin.
 
 pub mod condition;
+pub mod conditions;
 pub mod gains;
 
 pub use condition::Condition;
