@@ -3,8 +3,11 @@
 use std::collections::VecDeque;
 
 use slidemode_core::controllers::{
-    BoundaryLayer, Pid, PidParams, SlidingModeController, SlidingModeParams, Twisting,
-    TwistingParams,
+    AdaptiveSuperTwisting, AdaptiveSuperTwistingParams, AdaptiveTwisting, AdaptiveTwistingParams,
+    BoundaryLayer, EstimatorSign, GainAdaptation, PdUncertaintyEstimator,
+    PdUncertaintyEstimatorParams, Pid, PidParams, RateSignSource, SlidingModeController,
+    SlidingModeParams, SlidingPd, SlidingPdParams, SlidingSurface, SuperTwistingController,
+    SuperTwistingControllerParams, Twisting, TwistingParams,
 };
 use slidemode_core::differentiators::{
     BackwardDifference, FilteredDerivative, LevantDifferentiator, LevantDifferentiatorParams,
@@ -254,8 +257,41 @@ fn nonneg(path: &str, v: f64) -> Result<f64, ScenarioError> {
     }
 }
 
-fn build_laws(spec: &LawSpec, ny: usize, sample_time: f64) -> Result<Vec<Law>, ScenarioError> {
+/// A sampled law names its discretization; a continuous one must not.
+fn law_discretization(
+    sampled: bool,
+    d: Option<DiscretizationSpec>,
+    valid: &str,
+) -> Result<Discretization, ScenarioError> {
+    let path = "controller.law.discretization";
+    match (sampled, d) {
+        (true, Some(d)) => Ok(Discretization::from(d)),
+        (true, None) => Err(err(path, format!("needed with controller.sample_time; valid: {valid}"))),
+        (false, Some(_)) => Err(err(
+            path,
+            "applies only with controller.sample_time (a continuous law is integrated with the plant)",
+        )),
+        (false, None) => Ok(Discretization::ExplicitEuler),
+    }
+}
+
+fn build_laws(
+    spec: &LawSpec,
+    ny: usize,
+    sample_time: f64,
+    sampled: bool,
+) -> Result<Vec<Law>, ScenarioError> {
     let base = "controller.law";
+    let in_law = |e: ParamError| ScenarioError::from_param(base, e);
+    let surface = |error_gain: &[f64],
+                   rate_gain: &[f64],
+                   i: usize|
+     -> Result<SlidingSurface<f64>, ScenarioError> {
+        Ok(SlidingSurface {
+            error_gain: per_channel(&format!("{base}.error_gain"), error_gain, ny)?[i],
+            rate_gain: per_channel(&format!("{base}.rate_gain"), rate_gain, ny)?[i],
+        })
+    };
     let mut laws = Vec::with_capacity(ny);
     for i in 0..ny {
         let channel = |e: ParamError| {
@@ -336,6 +372,154 @@ fn build_laws(spec: &LawSpec, ny: usize, sample_time: f64) -> Result<Vec<Law>, S
                         r1: r1[i],
                         r2: r2[i],
                         sample_time,
+                    })
+                    .map_err(channel)?,
+                )
+            }
+            LawSpec::SuperTwisting {
+                k1,
+                k2,
+                error_gain,
+                rate_gain,
+                discretization,
+            } => {
+                let k1 = per_channel(&format!("{base}.k1"), k1, ny)?;
+                let k2 = per_channel(&format!("{base}.k2"), k2, ny)?;
+                let discretization =
+                    law_discretization(sampled, *discretization, "explicit_euler, implicit_euler")?;
+                Law::SuperTwisting(
+                    SuperTwistingController::new(SuperTwistingControllerParams {
+                        k1: k1[i],
+                        k2: k2[i],
+                        surface: surface(error_gain, rate_gain, i)?,
+                        sample_time,
+                        discretization,
+                        initial_integral: 0.0,
+                    })
+                    .map_err(channel)?,
+                )
+            }
+            LawSpec::AdaptiveSuperTwisting {
+                epsilon,
+                gamma1,
+                omega1,
+                alpha_min,
+                eta,
+                mu,
+                alpha_initial,
+                detector,
+                error_gain,
+                rate_gain,
+            } => {
+                let adaptation = if detector.unwrap_or(true) {
+                    GainAdaptation::Detector
+                } else {
+                    GainAdaptation::NoDetector
+                };
+                let params = AdaptiveSuperTwistingParams {
+                    epsilon: *epsilon,
+                    gamma1: *gamma1,
+                    omega1: *omega1,
+                    alpha_min: *alpha_min,
+                    eta: *eta,
+                    mu: *mu,
+                    alpha_initial: *alpha_initial,
+                    adaptation,
+                    surface: surface(error_gain, rate_gain, i)?,
+                    sample_time,
+                };
+                let surface_err = |e: ParamError| {
+                    if matches!(e.name(), "error_gain" | "rate_gain") {
+                        channel(e)
+                    } else {
+                        in_law(e)
+                    }
+                };
+                Law::AdaptiveSuperTwisting(AdaptiveSuperTwisting::new(params).map_err(surface_err)?)
+            }
+            LawSpec::AdaptiveTwisting {
+                window,
+                mu,
+                lambda,
+                lambda_m,
+                q,
+                k_m,
+                k_mm,
+                beta,
+                k_initial,
+                rate_sign,
+            } => {
+                let rate_sign = match rate_sign {
+                    Some(RateSignSpec::Difference) => RateSignSource::Difference,
+                    _ => RateSignSource::Rate,
+                };
+                Law::AdaptiveTwisting(
+                    AdaptiveTwisting::new(AdaptiveTwistingParams {
+                        sample_time,
+                        window: *window,
+                        mu: *mu,
+                        lambda: *lambda,
+                        lambda_m: *lambda_m,
+                        q: *q,
+                        k_m: *k_m,
+                        k_mm: *k_mm,
+                        beta: *beta,
+                        k_initial: *k_initial,
+                        rate_sign,
+                    })
+                    .map_err(|e| {
+                        if e.name() == "sample_time" {
+                            channel(e)
+                        } else {
+                            in_law(e)
+                        }
+                    })?,
+                )
+            }
+            LawSpec::SlidingPd {
+                kp,
+                kd,
+                k_sign,
+                error_gain,
+                rate_gain,
+            } => Law::SlidingPd(
+                SlidingPd::new(SlidingPdParams {
+                    kp: per_channel(&format!("{base}.kp"), kp, ny)?[i],
+                    kd: per_channel(&format!("{base}.kd"), kd, ny)?[i],
+                    k_sign: per_channel(&format!("{base}.k_sign"), k_sign, ny)?[i],
+                    surface: surface(error_gain, rate_gain, i)?,
+                    sample_time,
+                })
+                .map_err(channel)?,
+            ),
+            LawSpec::PdUncertaintyEstimator {
+                kp,
+                kd,
+                f0,
+                tanh_slope,
+                km,
+                k,
+                sign,
+                discretization,
+            } => {
+                let discretization =
+                    law_discretization(sampled, *discretization, "explicit_euler, implicit_euler")?;
+                let sign = match sign {
+                    Some(EstimatorSignSpec::Lemma1) => EstimatorSign::Lemma1,
+                    _ => EstimatorSign::Printed,
+                };
+                Law::PdEstimator(
+                    PdUncertaintyEstimator::new(PdUncertaintyEstimatorParams {
+                        kp: per_channel(&format!("{base}.kp"), kp, ny)?[i],
+                        kd: per_channel(&format!("{base}.kd"), kd, ny)?[i],
+                        f0: per_channel(&format!("{base}.f0"), f0, ny)?[i],
+                        tanh_slope: per_channel(&format!("{base}.tanh_slope"), tanh_slope, ny)?[i],
+                        km: per_channel(&format!("{base}.km"), km, ny)?[i],
+                        k: per_channel(&format!("{base}.k"), k, ny)?[i],
+                        sign,
+                        sample_time,
+                        discretization,
+                        initial_estimate: 0.0,
                     })
                     .map_err(channel)?,
                 )
@@ -700,7 +884,13 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
             ts,
         ),
     };
-    let laws = build_laws(&c.law, ny, law_sample_time)?;
+    let laws = build_laws(&c.law, ny, law_sample_time, c.sample_time.is_some())?;
+    if c.sample_time.is_none() && !laws[0].has_continuous_form() {
+        return Err(err(
+            "controller.law.kind",
+            "adaptive_twisting is discrete by design (seed 003): set controller.sample_time to its period tau",
+        ));
+    }
     if nu != ny {
         return Err(err(
             "controller.law",

@@ -210,6 +210,7 @@ impl ClosedLoop {
             &x[l.controller.clone()],
             &sig.e,
             &sig.d,
+            &sig.r,
             self.plant.as_ref(),
             &sig.y_m,
             &mut sig.u_c,
@@ -238,7 +239,7 @@ impl ClosedLoop {
             self.evaluate(t, x);
             let sig = &self.sig;
             self.controller
-                .sample(k, &sig.e, &sig.d, self.plant.as_ref(), &sig.y_m);
+                .sample(k, &sig.e, &sig.d, &sig.r, self.plant.as_ref(), &sig.y_m);
         }
         if self.actuator.rate_limit.is_some() {
             self.evaluate(t, x);
@@ -282,6 +283,7 @@ impl OdeSystem for ClosedLoop {
             &x[l.controller.clone()],
             &sig.e,
             &sig.d,
+            &sig.r,
             &mut dx[l.controller.clone()],
         );
         self.actuator.derivative(

@@ -6,12 +6,40 @@
 //! sample instants and holds `ν` and `u_c` in between (zero-order hold).
 
 use slidemode_core::controllers::{
-    Pid, PidOutput, SlidingModeController, SlidingModeOutput, TrackingInput, Twisting,
-    TwistingOutput,
+    AdaptiveSuperTwisting, AdaptiveSuperTwistingOutput, AdaptiveTwisting, AdaptiveTwistingOutput,
+    PdUncertaintyEstimator, PdUncertaintyEstimatorOutput, Pid, PidOutput, ReferenceTrackingInput,
+    SlidingModeController, SlidingModeOutput, SlidingPd, SlidingPdOutput, SuperTwistingController,
+    SuperTwistingControllerOutput, TrackingInput, Twisting, TwistingOutput,
 };
 use slidemode_core::diagnostics::{Diagnostics, Field};
 use slidemode_core::{ContinuousBlock, DiscreteBlock};
 use slidemode_plants::Plant;
+
+use crate::signal::Derivatives;
+
+/// Everything a channel's law may read: the error, its rate and the reference's derivatives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LawInput {
+    pub tracking: TrackingInput<f64>,
+    pub reference: ReferenceTrackingInput<f64>,
+}
+
+impl LawInput {
+    pub fn new(e: f64, d: f64, r: &Derivatives) -> Self {
+        LawInput {
+            tracking: TrackingInput {
+                error: e,
+                error_rate: d,
+            },
+            reference: ReferenceTrackingInput {
+                error: e,
+                error_rate: d,
+                reference_rate: r[1],
+                reference_acceleration: r[2],
+            },
+        }
+    }
+}
 
 /// One channel's law. By convention field 0 of every law's diagnostics is `u`.
 #[derive(Debug, Clone)]
@@ -19,14 +47,48 @@ pub(crate) enum Law {
     Pid(Pid<f64>),
     SlidingMode(SlidingModeController<f64>),
     Twisting(Twisting<f64>),
+    SuperTwisting(SuperTwistingController<f64>),
+    AdaptiveSuperTwisting(AdaptiveSuperTwisting<f64>),
+    /// Discrete by design: the build refuses it in continuous mode.
+    AdaptiveTwisting(AdaptiveTwisting<f64>),
+    SlidingPd(SlidingPd<f64>),
+    PdEstimator(PdUncertaintyEstimator<f64>),
 }
 
-macro_rules! dispatch {
-    ($law:expr, $b:ident => $body:expr) => {
+/// Runs `$body` with `$b` bound to the block and `$i` to the input type it reads, for every law
+/// with a continuous form.
+macro_rules! continuous {
+    ($law:expr, $input:expr, $b:ident, $i:ident => $body:expr, $discrete_only:expr) => {
         match $law {
-            Law::Pid($b) => $body,
-            Law::SlidingMode($b) => $body,
-            Law::Twisting($b) => $body,
+            Law::Pid($b) => {
+                let $i = &$input.tracking;
+                $body
+            }
+            Law::SlidingMode($b) => {
+                let $i = &$input.tracking;
+                $body
+            }
+            Law::Twisting($b) => {
+                let $i = &$input.tracking;
+                $body
+            }
+            Law::SuperTwisting($b) => {
+                let $i = &$input.tracking;
+                $body
+            }
+            Law::AdaptiveSuperTwisting($b) => {
+                let $i = &$input.tracking;
+                $body
+            }
+            Law::SlidingPd($b) => {
+                let $i = &$input.tracking;
+                $body
+            }
+            Law::PdEstimator($b) => {
+                let $i = &$input.reference;
+                $body
+            }
+            Law::AdaptiveTwisting(_) => $discrete_only,
         }
     };
 }
@@ -37,22 +99,43 @@ impl Law {
             Law::Pid(_) => PidOutput::<f64>::FIELDS,
             Law::SlidingMode(_) => SlidingModeOutput::<f64>::FIELDS,
             Law::Twisting(_) => TwistingOutput::<f64>::FIELDS,
+            Law::SuperTwisting(_) => SuperTwistingControllerOutput::<f64>::FIELDS,
+            Law::AdaptiveSuperTwisting(_) => AdaptiveSuperTwistingOutput::<f64>::FIELDS,
+            Law::AdaptiveTwisting(_) => AdaptiveTwistingOutput::<f64>::FIELDS,
+            Law::SlidingPd(_) => SlidingPdOutput::<f64>::FIELDS,
+            Law::PdEstimator(_) => PdUncertaintyEstimatorOutput::<f64>::FIELDS,
         }
     }
+    /// Whether the law has a continuous form.
+    pub fn has_continuous_form(&self) -> bool {
+        !matches!(self, Law::AdaptiveTwisting(_))
+    }
     fn state_dim(&self) -> usize {
-        dispatch!(self, b => ContinuousBlock::state_dim(b))
+        let none = LawInput::new(0.0, 0.0, &[0.0; 6]);
+        continuous!(self, none, b, _i => ContinuousBlock::state_dim(b), 0)
     }
     fn initial_state(&self, x: &mut [f64]) {
-        dispatch!(self, b => ContinuousBlock::initial_state(b, x))
+        let none = LawInput::new(0.0, 0.0, &[0.0; 6]);
+        continuous!(self, none, b, _i => ContinuousBlock::initial_state(b, x), ())
     }
-    fn derivative(&self, t: f64, x: &[f64], input: &TrackingInput<f64>, dx: &mut [f64]) {
-        dispatch!(self, b => ContinuousBlock::derivative(b, t, x, input, dx))
+    fn derivative(&self, t: f64, x: &[f64], input: &LawInput, dx: &mut [f64]) {
+        continuous!(self, input, b, i => ContinuousBlock::derivative(b, t, x, i, dx), ())
     }
-    fn output(&self, t: f64, x: &[f64], input: &TrackingInput<f64>, diag: &mut [f64]) {
-        dispatch!(self, b => ContinuousBlock::output(b, t, x, input).write(diag))
+    fn output(&self, t: f64, x: &[f64], input: &LawInput, diag: &mut [f64]) {
+        continuous!(self, input, b, i => ContinuousBlock::output(b, t, x, i).write(diag), ())
     }
-    fn step(&mut self, input: TrackingInput<f64>, diag: &mut [f64]) {
-        dispatch!(self, b => DiscreteBlock::step(b, input).write(diag))
+    fn step(&mut self, input: &LawInput, diag: &mut [f64]) {
+        let (tracking, reference) = (input.tracking, input.reference);
+        match self {
+            Law::Pid(b) => b.step(tracking).write(diag),
+            Law::SlidingMode(b) => b.step(tracking).write(diag),
+            Law::Twisting(b) => b.step(tracking).write(diag),
+            Law::SuperTwisting(b) => b.step(tracking).write(diag),
+            Law::AdaptiveSuperTwisting(b) => b.step(tracking).write(diag),
+            Law::AdaptiveTwisting(b) => b.step(tracking).write(diag),
+            Law::SlidingPd(b) => b.step(tracking).write(diag),
+            Law::PdEstimator(b) => b.step(reference).write(diag),
+        }
     }
 }
 
@@ -149,7 +232,7 @@ impl Controller {
     }
 
     /// Continuous mode: evaluates the laws into `held_diag` and `u_c`; sampled mode: copies the
-    /// held values.
+    /// held values. `e`, `d`, `r`: per channel error, error rate, reference derivatives.
     #[allow(clippy::too_many_arguments)]
     pub fn output(
         &mut self,
@@ -157,6 +240,7 @@ impl Controller {
         xc: &[f64],
         e: &[f64],
         d: &[f64],
+        r: &[Derivatives],
         plant: &dyn Plant<f64>,
         y_m: &[f64],
         u_c: &mut [f64],
@@ -168,10 +252,7 @@ impl Controller {
                 let mut off = 0;
                 for i in 0..self.laws.len() {
                     let n = self.laws[i].state_dim();
-                    let input = TrackingInput {
-                        error: e[i],
-                        error_rate: d[i],
-                    };
+                    let input = LawInput::new(e[i], d[i], &r[i]);
                     let (law, diag) = (&self.laws[i], &mut self.held_diag[i * w..(i + 1) * w]);
                     law.output(t, &xc[off..off + n], &input, diag);
                     off += n;
@@ -181,17 +262,23 @@ impl Controller {
         }
     }
 
-    pub fn derivative(&self, t: f64, xc: &[f64], e: &[f64], d: &[f64], dxc: &mut [f64]) {
+    #[allow(clippy::too_many_arguments)]
+    pub fn derivative(
+        &self,
+        t: f64,
+        xc: &[f64],
+        e: &[f64],
+        d: &[f64],
+        r: &[Derivatives],
+        dxc: &mut [f64],
+    ) {
         if self.mode != Mode::Continuous {
             return;
         }
         let mut off = 0;
         for (i, law) in self.laws.iter().enumerate() {
             let n = law.state_dim();
-            let input = TrackingInput {
-                error: e[i],
-                error_rate: d[i],
-            };
+            let input = LawInput::new(e[i], d[i], &r[i]);
             law.derivative(t, &xc[off..off + n], &input, &mut dxc[off..off + n]);
             off += n;
         }
@@ -202,17 +289,23 @@ impl Controller {
     }
 
     /// Sampled mode, at an instant: steps every law and holds `u_c`.
-    pub fn sample(&mut self, k: u64, e: &[f64], d: &[f64], plant: &dyn Plant<f64>, y_m: &[f64]) {
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample(
+        &mut self,
+        k: u64,
+        e: &[f64],
+        d: &[f64],
+        r: &[Derivatives],
+        plant: &dyn Plant<f64>,
+        y_m: &[f64],
+    ) {
         if !self.is_instant(k) {
             return;
         }
         let w = self.width();
         for i in 0..self.laws.len() {
-            let input = TrackingInput {
-                error: e[i],
-                error_rate: d[i],
-            };
-            self.laws[i].step(input, &mut self.held_diag[i * w..(i + 1) * w]);
+            let input = LawInput::new(e[i], d[i], &r[i]);
+            self.laws[i].step(&input, &mut self.held_diag[i * w..(i + 1) * w]);
         }
         let mut u = std::mem::take(&mut self.held_u);
         self.apply_gain(plant, y_m, &mut u);

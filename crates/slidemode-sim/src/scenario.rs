@@ -348,6 +348,123 @@ pub enum LawSpec {
         /// `r2` (> 0).
         r2: Vec<f64>,
     },
+    /// C4 super-twisting on `σ = error_gain e + rate_gain ė`.
+    SuperTwisting {
+        /// `k1`.
+        k1: Vec<f64>,
+        /// `k2`.
+        k2: Vec<f64>,
+        /// Weight of e in σ.
+        error_gain: Vec<f64>,
+        /// Weight of ė in σ.
+        rate_gain: Vec<f64>,
+        /// Needed with `controller.sample_time`: `explicit_euler` or `implicit_euler`.
+        #[serde(default)]
+        discretization: Option<DiscretizationSpec>,
+    },
+    /// C5 adaptive-gain super-twisting (seed 002); one tuning for every channel.
+    AdaptiveSuperTwisting {
+        /// `ε` (β = 2εα).
+        epsilon: f64,
+        /// `γ1`.
+        gamma1: f64,
+        /// `ω1`.
+        omega1: f64,
+        /// `α_m`.
+        alpha_min: f64,
+        /// `η`.
+        eta: f64,
+        /// Band `μ`.
+        mu: f64,
+        /// `α(0)`.
+        alpha_initial: f64,
+        /// `false`: Corollary 1 (no detector). Default true.
+        #[serde(default)]
+        detector: Option<bool>,
+        /// Weight of e in σ, per channel.
+        error_gain: Vec<f64>,
+        /// Weight of ė in σ, per channel.
+        rate_gain: Vec<f64>,
+    },
+    /// C6 adaptive twisting (seed 003), discrete at `controller.sample_time` = τ; one tuning for
+    /// every channel; `s = e`, `ṡ = ė`.
+    AdaptiveTwisting {
+        /// `N_T` [samples].
+        window: usize,
+        /// `μ`.
+        mu: f64,
+        /// `λ`.
+        lambda: f64,
+        /// `λ_m`.
+        lambda_m: f64,
+        /// `q`.
+        q: f64,
+        /// `K_m`.
+        k_m: f64,
+        /// `K_mm`.
+        k_mm: f64,
+        /// `β`.
+        beta: f64,
+        /// `K(0)`.
+        k_initial: f64,
+        /// `rate` (5, default) or `difference` (12).
+        #[serde(default)]
+        rate_sign: Option<RateSignSpec>,
+    },
+    /// C7: `u = −(kp e + kd ė + k_sign sign(error_gain e + rate_gain ė))` (SPDSTA with A1).
+    SlidingPd {
+        /// `k1`.
+        kp: Vec<f64>,
+        /// `k2`.
+        kd: Vec<f64>,
+        /// `k3`.
+        k_sign: Vec<f64>,
+        /// `c1`.
+        error_gain: Vec<f64>,
+        /// `c2`.
+        rate_gain: Vec<f64>,
+    },
+    /// C8 PD + smooth uncertainty estimator (seed 001); `u` is an acceleration.
+    PdUncertaintyEstimator {
+        /// `kp`.
+        kp: Vec<f64>,
+        /// `kd`.
+        kd: Vec<f64>,
+        /// `f0`.
+        f0: Vec<f64>,
+        /// `L`.
+        tanh_slope: Vec<f64>,
+        /// `KM`.
+        km: Vec<f64>,
+        /// `k = b r`.
+        k: Vec<f64>,
+        /// `printed` (default) or `lemma1`.
+        #[serde(default)]
+        sign: Option<EstimatorSignSpec>,
+        /// Needed with `controller.sample_time`: `explicit_euler` or `implicit_euler`.
+        #[serde(default)]
+        discretization: Option<DiscretizationSpec>,
+    },
+}
+
+/// C6's second relay.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RateSignSpec {
+    /// `sign ṡ`.
+    Rate,
+    /// `sign(s_i − s_{i−1})`.
+    Difference,
+}
+
+/// C8's sech² sign.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EstimatorSignSpec {
+    /// As printed in seed 001 (24)/(26).
+    Printed,
+    /// As Lemma 1 derives.
+    Lemma1,
 }
 
 /// Boundary layer of the first-order SMC.

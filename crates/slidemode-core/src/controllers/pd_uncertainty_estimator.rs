@@ -27,7 +27,11 @@
 //! Feasibility `(kd + f0)² > 4 kp` and `KM > L b r²`, `b, L > 1` are checked by
 //! `analysis::conditions::pd_estimator_conditions`, which also solves the bound (25).
 //!
-//! Discretization: explicit Euler on ŵ; `step` returns u_k and then advances.
+//! Discretizations of ŵ (`step` returns u_k and then advances, with s frozen over the step, where
+//! the law is linear in ŵ: `ŵ' = a ŵ + b`, `a = −KM ± k L sech²(L s)`):
+//! * explicit Euler `ŵ⁺ = ŵ + h (a ŵ + b)`, stable only for `|1 + h a| < 1`, i.e. about
+//!   `h KM < 2` — seed 001's laboratory gains (KM = 6000 at h = 1 ms, h KM = 6) are not;
+//! * implicit Euler `ŵ⁺ = (ŵ + h b)/(1 − h a)`, stable for every h.
 //!
 //! Reference: C. Aguilar-Ibañez, R. Garrido-Moctezuma, J. Davila, ISA Trans. 51 (2012) 801–807,
 //! doi:10.1016/j.isatra.2012.06.015.
@@ -39,6 +43,7 @@
 //! ```
 
 use crate::diagnostics::{Diagnostics, Field, Quantity};
+use crate::discretization::Discretization;
 use crate::error::{ensure_finite, ensure_non_negative, ensure_positive, ParamError};
 use crate::{ContinuousBlock, DiscreteBlock, Real};
 
@@ -83,6 +88,8 @@ pub struct PdUncertaintyEstimatorParams<T: Real> {
     pub sign: EstimatorSign,
     /// Period `h` \[s\], > 0.
     pub sample_time: T,
+    /// Explicit or implicit Euler on ŵ (the continuous form ignores it).
+    pub discretization: Discretization,
     /// `ŵ(0)`.
     pub initial_estimate: T,
 }
@@ -99,6 +106,7 @@ impl<T: Real> PdUncertaintyEstimatorParams<T> {
             k: T::lit(4.0 * 15.32),
             sign: EstimatorSign::Printed,
             sample_time,
+            discretization: Discretization::ExplicitEuler,
             initial_estimate: T::zero(),
         }
     }
@@ -164,6 +172,13 @@ impl<T: Real> PdUncertaintyEstimator<T> {
         ensure_positive("k", params.k)?;
         ensure_positive("sample_time", params.sample_time)?;
         ensure_finite("initial_estimate", params.initial_estimate)?;
+        if params.discretization == Discretization::TaylorAugmented {
+            return Err(ParamError::Unsupported {
+                name: "discretization",
+                value: "taylor_augmented",
+                valid: "explicit_euler, implicit_euler",
+            });
+        }
         let c = params.kd + params.f0;
         let disc = c * c - T::lit(4.0) * params.kp;
         if disc <= T::zero() {
@@ -203,11 +218,12 @@ impl<T: Real> PdUncertaintyEstimator<T> {
         &self.params
     }
 
-    fn evaluate(
+    /// `(a, b, output)` with `ŵ' = a ŵ + b` at the current s.
+    fn linear_form(
         &self,
         w: T,
         input: &ReferenceTrackingInput<T>,
-    ) -> (T, PdUncertaintyEstimatorOutput<T>) {
+    ) -> (T, T, PdUncertaintyEstimatorOutput<T>) {
         let p = &self.params;
         let s = input.error_rate + self.l * input.error;
         let pd_term = -(p.kp * input.error + p.kd * input.error_rate);
@@ -215,12 +231,13 @@ impl<T: Real> PdUncertaintyEstimator<T> {
         let feedforward = p.f0 * x2_hat + input.reference_acceleration;
         let ls = p.tanh_slope * s;
         let sech2 = T::one() - ls.tanh() * ls.tanh();
-        let correction = p.k * p.tanh_slope * sech2 * (self.ki * s + w);
-        let signed = match p.sign {
-            EstimatorSign::Printed => correction,
-            EstimatorSign::Lemma1 => -correction,
+        let gain = match p.sign {
+            EstimatorSign::Printed => p.k * p.tanh_slope * sech2,
+            EstimatorSign::Lemma1 => -(p.k * p.tanh_slope * sech2),
         };
-        let rate = -p.km * (w - p.k * ls.tanh()) + signed;
+        // ŵ' = −KM (ŵ − k tanh(L s)) ± k L sech²(L s) (ki s + ŵ) = a ŵ + b.
+        let a = -p.km + gain;
+        let b = p.km * p.k * ls.tanh() + gain * self.ki * s;
         let out = PdUncertaintyEstimatorOutput {
             u: pd_term + feedforward - w,
             sliding_variable: s,
@@ -228,7 +245,16 @@ impl<T: Real> PdUncertaintyEstimator<T> {
             pd_term,
             feedforward,
         };
-        (rate, out)
+        (a, b, out)
+    }
+
+    fn evaluate(
+        &self,
+        w: T,
+        input: &ReferenceTrackingInput<T>,
+    ) -> (T, PdUncertaintyEstimatorOutput<T>) {
+        let (a, b, out) = self.linear_form(w, input);
+        (a * w + b, out)
     }
 }
 
@@ -238,8 +264,12 @@ impl<T: Real> DiscreteBlock<T> for PdUncertaintyEstimator<T> {
     type State = PdUncertaintyEstimatorState<T>;
 
     fn step(&mut self, input: ReferenceTrackingInput<T>) -> PdUncertaintyEstimatorOutput<T> {
-        let (rate, out) = self.evaluate(self.state.estimate, &input);
-        self.state.estimate = self.state.estimate + self.params.sample_time * rate;
+        let (h, w) = (self.params.sample_time, self.state.estimate);
+        let (a, b, out) = self.linear_form(w, &input);
+        self.state.estimate = match self.params.discretization {
+            Discretization::ImplicitEuler => (w + h * b) / (T::one() - h * a),
+            _ => w + h * (a * w + b),
+        };
         out
     }
     fn reset(&mut self) {
@@ -294,6 +324,44 @@ mod tests {
             PdUncertaintyEstimator::new(PdUncertaintyEstimatorParams { km: 0.0, ..p }),
             Err(ParamError::NonPositive { name: "km", .. })
         ));
+    }
+
+    #[test]
+    fn implicit_euler_is_stable_where_explicit_is_not() {
+        // The laboratory's KM = 6000 at h = 1 ms (h KM = 6): explicit Euler blows up on a
+        // constant s, implicit Euler settles at the frozen-s equilibrium −b/a.
+        let p = PdUncertaintyEstimatorParams {
+            km: 6000.0,
+            sample_time: 1e-3,
+            ..PdUncertaintyEstimatorParams::<f64>::aguilar2012_simulation(1e-3)
+        };
+        let input = ReferenceTrackingInput {
+            error: 0.0,
+            error_rate: 0.05,
+            reference_rate: 0.0,
+            reference_acceleration: 0.0,
+        };
+        let mut explicit = PdUncertaintyEstimator::new(p).unwrap();
+        let mut implicit = PdUncertaintyEstimator::new(PdUncertaintyEstimatorParams {
+            discretization: Discretization::ImplicitEuler,
+            ..p
+        })
+        .unwrap();
+        for _ in 0..50 {
+            explicit.step(input);
+            implicit.step(input);
+        }
+        let (a, b, _) = implicit.linear_form(0.0, &input);
+        assert!(
+            explicit.state().estimate.abs() > 1e6,
+            "explicit: {}",
+            explicit.state().estimate
+        );
+        assert!(
+            (implicit.state().estimate + b / a).abs() < 1e-9,
+            "implicit: {}",
+            implicit.state().estimate
+        );
     }
 
     #[test]

@@ -1,0 +1,152 @@
+//! Every controller can be named in a scenario and runs in the continuous and the sampled-data
+//! loop; discrete-only laws and missing discretizations are refused with their key path.
+
+use slidemode_sim::{Job, JobOutput};
+
+fn base() -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../scenarios/pendulum_pd.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+    .replace("duration = 20.0", "duration = 10.0")
+    .replace("final_window = 5.0", "final_window = 2.0")
+}
+
+/// The pendulum scenario with `law` as `[controller.law]` and, if given, a controller period.
+fn with_law(law: &str, sample_time: Option<f64>) -> String {
+    let text = base();
+    let start = text.find("[controller.law]").unwrap();
+    let end = text.find("[metrics]").unwrap();
+    let controller = match sample_time {
+        Some(ts) => {
+            format!("[controller]\nsample_time = {ts}\ninput_gain = {{ kind = \"plant\" }}\n\n")
+        }
+        None => "[controller]\ninput_gain = { kind = \"plant\" }\n\n".to_string(),
+    };
+    let head = &text[..text.find("[controller]").unwrap()];
+    format!(
+        "{head}{controller}[controller.law]\n{law}\n\n{}",
+        &text[end..]
+    )
+    .replace(&text[start..start], "")
+}
+
+fn steady_state_error(text: &str) -> f64 {
+    let out = Job::from_toml(text)
+        .unwrap_or_else(|e| panic!("{e}\n{text}"))
+        .run(&mut |_, _| {})
+        .unwrap_or_else(|e| panic!("{e}"));
+    let JobOutput::ClosedLoop(r) = out else {
+        panic!("closed loop expected")
+    };
+    let json = serde_json::to_string(&r.metrics).unwrap();
+    assert!(!json.contains("NaN"));
+    r.metrics.errors["theta"].steady_state_max_abs
+}
+
+const LAWS: &[(&str, &str, bool)] = &[
+    ("super_twisting", "kind = \"super_twisting\"\nk1 = [20.0]\nk2 = [60.0]\nerror_gain = [5.0]\nrate_gain = [1.0]", true),
+    (
+        "adaptive_super_twisting",
+        "kind = \"adaptive_super_twisting\"\nepsilon = 1.0\ngamma1 = 2.0\nomega1 = 200.0\nalpha_min = 0.01\neta = 0.01\nmu = 0.7\nalpha_initial = 0.01\nerror_gain = [5.0]\nrate_gain = [1.0]",
+        // Seed 002's band μ = 0.7 on σ = 5e + ė is wide for this plant: it runs, with a
+        // steady-state error of the band's order, which is what it promises (|σ| ≤ μ).
+        false,
+    ),
+    ("sliding_pd", "kind = \"sliding_pd\"\nkp = [60.0]\nkd = [49.0]\nk_sign = [20.0]\nerror_gain = [1.0]\nrate_gain = [0.0]", true),
+    (
+        "pd_uncertainty_estimator",
+        "kind = \"pd_uncertainty_estimator\"\nkp = [16.0]\nkd = [8.4]\nf0 = [0.16]\ntanh_slope = [40.0]\nkm = [12000.0]\nk = [20.0]",
+        true,
+    ),
+];
+
+#[test]
+fn every_law_runs_continuous_and_sampled_and_regulates() {
+    for (name, law, robust) in LAWS {
+        let continuous = steady_state_error(&with_law(law, None));
+        let law_sampled = if matches!(*name, "super_twisting" | "pd_uncertainty_estimator") {
+            format!("{law}\ndiscretization = \"implicit_euler\"")
+        } else {
+            law.to_string()
+        };
+        let sampled = steady_state_error(&with_law(&law_sampled, Some(1e-3)));
+        println!(
+            "{name}: steady-state max |e| continuous {continuous:.3e}, sampled 1 ms {sampled:.3e}"
+        );
+        if *robust {
+            // All of them reject the pendulum's gravity and η, which plain PD cannot (0.048 rad).
+            assert!(
+                continuous < 2e-2 && sampled < 2e-2,
+                "{name}: {continuous}, {sampled}"
+            );
+        }
+    }
+    // Adaptive twisting: discrete by design, on σ = e with ė from the backward difference.
+    let at = "kind = \"adaptive_twisting\"\nwindow = 10\nmu = 50.0\nlambda = 20.0\nlambda_m = 20.0\nq = 8.0\nk_m = 50.0\nk_mm = 1.0\nbeta = 0.6666666666666666\nk_initial = 1.0";
+    let e = steady_state_error(&with_law(at, Some(1e-3)));
+    println!("adaptive_twisting: steady-state max |e| {e:.3e}");
+    assert!(e < 2e-2, "{e}");
+}
+
+#[test]
+fn misuse_is_refused_with_the_key_path() {
+    let at = "kind = \"adaptive_twisting\"\nwindow = 10\nmu = 50.0\nlambda = 20.0\nlambda_m = 20.0\nq = 8.0\nk_m = 50.0\nk_mm = 1.0\nbeta = 0.6666666666666666\nk_initial = 1.0";
+    let cases = [
+        (
+            with_law(at, None),
+            "controller.law.kind",
+            "discrete by design",
+        ),
+        (
+            with_law(
+                &at.replace("beta = 0.6666666666666666", "beta = 1.0"),
+                Some(1e-3),
+            ),
+            "controller.law.beta",
+            "[0.5,",
+        ),
+        (
+            with_law(&at.replace("q = 8.0", "q = 0.5"), Some(1e-3)),
+            "controller.law.q",
+            "greater",
+        ),
+        (
+            with_law(LAWS[0].1, Some(1e-3)),
+            "controller.law.discretization",
+            "needed",
+        ),
+        (
+            with_law(
+                &format!("{}\ndiscretization = \"implicit_euler\"", LAWS[0].1),
+                None,
+            ),
+            "controller.law.discretization",
+            "only with",
+        ),
+        (
+            with_law(&LAWS[0].1.replace("k2 = [60.0]", "k2 = [-1.0]"), None),
+            "controller.law.k2[0]",
+            "positive",
+        ),
+        (
+            with_law(&LAWS[3].1.replace("kp = [16.0]", "kp = [100.0]"), None),
+            "controller.law.kd[0]",
+            "4 kp",
+        ),
+        (
+            with_law(&LAWS[1].1.replace("mu = 0.7", "mu = nan"), None),
+            "controller.law.mu",
+            "finite",
+        ),
+    ];
+    for (text, path, words) in cases {
+        let err = match Job::from_toml(&text) {
+            Ok(_) => panic!("{path}: accepted"),
+            Err(e) => e,
+        };
+        assert_eq!(err.path, path, "{err}");
+        assert!(err.message.contains(words), "{path}: {err}");
+    }
+}
