@@ -5,6 +5,10 @@
 
 pub mod condition;
 pub mod conditions;
+pub mod eigen;
 pub mod gains;
+pub mod lyapunov;
+pub mod matrix;
+pub mod riccati;
 
 pub use condition::Condition;
