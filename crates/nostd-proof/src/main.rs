@@ -89,6 +89,32 @@ fn sliding_mode_blocks_f32() -> bool {
     (slope - 0.5).abs() < 1e-3 && (z2 - 1.0).abs() < 0.05 && (velocity - 0.5).abs() < 0.05
 }
 
+/// The analysis tools: seed 000's certificate P1 by Lyapunov, and a scalar Riccati equation.
+fn analysis_tools() -> bool {
+    use slidemode_core::analysis::lyapunov::{lyapunov_residual, solve_lyapunov, LyapunovConvention};
+    use slidemode_core::analysis::matrix::Matrix;
+    use slidemode_core::analysis::riccati::{riccati_solutions, RiccatiForm};
+    let (Some(a), Some(q)) = (
+        Matrix::from_rows(2, 2, &[-10.0, 1.0, -18.0, 0.0]),
+        Matrix::from_rows(2, 2, &[590.0, -50.0, -50.0, 5.0]),
+    ) else {
+        return false;
+    };
+    let Ok(p) = solve_lyapunov(&a, &q, LyapunovConvention::TransposeLast) else { return false };
+    let lyapunov_ok = lyapunov_residual(&a, &p, &q, LyapunovConvention::TransposeLast) < 1e-9;
+    let one = |v: f64| Matrix::from_rows(1, 1, &[v]);
+    let (Some(a1), Some(r1), Some(q1)) = (one(1.0), one(1.0), one(3.0)) else { return false };
+    let mut stabilizing = 0.0;
+    let Ok(report) = riccati_solutions(&a1, &r1, &q1, RiccatiForm::Standard, |s| {
+        if s.stabilizing {
+            stabilizing = s.p[(0, 0)];
+        }
+    }) else {
+        return false;
+    };
+    lyapunov_ok && report.solutions == 2 && (stabilizing - 3.0_f64).abs() < 1e-9
+}
+
 #[no_mangle]
 pub extern "C" fn main(_argc: isize, _argv: *const *const u8) -> isize {
     let final_angle = pendulum_pd_f32();
@@ -97,7 +123,7 @@ pub extern "C" fn main(_argc: isize, _argv: *const *const u8) -> isize {
         Ok(mut t) => t.step(TrackingInput { error: 1.0, error_rate: 1.0 }).u == -3.0,
         Err(_) => false,
     };
-    if final_angle.is_finite() && final_angle.abs() < 1e-2 && twisting_ok && sliding_mode_blocks_f32() {
+    if final_angle.is_finite() && final_angle.abs() < 1e-2 && twisting_ok && sliding_mode_blocks_f32() && analysis_tools() {
         0
     } else {
         1

@@ -8,7 +8,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use slidemode_sim::catalog::CATALOG;
-use slidemode_sim::{Job, ScenarioError};
+use slidemode_sim::check::{check, CheckRow};
+use slidemode_sim::{Job, ScenarioError, ScenarioFile};
 
 /// Closed-loop simulation of sliding-mode control.
 #[derive(Debug, Parser)]
@@ -35,6 +36,15 @@ enum Command {
     Validate {
         /// The scenario file (TOML).
         file: PathBuf,
+    },
+    /// Evaluate every gain condition that applies to the scenario's blocks, against the bounds
+    /// in its [assumptions] table.
+    Check {
+        /// The scenario file (TOML).
+        file: PathBuf,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
     },
     /// List every plant, controller, derivative source, signal and option a scenario can name.
     List,
@@ -96,6 +106,67 @@ fn validate(file: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
+fn number(v: Option<f64>) -> String {
+    v.map_or("-".to_string(), |v| format!("{v:.6}"))
+}
+
+fn print_table(rows: &[CheckRow]) {
+    let widths = [
+        rows.iter().map(|r| r.block.len()).max().unwrap_or(5).max(5),
+        rows.iter().map(|r| r.id.len()).max().unwrap_or(9).max(9),
+        13,
+    ];
+    println!(
+        "{:<w0$}  {:<w1$}  {:<w2$}  {:>14}  {:>14}  {:>14}  inequality",
+        "block",
+        "condition",
+        "verdict",
+        "lhs",
+        "rhs",
+        "margin",
+        w0 = widths[0],
+        w1 = widths[1],
+        w2 = widths[2]
+    );
+    for r in rows {
+        println!(
+            "{:<w0$}  {:<w1$}  {:<w2$}  {:>14}  {:>14}  {:>14}  {}{}",
+            r.block,
+            r.id,
+            r.verdict,
+            number(r.lhs),
+            number(r.rhs),
+            number(r.margin),
+            r.inequality,
+            if r.note.is_empty() {
+                String::new()
+            } else {
+                format!(" [{}]", r.note)
+            },
+            w0 = widths[0],
+            w1 = widths[1],
+            w2 = widths[2]
+        );
+    }
+    if rows.is_empty() {
+        println!("(no gain condition applies to these blocks)");
+    }
+}
+
+fn check_file(file: &Path, json: bool) -> Result<(), Failure> {
+    let (text, _job) = read_job(file)?;
+    let parsed = ScenarioFile::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
+    let rows = check(&parsed);
+    if json {
+        let out = serde_json::to_string_pretty(&rows)
+            .map_err(|e| Failure::Io(format!("cannot encode: {e}")))?;
+        println!("{out}");
+    } else {
+        print_table(&rows);
+    }
+    Ok(())
+}
+
 fn list() {
     let mut key = "";
     for e in CATALOG {
@@ -112,6 +183,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run { file, out, quiet } => run(&file, &out, quiet),
         Command::Validate { file } => validate(&file),
+        Command::Check { file, json } => check_file(&file, json),
         Command::List => {
             list();
             Ok(())

@@ -264,3 +264,57 @@ fn validate_accepts_the_examples_and_help_works() {
         assert!(slidemode(args).status.success());
     }
 }
+
+#[test]
+fn check_reports_conditions_as_table_and_json() {
+    let file = root().join("scenarios/dc_motor_pendulum_observer_pd.toml");
+    let o = slidemode(&["check", file.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        table.contains("dfl2005_root_gain") && table.contains("violated"),
+        "{table}"
+    );
+    let o = slidemode(&["check", file.to_str().unwrap(), "--json"]);
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    let sign = rows
+        .iter()
+        .find(|r| r["id"] == "dfl2005_sign_gain")
+        .unwrap();
+    assert_eq!(sign["verdict"], "holds");
+    assert!((sign["margin"].as_f64().unwrap() - (41.6 - 17.4)).abs() < 1e-9);
+    let root_gain = rows
+        .iter()
+        .find(|r| r["id"] == "dfl2005_root_gain")
+        .unwrap();
+    assert_eq!(root_gain["verdict"], "violated");
+    // Every shipped scenario can be checked.
+    for file in scenarios() {
+        let o = slidemode(&["check", file.to_str().unwrap(), "--json"]);
+        assert!(
+            o.status.success(),
+            "{}: {}",
+            file.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let _: Value = serde_json::from_slice(&o.stdout).unwrap();
+    }
+    // The twisting example's own assumption makes C3 checkable.
+    let o = slidemode(&[
+        "check",
+        root()
+            .join("scenarios/pendulum_twisting.toml")
+            .to_str()
+            .unwrap(),
+        "--json",
+    ]);
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        rows.as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["verdict"] == "holds"),
+        "{rows}"
+    );
+}

@@ -52,6 +52,33 @@ pub struct Scenario {
     /// Recording settings.
     #[serde(default)]
     pub output: OutputSpec,
+    /// Bounds the gain conditions need (`slidemode check`); never used by the simulation.
+    #[serde(default)]
+    pub assumptions: AssumptionsSpec,
+}
+
+/// `[assumptions]`: the bounds a designer assumed, which the gain conditions are checked against.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AssumptionsSpec {
+    /// Bound on the differentiated signal's highest derivative (`L` of A1: `|f''| ≤ L`).
+    #[serde(default)]
+    pub lipschitz: Option<f64>,
+    /// Bound on the matched disturbance: `|w| ≤ d0` (B1, C8's r), `|c| ≤ C` (C3).
+    #[serde(default)]
+    pub disturbance_bound: Option<f64>,
+    /// Bound on the disturbance's rate `|δ'| ≤ C` (C4).
+    #[serde(default)]
+    pub disturbance_rate_bound: Option<f64>,
+    /// `φ_m`: smallest input gain of the sliding dynamics (C3), default 1 (exact input gain).
+    #[serde(default)]
+    pub input_gain_min: Option<f64>,
+    /// `φ_M`: largest input gain (C3), default 1.
+    #[serde(default)]
+    pub input_gain_max: Option<f64>,
+    /// `p ∈ (0, 1)` of the B1 gain rule.
+    #[serde(default)]
+    pub observer_p: Option<f64>,
 }
 
 /// `[simulation]`.

@@ -163,6 +163,9 @@ pub struct Complex {
     pub im: f64,
 }
 
+// Named methods read better in the elimination kernels' nested expressions; the operator traits
+// below delegate to them for callers who prefer `+ − · /`.
+#[allow(clippy::should_implement_trait)]
 impl Complex {
     /// `re + i im`.
     pub const fn new(re: f64, im: f64) -> Self {
@@ -203,6 +206,34 @@ impl Complex {
     /// Complex conjugate.
     pub fn conj(self) -> Complex {
         Complex::new(self.re, -self.im)
+    }
+}
+
+impl core::ops::Add for Complex {
+    type Output = Complex;
+    fn add(self, o: Complex) -> Complex {
+        Complex::add(self, o)
+    }
+}
+
+impl core::ops::Sub for Complex {
+    type Output = Complex;
+    fn sub(self, o: Complex) -> Complex {
+        Complex::sub(self, o)
+    }
+}
+
+impl core::ops::Mul for Complex {
+    type Output = Complex;
+    fn mul(self, o: Complex) -> Complex {
+        Complex::mul(self, o)
+    }
+}
+
+impl core::ops::Div for Complex {
+    type Output = Complex;
+    fn div(self, o: Complex) -> Complex {
+        Complex::div(self, o)
     }
 }
 

@@ -178,13 +178,11 @@ pub fn riccati_solutions(
         // X1ᵀ Pᵀ = X2ᵀ with X1, X2 the top and bottom halves of the selected vectors.
         let mut x1t = ComplexMatrix::zeros(n, n);
         let mut x2t = ComplexMatrix::zeros(n, n);
-        let mut col = 0;
-        for k in (0..m).filter(|&k| selected(k)) {
+        for (col, k) in (0..m).filter(|&k| selected(k)).enumerate() {
             for i in 0..n {
                 x1t.set(col, i, vectors[k][i]);
                 x2t.set(col, i, vectors[k][i + n]);
             }
-            col += 1;
         }
         if !complex_solve(&mut x1t, &mut x2t) {
             continue;

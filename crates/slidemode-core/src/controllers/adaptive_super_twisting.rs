@@ -52,6 +52,20 @@ pub fn pre_feedback<T: Real>(a0: T, b0: T, nu: T) -> T {
     (nu - a0) / b0
 }
 
+/// A nominal model of the sliding dynamics `σ' = a(t, x) + b(t, x) u`, as the pre-feedback
+/// believes it (seed 002 (61), seed 003 (26)).
+pub trait AffineNominalModel<T: Real> {
+    /// `a0(t, x)`.
+    fn drift(&self, t: T, x: &[T]) -> T;
+    /// `b0(t, x)`, nonzero on the operating domain.
+    fn gain(&self, t: T, x: &[T]) -> T;
+
+    /// `u = b0⁻¹ (−a0 + ν)` at `(t, x)`.
+    fn pre_feedback(&self, t: T, x: &[T], nu: T) -> T {
+        pre_feedback(self.drift(t, x), self.gain(t, x), nu)
+    }
+}
+
 /// Gain adaptation law.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GainAdaptation {
@@ -317,5 +331,16 @@ mod tests {
         assert_eq!(a.law(0.1, 0.0, 0.01).alpha_rate, 0.01);
         assert_eq!(a.law(0.1, 0.0, 5.0).beta, 10.0);
         assert_eq!(pre_feedback(2.0, 4.0, 10.0), 2.0);
+        struct Linear;
+        impl AffineNominalModel<f64> for Linear {
+            fn drift(&self, _t: f64, x: &[f64]) -> f64 {
+                -x[0]
+            }
+            fn gain(&self, _t: f64, _x: &[f64]) -> f64 {
+                2.0
+            }
+        }
+        // u = (ν + x)/2.
+        assert_eq!(Linear.pre_feedback(0.0, &[3.0], 1.0), 2.0);
     }
 }

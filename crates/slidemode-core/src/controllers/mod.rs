@@ -24,7 +24,7 @@ mod twisting;
 
 pub use adaptive_super_twisting::{
     pre_feedback, AdaptiveSuperTwisting, AdaptiveSuperTwistingOutput, AdaptiveSuperTwistingParams,
-    AdaptiveSuperTwistingState, GainAdaptation,
+    AdaptiveSuperTwistingState, AffineNominalModel, GainAdaptation,
 };
 pub use adaptive_twisting::{
     AdaptiveTwisting, AdaptiveTwistingOutput, AdaptiveTwistingParams, AdaptiveTwistingState,

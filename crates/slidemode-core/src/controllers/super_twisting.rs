@@ -288,10 +288,12 @@ mod tests {
         .is_err());
     }
 
-    /// Max |σ| over the last second on σ' = u + δ, δ = 0.5 + 0.4 sin(2t) (|δ'| ≤ 0.8 ≤ C = 2).
-    fn late_sigma(d: Discretization, h: f64, delta: impl Fn(f64) -> f64) -> (f64, f64) {
+    /// Max |σ| and |σ'| over the last second on σ' = u + δ, δ = 0.5 + 0.4 sin(2t)
+    /// (|δ'| ≤ 0.8 ≤ C = 2), and the time |σ| first drops below 1e-3.
+    fn late_sigma(d: Discretization, h: f64, delta: impl Fn(f64) -> f64) -> (f64, f64, f64) {
         let mut sta = SuperTwistingController::new(params(d, h)).unwrap();
-        let (mut sigma, mut worst, mut reach) = (1.0_f64, 0.0_f64, f64::NAN);
+        let (mut sigma, mut worst, mut worst_rate, mut reach) =
+            (1.0_f64, 0.0_f64, 0.0_f64, f64::NAN);
         let n = (10.0 / h).round() as usize;
         for k in 0..n {
             let t = k as f64 * h;
@@ -301,24 +303,30 @@ mod tests {
                     error_rate: 0.0,
                 })
                 .u;
-            sigma += h * (u + delta(t));
+            let rate = u + delta(t);
+            sigma += h * rate;
             if reach.is_nan() && sigma.abs() < 1e-3 {
                 reach = t;
             }
             if t > 9.0 {
                 worst = worst.max(sigma.abs());
+                worst_rate = worst_rate.max(rate.abs());
             }
         }
-        (worst, reach)
+        (worst, worst_rate, reach)
     }
 
     #[test]
     fn explicit_sliding_accuracy_is_second_order_in_h() {
         let delta = |t: f64| 0.5 + 0.4 * (2.0 * t).sin();
-        let (coarse, reach) = late_sigma(Discretization::ExplicitEuler, 2e-3, delta);
-        let (fine, _) = late_sigma(Discretization::ExplicitEuler, 1e-3, delta);
+        let (coarse, coarse_rate, reach) = late_sigma(Discretization::ExplicitEuler, 2e-3, delta);
+        let (fine, fine_rate, _) = late_sigma(Discretization::ExplicitEuler, 1e-3, delta);
         let ratio = coarse / fine;
         assert!(reach < 5.0, "finite-time reaching: {reach}");
+        // σ' is driven to zero too, up to the real-sliding residue O(h): halving h halves it.
+        let rate_ratio = coarse_rate / fine_rate;
+        assert!((1.6..2.6).contains(&rate_ratio), "|σ'| ratio {rate_ratio}");
+        assert!(fine_rate < 10.0 * 2.2 * 1e-3, "{fine_rate}");
         assert!(
             (2.8..5.5).contains(&ratio),
             "|σ| ratio {ratio} (O(h²) predicts 4)"
