@@ -38,7 +38,7 @@ enum Command {
         file: PathBuf,
     },
     /// Evaluate every gain condition that applies to the scenario's blocks, against the bounds
-    /// in its [assumptions] table.
+    /// in its \[assumptions\] table.
     Check {
         /// The scenario file (TOML).
         file: PathBuf,

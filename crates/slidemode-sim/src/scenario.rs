@@ -416,7 +416,7 @@ pub enum LawSpec {
     /// C6 adaptive twisting (seed 003), discrete at `controller.sample_time` = τ; one tuning for
     /// every channel; `s = e`, `ṡ = ė`.
     AdaptiveTwisting {
-        /// `N_T` [samples].
+        /// `N_T` \[samples\].
         window: usize,
         /// `μ`.
         mu: f64,
@@ -605,7 +605,7 @@ pub struct DifferentiationScenario {
     /// Measurement chain.
     #[serde(default)]
     pub sensor: SensorSpec,
-    /// The differentiators, each with a `label` (`[[differentiator]]`).
+    /// The differentiators, each with a `label` (`[\[differentiator\]]`).
     pub differentiator: Vec<LabelledDerivative>,
     /// Metric window.
     #[serde(default)]
@@ -615,7 +615,7 @@ pub struct DifferentiationScenario {
     pub output: OutputSpec,
 }
 
-/// One `[[differentiator]]`: a label and a derivative source (the label is read first, see
+/// One `[\[differentiator\]]`: a label and a derivative source (the label is read first, see
 /// [`ScenarioFile::from_toml`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LabelledDerivative {
@@ -703,7 +703,7 @@ fn check_schema(version: u32) -> Result<(), ScenarioError> {
     }
 }
 
-/// Lifts `label` out of every `[[differentiator]]` table.
+/// Lifts `label` out of every `[\[differentiator\]]` table.
 fn take_labels(table: &mut toml::Table) -> Result<Vec<String>, ScenarioError> {
     let Some(toml::Value::Array(items)) = table.get_mut("differentiator") else {
         return Err(ScenarioError::new(

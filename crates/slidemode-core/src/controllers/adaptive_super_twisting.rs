@@ -11,7 +11,7 @@
 //! `u = b0(x)⁻¹ (−a0(x) + ν)` with a nominal model ([`pre_feedback`]). The Corollary 1 variant
 //! has no detector (μ = 0): `α' = ω1 sqrt(γ1/2)` while `σ ≠ 0`, which overestimates the gain.
 //!
-//! **[R]** the Greek letters of seed 002 are lost in the extraction; the reconstruction is
+//! **\[R\]** the Greek letters of seed 002 are lost in the extraction; the reconstruction is
 //! `ε = 1, γ1 = 2, ω1 = 200, α_m = 0.01, η = α_m, μ = 0.7` (spec C5).
 //!
 //! | symbol | field | unit | constraint |
@@ -101,7 +101,7 @@ pub struct AdaptiveSuperTwistingParams<T: Real> {
 }
 
 impl<T: Real> AdaptiveSuperTwistingParams<T> {
-    /// Seed 002's reconstructed tuning **[R]**: ε = 1, γ1 = 2, ω1 = 200, α_m = 0.01, η = α_m,
+    /// Seed 002's reconstructed tuning **\[R\]**: ε = 1, γ1 = 2, ω1 = 200, α_m = 0.01, η = α_m,
     /// μ = 0.7, starting at α = α_m.
     pub fn shtessel2012(sample_time: T, surface: SlidingSurface<T>) -> Self {
         AdaptiveSuperTwistingParams {
@@ -132,7 +132,7 @@ pub struct AdaptiveSuperTwistingState<T: Real> {
 /// Control and internals.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptiveSuperTwistingOutput<T: Real> {
-    /// `ν` [u] (before the pre-feedback).
+    /// `ν` \[u\] (before the pre-feedback).
     pub u: T,
     /// `σ`.
     pub sliding_variable: T,

@@ -9,7 +9,7 @@
 //! leap (11): K(t_i) = q K(t_i⁻) when α(t_i⁻) = +1 and α(t_i) = −1
 //! ```
 //!
-//! **[R]** the minus signs of (10) and the condition (9) `q > max{(1+β)/(1−β), (1+β)/β}` were
+//! **\[R\]** the minus signs of (10) and the condition (9) `q > max{(1+β)/(1−β), (1+β)/β}` were
 //! lost in the extraction (spec C6); `analysis::conditions::adaptive_twisting_q_condition` checks (9).
 //!
 //! | symbol | field | unit | constraint | seed 003 (36) |
@@ -20,10 +20,10 @@
 //! | `λ` | `lambda` | [1/s] | > 0 | 20 |
 //! | `λ_m` | `lambda_m` | [u/s] | > 0 | 20 |
 //! | `q` | `q` | - | > 1 | 8 |
-//! | `K_m` | `k_m` | [u] | > K_mm | 50 |
-//! | `K_mm` | `k_mm` | [u] | > 0 | 1 |
+//! | `K_m` | `k_m` | \[u\] | > K_mm | 50 |
+//! | `K_mm` | `k_mm` | \[u\] | > 0 | 1 |
 //! | `β` | `beta` | - | [0.5, 1) | 2/3 |
-//! | `K(0)` | `k_initial` | [u] | > 0 | K_mm |
+//! | `K(0)` | `k_initial` | \[u\] | > 0 | K_mm |
 //!
 //! K is integrated by explicit Euler at τ: `K(t_{i+1}) = K(t_i) + τ K'(t_i)`, after the leap.
 //!
@@ -65,7 +65,7 @@ pub enum RateSignSource {
 pub struct AdaptiveTwistingParams<T: Real> {
     /// Period τ \[s\], > 0.
     pub sample_time: T,
-    /// Detector window `N_T` [samples], 1 … 64.
+    /// Detector window `N_T` \[samples\], 1 … 64.
     pub window: usize,
     /// Detector constant μ, > 0.
     pub mu: T,
@@ -75,13 +75,13 @@ pub struct AdaptiveTwistingParams<T: Real> {
     pub lambda_m: T,
     /// Leap factor q, > 1.
     pub q: T,
-    /// K_m [u], > K_mm.
+    /// K_m \[u\], > K_mm.
     pub k_m: T,
-    /// K_mm [u], > 0.
+    /// K_mm \[u\], > 0.
     pub k_mm: T,
     /// β in [0.5, 1).
     pub beta: T,
-    /// K(0) [u], > 0.
+    /// K(0) \[u\], > 0.
     pub k_initial: T,
     /// (5) or variant (12).
     pub rate_sign: RateSignSource,
@@ -125,7 +125,7 @@ pub struct AdaptiveTwistingState<T: Real> {
 /// Control and internals.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptiveTwistingOutput<T: Real> {
-    /// `u` [u].
+    /// `u` \[u\].
     pub u: T,
     /// `s(t_i)`.
     pub sliding_variable: T,

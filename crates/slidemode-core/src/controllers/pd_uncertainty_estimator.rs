@@ -10,7 +10,7 @@
 //!
 //! In loop terms `x1 − xr = e` and `x̂2 − xr' = ė` (the observer's velocity minus the reference
 //! rate), so the input is the error, its rate and the reference's rate and acceleration.
-//! **[R]** the `+k L sech²` sign is the one printed in (24)/(26); the derivation of Lemma 1
+//! **\[R\]** the `+k L sech²` sign is the one printed in (24)/(26); the derivation of Lemma 1
 //! ((9)–(10)) gives `−`. Both are offered ([`EstimatorSign`]); the printed one is the default of
 //! the seed-001 presets.
 //!

@@ -13,7 +13,7 @@
 //! |---|---|---|---|
 //! | `k1` | `kp` | [u/e] | ≥ 0 |
 //! | `k2` | `kd` | [u s/e] | ≥ 0 |
-//! | `k3` | `k_sign` | [u] | ≥ 0 |
+//! | `k3` | `k_sign` | \[u\] | ≥ 0 |
 //! | `c1, c2` | `surface` | - | finite, not both zero |
 //! | `h` | `sample_time` | \[s\] | > 0 |
 //!
@@ -57,11 +57,11 @@ pub struct SlidingPdParams<T: Real> {
 /// Control and its terms.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlidingPdOutput<T: Real> {
-    /// `u` [u].
+    /// `u` \[u\].
     pub u: T,
-    /// `−k1 e − k2 d` [u].
+    /// `−k1 e − k2 d` \[u\].
     pub pd_term: T,
-    /// `−k3 sign(s)` [u].
+    /// `−k3 sign(s)` \[u\].
     pub sign_term: T,
     /// `s`.
     pub sliding_variable: T,

@@ -17,7 +17,7 @@
 //! | `k2` | `k2` | [u/s] | > 0 |
 //! | `σ` weights | `surface` | - | finite, not both zero |
 //! | `h` | `sample_time` | \[s\] | > 0 |
-//! | `v(0)` | `initial_integral` | [u] | finite |
+//! | `v(0)` | `initial_integral` | \[u\] | finite |
 //!
 //! Discretizations (`step` reads `σ_k`, returns `u_k`, held over `[t_k, t_k + h)`):
 //! * explicit Euler: `u_k = −k1 sig(σ_k)^(1/2) + v_k`, `v_{k+1} = v_k − h k2 sign(σ_k)`; on
@@ -67,7 +67,7 @@ pub struct SuperTwistingControllerParams<T: Real> {
     pub sample_time: T,
     /// Explicit or implicit Euler (the continuous form ignores it).
     pub discretization: Discretization,
-    /// `v(0)` [u].
+    /// `v(0)` \[u\].
     pub initial_integral: T,
 }
 
@@ -95,20 +95,20 @@ impl<T: Real> SuperTwistingControllerParams<T> {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SuperTwistingControllerState<T: Real> {
-    /// `v` [u].
+    /// `v` \[u\].
     pub integral: T,
 }
 
 /// Control and internals.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SuperTwistingControllerOutput<T: Real> {
-    /// `u` [u].
+    /// `u` \[u\].
     pub u: T,
     /// `σ`.
     pub sliding_variable: T,
-    /// `−k1 sig(σ)^(1/2)` [u] (explicit and continuous forms; implicit: the applied difference).
+    /// `−k1 sig(σ)^(1/2)` \[u\] (explicit and continuous forms; implicit: the applied difference).
     pub root_term: T,
-    /// `v` [u].
+    /// `v` \[u\].
     pub integral: T,
     /// The (set-valued) sign applied, in [−1, 1].
     pub switching: T,
