@@ -182,7 +182,7 @@ fn law_rows(spec: &LawSpec, a: &AssumptionsSpec, out: &mut Vec<CheckRow>) {
             for i in 0..kp.len() {
                 let b = format!("{block}[{i}]");
                 let (kp, kd, f0, l, km, k) = (kp[i], kd[i], f0[i], tanh_slope[i], km[i], k[i]);
-                match a.disturbance_bound {
+                match a.uncertainty_bound.or(a.disturbance_bound) {
                     Some(r) => {
                         let bb = k / r;
                         for c in pd_estimator_conditions(kp, kd, f0, bb, r, l, km) {

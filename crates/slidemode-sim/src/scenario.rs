@@ -67,6 +67,9 @@ pub struct AssumptionsSpec {
     /// Bound on the matched disturbance: `|w| ≤ d0` (B1, C8's r), `|c| ≤ C` (C3).
     #[serde(default)]
     pub disturbance_bound: Option<f64>,
+    /// C8's uncertainty bound `r` (`|w| ≤ r`); default `disturbance_bound`.
+    #[serde(default)]
+    pub uncertainty_bound: Option<f64>,
     /// Bound on the disturbance's rate `|δ'| ≤ C` (C4).
     #[serde(default)]
     pub disturbance_rate_bound: Option<f64>,
