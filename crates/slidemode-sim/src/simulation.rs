@@ -140,17 +140,9 @@ impl Simulation {
         for (i, out) in p.outputs().iter().enumerate() {
             let input_unit = law_unit(i);
             for f in self.lp.controller.laws[i].fields() {
-                let unit = match f.quantity {
-                    Quantity::Input => input_unit.clone(),
-                    Quantity::Output => out.unit.to_string(),
-                    Quantity::OutputRate => format!("{}/s", out.unit),
-                    Quantity::OutputDerivative(k) => format!("{}/s^{k}", out.unit),
-                    Quantity::OutputIntegral => format!("{} s", out.unit),
-                    Quantity::Dimensionless => "-".to_string(),
-                };
                 cols.push(Column {
                     name: format!("controller.{}.{}", out.name, f.name),
-                    unit,
+                    unit: unit_of(f.quantity, out.unit, &input_unit),
                 });
             }
         }
