@@ -46,6 +46,24 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Reproduce a paper: run its scenarios, evaluate its claims, write report.md, claims.json,
+    /// figures and one folder per run into DIR.
+    Study {
+        /// The study (see --list).
+        name: Option<String>,
+        /// Output folder.
+        #[arg(long, value_name = "DIR", required_unless_present = "list")]
+        out: Option<PathBuf>,
+        /// List the studies.
+        #[arg(long)]
+        list: bool,
+        /// A fast variant: every run cut to 4 s (for CI; values are not the paper's horizon).
+        #[arg(long)]
+        fast: bool,
+        /// Run an edited copy of the study's scenario folder instead of the built-in one.
+        #[arg(long, value_name = "DIR")]
+        scenarios: Option<PathBuf>,
+    },
     /// List every plant, controller, derivative source, signal and option a scenario can name.
     List,
 }
@@ -75,28 +93,54 @@ fn run(file: &Path, out: &Path, quiet: bool) -> Result<(), Failure> {
     let result = job.run(&mut |k, n| bar.update(k, n));
     bar.finish();
     let result = result.map_err(|e| Failure::Diverged(format!("{}: {e}", file.display())))?;
-    let mut files = vec![
-        ("scenario.toml".to_string(), text.into_bytes()),
-        (
-            "timeseries.csv".to_string(),
-            result.series().to_csv().into_bytes(),
-        ),
-        (
-            "metrics.json".to_string(),
-            result.metrics_json().into_bytes(),
-        ),
-    ];
-    for (stem, fig) in slidemode_plot::figures(&result, &name) {
-        let png = fig
-            .to_png()
-            .map_err(|e| Failure::Io(format!("cannot encode {stem}.png: {e}")))?;
-        files.push((format!("{stem}.png"), png));
-        files.push((format!("{stem}.svg"), fig.to_svg().into_bytes()));
-    }
+    let files =
+        slidemode_studies::outputs::run_files(&text, &result, &name).map_err(Failure::Io)?;
     output::write_all(out, &files).map_err(Failure::Io)?;
     if !quiet {
         eprintln!("wrote {} files to {}", files.len(), out.display());
     }
+    Ok(())
+}
+
+fn study(
+    name: Option<String>,
+    out: Option<PathBuf>,
+    list: bool,
+    fast: bool,
+    folder: Option<PathBuf>,
+) -> Result<(), Failure> {
+    if list {
+        for s in slidemode_studies::STUDIES {
+            println!("{:<14} {}", s.name, s.title);
+        }
+        return Ok(());
+    }
+    let valid = || {
+        slidemode_studies::STUDIES
+            .iter()
+            .map(|s| s.name)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let name =
+        name.ok_or_else(|| Failure::Scenario(format!("name a study; valid: {}", valid())))?;
+    let def = slidemode_studies::find(&name)
+        .ok_or_else(|| Failure::Scenario(format!("no study `{name}`; valid: {}", valid())))?;
+    let out = out.ok_or_else(|| Failure::Scenario("--out DIR is required".into()))?;
+    let options = slidemode_studies::Options {
+        fast_duration: fast.then_some(4.0),
+    };
+    let (files, claims) = slidemode_studies::run_study(def, &options, folder.as_deref())
+        .map_err(Failure::Scenario)?;
+    output::write_all(&out, &files).map_err(Failure::Io)?;
+    for c in &claims {
+        println!("{:<14} {}", c.verdict.as_str(), c.id);
+    }
+    eprintln!(
+        "wrote {} files to {} (report.md, claims.json)",
+        files.len(),
+        out.display()
+    );
     Ok(())
 }
 
@@ -184,6 +228,13 @@ fn main() -> ExitCode {
         Command::Run { file, out, quiet } => run(&file, &out, quiet),
         Command::Validate { file } => validate(&file),
         Command::Check { file, json } => check_file(&file, json),
+        Command::Study {
+            name,
+            out,
+            list,
+            fast,
+            scenarios,
+        } => study(name, out, list, fast, scenarios),
         Command::List => {
             list();
             Ok(())

@@ -11,7 +11,15 @@ pub fn write_all(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<(), String> 
     let pid = std::process::id();
     let mut staged = Vec::with_capacity(files.len());
     for (name, bytes) in files {
-        let tmp = dir.join(format!(".{name}.{pid}.tmp"));
+        // Names may hold sub-folders (`runs/x/metrics.json`); the temporary sits beside the target.
+        let target = dir.join(name);
+        let parent = target.parent().unwrap_or(dir);
+        fs::create_dir_all(parent)
+            .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+        let file_name = target
+            .file_name()
+            .map_or_else(|| name.clone(), |f| f.to_string_lossy().into_owned());
+        let tmp = parent.join(format!(".{file_name}.{pid}.tmp"));
         let written = fs::File::create(&tmp).and_then(|mut f| {
             f.write_all(bytes)?;
             f.sync_all()
@@ -23,7 +31,7 @@ pub fn write_all(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<(), String> 
             let _ = fs::remove_file(&tmp);
             return Err(format!("cannot write {}: {e}", tmp.display()));
         }
-        staged.push((tmp, dir.join(name)));
+        staged.push((tmp, target));
     }
     for (tmp, target) in &staged {
         fs::rename(tmp, target)

@@ -1,0 +1,16 @@
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod aguilar2012;
+pub mod claims;
+pub mod measure;
+pub mod outputs;
+pub mod registry;
+pub mod report;
+pub mod runner;
+
+pub use claims::{Claim, Verdict};
+pub use registry::{find, StudyDef, STUDIES};
+pub use report::run_study;
+pub use runner::Options;

@@ -1,0 +1,34 @@
+//! The built-in studies.
+
+use slidemode_plot::Figure;
+
+use crate::claims::Claim;
+use crate::runner::{Options, Run};
+
+/// A paper reproduced as a study.
+pub struct StudyDef {
+    /// `slidemode study NAME`.
+    pub name: &'static str,
+    /// The paper's title, for the report.
+    pub title: &'static str,
+    /// Full reference.
+    pub citation: &'static str,
+    /// What the paper does and what is reproduced.
+    pub introduction: &'static str,
+    /// Markdown list of substitutes and readings, with why.
+    pub substitutes: &'static str,
+    /// `(name, scenario text)`: embedded copies of `scenarios/studies/NAME/*.toml`.
+    pub scenarios: &'static [(&'static str, &'static str)],
+    /// Every claim, computed from the runs.
+    pub evaluate: fn(&[Run], &Options) -> Vec<Claim>,
+    /// The report's figures.
+    pub figures: fn(&[Run]) -> Vec<(String, Figure)>,
+}
+
+/// Every study, by name.
+pub const STUDIES: &[&StudyDef] = &[&crate::aguilar2012::STUDY];
+
+/// The study called `name`.
+pub fn find(name: &str) -> Option<&'static StudyDef> {
+    STUDIES.iter().copied().find(|s| s.name == name)
+}

@@ -1,0 +1,140 @@
+//! A study's files: `report.md`, `claims.json`, `figures/*`, and one folder per run.
+
+use std::fmt::Write;
+use std::path::Path;
+
+use crate::claims::{Claim, Verdict};
+use crate::outputs::run_files;
+use crate::registry::StudyDef;
+use crate::runner::{read_folder, run_all, Options, Run};
+
+/// `(relative path, bytes)` of every file of the study.
+pub type Files = Vec<(String, Vec<u8>)>;
+
+fn value_text(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::Number(n) => n.as_f64().map_or(n.to_string(), |x| format!("{x:.4e}")),
+        serde_json::Value::Null => "-".into(),
+        other => {
+            let s = other.to_string();
+            if s.len() > 160 {
+                format!("{}…", &s[..160])
+            } else {
+                s
+            }
+        }
+    }
+}
+
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|").replace('\n', " ")
+}
+
+/// Runs the study and renders its files. `folder`: a user's copy of the scenarios instead of the
+/// embedded ones.
+pub fn run_study(
+    def: &StudyDef,
+    options: &Options,
+    folder: Option<&Path>,
+) -> Result<(Files, Vec<Claim>), String> {
+    let scenarios: Vec<(String, String)> = match folder {
+        Some(dir) => read_folder(
+            dir,
+            &def.scenarios.iter().map(|(n, _)| *n).collect::<Vec<_>>(),
+        )?,
+        None => def
+            .scenarios
+            .iter()
+            .map(|(n, t)| (n.to_string(), t.to_string()))
+            .collect(),
+    };
+    let runs = run_all(&scenarios, options)?;
+    let claims = (def.evaluate)(&runs, options);
+    let mut files: Files = Vec::new();
+    for run in &runs {
+        if let Ok(out) = &run.outcome {
+            for (name, bytes) in run_files(&run.text, out, &run.name)? {
+                files.push((format!("runs/{}/{name}", run.name), bytes));
+            }
+        } else {
+            files.push((
+                format!("runs/{}/scenario.toml", run.name),
+                run.text.clone().into_bytes(),
+            ));
+        }
+    }
+    let mut figure_names = Vec::new();
+    for (stem, fig) in (def.figures)(&runs) {
+        files.push((format!("figures/{stem}.png"), fig.to_png()?));
+        files.push((format!("figures/{stem}.svg"), fig.to_svg().into_bytes()));
+        figure_names.push(stem);
+    }
+    let mut json = serde_json::to_string_pretty(&claims).map_err(|e| e.to_string())?;
+    json.push('\n');
+    files.push(("claims.json".into(), json.into_bytes()));
+    files.push((
+        "report.md".into(),
+        report(def, options, &runs, &claims, &figure_names).into_bytes(),
+    ));
+    Ok((files, claims))
+}
+
+fn report(
+    def: &StudyDef,
+    options: &Options,
+    runs: &[Run],
+    claims: &[Claim],
+    figures: &[String],
+) -> String {
+    let mut md = String::new();
+    let _ = writeln!(md, "# Study `{}`: {}\n", def.name, def.title);
+    let _ = writeln!(md, "{}\n", def.citation);
+    let _ = writeln!(md, "{}\n", def.introduction);
+    if let Some(d) = options.fast_duration {
+        let _ = writeln!(md, "> **Fast variant**: every run was cut to {d} s and its metric windows clipped; the values below are not the paper's horizon.\n");
+    }
+    let count = |v: Verdict| claims.iter().filter(|c| c.verdict == v).count();
+    let _ = writeln!(
+        md,
+        "**{} claims**: {} hold, {} do not hold, {} not testable. Every value below was computed by this run; \
+         claims whose id starts with `beyond_` go beyond the paper.\n",
+        claims.len(),
+        count(Verdict::Holds),
+        count(Verdict::DoesNotHold),
+        count(Verdict::NotTestable)
+    );
+    let _ = writeln!(md, "## Claims\n\n| id | claim | source | metric | value | verdict |\n|---|---|---|---|---|---|");
+    for c in claims {
+        let _ = writeln!(
+            md,
+            "| `{}` | {} | {} | {} | {} | **{}** |",
+            c.id,
+            cell(&c.claim),
+            cell(&c.source),
+            cell(&c.metric),
+            cell(&value_text(&c.value)),
+            c.verdict.as_str()
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nDetails of each row are in `claims.json` (`details`).\n"
+    );
+    let _ = writeln!(md, "## Substitutes and readings\n\n{}\n", def.substitutes);
+    let _ = writeln!(md, "## Runs\n");
+    for r in runs {
+        match &r.outcome {
+            Ok(_) => {
+                let _ = writeln!(md, "- [`{0}`](runs/{0}/): finished; `timeseries.csv`, `metrics.json` and plots in its folder", r.name);
+            }
+            Err(e) => {
+                let _ = writeln!(md, "- `{}`: **{e}**", r.name);
+            }
+        }
+    }
+    let _ = writeln!(md, "\n## Figures\n");
+    for f in figures {
+        let _ = writeln!(md, "![{f}](figures/{f}.png)\n");
+    }
+    md
+}

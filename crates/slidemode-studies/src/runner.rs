@@ -1,0 +1,85 @@
+//! Runs a study's scenarios: the embedded copies, or a user's edited folder.
+
+use std::path::Path;
+
+use slidemode_sim::scenario::ScenarioFile;
+use slidemode_sim::{DivergenceError, Job, JobOutput, ScenarioError};
+
+/// One scenario's outcome: a finished run or a divergence (which a claim may be about).
+pub struct Run {
+    /// File stem, e.g. `sim_printed`.
+    pub name: String,
+    /// The scenario text actually run.
+    pub text: String,
+    /// The result.
+    pub outcome: Result<JobOutput, DivergenceError>,
+}
+
+/// How to run.
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    /// Shorten every run to this horizon \[s\] (metric windows are clipped) — for CI.
+    pub fast_duration: Option<f64>,
+}
+
+/// Reads `DIR/NAME.toml` for every expected name, instead of the embedded copies.
+pub fn read_folder(dir: &Path, names: &[&str]) -> Result<Vec<(String, String)>, String> {
+    names
+        .iter()
+        .map(|n| {
+            let p = dir.join(format!("{n}.toml"));
+            std::fs::read_to_string(&p)
+                .map(|t| (n.to_string(), t))
+                .map_err(|e| format!("cannot read {}: {e}", p.display()))
+        })
+        .collect()
+}
+
+/// Shortens a scenario for a fast run: duration, metric window and final window.
+fn shorten(text: &str, duration: f64) -> Result<Job, ScenarioError> {
+    let mut file = ScenarioFile::from_toml(text)?;
+    match &mut file {
+        ScenarioFile::ClosedLoop(s) => {
+            let end = s.simulation.duration.min(duration);
+            s.simulation.duration = end;
+            if let Some([a, b]) = s.metrics.window {
+                let a = a.min(0.5 * end);
+                s.metrics.window = Some([a, b.min(end)]);
+            }
+            let window = s.metrics.window.map_or(end, |[a, b]| b - a);
+            if let Some(f) = s.metrics.final_window {
+                s.metrics.final_window = Some(f.min(0.5 * window));
+            }
+            Ok(Job::ClosedLoop(Box::new(slidemode_sim::build(s)?)))
+        }
+        ScenarioFile::Differentiation(s) => {
+            let end = s.simulation.duration.min(duration);
+            s.simulation.duration = end;
+            if let Some([a, b]) = s.metrics.window {
+                s.metrics.window = Some([a.min(0.5 * end), b.min(end)]);
+            }
+            Ok(Job::Differentiation(Box::new(
+                slidemode_sim::differentiation::DifferentiationStudy::build(s)?,
+            )))
+        }
+    }
+}
+
+/// Runs every scenario; a refused scenario is an error (naming the file), a divergence a result.
+pub fn run_all(scenarios: &[(String, String)], options: &Options) -> Result<Vec<Run>, String> {
+    scenarios
+        .iter()
+        .map(|(name, text)| {
+            let job = match options.fast_duration {
+                Some(d) => shorten(text, d),
+                None => Job::from_toml(text),
+            }
+            .map_err(|e| format!("{name}.toml: invalid scenario: {e}"))?;
+            Ok(Run {
+                name: name.clone(),
+                text: text.clone(),
+                outcome: job.run(&mut |_, _| {}),
+            })
+        })
+        .collect()
+}

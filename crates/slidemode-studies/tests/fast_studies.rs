@@ -1,0 +1,81 @@
+//! CI's fast variant of every study: it runs, and its claims file is complete and well formed
+//! (every listed claim present, every field filled, values computed, verdicts valid).
+
+use serde_json::Value;
+use slidemode_studies::{run_study, Options, STUDIES};
+
+#[test]
+fn every_study_writes_a_complete_claims_file() {
+    let options = Options {
+        fast_duration: Some(4.0),
+    };
+    for def in STUDIES {
+        let (files, claims) =
+            run_study(def, &options, None).unwrap_or_else(|e| panic!("{}: {e}", def.name));
+        let file = |name: &str| {
+            files
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, b)| b.clone())
+        };
+        let json: Value =
+            serde_json::from_slice(&file("claims.json").expect("claims.json")).unwrap();
+        let rows = json.as_array().expect("an array");
+        assert_eq!(rows.len(), claims.len());
+        assert!(rows.len() >= 10, "{}: only {} claims", def.name, rows.len());
+        let mut ids = std::collections::BTreeSet::new();
+        for r in rows {
+            for key in [
+                "id", "claim", "source", "metric", "value", "verdict", "details",
+            ] {
+                assert!(
+                    r.get(key).is_some(),
+                    "{}: a claim lacks `{key}`: {r}",
+                    def.name
+                );
+            }
+            for key in ["id", "claim", "source", "metric"] {
+                assert!(
+                    !r[key].as_str().unwrap_or_default().is_empty(),
+                    "{}: empty `{key}`",
+                    def.name
+                );
+            }
+            assert!(
+                ids.insert(r["id"].as_str().unwrap().to_string()),
+                "{}: duplicate id {}",
+                def.name,
+                r["id"]
+            );
+            let verdict = r["verdict"].as_str().unwrap();
+            assert!(
+                ["holds", "does_not_hold", "not_testable"].contains(&verdict),
+                "{verdict}"
+            );
+            if verdict != "not_testable" {
+                assert!(
+                    !r["value"].is_null(),
+                    "{}: {} has a verdict but no value",
+                    def.name,
+                    r["id"]
+                );
+            }
+            assert!(!r.to_string().contains("NaN"));
+        }
+        let report = String::from_utf8(file("report.md").expect("report.md")).unwrap();
+        assert!(report.contains("| id | claim | source | metric | value | verdict |"));
+        assert!(report.contains("Fast variant"));
+        for (name, _) in def.scenarios {
+            assert!(
+                files
+                    .iter()
+                    .any(|(n, _)| n.starts_with(&format!("runs/{name}/"))),
+                "{}: no folder for {name}",
+                def.name
+            );
+        }
+        assert!(files
+            .iter()
+            .any(|(n, _)| n.starts_with("figures/") && n.ends_with(".png")));
+    }
+}
