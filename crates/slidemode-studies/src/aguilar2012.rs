@@ -62,8 +62,11 @@ unstable (h·KM = 6 > 2), so the replica uses implicit Euler on ŵ (unconditiona
     figures,
 };
 
-fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
+fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     let mut claims = Vec::new();
+    // Steady-state windows start at 5 s (§4.1) and 4 s (§4.2); a fast run starts them halfway.
+    let from = |t: f64| options.fast_duration.map_or(t, |d| t.min(0.5 * d));
+    let (ss_sim, ss_lab) = (from(5.0), from(4.0));
     let claim =
         |id: &str, text: &str, source: &str, metric: &str, value, verdict, details: String| Claim {
             id: id.into(),
@@ -99,27 +102,27 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
             "§4.1, Fig. 1",
             "settling time of |x1 − xr| into 0.05 rad; holds if ≤ 2 s",
             num(settle),
-            Verdict::from(settle.is_some_and(|t| t <= 2.0)),
+            Verdict::judge(settle, |t| *t <= 2.0),
             format!("run {run} (sign reading: {reading})"),
         ));
-        let s_max = max_abs_after(ts, "controller.theta.sliding_variable", 5.0);
+        let s_max = max_abs_after(ts, "controller.theta.sliding_variable", ss_sim);
         claims.push(claim(
             &format!("sim_s_below_8e-3_{reading}"),
             "|s| < 8e-3 in steady state",
             "§4.1, from (25)",
             "max |s| over t ≥ 5 s; holds if < 8e-3",
             num(s_max),
-            Verdict::from(s_max.is_some_and(|v| v < 8e-3)),
+            Verdict::judge(s_max, |v| *v < 8e-3),
             format!("run {run} (sign reading: {reading})"),
         ));
-        let e_max = max_abs_after(ts, "error.theta", 5.0);
+        let e_max = max_abs_after(ts, "error.theta", ss_sim);
         claims.push(claim(
             &format!("sim_error_below_2.3e-3_{reading}"),
             "|x1 − xr| ≤ 2.3e-3 rad in steady state",
             "§4.1, Fig. 2",
             "max |x1 − xr| over t ≥ 5 s; holds if ≤ 2.3e-3 rad",
             num(e_max),
-            Verdict::from(e_max.is_some_and(|v| v <= 2.3e-3)),
+            Verdict::judge(e_max, |v| *v <= 2.3e-3),
             format!(
                 "run {run} (sign reading: {reading}); x1 is the true angle (noise-free simulation)"
             ),
@@ -127,7 +130,7 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
     }
     if let Some(ts) = series(runs, "sim_printed") {
         let t = convergence_time(ts, "derivative.theta.x2_hat", "state.omega", 1e-2);
-        let late = max_abs_difference_after(ts, "derivative.theta.x2_hat", "state.omega", 5.0);
+        let late = max_abs_difference_after(ts, "derivative.theta.x2_hat", "state.omega", ss_sim);
         claims.push(claim(
             "sim_observer_finite_time",
             "the observer converges in finite time",
@@ -164,7 +167,7 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
         "(25), §4.1",
         "the root m of p(x) = ki|x| + b r tanh(L|x|) − r − L b r²/KM, and m/l; holds if m < 8e-3",
         json!({ "m": num(m), "m_over_l": num(m.map(|m| m / l)), "l": l, "ki": ki }),
-        Verdict::from(m.is_some_and(|m| m < 8e-3)),
+        Verdict::judge(m, |m| *m < 8e-3),
         format!("l = {l:.4} from (21) (the paper prints 2.81); m/l is the steady-state error bound implied by s = ė + l e"),
     ));
     let cond = pd_estimator_conditions(kp, kd, f0, b, r, l_slope, km);
@@ -181,18 +184,18 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
     // §4.2 laboratory replica.
     match (series(runs, "lab_estimator"), series(runs, "lab_pd")) {
         (Some(est), Some(pd)) => {
-            let s_max = max_abs_after(est, "controller.theta.sliding_variable", 4.0);
+            let s_max = max_abs_after(est, "controller.theta.sliding_variable", ss_lab);
             claims.push(claim(
                 "lab_s_below_0.06",
                 "|s| < 0.06 in the experiment",
                 "§4.2, from (25)",
                 "max |s| over t ≥ 4 s; holds if < 0.06",
                 num(s_max),
-                Verdict::from(s_max.is_some_and(|v| v < 0.06)),
+                Verdict::judge(s_max, |v| *v < 0.06),
                 "run lab_estimator (s built from the observer's velocity and the quantized angle)"
                     .into(),
             ));
-            let e_est = max_abs_after(est, "error.theta", 4.0);
+            let e_est = max_abs_after(est, "error.theta", ss_lab);
             let e_true = crate::measure::max_abs_difference_after(
                 est,
                 "output.theta",
@@ -205,7 +208,7 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
                 "§4.2, Fig. 4",
                 "max |measured x1 − xr| over t ≥ 4 s; holds if ≤ 1.5e-3 rad",
                 json!({ "measured": num(e_est), "true": num(e_true) }),
-                Verdict::from(e_est.is_some_and(|v| v <= 1.5e-3)),
+                Verdict::judge(e_est, |v| *v <= 1.5e-3),
                 "run lab_estimator; measured = encoder angle, true = plant angle".into(),
             ));
             claims.push(claim(
@@ -214,10 +217,10 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
                 "§4.2, Fig. 4",
                 "max |x1 − xr| over t ≥ 4 s; holds if < 1e-2 rad",
                 num(e_est),
-                Verdict::from(e_est.is_some_and(|v| v < 1e-2)),
+                Verdict::judge(e_est, |v| *v < 1e-2),
                 "run lab_estimator".into(),
             ));
-            let e_pd = max_abs_after(pd, "error.theta", 4.0);
+            let e_pd = max_abs_after(pd, "error.theta", ss_lab);
             let ratio = e_pd.zip(e_est).map(|(a, b)| a / b);
             claims.push(claim(
                 "lab_pd_error_larger",
@@ -225,7 +228,7 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
                 "§4.2, Figs. 4–5",
                 "max |e| over t ≥ 4 s, PD / estimator; holds if ≥ 2",
                 json!({ "pd": num(e_pd), "estimator": num(e_est), "ratio": num(ratio) }),
-                Verdict::from(ratio.is_some_and(|r| r >= 2.0)),
+                Verdict::judge(ratio, |r| *r >= 2.0),
                 "runs lab_pd and lab_estimator".into(),
             ));
         }
@@ -241,8 +244,8 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
     if let (Some(cont), Some(samp)) = (series(runs, "sim_printed"), series(runs, "sim_sampled_1ms"))
     {
         let (a, b) = (
-            max_abs_after(cont, "error.theta", 5.0),
-            max_abs_after(samp, "error.theta", 5.0),
+            max_abs_after(cont, "error.theta", ss_sim),
+            max_abs_after(samp, "error.theta", ss_sim),
         );
         claims.push(claim(
             "beyond_sampled_1ms_keeps_2.3e-3",
@@ -250,7 +253,7 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
             "beyond the paper (§4.1 setup, observer and controller at 1 ms with ZOH, implicit ŵ)",
             "max |x1 − xr| over t ≥ 5 s, sampled vs continuous; holds if the sampled one is ≤ 2.3e-3",
             json!({ "continuous": num(a), "sampled_1ms": num(b) }),
-            Verdict::from(b.is_some_and(|v| v <= 2.3e-3)),
+            Verdict::judge(b, |v| *v <= 2.3e-3),
             "runs sim_printed and sim_sampled_1ms".into(),
         ));
     }

@@ -25,6 +25,15 @@ impl Verdict {
         }
     }
 
+    /// `not_testable` when the measurement is missing (a run too short or diverged), else the
+    /// predicate's verdict.
+    pub fn judge<T>(value: Option<T>, predicate: impl FnOnce(&T) -> bool) -> Self {
+        match value {
+            None => Verdict::NotTestable,
+            Some(v) => Verdict::from(predicate(&v)),
+        }
+    }
+
     /// The spelling of `claims.json`.
     pub fn as_str(self) -> &'static str {
         match self {

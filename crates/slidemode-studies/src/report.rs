@@ -120,6 +120,25 @@ fn report(
         md,
         "\nDetails of each row are in `claims.json` (`details`).\n"
     );
+    let beyond: Vec<&Claim> = claims
+        .iter()
+        .filter(|c| c.id.starts_with("beyond_"))
+        .collect();
+    if !beyond.is_empty() {
+        let _ = writeln!(md, "## Beyond the paper: how the conclusions change\n");
+        for c in beyond {
+            let _ = writeln!(
+                md,
+                "- **{}**: {}: {} ({}; {}).",
+                c.verdict.as_str(),
+                c.claim,
+                value_text(&c.value),
+                c.metric,
+                c.details
+            );
+        }
+        let _ = writeln!(md);
+    }
     let _ = writeln!(md, "## Substitutes and readings\n\n{}\n", def.substitutes);
     let _ = writeln!(md, "## Runs\n");
     for r in runs {
