@@ -9,6 +9,7 @@ pub mod outputs;
 pub mod registry;
 pub mod report;
 pub mod runner;
+mod salgado2014;
 
 pub use claims::{Claim, Verdict};
 pub use registry::{find, StudyDef, STUDIES};

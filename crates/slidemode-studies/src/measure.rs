@@ -89,3 +89,11 @@ pub fn num(v: Option<f64>) -> serde_json::Value {
         _ => serde_json::Value::Null,
     }
 }
+
+/// The closed-loop metrics of a run that finished.
+pub fn metrics<'a>(runs: &'a [Run], name: &str) -> Option<&'a slidemode_sim::Metrics> {
+    match &run(runs, name)?.outcome {
+        Ok(JobOutput::ClosedLoop(r)) => Some(&r.metrics),
+        _ => None,
+    }
+}
