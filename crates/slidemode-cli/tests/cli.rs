@@ -334,3 +334,36 @@ fn check_reports_conditions_as_table_and_json() {
         "{rows}"
     );
 }
+
+#[test]
+fn study_lists_and_runs_a_fast_variant() {
+    let o = slidemode(&["study", "--list"]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success() && s.contains("salgado2014") && s.contains("aguilar2012"),
+        "{s}"
+    );
+    let out = tmp("study-fast");
+    let o = slidemode(&[
+        "study",
+        "aguilar2012",
+        "--fast",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let claims: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("claims.json")).unwrap()).unwrap();
+    assert!(claims.as_array().unwrap().len() >= 10);
+    assert!(
+        out.join("report.md").is_file() && out.join("runs/sim_printed/timeseries.csv").is_file()
+    );
+    assert!(out.join("figures/fig1_simulation.png").is_file());
+    let _ = std::fs::remove_dir_all(&out);
+    // An unknown study is refused with the valid names and no output.
+    let out = tmp("study-bad");
+    let o = slidemode(&["study", "nope", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("salgado2014"));
+    assert!(!out.exists());
+}
