@@ -48,6 +48,14 @@ pub trait ContinuousBlock<T: Real> {
     fn derivative(&self, t: T, x: &[T], input: &Self::Input, dx: &mut [T]);
     /// The output at `(t, x, input)`.
     fn output(&self, t: T, x: &[T], input: &Self::Input) -> Self::Output;
+
+    /// Puts `x` back into the block's admissible set after an integration step (default: no
+    /// constraint). A law whose state is confined, such as an adaptive gain that cannot fall below
+    /// its floor, needs this: a fixed-step integrator steps over the boundary where the vector
+    /// field switches, the continuous dynamics would not.
+    fn project(&self, x: &mut [T]) {
+        let _ = x;
+    }
 }
 
 /// Implements [`DiscreteBlock`] and [`ContinuousBlock`] for a memoryless law: `step` and

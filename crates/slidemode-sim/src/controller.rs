@@ -124,6 +124,10 @@ impl Law {
     fn output(&self, t: f64, x: &[f64], input: &LawInput, diag: &mut [f64]) {
         continuous!(self, input, b, i => ContinuousBlock::output(b, t, x, i).write(diag), ())
     }
+    fn project(&self, x: &mut [f64]) {
+        let none = LawInput::new(0.0, 0.0, &[0.0; 6]);
+        continuous!(self, none, b, _i => ContinuousBlock::project(b, x), ())
+    }
     fn step(&mut self, input: &LawInput, diag: &mut [f64]) {
         let (tracking, reference) = (input.tracking, input.reference);
         match self {
@@ -286,6 +290,19 @@ impl Controller {
 
     pub fn is_instant(&self, k: u64) -> bool {
         matches!(self.mode, Mode::Sampled { period_steps } if k % period_steps == 0)
+    }
+
+    /// After an integration step: puts each law's continuous state back into its admissible set.
+    pub fn project(&self, xc: &mut [f64]) {
+        if self.mode != Mode::Continuous {
+            return;
+        }
+        let mut off = 0;
+        for law in &self.laws {
+            let n = law.state_dim();
+            law.project(&mut xc[off..off + n]);
+            off += n;
+        }
     }
 
     /// Sampled mode, at an instant: steps every law and holds `u_c`.

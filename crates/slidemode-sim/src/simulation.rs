@@ -231,6 +231,8 @@ impl Simulation {
                 break;
             }
             self.integrator.step(&mut self.lp, t, self.dt, &mut x);
+            let range = self.lp.layout.controller.clone();
+            self.lp.controller.project(&mut x[range]);
             self.check(k + 1, &x)?;
         }
         progress(self.steps, self.steps);

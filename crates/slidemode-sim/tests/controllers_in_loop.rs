@@ -50,8 +50,8 @@ const LAWS: &[(&str, &str, bool)] = &[
     (
         "adaptive_super_twisting",
         "kind = \"adaptive_super_twisting\"\nepsilon = 1.0\ngamma1 = 2.0\nomega1 = 200.0\nalpha_min = 0.01\neta = 0.01\nmu = 0.7\nalpha_initial = 0.01\nerror_gain = [5.0]\nrate_gain = [1.0]",
-        // Seed 002's band μ = 0.7 on σ = 5e + ė is wide for this plant: it runs, with a
-        // steady-state error of the band's order, which is what it promises (|σ| ≤ μ).
+        // Seed 002's band μ = 0.7 on σ = 5e + ė is wide for this plant: the promise is |σ| ≤ μ,
+        // so |e| ≤ μ/5 = 0.14 rad in steady state, checked below.
         false,
     ),
     ("sliding_pd", "kind = \"sliding_pd\"\nkp = [60.0]\nkd = [49.0]\nk_sign = [20.0]\nerror_gain = [1.0]\nrate_gain = [0.0]", true),
@@ -75,6 +75,12 @@ fn every_law_runs_continuous_and_sampled_and_regulates() {
         println!(
             "{name}: steady-state max |e| continuous {continuous:.3e}, sampled 1 ms {sampled:.3e}"
         );
+        if *name == "adaptive_super_twisting" {
+            assert!(
+                continuous <= 0.14 && sampled <= 0.14,
+                "{name}: {continuous}, {sampled}"
+            );
+        }
         if *robust {
             // All of them reject the pendulum's gravity and η, which plain PD cannot (0.048 rad).
             assert!(

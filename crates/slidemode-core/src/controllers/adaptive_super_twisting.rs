@@ -25,7 +25,10 @@
 //! | `α(0)` | `alpha_initial` | [u/σ^(1/2)] | ≥ α_m |
 //! | `h` | `sample_time` | \[s\] | > 0 |
 //!
-//! Discretization: explicit Euler on `(v, α)`; `step` returns ν_k and then advances.
+//! Discretization: explicit Euler on `(v, α)`; `step` returns ν_k and then advances. The
+//! decrease stops at `α_m` (α⁺ = max(α + h α', α_m)), as in continuous time where α' switches
+//! to η there; the continuous form projects α onto `α ≥ α_m` after each integrator step
+//! (`ContinuousBlock::project`), for the same reason.
 //!
 //! Guarantee (seed 002 Theorem 1): for bounded `|δ|`, `|δ'|` with unknown bounds, σ reaches the
 //! real sliding band `|σ| ≤ μ` in finite time and α stays bounded, decreasing while in the band.
@@ -246,8 +249,8 @@ impl<T: Real> DiscreteBlock<T> for AdaptiveSuperTwisting<T> {
         let out = self.law(sigma, self.state.integral, self.state.alpha);
         self.state = AdaptiveSuperTwistingState {
             integral: self.state.integral - h * out.beta * sign(sigma),
-            // α never drops below α_m by more than one step's decrease (then η lifts it).
-            alpha: self.state.alpha + h * out.alpha_rate,
+            // The decrease stops at α_m, as in continuous time (where α' switches to η there).
+            alpha: (self.state.alpha + h * out.alpha_rate).max(self.params.alpha_min),
         };
         out
     }
@@ -288,6 +291,10 @@ impl<T: Real> ContinuousBlock<T> for AdaptiveSuperTwisting<T> {
     fn output(&self, _t: T, x: &[T], input: &TrackingInput<T>) -> AdaptiveSuperTwistingOutput<T> {
         self.law(self.params.surface.evaluate(input), x[0], x[1])
     }
+    /// `α ≥ α_m`: the decrease (−ω1 sqrt(γ1/2)) switches to η at α_m.
+    fn project(&self, x: &mut [T]) {
+        x[1] = x[1].max(self.params.alpha_min);
+    }
 }
 
 #[cfg(test)]
@@ -315,6 +322,28 @@ mod tests {
             AdaptiveSuperTwisting::new(AdaptiveSuperTwistingParams { mu: f64::NAN, ..p }),
             Err(ParamError::NotFinite { name: "mu", .. })
         ));
+    }
+
+    #[test]
+    fn alpha_never_falls_below_its_floor() {
+        let p = AdaptiveSuperTwistingParams::<f64>::shtessel2012(1e-2, SlidingSurface::error());
+        let mut a = AdaptiveSuperTwisting::new(AdaptiveSuperTwistingParams {
+            alpha_initial: 0.5,
+            ..p
+        })
+        .unwrap();
+        // Inside the band the gain falls at 200/s: 2 per step of 1e-2, far past α_m = 0.01.
+        for _ in 0..5 {
+            a.step(TrackingInput {
+                error: 0.1,
+                error_rate: 0.0,
+            });
+            assert!(a.state().alpha >= 0.01);
+        }
+        assert_eq!(a.state().alpha, 0.01);
+        let mut x = [0.0, -3.0];
+        a.project(&mut x);
+        assert_eq!(x[1], 0.01);
     }
 
     #[test]
