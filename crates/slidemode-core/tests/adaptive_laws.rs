@@ -23,7 +23,7 @@ fn astw_gain_grows_until_the_band_then_decreases_and_stays_bounded() {
     let mut sigma = 1.0_f64;
     let n = (20.0 / h) as usize;
     let (mut first_in_band, mut alpha_at_band, mut alpha_max) = (None, 0.0_f64, 0.0_f64);
-    let (mut decreased, mut regrew, mut previous_rate) = (false, 0, 0.0_f64);
+    let (mut decreased, mut regrew, mut previous_in_band) = (false, 0, false);
     let (mut tv_adaptive, mut previous_u) = (0.0_f64, 0.0_f64);
     for k in 0..n {
         let t = k as f64 * h;
@@ -37,11 +37,12 @@ fn astw_gain_grows_until_the_band_then_decreases_and_stays_bounded() {
         }
         if first_in_band.is_some() {
             decreased |= out.alpha_rate < 0.0;
-            if previous_rate < 0.0 && out.alpha_rate > 0.0 {
+            // Re-growth: the band is left and the gain grows at ω1 sqrt(γ1/2) again.
+            if previous_in_band && !out.in_band && out.alpha_rate > params.eta {
                 regrew += 1;
             }
         }
-        previous_rate = out.alpha_rate;
+        previous_in_band = out.in_band;
         alpha_max = alpha_max.max(out.alpha);
         if t > 10.0 {
             tv_adaptive += (out.u - previous_u).abs();
