@@ -25,3 +25,27 @@ impl Discretization {
         }
     }
 }
+
+/// The implicit-Euler closed form shared by the A1 differentiator and the C4 controller
+/// (spec A3): given `a = z0 + h z1 − f` (the explicit prediction of the error), returns
+/// `(e⁺, s)` with `e⁺ + h k1 sig(e⁺)^(1/2) + h² k2 s = a` and `s ∈ Sgn(e⁺)`:
+/// `|a| ≤ h² k2` gives `e⁺ = 0`, `s = a/(h² k2)`; otherwise
+/// `r = (−h k1 + sqrt(h² k1² + 4(|a| − h² k2)))/2`, `e⁺ = sign(a) r²`, `s = sign(a)`.
+///
+/// ```
+/// use slidemode_core::discretization::implicit_super_twisting;
+/// let (e, s) = implicit_super_twisting(1e-7_f64, 1e-3, 10.0, 9.0);
+/// assert_eq!(e, 0.0);
+/// assert!((s - 1e-7 / 9e-6).abs() < 1e-12);
+/// ```
+pub fn implicit_super_twisting<T: crate::Real>(a: T, h: T, k1: T, k2: T) -> (T, T) {
+    let h2k2 = h * h * k2;
+    if a.abs() <= h2k2 {
+        (T::zero(), a / h2k2)
+    } else {
+        let hk1 = h * k1;
+        let r = (-hk1 + (hk1 * hk1 + T::lit(4.0) * (a.abs() - h2k2)).sqrt()) * T::lit(0.5);
+        let s = crate::functions::sign(a);
+        (s * r * r, s)
+    }
+}

@@ -10,6 +10,7 @@ use crate::claims::{Claim, Verdict};
 use crate::measure::{
     convergence_time, max_abs_after, max_abs_difference_after, num, series, settling_time,
 };
+use crate::plots::figure;
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
 
@@ -297,17 +298,6 @@ fn line(
         dashed,
         colour: Some(colour),
     })
-}
-
-fn figure(title: &str, panels: Vec<Panel>) -> Figure {
-    let n = panels.len() as u32;
-    Figure {
-        title: title.into(),
-        x_label: "time [s]".into(),
-        height: 110 + 230 * n,
-        panels,
-        width: 1000,
-    }
 }
 
 fn figures(runs: &[Run]) -> Vec<(String, Figure)> {

@@ -6,6 +6,7 @@ mod aguilar2012;
 pub mod claims;
 pub mod measure;
 pub mod outputs;
+mod plots;
 pub mod registry;
 pub mod report;
 pub mod runner;

@@ -10,6 +10,7 @@ use slidemode_plot::{Figure, Panel, Series};
 
 use crate::claims::{Claim, Verdict};
 use crate::measure::{column, energy_after, metrics, num, series};
+use crate::plots::figure;
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
 
@@ -477,17 +478,6 @@ fn error_norm(
         dashed: false,
         colour: Some(colour),
     })
-}
-
-fn figure(title: &str, panels: Vec<Panel>) -> Figure {
-    let n = panels.len() as u32;
-    Figure {
-        title: title.into(),
-        x_label: "time [s]".into(),
-        height: 110 + 230 * n,
-        panels,
-        width: 1000,
-    }
 }
 
 const LAWS: [(&str, &str); 4] = [

@@ -49,7 +49,7 @@
 
 use crate::controllers::{SlidingSurface, TrackingInput};
 use crate::diagnostics::{Diagnostics, Field, Quantity};
-use crate::discretization::Discretization;
+use crate::discretization::{implicit_super_twisting, Discretization};
 use crate::error::{ensure_finite, ensure_positive, ParamError};
 use crate::functions::{sig, sign};
 use crate::{ContinuousBlock, DiscreteBlock, Real};
@@ -191,15 +191,7 @@ impl<T: Real> DiscreteBlock<T> for SuperTwistingController<T> {
         match p.discretization {
             Discretization::ImplicitEuler => {
                 let a = sigma + h * v;
-                let h2k2 = h * h * k2;
-                let (next, s) = if a.abs() <= h2k2 {
-                    (T::zero(), a / h2k2)
-                } else {
-                    let hk1 = h * k1;
-                    let r =
-                        (-hk1 + (hk1 * hk1 + T::lit(4.0) * (a.abs() - h2k2)).sqrt()) * T::lit(0.5);
-                    (sign(a) * r * r, sign(a))
-                };
+                let (next, s) = implicit_super_twisting(a, h, k1, k2);
                 let v_next = v - h * k2 * s;
                 self.state.integral = v_next;
                 let u = (next - sigma) / h;

@@ -50,7 +50,7 @@
 //! ```
 
 use crate::diagnostics::{Diagnostics, Field, Quantity};
-use crate::discretization::Discretization;
+use crate::discretization::{implicit_super_twisting, Discretization};
 use crate::error::{ensure_finite, ensure_positive, ParamError};
 use crate::functions::{sig, sign};
 use crate::{ContinuousBlock, DiscreteBlock, Real};
@@ -191,15 +191,7 @@ impl<T: Real> DiscreteBlock<T> for SuperTwistingDifferentiator<T> {
         match self.params.discretization {
             Discretization::ImplicitEuler => {
                 let a = z0 + h * z1 - f;
-                let h2k2 = h * h * k2;
-                let (e_next, s) = if a.abs() <= h2k2 {
-                    (T::zero(), a / h2k2)
-                } else {
-                    let hk1 = h * k1;
-                    let four = T::lit(4.0);
-                    let r = (-hk1 + (hk1 * hk1 + four * (a.abs() - h2k2)).sqrt()) * T::lit(0.5);
-                    (sign(a) * r * r, sign(a))
-                };
+                let (e_next, s) = implicit_super_twisting(a, h, k1, k2);
                 let (z0n, z1n) = (f + e_next, z1 - h * k2 * s);
                 self.state = SuperTwistingDifferentiatorState { z0: z0n, z1: z1n };
                 SuperTwistingDifferentiatorOutput {
