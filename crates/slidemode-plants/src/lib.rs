@@ -4,11 +4,15 @@
 #![warn(missing_docs)]
 
 pub mod dc_motor_pendulum;
+pub mod electropneumatic;
 pub mod pendulum;
 pub mod plant;
 pub mod two_link_arm;
 
 pub use dc_motor_pendulum::{DcMotorPendulum, DcMotorPendulumParams};
+pub use electropneumatic::{
+    ElectropneumaticActuator, FrictionParams, PneumaticControlModel, PneumaticParams,
+};
 pub use pendulum::{Pendulum, PendulumParams};
 pub use plant::{Plant, SignalInfo};
 pub use two_link_arm::{TwoLinkArm, TwoLinkArmParams};

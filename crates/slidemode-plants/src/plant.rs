@@ -50,6 +50,13 @@ pub trait Plant<T: Real> {
         let _ = (y, b);
         false
     }
+
+    /// Puts a state that left the physical domain back into it after an integration step and
+    /// says whether it did (e.g. chamber pressures outside [exhaust, supply]); default: none.
+    fn project(&self, x: &mut [T]) -> bool {
+        let _ = x;
+        false
+    }
 }
 
 /// The four signal-table methods of [`Plant`] from four `const` tables, in the order states,

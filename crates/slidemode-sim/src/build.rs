@@ -17,8 +17,8 @@ use slidemode_core::discretization::Discretization;
 use slidemode_core::observers::{SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel};
 use slidemode_core::ParamError;
 use slidemode_plants::{
-    DcMotorPendulum, DcMotorPendulumParams, Pendulum, PendulumParams, Plant, TwoLinkArm,
-    TwoLinkArmParams,
+    DcMotorPendulum, DcMotorPendulumParams, ElectropneumaticActuator, FrictionParams, Pendulum,
+    PendulumParams, Plant, PneumaticParams, TwoLinkArm, TwoLinkArmParams,
 };
 
 use crate::actuator::{Actuator, Dynamics};
@@ -144,6 +144,62 @@ fn build_plant(spec: &PlantSpec) -> Result<BuiltPlant, ScenarioError> {
                     com2: *com2,
                     gravity: *gravity,
                 })
+                .map_err(param(s))?,
+            ),
+            initial_state,
+        ),
+        PlantSpec::ElectropneumaticActuator {
+            area,
+            half_stroke,
+            dead_volume,
+            gas_constant,
+            temperature,
+            polytropic_index,
+            supply_pressure,
+            exhaust_pressure,
+            mass,
+            viscous_friction,
+            conductance,
+            critical_ratio,
+            reference_density,
+            reference_temperature,
+            command_range,
+            coulomb,
+            stiction,
+            stribeck_velocity,
+            stick_band,
+            valve_frequency,
+            valve_damping,
+            initial_state,
+        } => (
+            Box::new(
+                ElectropneumaticActuator::new(
+                    PneumaticParams {
+                        area: *area,
+                        half_stroke: *half_stroke,
+                        dead_volume: *dead_volume,
+                        gas_constant: *gas_constant,
+                        temperature: *temperature,
+                        polytropic_index: *polytropic_index,
+                        supply_pressure: *supply_pressure,
+                        exhaust_pressure: *exhaust_pressure,
+                        mass: *mass,
+                        viscous_friction: *viscous_friction,
+                        conductance: *conductance,
+                        critical_ratio: *critical_ratio,
+                        reference_density: *reference_density,
+                        reference_temperature: *reference_temperature,
+                        command_range: *command_range,
+                    },
+                    FrictionParams {
+                        coulomb: *coulomb,
+                        stiction: *stiction,
+                        stribeck_velocity: *stribeck_velocity,
+                        stick_band: *stick_band,
+                    },
+                    *valve_frequency,
+                    *valve_damping,
+                )
                 .map_err(param(s))?,
             ),
             initial_state,

@@ -22,6 +22,7 @@ pub const CATALOG: &[Entry] = &[
     e("type", "differentiation", "open-loop study: a test signal through a sensor, several [[differentiator]]s side by side"),
     e("plant.kind", "pendulum", "P1 damped pendulum, seed 000 (42); input torque [N m], disturbance eta [rad/s^2]"),
     e("plant.kind", "two_link_arm", "P2 planar two-link arm, seed 000 (49)-(51); torques [N m], disturbance p(t) [N m]"),
+    e("plant.kind", "electropneumatic_actuator", "P4 electropneumatic bench, seeds 002/003: ISO 6358 valves, servo dynamics, stiction; voltage [V], force [N]"),
     e("plant.kind", "dc_motor_pendulum", "P3 DC motor-pendulum, seed 001 (1)-(4); input voltage [V], load Z/J [rad/s^2]"),
     e("controller.law.kind", "pid", "C1 PID u = -kp e - kd de - ki int(e), clamping anti-windup"),
     e("controller.law.kind", "sliding_mode", "C2 first-order SMC u = -K sign(de + c e), optional sat/tanh boundary layer"),

@@ -149,6 +149,53 @@ pub enum PlantSpec {
         /// `(q1, q2, q1', q2')` at t = 0.
         initial_state: Vec<f64>,
     },
+    /// P4, seeds 002 §3 / 003 §3.1: the electropneumatic bench (simulation model).
+    ElectropneumaticActuator {
+        /// Piston area `S` \[m^2\].
+        area: f64,
+        /// Half stroke \[m\].
+        half_stroke: f64,
+        /// Dead volume per chamber \[m^3\].
+        dead_volume: f64,
+        /// `r` [J/(kg K)].
+        gas_constant: f64,
+        /// `T` \[K\].
+        temperature: f64,
+        /// `k`.
+        polytropic_index: f64,
+        /// Supply (absolute) \[Pa\].
+        supply_pressure: f64,
+        /// Exhaust (absolute) \[Pa\].
+        exhaust_pressure: f64,
+        /// `M` \[kg\].
+        mass: f64,
+        /// `bv` [N s/m].
+        viscous_friction: f64,
+        /// ISO 6358 `C_max` [m^3/(s Pa)].
+        conductance: f64,
+        /// ISO 6358 `b`.
+        critical_ratio: f64,
+        /// ISO 6358 `ρ0` [kg/m^3].
+        reference_density: f64,
+        /// ISO 6358 `T0` \[K\].
+        reference_temperature: f64,
+        /// Full-scale command \[V\].
+        command_range: f64,
+        /// Coulomb friction \[N\].
+        coulomb: f64,
+        /// Stiction \[N\].
+        stiction: f64,
+        /// Stribeck velocity [m/s].
+        stribeck_velocity: f64,
+        /// Stick band [m/s].
+        stick_band: f64,
+        /// Servodistributor `ωn` [rad/s].
+        valve_frequency: f64,
+        /// Servodistributor `ζ`.
+        valve_damping: f64,
+        /// `(p_P, p_N, v, y, x_v, x_v')` at t = 0.
+        initial_state: Vec<f64>,
+    },
     /// P3, seed 001 (1)–(4).
     DcMotorPendulum {
         /// `f0` [1/s].

@@ -44,6 +44,9 @@ pub struct Metrics {
     pub inputs: BTreeMap<String, ControlMetrics>,
     /// Integration steps taken.
     pub steps: u64,
+    /// Steps after which the plant's state had to be projected back into its physical domain
+    /// (e.g. a chamber pressure outside [exhaust, supply]); 0 for plants without constraints.
+    pub plant_projections: u64,
 }
 
 /// A ready-to-run simulation.
@@ -213,6 +216,7 @@ impl Simulation {
         let report_every = (self.steps / 200).max(1);
         let [w0, w1] = self.metrics.window;
         let half = 0.5 * self.dt;
+        let mut plant_projections = 0u64;
         for k in 0..=self.steps {
             let t = k as f64 * self.dt;
             self.lp.sample(k, t, &x);
@@ -231,6 +235,9 @@ impl Simulation {
                 break;
             }
             self.integrator.step(&mut self.lp, t, self.dt, &mut x);
+            if self.lp.plant.project(&mut x[self.lp.layout.plant.clone()]) {
+                plant_projections += 1;
+            }
             let range = self.lp.layout.controller.clone();
             self.lp.controller.project(&mut x[range]);
             self.check(k + 1, &x)?;
@@ -268,6 +275,7 @@ impl Simulation {
             errors,
             inputs,
             steps: self.steps,
+            plant_projections,
         };
         Ok(SimulationResult { series, metrics })
     }
