@@ -35,7 +35,8 @@
 //!
 //! State of the simulation model: `(p_P, p_N, v, y, x_v, x_v')` with `x_v` the valve's equivalent
 //! command \[V\]; input u \[V\]; disturbance: the external force F \[N\] opposing the motion; output y.
-//! Pressures are kept within `[p_e, p_s]` by [`Plant::project`] (a chamber compressed beyond the
+//! The piston stops inelastically at the end stops ±half_stroke. Pressures are kept within
+//! `[p_e, p_s]` by [`Plant::project`] (a chamber compressed beyond the
 //! supply vents through the valve in reality; the projection reports it instead of producing
 //! unphysical values), and the flows use clamped pressures so no square root of a negative
 //! number is ever taken.
@@ -329,7 +330,11 @@ impl<T: Real> Plant<T> for ElectropneumaticActuator<T> {
         let force = p.area * (pp - pn) - p.viscous_friction * v - w[0];
         dx[0] = dpp;
         dx[1] = dpn;
-        dx[2] = self.friction.acceleration(force, v, p.mass);
+        let accel = self.friction.acceleration(force, v, p.mass);
+        // End stops at ±half_stroke: the wall takes any force pushing further out.
+        let at_stop =
+            (y >= p.half_stroke && accel > T::zero()) || (y <= -p.half_stroke && accel < T::zero());
+        dx[2] = if at_stop { T::zero() } else { accel };
         dx[3] = v;
         let wn = self.valve_frequency;
         dx[4] = xv_rate;
@@ -349,6 +354,16 @@ impl<T: Real> Plant<T> for ElectropneumaticActuator<T> {
                 *p = p.max(pe).min(ps);
                 clamped = true;
             }
+        }
+        // End stops: an inelastic impact at ±half_stroke (the position is held, the velocity
+        // towards the wall removed).
+        let h = self.params.half_stroke;
+        if x[3] > h || x[3] < -h {
+            x[3] = x[3].max(-h).min(h);
+            if x[2] * x[3] > T::zero() {
+                x[2] = T::zero();
+            }
+            clamped = true;
         }
         clamped
     }

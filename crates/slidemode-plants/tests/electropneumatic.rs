@@ -235,3 +235,21 @@ fn refuses_bad_parameters() {
         ElectropneumaticActuator::new(p, FrictionParams::shtessel2012(), f64::NAN, 0.7).is_err()
     );
 }
+
+#[test]
+fn end_stops_hold_the_piston_in_its_stroke() {
+    let plant = ElectropneumaticActuator::<f64>::shtessel2012();
+    let h = plant.params().half_stroke;
+    // At the lower stop, pushed further down by 2000 N: no acceleration through the wall.
+    let x = [3e5, 3e5, 0.0, -h, 0.0, 0.0];
+    let mut dx = [0.0; 6];
+    plant.rhs(0.0, &x, &[0.0], &[2000.0], &mut dx);
+    assert_eq!(dx[2], 0.0);
+    // Past the stop and moving out: projected back with the velocity removed.
+    let mut x = [3e5, 3e5, -0.5, -h - 1e-4, 0.0, 0.0];
+    assert!(plant.project(&mut x));
+    assert_eq!((x[2], x[3]), (0.0, -h));
+    // Both chamber volumes stay positive over the whole stroke.
+    let (vp, vn) = plant.params().volumes(-h);
+    assert!(vp > 0.0 && vn > 0.0);
+}

@@ -18,7 +18,7 @@ use slidemode_core::observers::{SuperTwistingObserver, SuperTwistingObserverPara
 use slidemode_core::ParamError;
 use slidemode_plants::{
     DcMotorPendulum, DcMotorPendulumParams, ElectropneumaticActuator, FrictionParams, Pendulum,
-    PendulumParams, Plant, PneumaticParams, TwoLinkArm, TwoLinkArmParams,
+    PendulumParams, Plant, PneumaticControlModel, PneumaticParams, TwoLinkArm, TwoLinkArmParams,
 };
 
 use crate::actuator::{Actuator, Dynamics};
@@ -28,6 +28,7 @@ use crate::derivative::{DerivativeBlock, DerivativeSource};
 use crate::error::ScenarioError;
 use crate::integrator::Integrator;
 use crate::metrics::MetricsSettings;
+use crate::pre_feedback::{PreFeedback, SlidingVariable};
 use crate::rng::Rng;
 use crate::scenario::*;
 use crate::sensor::{Noise, NoiseKind, Sampling, Sensor};
@@ -838,6 +839,96 @@ pub(crate) fn build_derivative_block(
     Ok(Some(block))
 }
 
+fn build_pre_feedback(
+    spec: &PreFeedbackSpec,
+    plant: &PlantSpec,
+    has_input_gain: bool,
+) -> Result<PreFeedback, ScenarioError> {
+    let path = "controller.pre_feedback";
+    if has_input_gain {
+        return Err(err(
+            path,
+            "a pre-feedback replaces controller.input_gain: give one or the other",
+        ));
+    }
+    let PreFeedbackSpec::Pneumatic {
+        sliding_variable,
+        mass_factor,
+        viscous_friction_factor,
+        flow_gain_factor,
+        polytropic_index,
+    } = spec;
+    let PlantSpec::ElectropneumaticActuator {
+        area,
+        half_stroke,
+        dead_volume,
+        gas_constant,
+        temperature,
+        polytropic_index: plant_index,
+        supply_pressure,
+        exhaust_pressure,
+        mass,
+        viscous_friction,
+        conductance,
+        critical_ratio,
+        reference_density,
+        reference_temperature,
+        command_range,
+        ..
+    } = plant
+    else {
+        return Err(err(
+            path,
+            "the pneumatic pre-feedback needs plant.kind = \"electropneumatic_actuator\"",
+        ));
+    };
+    let factor = |key: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
+        match v {
+            None => Ok(1.0),
+            Some(f) => positive(&format!("{path}.{key}"), f),
+        }
+    };
+    let params = PneumaticParams {
+        area: *area,
+        half_stroke: *half_stroke,
+        dead_volume: *dead_volume,
+        gas_constant: *gas_constant,
+        temperature: *temperature,
+        polytropic_index: polytropic_index.unwrap_or(*plant_index),
+        supply_pressure: *supply_pressure,
+        exhaust_pressure: *exhaust_pressure,
+        mass: mass * factor("mass_factor", *mass_factor)?,
+        viscous_friction: viscous_friction
+            * factor("viscous_friction_factor", *viscous_friction_factor)?,
+        conductance: conductance * factor("flow_gain_factor", *flow_gain_factor)?,
+        critical_ratio: *critical_ratio,
+        reference_density: *reference_density,
+        reference_temperature: *reference_temperature,
+        command_range: *command_range,
+    };
+    let model = PneumaticControlModel::new(params).map_err(param(path))?;
+    let variable = match sliding_variable {
+        SlidingVariableSpec::Shtessel2012 {
+            xi,
+            natural_frequency,
+        } => SlidingVariable::Shtessel2012 {
+            xi: positive(&format!("{path}.sliding_variable.xi"), *xi)?,
+            wn: positive(
+                &format!("{path}.sliding_variable.natural_frequency"),
+                *natural_frequency,
+            )?,
+        },
+        SlidingVariableSpec::Taleb2013 { slope } => SlidingVariable::Taleb2013 {
+            rho: positive(&format!("{path}.sliding_variable.slope"), *slope)?,
+        },
+    };
+    Ok(PreFeedback {
+        model,
+        variable,
+        last: [0.0; 4],
+    })
+}
+
 /// Validates a scenario and wires its simulation.
 pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
     let sim = &s.simulation;
@@ -984,7 +1075,11 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
         ));
     }
 
-    let lp = ClosedLoop::new(
+    let pre_feedback = match &c.pre_feedback {
+        None => None,
+        Some(spec) => Some(build_pre_feedback(spec, &s.plant, c.input_gain.is_some())?),
+    };
+    let mut lp = ClosedLoop::new(
         plant,
         references,
         disturbances,
@@ -994,6 +1089,7 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
         actuator,
         reference_x0.len(),
     );
+    lp.pre_feedback = pre_feedback;
     let x0 = lp.initial_state(&x0, &reference_x0);
     let state_names = state_names(&lp);
     Ok(Simulation {

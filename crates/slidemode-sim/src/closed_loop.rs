@@ -24,6 +24,7 @@ use crate::actuator::Actuator;
 use crate::controller::Controller;
 use crate::derivative::DerivativeSource;
 use crate::integrator::OdeSystem;
+use crate::pre_feedback::PreFeedback;
 use crate::sensor::Sensor;
 use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
 
@@ -113,6 +114,8 @@ pub(crate) struct ClosedLoop {
     pub derivative: DerivativeSource,
     pub controller: Controller,
     pub actuator: Actuator,
+    /// The pneumatic pre-feedback, when the scenario names one.
+    pub pre_feedback: Option<PreFeedback>,
     pub layout: Layout,
     pub sig: Signals,
 }
@@ -150,6 +153,7 @@ impl ClosedLoop {
             derivative,
             controller,
             actuator,
+            pre_feedback: None,
             layout,
             sig: Signals::new(ny, nu, nw),
         }
@@ -205,16 +209,33 @@ impl ClosedLoop {
             &sig.r,
             &mut sig.d,
         );
+        let xp = &x[l.plant.clone()];
+        // The law reads the error and its rate, or the pre-feedback's sliding variable.
+        let sliding = self
+            .pre_feedback
+            .as_ref()
+            .map(|pf| pf.sliding(xp, &sig.r[0]));
+        let (law_e, law_d): (&[f64], &[f64]) = match &sliding {
+            Some((s0, s1)) => (core::slice::from_ref(s0), core::slice::from_ref(s1)),
+            None => (&sig.e, &sig.d),
+        };
         self.controller.output(
             t,
             &x[l.controller.clone()],
-            &sig.e,
-            &sig.d,
+            law_e,
+            law_d,
             &sig.r,
             self.plant.as_ref(),
             &sig.y_m,
             &mut sig.u_c,
         );
+        if let Some(pf) = &mut self.pre_feedback {
+            // Continuous laws: the pre-feedback acts on the current state; sampled laws hold the
+            // input computed at their instant (see `sample`).
+            if self.controller.mode == crate::controller::Mode::Continuous {
+                sig.u_c[0] = pf.apply(xp, &sig.r[0], sig.u_c[0]);
+            }
+        }
         self.actuator.command(&sig.u_c, &mut sig.u_cmd);
         self.actuator
             .output(&x[l.actuator.clone()], &sig.u_cmd, &mut sig.u_a);
@@ -238,8 +259,20 @@ impl ClosedLoop {
         if self.controller.is_instant(k) {
             self.evaluate(t, x);
             let sig = &self.sig;
-            self.controller
-                .sample(k, &sig.e, &sig.d, &sig.r, self.plant.as_ref(), &sig.y_m);
+            match &mut self.pre_feedback {
+                Some(pf) => {
+                    let xp = &x[self.layout.plant.clone()];
+                    let (s0, s1) = pf.sliding(xp, &sig.r[0]);
+                    self.controller
+                        .sample(k, &[s0], &[s1], &sig.r, self.plant.as_ref(), &sig.y_m);
+                    let nu = self.controller.held_diag[0];
+                    self.controller.held_u[0] = pf.apply(xp, &sig.r[0], nu);
+                }
+                None => {
+                    self.controller
+                        .sample(k, &sig.e, &sig.d, &sig.r, self.plant.as_ref(), &sig.y_m)
+                }
+            }
         }
         if self.actuator.rate_limit.is_some() {
             self.evaluate(t, x);
@@ -278,11 +311,19 @@ impl OdeSystem for ClosedLoop {
             &sig.u_a,
             &mut dx[l.derivative.clone()],
         );
+        let sliding = self
+            .pre_feedback
+            .as_ref()
+            .map(|pf| pf.sliding(&x[l.plant.clone()], &sig.r[0]));
+        let (law_e, law_d): (&[f64], &[f64]) = match &sliding {
+            Some((s0, s1)) => (core::slice::from_ref(s0), core::slice::from_ref(s1)),
+            None => (&sig.e, &sig.d),
+        };
         self.controller.derivative(
             t,
             &x[l.controller.clone()],
-            &sig.e,
-            &sig.d,
+            law_e,
+            law_d,
             &sig.r,
             &mut dx[l.controller.clone()],
         );

@@ -15,6 +15,7 @@ mod fft;
 pub mod integrator;
 pub mod job;
 pub mod metrics;
+mod pre_feedback;
 pub mod recorder;
 pub mod rng;
 pub mod scenario;

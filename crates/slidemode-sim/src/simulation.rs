@@ -149,6 +149,16 @@ impl Simulation {
                 });
             }
         }
+        if self.lp.pre_feedback.is_some() {
+            for (name, unit) in [
+                ("sliding_variable", "-"),
+                ("sliding_rate", "-"),
+                ("a0", "-"),
+                ("b0", "-"),
+            ] {
+                cols.push(col(format!("pre_feedback.{name}"), unit));
+            }
+        }
         cols.extend(
             p.disturbances()
                 .iter()
@@ -184,6 +194,9 @@ impl Simulation {
         out.extend_from_slice(&sig.u_c);
         out.extend_from_slice(self.lp.derivative.diagnostics());
         out.extend_from_slice(&self.lp.controller.held_diag);
+        if let Some(pf) = &self.lp.pre_feedback {
+            out.extend_from_slice(&pf.last);
+        }
         out.extend_from_slice(&sig.w);
     }
 

@@ -156,3 +156,48 @@ fn misuse_is_refused_with_the_key_path() {
         assert!(err.message.contains(words), "{path}: {err}");
     }
 }
+
+#[test]
+fn pneumatic_pre_feedback_is_validated() {
+    let text = std::fs::read_to_string(format!(
+        "{}/../../scenarios/electropneumatic_astw.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    // It tracks before the load arrives: |e| within a centimetre over [1, 3] s (5.6 mm measured).
+    let sim = slidemode_sim::load(
+        &text
+            .replace("duration = 6.0", "duration = 3.0")
+            .replace("window = [1.0, 6.0]", "window = [1.0, 3.0]")
+            .replace("final_window = 2.0", "final_window = 1.0"),
+    )
+    .unwrap();
+    let r = sim.run(&mut |_, _| {}).unwrap();
+    assert!(
+        r.metrics.errors["position"].ame < 1e-2,
+        "{}",
+        r.metrics.errors["position"].ame
+    );
+    let cases = [
+        (text.replace("[controller.pre_feedback]", "[controller.pre_feedback]\nmass_factor = -1.0"), "controller.pre_feedback.mass_factor"),
+        (text.replace("natural_frequency = 50.0", "natural_frequency = 0.0"), "controller.pre_feedback.sliding_variable.natural_frequency"),
+        (text.replace("sample_time = 1e-3\n\n[controller.pre_feedback]", "sample_time = 1e-3\ninput_gain = { kind = \"constant\", values = [1.0] }\n\n[controller.pre_feedback]"), "controller.pre_feedback"),
+    ];
+    for (t, path) in cases {
+        let err = match slidemode_sim::load(&t) {
+            Ok(_) => panic!("{path}: accepted"),
+            Err(e) => e,
+        };
+        assert_eq!(err.path, path, "{err}");
+    }
+    // The pneumatic pre-feedback on a pendulum is refused.
+    let pendulum = base().replace("[controller.law]", "[controller.pre_feedback]\nkind = \"pneumatic\"\nsliding_variable = { kind = \"taleb2013\", slope = 30.0 }\n\n[controller.law]");
+    let err = match slidemode_sim::load(&pendulum.replace(
+        "input_gain = { kind = \"plant\" }   # premultiply by J\n",
+        "",
+    )) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e,
+    };
+    assert!(err.message.contains("electropneumatic_actuator"), "{err}");
+}

@@ -1,0 +1,71 @@
+//! The pre-feedback of the pneumatic papers: the law sees a sliding variable built from the
+//! plant's measured states and the reference, and its output ν becomes the input through the
+//! control model, `u = b0⁻¹ (−a0 + ν)` (seed 002 (61)) or `u = F_nom⁻¹ (−C_nom + w)` (seed 003
+//! (26)).
+//!
+//! The states are read as measured (pressures, velocity and position, as the benches have
+//! sensors for them; the acceleration from the control model's force balance) — an
+//! idealization stated in every report that uses it.
+
+use slidemode_plants::PneumaticControlModel;
+
+use crate::signal::Derivatives;
+
+/// Which sliding variable the law sees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum SlidingVariable {
+    /// Seed 002 (59): `σ = ë + 2ξωn ė + ωn² e` (relative degree one); the law reads `(σ, 0)`.
+    Shtessel2012 { xi: f64, wn: f64 },
+    /// Seed 003 (22): `s = ė + ρ e` (relative degree two); the law reads `(s, ṡ)`.
+    Taleb2013 { rho: f64 },
+}
+
+/// The stage.
+#[derive(Debug, Clone)]
+pub(crate) struct PreFeedback {
+    pub model: PneumaticControlModel<f64>,
+    pub variable: SlidingVariable,
+    /// Last `(s, ṡ, a0, b0)` for the record.
+    pub last: [f64; 4],
+}
+
+impl PreFeedback {
+    fn errors(&self, x: &[f64], r: &Derivatives) -> (f64, f64, f64) {
+        let p = self.model.params();
+        let accel = (p.area * (x[0] - x[1]) - p.viscous_friction * x[2]) / p.mass;
+        (x[3] - r[0], x[2] - r[1], accel - r[2])
+    }
+
+    /// The law's input `(s, ṡ)` at plant state `x` and reference `r`.
+    pub fn sliding(&self, x: &[f64], r: &Derivatives) -> (f64, f64) {
+        let (e, de, dde) = self.errors(x, r);
+        match self.variable {
+            SlidingVariable::Shtessel2012 { xi, wn } => {
+                (dde + 2.0 * xi * wn * de + wn * wn * e, 0.0)
+            }
+            SlidingVariable::Taleb2013 { rho } => (de + rho * e, dde + rho * de),
+        }
+    }
+
+    /// `u` for the law's output `nu`, and the record of `(s, ṡ, a0, b0)`.
+    pub fn apply(&mut self, x: &[f64], r: &Derivatives, nu: f64) -> f64 {
+        let rr = [r[0], r[1], r[2], r[3]];
+        let nominal = |sign: f64| match self.variable {
+            SlidingVariable::Shtessel2012 { xi, wn } => {
+                self.model.astw_nominal(x, &rr, xi, wn, sign)
+            }
+            SlidingVariable::Taleb2013 { rho } => self.model.twisting_nominal(x, &rr, rho, sign),
+        };
+        // ψ depends on the sign of u; b0 > 0, so sign(u) = sign(ν − a0).
+        let (a0, _) = nominal(1.0);
+        let sign = if nu - a0 >= 0.0 { 1.0 } else { -1.0 };
+        let (a0, b0) = nominal(sign);
+        let (s, ds) = self.sliding(x, r);
+        self.last = [s, ds, a0, b0];
+        if b0 > 0.0 {
+            (nu - a0) / b0
+        } else {
+            0.0
+        }
+    }
+}
