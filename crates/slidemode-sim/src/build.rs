@@ -17,8 +17,8 @@ use slidemode_core::discretization::Discretization;
 use slidemode_core::observers::{SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel};
 use slidemode_core::ParamError;
 use slidemode_plants::{
-    DcMotorPendulum, DcMotorPendulumParams, ElectropneumaticActuator, FrictionParams, Pendulum,
-    PendulumParams, Plant, PneumaticControlModel, PneumaticParams, TwoLinkArm, TwoLinkArmParams,
+    DcMotorPendulum, DcMotorPendulumParams, ElectropneumaticActuator, Pendulum, PendulumParams,
+    Plant, PneumaticControlModel, PneumaticParams, TwoLinkArm, TwoLinkArmParams,
 };
 
 use crate::actuator::{Actuator, Dynamics};
@@ -149,61 +149,17 @@ fn build_plant(spec: &PlantSpec) -> Result<BuiltPlant, ScenarioError> {
             ),
             initial_state,
         ),
-        PlantSpec::ElectropneumaticActuator {
-            area,
-            half_stroke,
-            dead_volume,
-            gas_constant,
-            temperature,
-            polytropic_index,
-            supply_pressure,
-            exhaust_pressure,
-            mass,
-            viscous_friction,
-            conductance,
-            critical_ratio,
-            reference_density,
-            reference_temperature,
-            command_range,
-            coulomb,
-            stiction,
-            stribeck_velocity,
-            stick_band,
-            valve_frequency,
-            valve_damping,
-            initial_state,
-        } => (
+        PlantSpec::ElectropneumaticActuator(p) => (
             Box::new(
                 ElectropneumaticActuator::new(
-                    PneumaticParams {
-                        area: *area,
-                        half_stroke: *half_stroke,
-                        dead_volume: *dead_volume,
-                        gas_constant: *gas_constant,
-                        temperature: *temperature,
-                        polytropic_index: *polytropic_index,
-                        supply_pressure: *supply_pressure,
-                        exhaust_pressure: *exhaust_pressure,
-                        mass: *mass,
-                        viscous_friction: *viscous_friction,
-                        conductance: *conductance,
-                        critical_ratio: *critical_ratio,
-                        reference_density: *reference_density,
-                        reference_temperature: *reference_temperature,
-                        command_range: *command_range,
-                    },
-                    FrictionParams {
-                        coulomb: *coulomb,
-                        stiction: *stiction,
-                        stribeck_velocity: *stribeck_velocity,
-                        stick_band: *stick_band,
-                    },
-                    *valve_frequency,
-                    *valve_damping,
+                    p.params(),
+                    p.friction(),
+                    p.valve_frequency,
+                    p.valve_damping,
                 )
                 .map_err(param(s))?,
             ),
-            initial_state,
+            &p.initial_state,
         ),
         PlantSpec::DcMotorPendulum {
             viscous_coefficient,
@@ -858,25 +814,7 @@ fn build_pre_feedback(
         flow_gain_factor,
         polytropic_index,
     } = spec;
-    let PlantSpec::ElectropneumaticActuator {
-        area,
-        half_stroke,
-        dead_volume,
-        gas_constant,
-        temperature,
-        polytropic_index: plant_index,
-        supply_pressure,
-        exhaust_pressure,
-        mass,
-        viscous_friction,
-        conductance,
-        critical_ratio,
-        reference_density,
-        reference_temperature,
-        command_range,
-        ..
-    } = plant
-    else {
+    let PlantSpec::ElectropneumaticActuator(plant) = plant else {
         return Err(err(
             path,
             "the pneumatic pre-feedback needs plant.kind = \"electropneumatic_actuator\"",
@@ -888,23 +826,14 @@ fn build_pre_feedback(
             Some(f) => positive(&format!("{path}.{key}"), f),
         }
     };
+    let base = plant.params();
     let params = PneumaticParams {
-        area: *area,
-        half_stroke: *half_stroke,
-        dead_volume: *dead_volume,
-        gas_constant: *gas_constant,
-        temperature: *temperature,
-        polytropic_index: polytropic_index.unwrap_or(*plant_index),
-        supply_pressure: *supply_pressure,
-        exhaust_pressure: *exhaust_pressure,
-        mass: mass * factor("mass_factor", *mass_factor)?,
-        viscous_friction: viscous_friction
+        polytropic_index: polytropic_index.unwrap_or(base.polytropic_index),
+        mass: base.mass * factor("mass_factor", *mass_factor)?,
+        viscous_friction: base.viscous_friction
             * factor("viscous_friction_factor", *viscous_friction_factor)?,
-        conductance: conductance * factor("flow_gain_factor", *flow_gain_factor)?,
-        critical_ratio: *critical_ratio,
-        reference_density: *reference_density,
-        reference_temperature: *reference_temperature,
-        command_range: *command_range,
+        conductance: base.conductance * factor("flow_gain_factor", *flow_gain_factor)?,
+        ..base
     };
     let model = PneumaticControlModel::new(params).map_err(param(path))?;
     let variable = match sliding_variable {
