@@ -340,7 +340,10 @@ fn study_lists_and_runs_a_fast_variant() {
     let o = slidemode(&["study", "--list"]);
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(
-        o.status.success() && s.contains("salgado2014") && s.contains("aguilar2012"),
+        o.status.success()
+            && s.contains("salgado2014")
+            && s.contains("aguilar2012")
+            && s.contains("shtessel2012"),
         "{s}"
     );
     let out = tmp("study-fast");

@@ -10,7 +10,7 @@ use crate::claims::{Claim, Verdict};
 use crate::measure::{
     convergence_time, max_abs_after, max_abs_difference_after, num, series, settling_time,
 };
-use crate::plots::figure;
+use crate::plots::{figure, line};
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
 
@@ -274,30 +274,6 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
         ));
     }
     claims
-}
-
-fn line(
-    ts: &slidemode_sim::recorder::TimeSeries,
-    column: &str,
-    label: &str,
-    dashed: bool,
-    colour: usize,
-    from: f64,
-) -> Option<Series> {
-    let (t, v) = crate::measure::column(ts, column)?;
-    let (x, y): (Vec<f64>, Vec<f64>) = t
-        .iter()
-        .zip(&v)
-        .filter(|(t, _)| **t >= from)
-        .map(|(t, v)| (*t, *v))
-        .unzip();
-    Some(Series {
-        label: label.into(),
-        x,
-        y,
-        dashed,
-        colour: Some(colour),
-    })
 }
 
 fn figures(runs: &[Run]) -> Vec<(String, Figure)> {

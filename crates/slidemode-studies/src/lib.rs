@@ -11,6 +11,7 @@ pub mod registry;
 pub mod report;
 pub mod runner;
 mod salgado2014;
+mod shtessel2012;
 
 pub use claims::{Claim, Verdict};
 pub use registry::{find, StudyDef, STUDIES};

@@ -1,6 +1,7 @@
 //! Shared helpers for the studies' figures.
 
-use slidemode_plot::{Figure, Panel};
+use slidemode_plot::{Figure, Panel, Series};
+use slidemode_sim::recorder::TimeSeries;
 
 /// Stacked panels over time, 1000 px wide, 230 px per panel.
 pub fn figure(title: &str, panels: Vec<Panel>) -> Figure {
@@ -12,4 +13,29 @@ pub fn figure(title: &str, panels: Vec<Panel>) -> Figure {
         panels,
         width: 1000,
     }
+}
+
+/// One recorded column as a series from `from` on (`None`: the column is missing).
+pub fn line(
+    ts: &TimeSeries,
+    column: &str,
+    label: &str,
+    dashed: bool,
+    colour: usize,
+    from: f64,
+) -> Option<Series> {
+    let (t, v) = crate::measure::column(ts, column)?;
+    let (x, y): (Vec<f64>, Vec<f64>) = t
+        .iter()
+        .zip(&v)
+        .filter(|(t, _)| **t >= from)
+        .map(|(t, v)| (*t, *v))
+        .unzip();
+    Some(Series {
+        label: label.into(),
+        x,
+        y,
+        dashed,
+        colour: Some(colour),
+    })
 }

@@ -26,7 +26,11 @@ pub struct StudyDef {
 }
 
 /// Every study, by name.
-pub const STUDIES: &[&StudyDef] = &[&crate::salgado2014::STUDY, &crate::aguilar2012::STUDY];
+pub const STUDIES: &[&StudyDef] = &[
+    &crate::salgado2014::STUDY,
+    &crate::aguilar2012::STUDY,
+    &crate::shtessel2012::STUDY,
+];
 
 /// The study called `name`.
 pub fn find(name: &str) -> Option<&'static StudyDef> {
