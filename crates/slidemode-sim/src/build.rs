@@ -28,7 +28,7 @@ use crate::derivative::{DerivativeBlock, DerivativeSource};
 use crate::error::ScenarioError;
 use crate::integrator::Integrator;
 use crate::metrics::MetricsSettings;
-use crate::pre_feedback::{PreFeedback, SlidingVariable};
+use crate::pre_feedback::{AccelerationSource, PreFeedback, SlidingVariable};
 use crate::rng::Rng;
 use crate::scenario::*;
 use crate::sensor::{Noise, NoiseKind, Sampling, Sensor};
@@ -799,6 +799,7 @@ fn build_pre_feedback(
     spec: &PreFeedbackSpec,
     plant: &PlantSpec,
     has_input_gain: bool,
+    sample_time: Option<f64>,
 ) -> Result<PreFeedback, ScenarioError> {
     let path = "controller.pre_feedback";
     if has_input_gain {
@@ -813,6 +814,7 @@ fn build_pre_feedback(
         viscous_friction_factor,
         flow_gain_factor,
         polytropic_index,
+        acceleration,
     } = spec;
     let PlantSpec::ElectropneumaticActuator(plant) = plant else {
         return Err(err(
@@ -851,9 +853,25 @@ fn build_pre_feedback(
             rho: positive(&format!("{path}.sliding_variable.slope"), *slope)?,
         },
     };
+    let acceleration = match (acceleration, sample_time) {
+        (None | Some(AccelerationSpec::ControlModel), _) => AccelerationSource::ControlModel,
+        (Some(AccelerationSpec::VelocityDifference), Some(h)) => {
+            AccelerationSource::VelocityDifference { sample_time: h }
+        }
+        (Some(AccelerationSpec::VelocityDifference), None) => {
+            return Err(err(
+                &format!("{path}.acceleration"),
+                "velocity_difference differences the velocity at the controller's samples: \
+                 give controller.sample_time, or use control_model",
+            ))
+        }
+    };
     Ok(PreFeedback {
         model,
         variable,
+        acceleration,
+        velocity_memory: None,
+        measured_acceleration: 0.0,
         last: [0.0; 4],
     })
 }
@@ -1006,7 +1024,12 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
 
     let pre_feedback = match &c.pre_feedback {
         None => None,
-        Some(spec) => Some(build_pre_feedback(spec, &s.plant, c.input_gain.is_some())?),
+        Some(spec) => Some(build_pre_feedback(
+            spec,
+            &s.plant,
+            c.input_gain.is_some(),
+            c.sample_time,
+        )?),
     };
     let mut lp = ClosedLoop::new(
         plant,

@@ -262,6 +262,7 @@ impl ClosedLoop {
             match &mut self.pre_feedback {
                 Some(pf) => {
                     let xp = &x[self.layout.plant.clone()];
+                    pf.observe(xp);
                     let (s0, s1) = pf.sliding(xp, &sig.r[0]);
                     self.controller
                         .sample(k, &[s0], &[s1], &sig.r, self.plant.as_ref(), &sig.y_m);

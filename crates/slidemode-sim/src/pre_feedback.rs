@@ -4,8 +4,9 @@
 //! (26)).
 //!
 //! The states are read as measured (pressures, velocity and position, as the benches have
-//! sensors for them; the acceleration from the control model's force balance) — an
-//! idealization stated in every report that uses it.
+//! sensors for them) — an idealization stated in every report that uses it; the acceleration
+//! comes from the control model's force balance or from differencing the measured velocity
+//! (`acceleration` key).
 
 use slidemode_plants::PneumaticControlModel;
 
@@ -20,20 +21,57 @@ pub(crate) enum SlidingVariable {
     Taleb2013 { rho: f64 },
 }
 
+/// Where the acceleration in the sliding variable (and in the nominal terms) comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum AccelerationSource {
+    /// The control model's force balance on the measured pressures and velocity,
+    /// `(A(p_P − p_N) − b_v v)/M`: blind to the external force and to friction.
+    ControlModel,
+    /// The backward difference of the measured velocity over the controller's sample time
+    /// (zero at the first sample): sees every force, half a sample late.
+    VelocityDifference { sample_time: f64 },
+}
+
 /// The stage.
 #[derive(Debug, Clone)]
 pub(crate) struct PreFeedback {
     pub model: PneumaticControlModel<f64>,
     pub variable: SlidingVariable,
+    pub acceleration: AccelerationSource,
+    /// The previous sample's velocity and the differenced acceleration (velocity_difference).
+    pub velocity_memory: Option<f64>,
+    pub measured_acceleration: f64,
     /// Last `(s, ṡ, a0, b0)` for the record.
     pub last: [f64; 4],
 }
 
 impl PreFeedback {
-    fn errors(&self, x: &[f64], r: &Derivatives) -> (f64, f64, f64) {
+    /// The control model's acceleration at `x`.
+    fn model_acceleration(&self, x: &[f64]) -> f64 {
         let p = self.model.params();
-        let accel = (p.area * (x[0] - x[1]) - p.viscous_friction * x[2]) / p.mass;
-        (x[3] - r[0], x[2] - r[1], accel - r[2])
+        (p.area * (x[0] - x[1]) - p.viscous_friction * x[2]) / p.mass
+    }
+
+    /// The acceleration the stage uses.
+    fn acceleration(&self, x: &[f64]) -> f64 {
+        match self.acceleration {
+            AccelerationSource::ControlModel => self.model_acceleration(x),
+            AccelerationSource::VelocityDifference { .. } => self.measured_acceleration,
+        }
+    }
+
+    /// Takes the controller sample's measurement (call once per sample, before `sliding`).
+    pub fn observe(&mut self, x: &[f64]) {
+        if let AccelerationSource::VelocityDifference { sample_time } = self.acceleration {
+            if let Some(v0) = self.velocity_memory {
+                self.measured_acceleration = (x[2] - v0) / sample_time;
+            }
+            self.velocity_memory = Some(x[2]);
+        }
+    }
+
+    fn errors(&self, x: &[f64], r: &Derivatives) -> (f64, f64, f64) {
+        (x[3] - r[0], x[2] - r[1], self.acceleration(x) - r[2])
     }
 
     /// The law's input `(s, ṡ)` at plant state `x` and reference `r`.
@@ -57,9 +95,23 @@ impl PreFeedback {
             SlidingVariable::Taleb2013 { rho } => self.model.twisting_nominal(x, &rr, rho, sign),
         };
         // ψ depends on the sign of u; b0 > 0, so sign(u) = sign(ν − a0).
+        // The nominal terms are written with the model's acceleration; re-express them with the
+        // acceleration in use (it enters through b_v/M in the jerk and through the surface).
+        let p = self.model.params();
+        let delta = self.acceleration(x) - self.model_acceleration(x);
+        let surface_weight = match self.variable {
+            SlidingVariable::Shtessel2012 { xi, wn } => 2.0 * xi * wn,
+            SlidingVariable::Taleb2013 { rho } => rho,
+        };
+        let correction = (surface_weight - p.viscous_friction / p.mass) * delta;
         let (a0, _) = nominal(1.0);
-        let sign = if nu - a0 >= 0.0 { 1.0 } else { -1.0 };
+        let sign = if nu - (a0 + correction) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
         let (a0, b0) = nominal(sign);
+        let a0 = a0 + correction;
         let (s, ds) = self.sliding(x, r);
         self.last = [s, ds, a0, b0];
         if b0 > 0.0 {

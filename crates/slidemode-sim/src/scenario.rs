@@ -439,7 +439,21 @@ pub enum PreFeedbackSpec {
         /// The model's polytropic index (default the plant's).
         #[serde(default)]
         polytropic_index: Option<f64>,
+        /// Where the acceleration comes from (default `control_model`).
+        #[serde(default)]
+        acceleration: Option<AccelerationSpec>,
     },
+}
+
+/// The acceleration the pneumatic pre-feedback uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AccelerationSpec {
+    /// `(A(p_P − p_N) − b_v v)/M` of the control model (blind to the external force).
+    ControlModel,
+    /// Backward difference of the measured velocity at the controller's sample time (needs
+    /// `controller.sample_time`).
+    VelocityDifference,
 }
 
 /// The sliding variable of the pneumatic pre-feedback.

@@ -31,6 +31,10 @@ const SCENARIOS: &[(&str, &str)] = &[
         "astw_1000N_mass_minus30",
         include_str!("../../../scenarios/studies/shtessel2012/astw_1000N_mass_minus30.toml"),
     ),
+    (
+        "astw_1000N_model_acceleration",
+        include_str!("../../../scenarios/studies/shtessel2012/astw_1000N_model_acceleration.toml"),
+    ),
 ];
 
 /// The study.
@@ -50,20 +54,21 @@ values (`spec/plants.md` P4), not the bench's. The control model shares them (no
 - **Reference.** Fig. 5's trajectory is only drawn; a 3 cm, 1 rad/s sine is used (smooth, derivatives to the third exist).\n\
 - **Perturbation.** Fig. 9's force is only drawn; the load is ramped from 0 at 3 s to its level at 3.5 s (a step cannot be \
 applied by a load actuator) and held to the end, opposing positive motion.\n\
-- **Measurement path.** Pressures, velocity and position are read from the plant state (the bench has pressure and position \
-sensors; no noise here: an idealization); the acceleration in σ is computed from the pressures through the control model's \
-force balance `(A(pP − pN) − bv v)/M`, which cannot contain the unknown external force. The unknown force therefore enters \
-σ' as the perturbation `2ξωn F/M` (≈ 4100 m/s³ at 1000 N), not only through `Ḟ/M`. Even once σ is driven to 0, the measured σ \
-is biased by `F/M`, so the position settles with the error `F/(M ωn²)` (1.2 cm at 500 N, 2.4 cm at 1000 N with M = 17 kg): \
-the paper's accuracy needs the acceleration of the real carriage (an accelerometer or a differentiator), which this path does not have.\n\
+- **Measurement path.** Pressures, velocity and position are read from the plant state (no noise, no differentiator lag: \
+an idealization); the acceleration in σ and in a0 is the backward difference of the velocity at the 1 ms controller sample, \
+as the bench differentiates its measurements (seed 003 §3.1 describes the same bench). The other reading, the acceleration \
+from the control model's force balance `(A(pP − pN) − bv v)/M`, is run too (`astw_1000N_model_acceleration`): it cannot see \
+the unknown force, so the force enters σ' as `2ξωn F/M` (≈ 4100 m/s³ at 1000 N) and, even with σ driven to 0, the position \
+keeps the bias `F/(M ωn²)` (2.4 cm at 1000 N); the row `beyond_model_acceleration` shows what that does.\n\
 - **Constant gain.** `α = 4000` is read as the same law with α frozen and `β = 2εα = 8000`, explicit Euler at 1 ms.\n\
 - **Thresholds.** \"Accurate tracking\" is read as max |e| ≤ 3 mm (10 % of the amplitude) over t ≥ 1 s; \"far from \
 saturation\" as peak |u| ≤ 5 V (half the range); chattering as the input's total variation per second.\n\
 - **Sensitivity.** The plant mass is changed by ±30 % while the control model keeps 17 kg; the rows marked \
 *beyond the paper* compare the tracking error with the nominal run. How far the conclusions depend on the substitutes is \
-read from those rows and from the 500 N run: the failure or success under the 1000 N load is decided by the ratio between \
-the load's effect on σ' and the rate ω1·sqrt(γ1/2) = 200 s⁻¹ at which α (and β = 2α) can grow, which the mass changes \
-only slightly; a slower or smaller load profile than the substitute would favour the paper's claims.",
+read from those rows: the mass moves the result little (the rows `beyond_mass_*`), the acceleration path decides it \
+(`beyond_model_acceleration`), and the load profile sets the transient: the largest error comes at the load's onset, and \
+a slower ramp than the 0.5 s substitute would lower it, a step would raise it (the adaptation rate ω1·sqrt(γ1/2) = 200 s⁻¹ \
+limits how fast α and β = 2εα can follow).",
     scenarios: SCENARIOS,
     evaluate,
     figures,
@@ -158,12 +163,13 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
 
     for (run, level) in [("astw_1000N", "1000 N"), ("astw_500N", "500 N")] {
         let e = e_max(run, from);
+        let settled = e_max(run, LOAD_START + 1.5);
         claims.push(claim(
             &format!("accurate_tracking_{}", run.trim_start_matches("astw_")),
             &format!("the position tracking is accurate despite the unknown {level} perturbation"),
             "§4, Figs. 5–6 (1000 N), Fig. 10 (500 N)",
-            "max |y − yd| over t ≥ 1 s; holds if ≤ 3 mm",
-            num(e),
+            "max |y − yd| over t ≥ 1 s (the verdict; load transient included); holds if ≤ 3 mm. Also max over t ≥ 4.5 s (after the load transient)",
+            json!({ "max_after_1s": num(e), "max_after_4.5s": num(settled) }),
             Verdict::judge(e, |v| *v <= 3e-3),
             format!("run {run}; the load ramps in from 3 s"),
         ));
@@ -280,6 +286,16 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
             format!("runs {run} and astw_1000N"),
         ));
     }
+    let em = e_max("astw_1000N_model_acceleration", from);
+    claims.push(claim(
+        "beyond_model_acceleration",
+        "beyond the paper: the 1000 N tracking is as accurate when the acceleration comes from the control model's force balance",
+        "beyond the paper (measurement path reading)",
+        "max |y − yd| over t ≥ 1 s, model acceleration vs differenced velocity; holds if ≤ 3 mm",
+        json!({ "model_acceleration": num(em), "velocity_difference": num(ea) }),
+        Verdict::judge(em, |v| *v <= 3e-3),
+        "runs astw_1000N_model_acceleration and astw_1000N".into(),
+    ));
     claims
 }
 
