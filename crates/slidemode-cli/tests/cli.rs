@@ -343,7 +343,8 @@ fn study_lists_and_runs_a_fast_variant() {
         o.status.success()
             && s.contains("salgado2014")
             && s.contains("aguilar2012")
-            && s.contains("shtessel2012"),
+            && s.contains("shtessel2012")
+            && s.contains("taleb2013"),
         "{s}"
     );
     let out = tmp("study-fast");

@@ -164,23 +164,28 @@ fn pneumatic_pre_feedback_is_validated() {
         env!("CARGO_MANIFEST_DIR")
     ))
     .unwrap();
-    // It tracks before the load arrives: |e| within a centimetre over [1, 3] s (5.6 mm measured).
-    let sim = slidemode_sim::load(
-        &text
-            .replace("duration = 6.0", "duration = 3.0")
-            .replace("window = [1.0, 6.0]", "window = [1.0, 3.0]")
-            .replace("final_window = 2.0", "final_window = 1.0"),
-    )
-    .unwrap();
-    let r = sim.run(&mut |_, _| {}).unwrap();
-    assert!(
-        r.metrics.errors["position"].ame < 1e-2,
-        "{}",
+    // Through the load's ramp (3 s to 3.5 s): with the differenced velocity it keeps |e| within a
+    // centimetre (4.8 mm measured); with the control model's acceleration, blind to the load, the
+    // piston is pushed to its end stop (7 cm).
+    let short = text
+        .replace("duration = 6.0", "duration = 4.5")
+        .replace("window = [1.0, 6.0]", "window = [1.0, 4.5]")
+        .replace("final_window = 2.0", "final_window = 1.0");
+    let ame = |t: &str| {
+        let r = slidemode_sim::load(t).unwrap().run(&mut |_, _| {}).unwrap();
         r.metrics.errors["position"].ame
-    );
+    };
+    let differenced = ame(&short);
+    assert!(differenced < 1e-2, "{differenced}");
+    let model = ame(&short.replace(
+        "acceleration = \"velocity_difference\"",
+        "acceleration = \"control_model\"",
+    ));
+    assert!(model > 3.0 * differenced, "{model} vs {differenced}");
     let cases = [
         (text.replace("[controller.pre_feedback]", "[controller.pre_feedback]\nmass_factor = -1.0"), "controller.pre_feedback.mass_factor"),
         (text.replace("natural_frequency = 50.0", "natural_frequency = 0.0"), "controller.pre_feedback.sliding_variable.natural_frequency"),
+        (text.replace("[controller]\nsample_time = 1e-3\n", "[controller]\n"), "controller.pre_feedback.acceleration"),
         (text.replace("sample_time = 1e-3\n\n[controller.pre_feedback]", "sample_time = 1e-3\ninput_gain = { kind = \"constant\", values = [1.0] }\n\n[controller.pre_feedback]"), "controller.pre_feedback"),
     ];
     for (t, path) in cases {

@@ -12,6 +12,7 @@ pub mod report;
 pub mod runner;
 mod salgado2014;
 mod shtessel2012;
+mod taleb2013;
 
 pub use claims::{Claim, Verdict};
 pub use registry::{find, StudyDef, STUDIES};

@@ -30,6 +30,7 @@ pub const STUDIES: &[&StudyDef] = &[
     &crate::salgado2014::STUDY,
     &crate::aguilar2012::STUDY,
     &crate::shtessel2012::STUDY,
+    &crate::taleb2013::STUDY,
 ];
 
 /// The study called `name`.
