@@ -860,7 +860,7 @@ fn build_pre_feedback(
         }
         (Some(AccelerationSpec::VelocityDifference), None) => {
             return Err(err(
-                &format!("{path}.acceleration"),
+                format!("{path}.acceleration"),
                 "velocity_difference differences the velocity at the controller's samples: \
                  give controller.sample_time, or use control_model",
             ))
