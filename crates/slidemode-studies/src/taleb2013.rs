@@ -73,6 +73,9 @@ drive K there decides the adaptive runs, and a stronger valve than the substitut
     figures,
 };
 
+/// `(id, claim text, metric, (adaptive, constant))`.
+type Comparison<'a> = (&'a str, &'a str, &'a str, (Option<f64>, Option<f64>));
+
 const ERROR: &str = "error.position";
 const GAIN: &str = "controller.position.gain";
 const INPUT: &str = "input.voltage";
@@ -156,7 +159,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     ] {
         let pair = |f: &dyn Fn(&str) -> Option<f64>| (f(adaptive), f(constant));
         let runs_text = format!("runs {adaptive} and {constant}");
-        let rows: [(&str, &str, &str, (Option<f64>, Option<f64>)); 4] = [
+        let rows: [Comparison; 4] = [
             (
                 "smaller_transient_error",
                 "a smaller transient error than the constant gain K = 4000",
