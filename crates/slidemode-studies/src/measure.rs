@@ -70,6 +70,18 @@ pub fn convergence_time(ts: &TimeSeries, a: &str, b: &str, band: f64) -> Option<
     }
 }
 
+/// Mean of the recorded samples of a column over `t ≥ from` (`None`: no sample there).
+pub fn mean_after(ts: &TimeSeries, name: &str, from: f64) -> Option<f64> {
+    let (t, v) = column(ts, name)?;
+    let w: Vec<f64> = t
+        .iter()
+        .zip(&v)
+        .filter(|(t, _)| **t >= from)
+        .map(|(_, v)| *v)
+        .collect();
+    (!w.is_empty()).then(|| w.iter().sum::<f64>() / w.len() as f64)
+}
+
 /// `∫ v² dt` over `t ≥ from` (trapezoidal on the recorded samples).
 pub fn energy_after(ts: &TimeSeries, name: &str, from: f64) -> Option<f64> {
     let (t, v) = column(ts, name)?;

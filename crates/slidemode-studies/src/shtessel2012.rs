@@ -5,7 +5,7 @@ use serde_json::json;
 use slidemode_plot::Panel;
 
 use crate::claims::{Claim, Verdict};
-use crate::measure::{column, max_abs_after, metrics, num, series};
+use crate::measure::{column, max_abs_after, mean_after, metrics, num, series};
 use crate::plots::{figure, line};
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
@@ -119,18 +119,6 @@ fn adaptation_pattern(
         decreases,
         regrowths,
     ))
-}
-
-/// Mean of a column over `t ≥ from`.
-fn mean_after(ts: &slidemode_sim::recorder::TimeSeries, name: &str, from: f64) -> Option<f64> {
-    let (t, v) = column(ts, name)?;
-    let w: Vec<f64> = t
-        .iter()
-        .zip(&v)
-        .filter(|(t, _)| **t >= from)
-        .map(|(_, v)| *v)
-        .collect();
-    (!w.is_empty()).then(|| w.iter().sum::<f64>() / w.len() as f64)
 }
 
 fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {

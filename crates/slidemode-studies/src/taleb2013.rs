@@ -6,7 +6,7 @@ use slidemode_plot::Panel;
 use slidemode_sim::recorder::TimeSeries;
 
 use crate::claims::{Claim, Verdict};
-use crate::measure::{column, max_abs_after, metrics, num, series};
+use crate::measure::{column, max_abs_after, mean_after, metrics, num, series};
 use crate::plots::{figure, line};
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
@@ -79,18 +79,6 @@ type Comparison<'a> = (&'a str, &'a str, &'a str, (Option<f64>, Option<f64>));
 const ERROR: &str = "error.position";
 const GAIN: &str = "controller.position.gain";
 const INPUT: &str = "input.voltage";
-
-/// Mean of a column over `t ≥ from`.
-fn mean_after(ts: &TimeSeries, name: &str, from: f64) -> Option<f64> {
-    let (t, v) = column(ts, name)?;
-    let w: Vec<f64> = t
-        .iter()
-        .zip(&v)
-        .filter(|(t, _)| **t >= from)
-        .map(|(_, v)| *v)
-        .collect();
-    (!w.is_empty()).then(|| w.iter().sum::<f64>() / w.len() as f64)
-}
 
 /// `(largest local maximum of K, largest |c|)` over `t ≥ from`, with `c` estimated from the
 /// recorded samples (one per τ) as `Δṡ/τ − (F_nom u + C_nom)`.
