@@ -495,11 +495,19 @@ impl<T: Real> PneumaticControlModel<T> {
         let krt = p.polytropic_index * p.gas_constant * p.temperature;
         let s_rt = p.area / (p.gas_constant * p.temperature);
         let accel = (p.area * (pp - pn) - p.viscous_friction * v) / p.mass;
-        let (psi_p, psi_n) = (self.psi(pp, u_sign), self.psi(pn, -u_sign));
-        let gain = p.area / p.mass * krt * (psi_p / vp + psi_n / vn);
         let drift = p.area / p.mass * (krt / vp * (-s_rt * pp * v) - krt / vn * (s_rt * pn * v))
             - p.viscous_friction / p.mass * accel;
-        (drift, gain)
+        (drift, self.jerk_gain(x, u_sign))
+    }
+
+    /// The gain of `u` in `y'''` at `x` for a command of sign `u_sign`: the only part of
+    /// [`Self::jerk_affine`] that depends on the sign (through ψ).
+    pub fn jerk_gain(&self, x: &[T], u_sign: T) -> T {
+        let p = &self.params;
+        let (vp, vn) = p.volumes(x[3]);
+        let krt = p.polytropic_index * p.gas_constant * p.temperature;
+        let (psi_p, psi_n) = (self.psi(x[0], u_sign), self.psi(x[1], -u_sign));
+        p.area / p.mass * krt * (psi_p / vp + psi_n / vn)
     }
 
     /// Seed 002 (59): `σ = ë + 2ξωn ė + ωn² e`, `e = y − y_r`, relative degree one:

@@ -54,6 +54,9 @@ pub(crate) struct Signals {
     pub u_cmd: Vec<f64>,
     pub u_a: Vec<f64>,
     pub w: Vec<f64>,
+    /// The pre-feedback's `(s, ṡ)` for a continuous law (sampled laws compute it at their
+    /// instants only).
+    pub sliding: Option<(f64, f64)>,
 }
 
 impl Signals {
@@ -69,6 +72,7 @@ impl Signals {
             u_cmd: vec![0.0; inputs],
             u_a: vec![0.0; inputs],
             w: vec![0.0; disturbances],
+            sliding: None,
         }
     }
 }
@@ -210,12 +214,14 @@ impl ClosedLoop {
             &mut sig.d,
         );
         let xp = &x[l.plant.clone()];
-        // The law reads the error and its rate, or the pre-feedback's sliding variable.
-        let sliding = self
-            .pre_feedback
-            .as_ref()
-            .map(|pf| pf.sliding(xp, &sig.r[0]));
-        let (law_e, law_d): (&[f64], &[f64]) = match &sliding {
+        // A continuous law reads the error and its rate, or the pre-feedback's sliding variable;
+        // a sampled law holds its output and reads the sliding variable at its instants.
+        let continuous = self.controller.mode == crate::controller::Mode::Continuous;
+        sig.sliding = match &self.pre_feedback {
+            Some(pf) if continuous => Some(pf.sliding(xp, &sig.r[0])),
+            _ => None,
+        };
+        let (law_e, law_d): (&[f64], &[f64]) = match &sig.sliding {
             Some((s0, s1)) => (core::slice::from_ref(s0), core::slice::from_ref(s1)),
             None => (&sig.e, &sig.d),
         };
@@ -229,12 +235,10 @@ impl ClosedLoop {
             &sig.y_m,
             &mut sig.u_c,
         );
-        if let Some(pf) = &mut self.pre_feedback {
-            // Continuous laws: the pre-feedback acts on the current state; sampled laws hold the
-            // input computed at their instant (see `sample`).
-            if self.controller.mode == crate::controller::Mode::Continuous {
-                sig.u_c[0] = pf.apply(xp, &sig.r[0], sig.u_c[0]);
-            }
+        // Continuous laws: the pre-feedback acts on the current state; sampled laws hold the
+        // input computed at their instant (see `sample`).
+        if let (Some(pf), Some(sliding)) = (&mut self.pre_feedback, sig.sliding) {
+            sig.u_c[0] = pf.apply(xp, &sig.r[0], sliding, sig.u_c[0]);
         }
         self.actuator.command(&sig.u_c, &mut sig.u_cmd);
         self.actuator
@@ -263,11 +267,17 @@ impl ClosedLoop {
                 Some(pf) => {
                     let xp = &x[self.layout.plant.clone()];
                     pf.observe(xp);
-                    let (s0, s1) = pf.sliding(xp, &sig.r[0]);
-                    self.controller
-                        .sample(k, &[s0], &[s1], &sig.r, self.plant.as_ref(), &sig.y_m);
+                    let sliding = pf.sliding(xp, &sig.r[0]);
+                    self.controller.sample(
+                        k,
+                        &[sliding.0],
+                        &[sliding.1],
+                        &sig.r,
+                        self.plant.as_ref(),
+                        &sig.y_m,
+                    );
                     let nu = self.controller.held_diag[0];
-                    self.controller.held_u[0] = pf.apply(xp, &sig.r[0], nu);
+                    self.controller.held_u[0] = pf.apply(xp, &sig.r[0], sliding, nu);
                 }
                 None => {
                     self.controller
@@ -312,11 +322,9 @@ impl OdeSystem for ClosedLoop {
             &sig.u_a,
             &mut dx[l.derivative.clone()],
         );
-        let sliding = self
-            .pre_feedback
-            .as_ref()
-            .map(|pf| pf.sliding(&x[l.plant.clone()], &sig.r[0]));
-        let (law_e, law_d): (&[f64], &[f64]) = match &sliding {
+        // `evaluate` computed the sliding variable for a continuous law (sampled laws have no
+        // continuous state to integrate).
+        let (law_e, law_d): (&[f64], &[f64]) = match &sig.sliding {
             Some((s0, s1)) => (core::slice::from_ref(s0), core::slice::from_ref(s1)),
             None => (&sig.e, &sig.d),
         };

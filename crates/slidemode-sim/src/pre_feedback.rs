@@ -85,8 +85,9 @@ impl PreFeedback {
         }
     }
 
-    /// `u` for the law's output `nu`, and the record of `(s, ṡ, a0, b0)`.
-    pub fn apply(&mut self, x: &[f64], r: &Derivatives, nu: f64) -> f64 {
+    /// `u` for the law's output `nu` given the law's input `sliding = (s, ṡ)` (from
+    /// [`Self::sliding`] at the same `x`), and the record of `(s, ṡ, a0, b0)`.
+    pub fn apply(&mut self, x: &[f64], r: &Derivatives, sliding: (f64, f64), nu: f64) -> f64 {
         let rr = [r[0], r[1], r[2], r[3]];
         let nominal = |sign: f64| match self.variable {
             SlidingVariable::Shtessel2012 { xi, wn } => {
@@ -104,16 +105,15 @@ impl PreFeedback {
             SlidingVariable::Taleb2013 { rho } => rho,
         };
         let correction = (surface_weight - p.viscous_friction / p.mass) * delta;
-        let (a0, _) = nominal(1.0);
-        let sign = if nu - (a0 + correction) >= 0.0 {
-            1.0
-        } else {
-            -1.0
-        };
-        let (a0, b0) = nominal(sign);
+        // a0 does not depend on the sign; only the gain (through ψ) does.
+        let (a0, b0_filling) = nominal(1.0);
         let a0 = a0 + correction;
-        let (s, ds) = self.sliding(x, r);
-        self.last = [s, ds, a0, b0];
+        let b0 = if nu - a0 >= 0.0 {
+            b0_filling
+        } else {
+            self.model.jerk_gain(x, -1.0)
+        };
+        self.last = [sliding.0, sliding.1, a0, b0];
         if b0 > 0.0 {
             (nu - a0) / b0
         } else {
