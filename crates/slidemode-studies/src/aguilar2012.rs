@@ -10,7 +10,7 @@ use crate::claims::{Claim, Verdict};
 use crate::measure::{
     convergence_time, max_abs_after, max_abs_difference_after, num, series, settling_time,
 };
-use crate::plots::{figure, line};
+use crate::plots::{figure, line, panel};
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
 
@@ -68,16 +68,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     // Steady-state windows start at 5 s (§4.1) and 4 s (§4.2); a fast run starts them halfway.
     let from = |t: f64| options.fast_duration.map_or(t, |d| t.min(0.5 * d));
     let (ss_sim, ss_lab) = (from(5.0), from(4.0));
-    let claim =
-        |id: &str, text: &str, source: &str, metric: &str, value, verdict, details: String| Claim {
-            id: id.into(),
-            claim: text.into(),
-            source: source.into(),
-            metric: metric.into(),
-            value,
-            verdict,
-            details,
-        };
+    let claim = Claim::new;
     let missing = |id: &str, text: &str, source: &str, run: &str| Claim {
         id: id.into(),
         claim: text.into(),
@@ -280,19 +271,16 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
     let mut out = Vec::new();
     if let Some(ts) = series(runs, "sim_printed") {
         let panels = vec![
-            Panel {
-                y_label: "position [rad]".into(),
-                series: [
+            panel(
+                "position [rad]",
+                [
                     line(ts, "state.theta", "x1", false, 0, 0.0),
                     line(ts, "reference.theta", "xr", true, 5, 0.0),
-                ]
-                .into_iter()
-                .flatten()
-                .collect(),
-            },
-            Panel {
-                y_label: "velocity [rad/s]".into(),
-                series: [
+                ],
+            ),
+            panel(
+                "velocity [rad/s]",
+                [
                     line(ts, "state.omega", "x2", false, 0, 0.0),
                     line(
                         ts,
@@ -302,17 +290,12 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                         1,
                         0.0,
                     ),
-                ]
-                .into_iter()
-                .flatten()
-                .collect(),
-            },
-            Panel {
-                y_label: "input [V]".into(),
-                series: line(ts, "input.voltage", "tau", false, 2, 0.0)
-                    .into_iter()
-                    .collect(),
-            },
+                ],
+            ),
+            panel(
+                "input [V]",
+                [line(ts, "input.voltage", "tau", false, 2, 0.0)],
+            ),
         ];
         out.push((
             "fig1_simulation".into(),
@@ -373,36 +356,27 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
     ));
     if let (Some(est), Some(pd)) = (series(runs, "lab_estimator"), series(runs, "lab_pd")) {
         let panels = vec![
-            Panel {
-                y_label: "position [rad]".into(),
-                series: [
+            panel(
+                "position [rad]",
+                [
                     line(est, "output.theta", "x1 (estimator)", false, 0, 0.0),
                     line(est, "reference.theta", "xr", true, 5, 0.0),
-                ]
-                .into_iter()
-                .flatten()
-                .collect(),
-            },
-            Panel {
-                y_label: "x1 - xr [rad]".into(),
-                series: [
+                ],
+            ),
+            panel(
+                "x1 - xr [rad]",
+                [
                     line(pd, "error.theta", "plain PD (Fig. 5)", false, 1, 0.0),
                     line(est, "error.theta", "PD + estimator (Fig. 4)", false, 0, 0.0),
-                ]
-                .into_iter()
-                .flatten()
-                .collect(),
-            },
-            Panel {
-                y_label: "input [V]".into(),
-                series: [
+                ],
+            ),
+            panel(
+                "input [V]",
+                [
                     line(est, "input.voltage", "estimator", false, 0, 0.0),
                     line(pd, "input.voltage", "plain PD", false, 1, 0.0),
-                ]
-                .into_iter()
-                .flatten()
-                .collect(),
-            },
+                ],
+            ),
         ];
         out.push((
             "fig4_5_laboratory".into(),

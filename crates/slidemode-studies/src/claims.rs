@@ -62,3 +62,26 @@ pub struct Claim {
     /// Run names, substitutes, and anything a reader needs to judge the row.
     pub details: String,
 }
+
+impl Claim {
+    /// A row (the field order of `claims.json`).
+    pub fn new(
+        id: &str,
+        claim: &str,
+        source: &str,
+        metric: &str,
+        value: Value,
+        verdict: Verdict,
+        details: String,
+    ) -> Self {
+        Claim {
+            id: id.into(),
+            claim: claim.into(),
+            source: source.into(),
+            metric: metric.into(),
+            value,
+            verdict,
+            details,
+        }
+    }
+}

@@ -39,3 +39,11 @@ pub fn line(
         colour: Some(colour),
     })
 }
+
+/// A panel of the series that exist (a missing column leaves its line out).
+pub fn panel(y_label: &str, series: impl IntoIterator<Item = Option<Series>>) -> Panel {
+    Panel {
+        y_label: y_label.into(),
+        series: series.into_iter().flatten().collect(),
+    }
+}

@@ -122,26 +122,6 @@ fn close_to(p: &Matrix, printed: [f64; 4], rel: f64) -> bool {
     })
 }
 
-fn claim(
-    id: &str,
-    text: &str,
-    source: &str,
-    metric: &str,
-    value: Value,
-    verdict: Verdict,
-    details: String,
-) -> Claim {
-    Claim {
-        id: id.into(),
-        claim: text.into(),
-        source: source.into(),
-        metric: metric.into(),
-        value,
-        verdict,
-        details,
-    }
-}
-
 fn certificates(claims: &mut Vec<Claim>) {
     let (l1, l2) = (10.0, 9.0);
     let a1 = m2([-l1, 1.0, -2.0 * l2, 0.0]);
@@ -150,7 +130,7 @@ fn certificates(claims: &mut Vec<Claim>) {
     let first = solve_lyapunov(&a1, &q1, LyapunovConvention::TransposeFirst).ok();
     let last = solve_lyapunov(&a1, &q1, LyapunovConvention::TransposeLast).ok();
     let matches = |p: &Option<Matrix>| p.as_ref().is_some_and(|p| close_to(p, printed1, 1e-3));
-    claims.push(claim(
+    claims.push(Claim::new(
         "cert_p1_printed_equation",
         "the Lyapunov equation (22), A1ᵀ P1 + P1 A1 = −Q1, yields the printed P1 (45)",
         "(22), (44)-(45)",
@@ -210,7 +190,7 @@ fn certificates(claims: &mut Vec<Claim>) {
             "imaginary_axis_eigenvalues": report.map_or(Value::Null, |r| json!(r.imaginary_axis_eigenvalues)),
         }));
     }
-    claims.push(claim(
+    claims.push(Claim::new(
         "cert_p2_printed_equation",
         "the Riccati equation (23) with A2, R2 = 2I, Q2 = 4.6828 I, α = 1 (47) yields the printed P2 (48)",
         "(23), (47)-(48)",
@@ -239,7 +219,7 @@ fn pendulum(runs: &[Run], claims: &mut Vec<Claim>, final_from: f64) {
         let settle = |x: &slidemode_sim::Metrics| x.errors["theta"].settling_time;
         let energy = |x: &slidemode_sim::Metrics| x.inputs["torque"].energy;
         let tag = |id: &str| format!("pendulum_{id}_{suffix}");
-        claims.push(claim(
+        claims.push(Claim::new(
             &tag("pdsta_twt_reach"),
             "PDSTA and TWT reach the reference",
             "§4.1, Figs. 1-2",
@@ -255,7 +235,7 @@ fn pendulum(runs: &[Run], claims: &mut Vec<Claim>, final_from: f64) {
         let ratio = settle(pd)
             .filter(|_| !others.is_empty())
             .map(|t| t / (others.iter().sum::<f64>() / others.len() as f64));
-        claims.push(claim(
+        claims.push(Claim::new(
             &tag("pd_reaching_4x"),
             "PD's reaching time is about four times longer than the others'",
             "§4.1",
@@ -264,7 +244,7 @@ fn pendulum(runs: &[Run], claims: &mut Vec<Claim>, final_from: f64) {
             Verdict::judge(ratio, |r| (2.0..=8.0).contains(r)),
             format!("{reading}; a controller that never settles has no reaching time (null)"),
         ));
-        claims.push(claim(
+        claims.push(Claim::new(
             &tag("zero_error_only_twt"),
             "neither PD nor PDSTA reaches zero error under η, TWT does",
             "§4.1",
@@ -273,7 +253,7 @@ fn pendulum(runs: &[Run], claims: &mut Vec<Claim>, final_from: f64) {
             Verdict::from(ss(pd) > 1e-3 && ss(pdsta) > 1e-3 && ss(twt) < 1e-3),
             reading.into(),
         ));
-        claims.push(claim(
+        claims.push(Claim::new(
             &tag("twt_energy"),
             "TWT needs much more energy than PD and PDSTA",
             "§4.1, Fig. 5",
@@ -291,7 +271,7 @@ fn pendulum(runs: &[Run], claims: &mut Vec<Claim>, final_from: f64) {
             pd.errors["theta"].overshoot,
             pdsta.errors["theta"].overshoot,
         );
-        claims.push(claim(
+        claims.push(Claim::new(
             &tag("pdsta_overshoot_energy"),
             "PDSTA has a higher overshoot than PD but less steady-state energy",
             "§4.1, Figs. 1, 5",
@@ -300,7 +280,7 @@ fn pendulum(runs: &[Run], claims: &mut Vec<Claim>, final_from: f64) {
             Verdict::judge(e_pd.zip(e_pdsta), |(a, b)| o_pdsta > o_pd && b < a),
             format!("{reading}; steady-state energy from the 2 ms record"),
         ));
-        claims.push(claim(
+        claims.push(Claim::new(
             &tag("spdsta_rejects_and_faster"),
             "SPDSTA rejects η and converges faster than PDSTA",
             "§4.1, Fig. 4",
@@ -323,7 +303,7 @@ fn arm(runs: &[Run], claims: &mut Vec<Claim>) {
     let m = |name: &str| metrics(runs, name);
     let energy = |x: &slidemode_sim::Metrics| x.inputs.values().map(|i| i.energy).sum::<f64>();
     if let (Some(pd), Some(pdsta)) = (m("arm_pd_noise"), m("arm_pdsta_noise")) {
-        claims.push(claim(
+        claims.push(Claim::new(
             "arm_noise_pd_cannot_pdsta_can",
             "under noise PD cannot track but PDSTA can",
             "§4.2, Figs. 9-10",
@@ -339,7 +319,7 @@ fn arm(runs: &[Run], claims: &mut Vec<Claim>) {
         m("arm_twt_clean"),
         m("arm_spdsta_clean"),
     ) {
-        claims.push(claim(
+        claims.push(Claim::new(
             "arm_pdsta_twt_reach",
             "PDSTA and TWT both reach the trajectory",
             "§4.2, Figs. 7-8",
@@ -348,7 +328,7 @@ fn arm(runs: &[Run], claims: &mut Vec<Claim>) {
             Verdict::from(joints_max(pdsta) < 0.05 && joints_max(twt) < 0.05),
             "noise-free runs".into(),
         ));
-        claims.push(claim(
+        claims.push(Claim::new(
             "arm_twt_energy",
             "TWT uses more energy than PDSTA",
             "§4.2, Figs. 11-12",
@@ -357,7 +337,7 @@ fn arm(runs: &[Run], claims: &mut Vec<Claim>) {
             Verdict::from(energy(twt) > energy(pdsta)),
             "noise-free runs".into(),
         ));
-        claims.push(claim(
+        claims.push(Claim::new(
             "arm_pdsta_shrinks_zone",
             "PDSTA shrinks the zone of convergence (compared with PD)",
             "§4.2",
@@ -372,7 +352,7 @@ fn arm(runs: &[Run], claims: &mut Vec<Claim>) {
             .map(|e| e.settling_time)
             .collect::<Option<Vec<f64>>>()
             .map(|v| v.into_iter().fold(0.0, f64::max));
-        claims.push(claim(
+        claims.push(Claim::new(
             "arm_spdsta_within_5s",
             "SPDSTA tracks within 5 s",
             "§4.2",
@@ -397,7 +377,7 @@ fn beyond(runs: &[Run], claims: &mut Vec<Claim>) {
             c.inputs["torque"].total_variation_per_second,
             s.inputs["torque"].total_variation_per_second,
         );
-        claims.push(claim(
+        claims.push(Claim::new(
             "beyond_pdsta_sampled_implicit",
             "beyond the paper: PDSTA keeps its steady-state accuracy as a 1 ms sampled-data loop with the implicit STA differentiator",
             "beyond the paper (§4.1, x* = π/2, controller and differentiator at 1 ms with ZOH)",

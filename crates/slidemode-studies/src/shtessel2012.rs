@@ -2,11 +2,10 @@
 //! mode controller: methodology and application", Automatica 48 (2012) 759–769, §4.
 
 use serde_json::json;
-use slidemode_plot::Panel;
 
 use crate::claims::{Claim, Verdict};
 use crate::measure::{column, max_abs_after, mean_after, metrics, num, series};
-use crate::plots::{figure, line};
+use crate::plots::{figure, line, panel};
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
 
@@ -126,16 +125,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     let from = options
         .fast_duration
         .map_or(1.0, |d| (1.0_f64).min(0.25 * d));
-    let claim =
-        |id: &str, text: &str, source: &str, metric: &str, value, verdict, details: String| Claim {
-            id: id.into(),
-            claim: text.into(),
-            source: source.into(),
-            metric: metric.into(),
-            value,
-            verdict,
-            details,
-        };
+    let claim = Claim::new;
     let e_max =
         |run: &str, after: f64| series(runs, run).and_then(|ts| max_abs_after(ts, ERROR, after));
     let peak = |run: &str| {
@@ -292,15 +282,14 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
         return Vec::new();
     };
     let c = series(runs, "constant_4000_1000N");
-    let two = |col: &str, unit: &str| Panel {
-        y_label: unit.into(),
-        series: [
-            line(a, col, "1000 N", false, 0, 0.0),
-            line(h, col, "500 N", false, 1, 0.0),
-        ]
-        .into_iter()
-        .flatten()
-        .collect(),
+    let two = |col: &str, unit: &str| {
+        panel(
+            unit,
+            [
+                line(a, col, "1000 N", false, 0, 0.0),
+                line(h, col, "500 N", false, 1, 0.0),
+            ],
+        )
     };
     let mut input = vec![line(a, INPUT, "adaptive, 1000 N", false, 0, 0.0)];
     if let Some(c) = c {
@@ -314,22 +303,16 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
         ));
     }
     let panels = vec![
-        Panel {
-            y_label: "position [m]".into(),
-            series: [
+        panel(
+            "position [m]",
+            [
                 line(a, "output.position", "y (1000 N)", false, 0, 0.0),
                 line(a, "reference.position", "yd", true, 5, 0.0),
-            ]
-            .into_iter()
-            .flatten()
-            .collect(),
-        },
+            ],
+        ),
         two(ERROR, "y - yd [m]"),
         two(ALPHA, "alpha(t)"),
-        Panel {
-            y_label: "input [V]".into(),
-            series: input.into_iter().flatten().collect(),
-        },
+        panel("input [V]", input),
         two("disturbance.force", "force [N]"),
     ];
     vec![(

@@ -2,12 +2,11 @@
 //! adaptive twisting and experimentation", Control Engineering Practice 21 (2013) 727–736.
 
 use serde_json::json;
-use slidemode_plot::Panel;
 use slidemode_sim::recorder::TimeSeries;
 
 use crate::claims::{Claim, Verdict};
 use crate::measure::{column, max_abs_after, mean_after, metrics, num, series};
-use crate::plots::{figure, line};
+use crate::plots::{figure, line, panel};
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
 
@@ -107,16 +106,7 @@ fn theorem1(ts: &TimeSeries, from: f64) -> Option<(f64, f64, usize)> {
 fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     let mut claims = Vec::new();
     let from = options.fast_duration.map_or(1.0, |d| 1.0_f64.min(0.25 * d));
-    let claim =
-        |id: &str, text: &str, source: &str, metric: &str, value, verdict, details: String| Claim {
-            id: id.into(),
-            claim: text.into(),
-            source: source.into(),
-            metric: metric.into(),
-            value,
-            verdict,
-            details,
-        };
+    let claim = Claim::new;
     let e_max = |run: &str| series(runs, run).and_then(|ts| max_abs_after(ts, ERROR, from));
     let e_rms = |run: &str| {
         metrics(runs, run)
@@ -265,44 +255,35 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
     ) else {
         return Vec::new();
     };
-    let pair = |col: &str, unit: &str| Panel {
-        y_label: unit.into(),
-        series: [
-            line(c, col, "constant K = 4000", false, 2, 0.0),
-            line(a, col, "adaptive", false, 0, 0.0),
-        ]
-        .into_iter()
-        .flatten()
-        .collect(),
+    let pair = |col: &str, unit: &str| {
+        panel(
+            unit,
+            [
+                line(c, col, "constant K = 4000", false, 2, 0.0),
+                line(a, col, "adaptive", false, 0, 0.0),
+            ],
+        )
     };
     let mut gain = vec![line(a, GAIN, "adaptive, loaded", false, 0, 0.0)];
     if let Some(u) = series(runs, "adaptive_square_3cm_unloaded") {
         gain.push(line(u, GAIN, "adaptive, unloaded", false, 1, 0.0));
     }
     let panels = vec![
-        Panel {
-            y_label: "position [m]".into(),
-            series: [
+        panel(
+            "position [m]",
+            [
                 line(a, "output.position", "y (adaptive)", false, 0, 0.0),
                 line(c, "output.position", "y (constant K)", false, 2, 0.0),
                 line(a, "reference.position", "yd", true, 5, 0.0),
-            ]
-            .into_iter()
-            .flatten()
-            .collect(),
-        },
+            ],
+        ),
         pair(ERROR, "y - yd [m]"),
-        Panel {
-            y_label: "K(t)".into(),
-            series: gain.into_iter().flatten().collect(),
-        },
+        panel("K(t)", gain),
         pair(INPUT, "input [V]"),
-        Panel {
-            y_label: "force [N]".into(),
-            series: line(a, "disturbance.force", "F", false, 3, 0.0)
-                .into_iter()
-                .collect(),
-        },
+        panel(
+            "force [N]",
+            [line(a, "disturbance.force", "F", false, 3, 0.0)],
+        ),
     ];
     vec![(
         "square_3cm".into(),
