@@ -54,7 +54,7 @@ replicated here with an encoder quantizer, 1 ms sampled-data control and the pap
 - §4.2: the paper does not say how its platform discretized the estimator. At its gains (KM = 6000, 1 ms) explicit Euler is \
 unstable (h·KM = 6 > 2), so the replica uses implicit Euler on ŵ (unconditionally stable) and reports the explicit run as a finding.\n\
 - §4.2: the observer runs at the controller's 1 ms with explicit Euler on the quantized angle; the pendulum starts at rest at 0; \
-`l` is computed from (21) (37.78 for the lab gains, the paper prints 38.04).\n\
+`l` is computed from (21) by the estimator from the lab gains (the paper prints 38.04).\n\
 - §4.2, Fig. 5's \"classical PD\" is `u = −kp e − kd ė` with the observer's velocity, without the estimator and the feedforward terms.\n\
 - Thresholds: \"after about one second\" is read as settling into |x1 − xr| < 0.05 rad (5 % of the amplitude) within 2 s; \
 \"clearly larger\" as at least twice; \"in the 1e-3 rad range\" as max |e| < 1e-2 rad. Steady state is t ≥ 5 s (§4.1) and t ≥ 4 s (§4.2).",

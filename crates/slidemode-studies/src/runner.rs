@@ -35,6 +35,13 @@ pub fn read_folder(dir: &Path, names: &[&str]) -> Result<Vec<(String, String)>, 
         .collect()
 }
 
+/// A metric window `[a, b]` cut to a run ending at `end`: it starts by half the run at the latest.
+fn clip_window(window: &mut Option<[f64; 2]>, end: f64) {
+    if let Some([a, b]) = *window {
+        *window = Some([a.min(0.5 * end), b.min(end)]);
+    }
+}
+
 /// Shortens a scenario for a fast run: duration, metric window and final window.
 fn shorten(text: &str, duration: f64) -> Result<Job, ScenarioError> {
     let mut file = ScenarioFile::from_toml(text)?;
@@ -42,10 +49,7 @@ fn shorten(text: &str, duration: f64) -> Result<Job, ScenarioError> {
         ScenarioFile::ClosedLoop(s) => {
             let end = s.simulation.duration.min(duration);
             s.simulation.duration = end;
-            if let Some([a, b]) = s.metrics.window {
-                let a = a.min(0.5 * end);
-                s.metrics.window = Some([a, b.min(end)]);
-            }
+            clip_window(&mut s.metrics.window, end);
             let window = s.metrics.window.map_or(end, |[a, b]| b - a);
             if let Some(f) = s.metrics.final_window {
                 s.metrics.final_window = Some(f.min(0.5 * window));
@@ -55,9 +59,7 @@ fn shorten(text: &str, duration: f64) -> Result<Job, ScenarioError> {
         ScenarioFile::Differentiation(s) => {
             let end = s.simulation.duration.min(duration);
             s.simulation.duration = end;
-            if let Some([a, b]) = s.metrics.window {
-                s.metrics.window = Some([a.min(0.5 * end), b.min(end)]);
-            }
+            clip_window(&mut s.metrics.window, end);
             Ok(Job::Differentiation(Box::new(
                 slidemode_sim::differentiation::DifferentiationStudy::build(s)?,
             )))

@@ -57,8 +57,8 @@ applied by a load actuator) and held to the end, opposing positive motion.\n\
 an idealization); the acceleration in σ and in a0 is the backward difference of the velocity at the 1 ms controller sample, \
 as the bench differentiates its measurements (seed 003 §3.1 describes the same bench). The other reading, the acceleration \
 from the control model's force balance `(A(pP − pN) − bv v)/M`, is run too (`astw_1000N_model_acceleration`): it cannot see \
-the unknown force, so the force enters σ' as `2ξωn F/M` (≈ 4100 m/s³ at 1000 N) and, even with σ driven to 0, the position \
-keeps the bias `F/(M ωn²)` (2.4 cm at 1000 N); the row `beyond_model_acceleration` shows what that does.\n\
+the unknown force, so the force enters σ' as `2ξωn F/M` and, even with σ driven to 0, the position \
+keeps the bias `F/(M ωn²)`; the row `beyond_model_acceleration` shows what that does.\n\
 - **Constant gain.** `α = 4000` is read as the same law with α frozen and `β = 2εα = 8000`, explicit Euler at 1 ms.\n\
 - **Thresholds.** \"Accurate tracking\" is read as max |e| ≤ 3 mm (10 % of the amplitude) over t ≥ 1 s; \"far from \
 saturation\" as peak |u| ≤ 5 V (half the range); chattering as the input's total variation per second.\n\
@@ -77,7 +77,10 @@ const ERROR: &str = "error.position";
 const ALPHA: &str = "controller.position.alpha";
 const IN_BAND: &str = "controller.position.in_band";
 const INPUT: &str = "input.voltage";
-/// Load onset [s].
+/// `α_m` of every shtessel2012 scenario, with room for rounding: at the floor α' = η > 0 by
+/// design, which is the rule too.
+const ALPHA_FLOOR: f64 = 0.01 * 1.01;
+/// Load onset [s] of every shtessel2012 scenario.
 const LOAD_START: f64 = 3.0;
 
 /// Samples of α that follow the rule's direction: decreasing (or at the floor) while
@@ -94,7 +97,7 @@ fn adaptation_pattern(
         let d = a[k + 1] - a[k];
         if b[k] > 0.5 {
             in_band += 1;
-            if d < 0.0 || a[k] <= 0.0101 {
+            if d < 0.0 || a[k] <= ALPHA_FLOOR {
                 in_band_down += 1;
             }
         } else {
@@ -319,4 +322,19 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
         "figs5_12".into(),
         figure("shtessel2012: position, error, gain, input, force", panels),
     )]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constants_match_the_scenarios() {
+        for (name, text) in SCENARIOS {
+            assert!(text.contains("start = 3.0 }"), "{name}: load onset");
+            if name.starts_with("astw") {
+                assert!(text.contains("alpha_min = 0.01\n"), "{name}: alpha_min");
+            }
+        }
+    }
 }

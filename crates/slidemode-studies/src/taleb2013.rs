@@ -64,8 +64,8 @@ pointwise.\n\
 - **Thresholds.** Transient error: max |e| over t ≥ 1 s; accuracy: RMS of e over the metric window; control magnitude: \
 ∫u² dt; chattering: total variation of u per second; \"tracks\" (rows beyond the paper): RMS e ≤ 3 mm.\n\
 - **Sensitivity.** The plant mass is changed by ±30 % with the model at 17 kg (rows `beyond_mass_*`); the acceleration path \
-is the second sensitivity (`beyond_model_acceleration`). With the [S] valve, a full command gives about 2500 m/s³ of jerk, so \
-K(1+β) above about that value saturates the ±10 V input and the twisting degenerates into a relay: whether the leaps (11) \
+is the second sensitivity (`beyond_model_acceleration`). With the [S] valve a full command gives `10 V · F_nom` of jerk \
+(F_nom is recorded as `pre_feedback.b0` in every run), so K(1+β) above that value saturates the ±10 V input and the twisting degenerates into a relay: whether the leaps (11) \
 drive K there decides the adaptive runs, and a stronger valve than the substitute moves that limit.",
     scenarios: SCENARIOS,
     evaluate,
@@ -177,6 +177,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     }
 
     let bound = series(runs, "adaptive_square_3cm").and_then(|ts| theorem1(ts, from));
+    // q of the tuning (36), as in every adaptive scenario of this study.
     let q = 8.0;
     claims.push(claim(
         "theorem1_gain_maxima_bound",
@@ -289,4 +290,19 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
         "square_3cm".into(),
         figure("taleb2013: 3 cm square, adaptive vs constant K", panels),
     )]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constants_match_the_adaptive_scenarios() {
+        for (name, text) in SCENARIOS.iter().filter(|(n, _)| n.starts_with("adaptive")) {
+            assert!(text.contains("\nq = 8.0\n"), "{name}: q");
+            // theorem1 differences the record: one row per τ = 1 ms (dt 1e-5 s × 100).
+            assert!(text.contains("dt = 1e-5\n"), "{name}: dt");
+            assert!(text.contains("decimation = 100\n"), "{name}: decimation");
+        }
+    }
 }
