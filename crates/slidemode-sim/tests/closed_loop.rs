@@ -2,6 +2,8 @@
 //! continuous loop accuracy, zero-order hold, mixed continuous/discrete loops, the reference
 //! filter, sensor and actuator chains, divergence, determinism and validation errors.
 
+mod common;
+
 use slidemode_sim::recorder::TimeSeries;
 use slidemode_sim::{load, SimulationResult};
 
@@ -277,12 +279,7 @@ fn invalid_scenarios_name_the_key() {
         ),
     ];
     for (text, path, words) in cases {
-        let err = match load(&text) {
-            Ok(_) => panic!("{path}: accepted"),
-            Err(e) => e,
-        };
-        assert_eq!(err.path, path, "{err}");
-        assert!(err.message.contains(words), "{path}: {err}");
+        common::assert_refused(load(&text), path, words);
     }
     let err = match load(&BASE.replace("kind = \"pid\"", "kind = \"pid\"\nkpp = 1")) {
         Ok(_) => panic!("unknown key accepted"),

@@ -1,6 +1,8 @@
 //! Every controller can be named in a scenario and runs in the continuous and the sampled-data
 //! loop; discrete-only laws and missing discretizations are refused with their key path.
 
+mod common;
+
 use slidemode_sim::{Job, JobOutput};
 
 fn base() -> String {
@@ -148,12 +150,7 @@ fn misuse_is_refused_with_the_key_path() {
         ),
     ];
     for (text, path, words) in cases {
-        let err = match Job::from_toml(&text) {
-            Ok(_) => panic!("{path}: accepted"),
-            Err(e) => e,
-        };
-        assert_eq!(err.path, path, "{err}");
-        assert!(err.message.contains(words), "{path}: {err}");
+        common::assert_refused(Job::from_toml(&text), path, words);
     }
 }
 
@@ -189,11 +186,7 @@ fn pneumatic_pre_feedback_is_validated() {
         (text.replace("sample_time = 1e-3\n\n[controller.pre_feedback]", "sample_time = 1e-3\ninput_gain = { kind = \"constant\", values = [1.0] }\n\n[controller.pre_feedback]"), "controller.pre_feedback"),
     ];
     for (t, path) in cases {
-        let err = match slidemode_sim::load(&t) {
-            Ok(_) => panic!("{path}: accepted"),
-            Err(e) => e,
-        };
-        assert_eq!(err.path, path, "{err}");
+        common::assert_refused(slidemode_sim::load(&t), path, "");
     }
     // The pneumatic pre-feedback on a pendulum is refused.
     let pendulum = base().replace("[controller.law]", "[controller.pre_feedback]\nkind = \"pneumatic\"\nsliding_variable = { kind = \"taleb2013\", slope = 30.0 }\n\n[controller.law]");

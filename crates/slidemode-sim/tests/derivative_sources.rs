@@ -2,6 +2,8 @@
 //! in closed loop on the DC motor–pendulum, sampled and continuous blocks behave as their
 //! discretization says, and every misuse is refused with its key path.
 
+mod common;
+
 use slidemode_sim::{Job, JobOutput, ScenarioError};
 
 fn scenario(name: &str) -> String {
@@ -163,12 +165,7 @@ fn misuse_is_refused_with_the_key_path() {
         ),
     ];
     for (text, path, words) in cases {
-        let err = match Job::from_toml(&text) {
-            Ok(_) => panic!("{path}: accepted"),
-            Err(e) => e,
-        };
-        assert_eq!(err.path, path, "{err}");
-        assert!(err.message.contains(words), "{path}: {err}");
+        common::assert_refused(Job::from_toml(&text), path, words);
     }
     let loop_text = scenario("dc_motor_pendulum_observer_pd");
     let err = refused(&loop_text.replacen("\na2 = 41.6", "\na2 = 0.0", 1));
