@@ -489,15 +489,28 @@ impl<T: Real> PneumaticControlModel<T> {
     /// `x = (p_P, p_N, v, y)`, the external force taken as zero (unknown) and ψ chosen by the
     /// sign `u_sign` of the command.
     pub fn jerk_affine(&self, x: &[T], u_sign: T) -> (T, T) {
+        (
+            self.jerk_drift(x, self.acceleration(x)),
+            self.jerk_gain(x, u_sign),
+        )
+    }
+
+    /// The model's acceleration `(A(p_P − p_N) − b_v v)/M` at `x` (no external force).
+    pub fn acceleration(&self, x: &[T]) -> T {
+        let p = &self.params;
+        (p.area * (x[0] - x[1]) - p.viscous_friction * x[2]) / p.mass
+    }
+
+    /// The drift of `y'''` at `x` when the carriage accelerates at `accel` (it enters through
+    /// the viscous term `−(b_v/M) ÿ`).
+    pub fn jerk_drift(&self, x: &[T], accel: T) -> T {
         let p = &self.params;
         let (pp, pn, v, y) = (x[0], x[1], x[2], x[3]);
         let (vp, vn) = p.volumes(y);
         let krt = p.polytropic_index * p.gas_constant * p.temperature;
         let s_rt = p.area / (p.gas_constant * p.temperature);
-        let accel = (p.area * (pp - pn) - p.viscous_friction * v) / p.mass;
-        let drift = p.area / p.mass * (krt / vp * (-s_rt * pp * v) - krt / vn * (s_rt * pn * v))
-            - p.viscous_friction / p.mass * accel;
-        (drift, self.jerk_gain(x, u_sign))
+        p.area / p.mass * (krt / vp * (-s_rt * pp * v) - krt / vn * (s_rt * pn * v))
+            - p.viscous_friction / p.mass * accel
     }
 
     /// The gain of `u` in `y'''` at `x` for a command of sign `u_sign`: the only part of
@@ -511,23 +524,24 @@ impl<T: Real> PneumaticControlModel<T> {
     }
 
     /// Seed 002 (59): `σ = ë + 2ξωn ė + ωn² e`, `e = y − y_r`, relative degree one:
-    /// `σ' = a0 + b0 u`; `r = [y_r, y_r', y_r'', y_r^(3)]`.
-    pub fn astw_nominal(&self, x: &[T], r: &[T; 4], xi: T, wn: T, u_sign: T) -> (T, T) {
-        let p = &self.params;
-        let accel = (p.area * (x[0] - x[1]) - p.viscous_friction * x[2]) / p.mass;
-        let (drift, gain) = self.jerk_affine(x, u_sign);
+    /// `σ' = a0 + b0 u`; `r = [y_r, y_r', y_r'', y_r^(3)]`; `accel` is the acceleration the
+    /// controller uses ([`Self::acceleration`], or a measured one).
+    pub fn astw_nominal(&self, x: &[T], accel: T, r: &[T; 4], xi: T, wn: T, u_sign: T) -> (T, T) {
         let two = T::lit(2.0);
         (
-            drift - r[3] + two * xi * wn * (accel - r[2]) + wn * wn * (x[2] - r[1]),
-            gain,
+            self.jerk_drift(x, accel) - r[3]
+                + two * xi * wn * (accel - r[2])
+                + wn * wn * (x[2] - r[1]),
+            self.jerk_gain(x, u_sign),
         )
     }
 
-    /// Seed 003 (22): `s = ė + ρ e`, relative degree two: `s'' = C + F u`, `(C_nom, F_nom)`.
-    pub fn twisting_nominal(&self, x: &[T], r: &[T; 4], rho: T, u_sign: T) -> (T, T) {
-        let p = &self.params;
-        let accel = (p.area * (x[0] - x[1]) - p.viscous_friction * x[2]) / p.mass;
-        let (drift, gain) = self.jerk_affine(x, u_sign);
-        (drift - r[3] + rho * (accel - r[2]), gain)
+    /// Seed 003 (22): `s = ė + ρ e`, relative degree two: `s'' = C + F u`, `(C_nom, F_nom)`;
+    /// `accel` as in [`Self::astw_nominal`].
+    pub fn twisting_nominal(&self, x: &[T], accel: T, r: &[T; 4], rho: T, u_sign: T) -> (T, T) {
+        (
+            self.jerk_drift(x, accel) - r[3] + rho * (accel - r[2]),
+            self.jerk_gain(x, u_sign),
+        )
     }
 }

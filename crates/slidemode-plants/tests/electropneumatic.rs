@@ -173,8 +173,8 @@ fn nominal_terms_match_finite_differences_of_the_control_model() {
         );
         // b0 and F_nom are ∂(σ', s'')/∂u: the same gain.
         let r = [0.01, 0.05, -0.2, 1.0];
-        let (a0, b0) = model.astw_nominal(&x, &r, 0.7, 50.0, u.signum());
-        let (c0, f0) = model.twisting_nominal(&x, &r, 30.0, u.signum());
+        let (a0, b0) = model.astw_nominal(&x, model.acceleration(&x), &r, 0.7, 50.0, u.signum());
+        let (c0, f0) = model.twisting_nominal(&x, model.acceleration(&x), &r, 30.0, u.signum());
         assert_eq!(b0, gain);
         assert_eq!(f0, gain);
         let ddy = accel(&x);

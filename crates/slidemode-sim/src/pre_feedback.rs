@@ -46,16 +46,10 @@ pub(crate) struct PreFeedback {
 }
 
 impl PreFeedback {
-    /// The control model's acceleration at `x`.
-    fn model_acceleration(&self, x: &[f64]) -> f64 {
-        let p = self.model.params();
-        (p.area * (x[0] - x[1]) - p.viscous_friction * x[2]) / p.mass
-    }
-
     /// The acceleration the stage uses.
     fn acceleration(&self, x: &[f64]) -> f64 {
         match self.acceleration {
-            AccelerationSource::ControlModel => self.model_acceleration(x),
+            AccelerationSource::ControlModel => self.model.acceleration(x),
             AccelerationSource::VelocityDifference { .. } => self.measured_acceleration,
         }
     }
@@ -89,25 +83,17 @@ impl PreFeedback {
     /// [`Self::sliding`] at the same `x`), and the record of `(s, ṡ, a0, b0)`.
     pub fn apply(&mut self, x: &[f64], r: &Derivatives, sliding: (f64, f64), nu: f64) -> f64 {
         let rr = [r[0], r[1], r[2], r[3]];
-        let nominal = |sign: f64| match self.variable {
+        // The nominal terms with the acceleration in use. a0 does not depend on the sign of u;
+        // the gain does (through ψ), and as b0 > 0, sign(u) = sign(ν − a0).
+        let accel = self.acceleration(x);
+        let (a0, b0_filling) = match self.variable {
             SlidingVariable::Shtessel2012 { xi, wn } => {
-                self.model.astw_nominal(x, &rr, xi, wn, sign)
+                self.model.astw_nominal(x, accel, &rr, xi, wn, 1.0)
             }
-            SlidingVariable::Taleb2013 { rho } => self.model.twisting_nominal(x, &rr, rho, sign),
+            SlidingVariable::Taleb2013 { rho } => {
+                self.model.twisting_nominal(x, accel, &rr, rho, 1.0)
+            }
         };
-        // ψ depends on the sign of u; b0 > 0, so sign(u) = sign(ν − a0).
-        // The nominal terms are written with the model's acceleration; re-express them with the
-        // acceleration in use (it enters through b_v/M in the jerk and through the surface).
-        let p = self.model.params();
-        let delta = self.acceleration(x) - self.model_acceleration(x);
-        let surface_weight = match self.variable {
-            SlidingVariable::Shtessel2012 { xi, wn } => 2.0 * xi * wn,
-            SlidingVariable::Taleb2013 { rho } => rho,
-        };
-        let correction = (surface_weight - p.viscous_friction / p.mass) * delta;
-        // a0 does not depend on the sign; only the gain (through ψ) does.
-        let (a0, b0_filling) = nominal(1.0);
-        let a0 = a0 + correction;
         let b0 = if nu - a0 >= 0.0 {
             b0_filling
         } else {
