@@ -344,7 +344,8 @@ fn study_lists_and_runs_a_fast_variant() {
             && s.contains("salgado2014")
             && s.contains("aguilar2012")
             && s.contains("shtessel2012")
-            && s.contains("taleb2013"),
+            && s.contains("taleb2013")
+            && s.contains("chen2024"),
         "{s}"
     );
     let out = tmp("study-fast");

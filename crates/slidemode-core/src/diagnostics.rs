@@ -28,6 +28,8 @@ pub enum Quantity {
     OutputIntegral,
     /// A pure number (flags, switching functions).
     Dimensionless,
+    /// A unit the block states itself (a force inside a hydraulic law), ASCII.
+    Unit(&'static str),
 }
 
 /// One recorded field.

@@ -49,3 +49,23 @@ pub fn implicit_super_twisting<T: crate::Real>(a: T, h: T, k1: T, k2: T) -> (T, 
         (s * r * r, s)
     }
 }
+
+/// The implicit-Euler value of `s' = −k_lin s − k_root sig(s)^(1/2)` after one step `h`: the
+/// `s⁺` solving `s⁺ + h k_lin s⁺ + h k_root sig(s⁺)^(1/2) = s`, in closed form
+/// `s⁺ = sign(s) r²`, `r = (−h k_root + sqrt(h² k_root² + 4 (1 + h k_lin) |s|)) / (2 (1 + h k_lin))`.
+/// Evaluating a law `−k_lin s − k_root sig(s)^(1/2)` at `s⁺` instead of `s` makes its one-step
+/// correction `(s⁺ − s)/h` never overshoot zero, whatever `h` (C9's sampled sliding terms).
+///
+/// ```
+/// use slidemode_core::discretization::implicit_proportional_root;
+/// let s1 = implicit_proportional_root(1.0_f64, 5e-3, 2000.0, 770.0);
+/// assert!(s1 > 0.0 && s1 < 1.0);
+/// // It solves its equation.
+/// assert!((s1 + 5e-3 * 2000.0 * s1 + 5e-3 * 770.0 * s1.sqrt() - 1.0).abs() < 1e-12);
+/// ```
+pub fn implicit_proportional_root<T: crate::Real>(s: T, h: T, k_lin: T, k_root: T) -> T {
+    let a = T::one() + h * k_lin;
+    let b = h * k_root;
+    let r = (-b + (b * b + T::lit(4.0) * a * s.abs()).sqrt()) / (T::lit(2.0) * a);
+    crate::functions::sign(s) * r * r
+}

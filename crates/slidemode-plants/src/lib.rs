@@ -5,6 +5,7 @@
 
 pub mod dc_motor_pendulum;
 pub mod electropneumatic;
+pub mod hydraulic_manipulator;
 pub mod pendulum;
 pub mod plant;
 pub mod two_link_arm;
@@ -13,6 +14,7 @@ pub use dc_motor_pendulum::{DcMotorPendulum, DcMotorPendulumParams};
 pub use electropneumatic::{
     ElectropneumaticActuator, FrictionParams, PneumaticControlModel, PneumaticParams,
 };
+pub use hydraulic_manipulator::{HydraulicManipulator, HydraulicManipulatorParams};
 pub use pendulum::{Pendulum, PendulumParams};
 pub use plant::{Plant, SignalInfo};
 pub use two_link_arm::{TwoLinkArm, TwoLinkArmParams};

@@ -51,6 +51,16 @@ pub trait Plant<T: Real> {
         false
     }
 
+    /// States the bench measures besides the outputs (e.g. chamber pressures), for laws that
+    /// read them; default: none.
+    fn measured_states(&self) -> &'static [SignalInfo] {
+        &[]
+    }
+    /// Writes the [`Plant::measured_states`] at state `x` into `out`.
+    fn measure_states(&self, x: &[T], out: &mut [T]) {
+        let _ = (x, out);
+    }
+
     /// Puts a state that left the physical domain back into it after an integration step and
     /// says whether it did (e.g. chamber pressures outside [exhaust, supply]); default: none.
     fn project(&self, x: &mut [T]) -> bool {

@@ -17,8 +17,9 @@ use slidemode_core::discretization::Discretization;
 use slidemode_core::observers::{SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel};
 use slidemode_core::ParamError;
 use slidemode_plants::{
-    DcMotorPendulum, DcMotorPendulumParams, ElectropneumaticActuator, Pendulum, PendulumParams,
-    Plant, PneumaticControlModel, PneumaticParams, TwoLinkArm, TwoLinkArmParams,
+    DcMotorPendulum, DcMotorPendulumParams, ElectropneumaticActuator, HydraulicManipulator,
+    Pendulum, PendulumParams, Plant, PneumaticControlModel, PneumaticParams, TwoLinkArm,
+    TwoLinkArmParams,
 };
 
 use crate::actuator::{Actuator, Dynamics};
@@ -159,6 +160,10 @@ fn build_plant(spec: &PlantSpec) -> Result<BuiltPlant, ScenarioError> {
                 )
                 .map_err(param(s))?,
             ),
+            &p.initial_state,
+        ),
+        PlantSpec::HydraulicManipulator(p) => (
+            Box::new(HydraulicManipulator::new(p.params()).map_err(param(s))?),
             &p.initial_state,
         ),
         PlantSpec::DcMotorPendulum {
@@ -314,6 +319,9 @@ fn build_laws(
             )
         };
         let law = match spec {
+            LawSpec::BacksteppingSuperTwisting(_) => {
+                unreachable!("the whole-manipulator law is built by hydraulic_backstepping::build")
+            }
             LawSpec::Pid {
                 kp,
                 ki,
@@ -969,50 +977,74 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
     };
 
     let c = &s.controller;
-    let (mode, law_sample_time) = match c.sample_time {
-        None => (Mode::Continuous, dt),
-        Some(ts) => (
-            Mode::Sampled {
-                period_steps: steps_of("controller.sample_time", ts, dt)?,
-            },
-            ts,
-        ),
-    };
-    let laws = build_laws(&c.law, ny, law_sample_time, c.sample_time.is_some())?;
-    if c.sample_time.is_none() && !laws[0].has_continuous_form() {
-        return Err(err(
-            "controller.law.kind",
-            "adaptive_twisting is discrete by design (seed 003): set controller.sample_time to its period tau",
-        ));
-    }
-    if nu != ny {
-        return Err(err(
-            "controller.law",
-            format!("per-channel laws need as many plant inputs as outputs; the plant has {nu} inputs and {ny} outputs"),
-        ));
-    }
-    let gain = match &c.input_gain {
-        None => InputGain::Identity,
-        Some(InputGainSpec::Constant { values }) => {
-            let v = per_channel("controller.input_gain.values", values, ny)?;
-            for (i, g) in v.iter().enumerate() {
-                finite(&format!("controller.input_gain.values[{i}]"), *g)?;
-            }
-            InputGain::Diagonal(v.to_vec())
-        }
-        Some(InputGainSpec::Plant {}) => {
-            let mut probe = vec![0.0; nu * ny];
-            let y0 = vec![0.0; ny];
-            if !plant.input_matrix(&y0, &mut probe) {
+    let controller = if let LawSpec::BacksteppingSuperTwisting(spec) = &c.law {
+        let stage = crate::hydraulic_backstepping::build(spec, &s.plant, c.sample_time)?;
+        for (key, given) in [
+            ("controller.input_gain", c.input_gain.is_some()),
+            ("controller.pre_feedback", c.pre_feedback.is_some()),
+            (
+                "derivative",
+                !matches!(s.derivative, DerivativeSpec::Measured {}),
+            ),
+        ] {
+            if given {
                 return Err(err(
-                    "controller.input_gain",
-                    "this plant has no nominal input matrix; use kind = \"constant\"",
+                    key,
+                    "does not apply to backstepping_super_twisting (it estimates the velocity \
+                     with its own A1 differentiator and computes the valve commands itself)",
                 ));
             }
-            InputGain::Plant
         }
+        let ts = c
+            .sample_time
+            .expect("checked by hydraulic_backstepping::build");
+        Controller::hydraulic(stage, steps_of("controller.sample_time", ts, dt)?, nu)
+    } else {
+        let (mode, law_sample_time) = match c.sample_time {
+            None => (Mode::Continuous, dt),
+            Some(ts) => (
+                Mode::Sampled {
+                    period_steps: steps_of("controller.sample_time", ts, dt)?,
+                },
+                ts,
+            ),
+        };
+        let laws = build_laws(&c.law, ny, law_sample_time, c.sample_time.is_some())?;
+        if c.sample_time.is_none() && !laws[0].has_continuous_form() {
+            return Err(err(
+                "controller.law.kind",
+                "adaptive_twisting is discrete by design (seed 003): set controller.sample_time to its period tau",
+            ));
+        }
+        if nu != ny {
+            return Err(err(
+                "controller.law",
+                format!("per-channel laws need as many plant inputs as outputs; the plant has {nu} inputs and {ny} outputs"),
+            ));
+        }
+        let gain = match &c.input_gain {
+            None => InputGain::Identity,
+            Some(InputGainSpec::Constant { values }) => {
+                let v = per_channel("controller.input_gain.values", values, ny)?;
+                for (i, g) in v.iter().enumerate() {
+                    finite(&format!("controller.input_gain.values[{i}]"), *g)?;
+                }
+                InputGain::Diagonal(v.to_vec())
+            }
+            Some(InputGainSpec::Plant {}) => {
+                let mut probe = vec![0.0; nu * ny];
+                let y0 = vec![0.0; ny];
+                if !plant.input_matrix(&y0, &mut probe) {
+                    return Err(err(
+                        "controller.input_gain",
+                        "this plant has no nominal input matrix; use kind = \"constant\"",
+                    ));
+                }
+                InputGain::Plant
+            }
+        };
+        Controller::new(laws, mode, gain, nu)
     };
-    let controller = Controller::new(laws, mode, gain, nu);
     let actuator = build_actuator(&s.actuator, nu, dt)?;
     let metrics = build_metrics(&s.metrics, sim.duration, dt)?;
     if s.output.decimation == 0 {

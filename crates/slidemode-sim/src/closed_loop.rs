@@ -54,6 +54,8 @@ pub(crate) struct Signals {
     pub u_cmd: Vec<f64>,
     pub u_a: Vec<f64>,
     pub w: Vec<f64>,
+    /// The plant's measured states besides the outputs (pressures), read at controller samples.
+    pub measured_states: Vec<f64>,
     /// The pre-feedback's `(s, ṡ)` for a continuous law (sampled laws compute it at their
     /// instants only).
     pub sliding: Option<(f64, f64)>,
@@ -72,6 +74,7 @@ impl Signals {
             u_cmd: vec![0.0; inputs],
             u_a: vec![0.0; inputs],
             w: vec![0.0; disturbances],
+            measured_states: Vec::new(),
             sliding: None,
         }
     }
@@ -142,6 +145,7 @@ impl ClosedLoop {
             plant.outputs().len(),
             plant.disturbances().len(),
         );
+        let plant_measured = plant.measured_states().len();
         let layout = Layout::new([
             nx,
             reference_states,
@@ -159,7 +163,10 @@ impl ClosedLoop {
             actuator,
             pre_feedback: None,
             layout,
-            sig: Signals::new(ny, nu, nw),
+            sig: Signals {
+                measured_states: vec![0.0; plant_measured],
+                ..Signals::new(ny, nu, nw)
+            },
         }
     }
 
@@ -275,13 +282,26 @@ impl ClosedLoop {
                         &sig.r,
                         self.plant.as_ref(),
                         &sig.y_m,
+                        &[],
                     );
                     let nu = self.controller.held_diag[0];
                     self.controller.held_u[0] = pf.apply(xp, &sig.r[0], sliding, nu);
                 }
                 None => {
-                    self.controller
-                        .sample(k, &sig.e, &sig.d, &sig.r, self.plant.as_ref(), &sig.y_m)
+                    let mut measured = std::mem::take(&mut self.sig.measured_states);
+                    self.plant
+                        .measure_states(&x[self.layout.plant.clone()], &mut measured);
+                    let sig = &self.sig;
+                    self.controller.sample(
+                        k,
+                        &sig.e,
+                        &sig.d,
+                        &sig.r,
+                        self.plant.as_ref(),
+                        &sig.y_m,
+                        &measured,
+                    );
+                    self.sig.measured_states = measured;
                 }
             }
         }

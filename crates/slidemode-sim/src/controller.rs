@@ -15,6 +15,7 @@ use slidemode_core::diagnostics::{Diagnostics, Field};
 use slidemode_core::{ContinuousBlock, DiscreteBlock};
 use slidemode_plants::Plant;
 
+use crate::hydraulic_backstepping::HydraulicBackstepping;
 use crate::signal::Derivatives;
 
 /// Everything a channel's law may read: the error, its rate and the reference's derivatives.
@@ -159,10 +160,13 @@ pub(crate) enum Mode {
     Sampled { period_steps: u64 },
 }
 
-/// The controller stage.
+/// The controller stage: per-channel laws, or one law for the whole manipulator (C9).
 #[derive(Debug, Clone)]
 pub(crate) struct Controller {
+    /// Empty when `hydraulic` is set.
     pub laws: Vec<Law>,
+    /// Seed 004's C9, sampled only.
+    pub hydraulic: Option<Box<HydraulicBackstepping>>,
     pub mode: Mode,
     pub gain: InputGain,
     /// Diagnostics per channel, `laws.len() × fields().len()`; held in sampled mode.
@@ -180,6 +184,7 @@ impl Controller {
         let width = laws[0].fields().len();
         Controller {
             laws,
+            hydraulic: None,
             mode,
             gain,
             held_diag: vec![0.0; n * width],
@@ -189,8 +194,31 @@ impl Controller {
         }
     }
 
+    /// C9 for the whole manipulator: sampled, no input gain.
+    pub fn hydraulic(law: HydraulicBackstepping, period_steps: u64, inputs: usize) -> Self {
+        let width = HydraulicBackstepping::fields().len();
+        Controller {
+            laws: Vec::new(),
+            hydraulic: Some(Box::new(law)),
+            mode: Mode::Sampled { period_steps },
+            gain: InputGain::Identity,
+            held_diag: vec![0.0; inputs * width],
+            held_u: vec![0.0; inputs],
+            nu: vec![0.0; inputs],
+            matrix: vec![0.0; inputs * inputs],
+        }
+    }
+
+    /// The diagnostics of channel `i`.
+    pub fn fields(&self, i: usize) -> &'static [Field] {
+        match &self.hydraulic {
+            Some(_) => HydraulicBackstepping::fields(),
+            None => self.laws[i].fields(),
+        }
+    }
+
     pub fn width(&self) -> usize {
-        self.laws[0].fields().len()
+        self.fields(0).len()
     }
 
     /// Continuous states (none in sampled mode: the laws keep their own discrete state).
@@ -305,7 +333,8 @@ impl Controller {
         }
     }
 
-    /// Sampled mode, at an instant: steps every law and holds `u_c`.
+    /// Sampled mode, at an instant: steps every law and holds `u_c`; `measured` are the
+    /// plant's [`Plant::measured_states`] (read by C9 only).
     #[allow(clippy::too_many_arguments)]
     pub fn sample(
         &mut self,
@@ -315,8 +344,13 @@ impl Controller {
         r: &[Derivatives],
         plant: &dyn Plant<f64>,
         y_m: &[f64],
+        measured: &[f64],
     ) {
         if !self.is_instant(k) {
+            return;
+        }
+        if let Some(h) = &mut self.hydraulic {
+            h.step(y_m, measured, r, &mut self.held_u, &mut self.held_diag);
             return;
         }
         let w = self.width();

@@ -12,6 +12,7 @@ mod derivative;
 pub mod differentiation;
 pub mod error;
 mod fft;
+mod hydraulic_backstepping;
 pub mod integrator;
 pub mod job;
 pub mod metrics;

@@ -151,6 +151,8 @@ pub enum PlantSpec {
     },
     /// P4, seeds 002 §3 / 003 §3.1: the electropneumatic bench (simulation model).
     ElectropneumaticActuator(ElectropneumaticSpec),
+    /// P5, seed 004 (1), (4)–(10): the 2-DOF deep-sea hydraulic manipulator.
+    HydraulicManipulator(HydraulicManipulatorSpec),
     /// P3, seed 001 (1)–(4).
     DcMotorPendulum {
         /// `f0` [1/s].
@@ -245,6 +247,76 @@ impl ElectropneumaticSpec {
             stiction: self.stiction,
             stribeck_velocity: self.stribeck_velocity,
             stick_band: self.stick_band,
+        }
+    }
+}
+
+/// `[plant] kind = "hydraulic_manipulator"`: every parameter of spec P5, named.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydraulicManipulatorSpec {
+    /// `m1, m2` \[kg\].
+    pub link_mass: [f64; 2],
+    /// `l1, l2` \[m\].
+    pub link_length: [f64; 2],
+    /// Added inertia / link inertia about its joint.
+    pub added_inertia_fraction: f64,
+    /// `cd` [N m s^2/rad^2].
+    pub drag_coefficient: f64,
+    /// `g` [m/s^2].
+    pub gravity: f64,
+    /// `Fc` \[N m\].
+    pub coulomb_friction: f64,
+    /// `b` [N m s/rad].
+    pub viscous_friction: f64,
+    /// `A` \[m^2\].
+    pub piston_area: f64,
+    /// `V01 = V02` \[m^3\].
+    pub chamber_volume: f64,
+    /// `ra = dy/dq` \[m/rad\].
+    pub lever_arm: f64,
+    /// Half stroke \[m\] (end stops).
+    pub half_stroke: f64,
+    /// `Ps` \[Pa\].
+    pub supply_pressure: f64,
+    /// `Pr` \[Pa\].
+    pub return_pressure: f64,
+    /// `βe` \[Pa\].
+    pub bulk_modulus: f64,
+    /// `kq` [m^3/(s sqrt(Pa))].
+    pub flow_gain: f64,
+    /// Spool travel in command units (flow saturates beyond it).
+    pub valve_range: f64,
+    /// Valve `ωv` [rad/s].
+    pub valve_frequency: f64,
+    /// Valve `ζv`.
+    pub valve_damping: f64,
+    /// `(q1, q2, q1', q2', P1_1, P1_2, P2_1, P2_2, xv1, xv2, xv1', xv2')` at t = 0.
+    pub initial_state: Vec<f64>,
+}
+
+impl HydraulicManipulatorSpec {
+    /// The physical parameters.
+    pub fn params(&self) -> slidemode_plants::HydraulicManipulatorParams<f64> {
+        slidemode_plants::HydraulicManipulatorParams {
+            link_mass: self.link_mass,
+            link_length: self.link_length,
+            added_inertia_fraction: self.added_inertia_fraction,
+            drag_coefficient: self.drag_coefficient,
+            gravity: self.gravity,
+            coulomb_friction: self.coulomb_friction,
+            viscous_friction: self.viscous_friction,
+            piston_area: self.piston_area,
+            chamber_volume: self.chamber_volume,
+            lever_arm: self.lever_arm,
+            half_stroke: self.half_stroke,
+            supply_pressure: self.supply_pressure,
+            return_pressure: self.return_pressure,
+            bulk_modulus: self.bulk_modulus,
+            flow_gain: self.flow_gain,
+            valve_range: self.valve_range,
+            valve_frequency: self.valve_frequency,
+            valve_damping: self.valve_damping,
         }
     }
 }
@@ -598,6 +670,9 @@ pub enum LawSpec {
         /// `c2`.
         rate_gain: Vec<f64>,
     },
+    /// C9 adaptive backstepping super-twisting (seed 004) for the hydraulic manipulator; one
+    /// entry per joint unless stated; sampled only.
+    BacksteppingSuperTwisting(Box<BacksteppingSpec>),
     /// C8 PD + smooth uncertainty estimator (seed 001); `u` is an acceleration.
     PdUncertaintyEstimator {
         /// `kp`.
@@ -619,6 +694,92 @@ pub enum LawSpec {
         #[serde(default)]
         discretization: Option<DiscretizationSpec>,
     },
+}
+
+/// `[controller.law] kind = "backstepping_super_twisting"`: C9 (seed 004) for the hydraulic
+/// manipulator; one entry per joint unless stated; sampled only.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BacksteppingSpec {
+    /// `pfto` (C1), `eso` (C2) or `none` (C3).
+    pub compensation: CompensationSpec,
+    /// `k1` [1/s].
+    pub k1: Vec<f64>,
+    /// `a1` [1/s].
+    pub a1: Vec<f64>,
+    /// `k11` [1/s].
+    pub k11: Vec<f64>,
+    /// `k12`.
+    pub k12: Vec<f64>,
+    /// `k13`.
+    pub k13: Vec<f64>,
+    /// `ℑ1` [1/s].
+    pub aux_decay1: Vec<f64>,
+    /// `a2` [1/s].
+    pub a2: Vec<f64>,
+    /// `k21` [1/s].
+    pub k21: Vec<f64>,
+    /// `k22`.
+    pub k22: Vec<f64>,
+    /// `k23`.
+    pub k23: Vec<f64>,
+    /// `ℑ2` [1/s].
+    pub aux_decay2: Vec<f64>,
+    /// `Γ`, seed 004's order: θ1 per joint, then θ2 per joint, then θ3 per joint.
+    pub gamma: Vec<f64>,
+    /// `ψ`, same order as `gamma`.
+    pub psi: Vec<f64>,
+    /// `θ̂(0)` / nominal θ, for (θ1, θ2, θ3) (every joint).
+    pub theta_initial_factor: [f64; 3],
+    /// `θ_min` / nominal θ.
+    pub theta_min_factor: [f64; 3],
+    /// `θ_max` / nominal θ.
+    pub theta_max_factor: [f64; 3],
+    /// A1's `ℓ1`.
+    pub differentiator_l1: Vec<f64>,
+    /// A1's `ℓ2`.
+    pub differentiator_l2: Vec<f64>,
+    /// A1's scheme: `explicit_euler` or `implicit_euler`.
+    pub differentiator_discretization: DiscretizationSpec,
+    /// The sliding terms' scheme: `explicit_euler` (the law evaluated at the sampled s) or
+    /// `implicit_euler` (at the s⁺ its correction reaches after one sample).
+    pub sliding_discretization: DiscretizationSpec,
+    /// PFTO `kf1`, seed 004's order: the x2 observer per joint, then the x3 observer per joint.
+    #[serde(default)]
+    pub pfto_kf1: Option<Vec<f64>>,
+    /// PFTO `kf2`, same order.
+    #[serde(default)]
+    pub pfto_kf2: Option<Vec<f64>>,
+    /// PFTO `r`, same order.
+    #[serde(default)]
+    pub pfto_r: Option<Vec<f64>>,
+    /// PFTO `ω1`, same order.
+    #[serde(default)]
+    pub pfto_omega1: Option<Vec<f64>>,
+    /// PFTO `ω2`, same order.
+    #[serde(default)]
+    pub pfto_omega2: Option<Vec<f64>>,
+    /// ESO `ωe1` on x2 per joint [rad/s].
+    #[serde(default)]
+    pub eso_bandwidth1: Option<Vec<f64>>,
+    /// ESO `ωe2` on x3 per joint [rad/s].
+    #[serde(default)]
+    pub eso_bandwidth2: Option<Vec<f64>>,
+    /// Symmetric limit of u (the valve's range); absent: none.
+    #[serde(default)]
+    pub input_limit: Option<f64>,
+}
+
+/// C9's disturbance compensation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CompensationSpec {
+    /// C1 PFTO-ABSTC (needs the `pfto_*` keys).
+    Pfto,
+    /// C2 ESO-ABSTC (needs the `eso_bandwidth*` keys).
+    Eso,
+    /// C3 ABSTC.
+    None,
 }
 
 /// C6's second relay.

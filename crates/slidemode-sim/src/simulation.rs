@@ -129,6 +129,7 @@ impl Simulation {
             Quantity::OutputDerivative(k) => format!("{out}/s^{k}"),
             Quantity::OutputIntegral => format!("{out} s"),
             Quantity::Dimensionless => "-".to_string(),
+            Quantity::Unit(u) => u.to_string(),
         };
         for (i, out) in p.outputs().iter().enumerate() {
             let input = p.inputs().get(i).map_or("-", |s| s.unit);
@@ -142,7 +143,7 @@ impl Simulation {
         let law_unit = self.law_unit_suffix();
         for (i, out) in p.outputs().iter().enumerate() {
             let input_unit = law_unit(i);
-            for f in self.lp.controller.laws[i].fields() {
+            for f in self.lp.controller.fields(i) {
                 cols.push(Column {
                     name: format!("controller.{}.{}", out.name, f.name),
                     unit: unit_of(f.quantity, out.unit, &input_unit),

@@ -61,6 +61,7 @@ unstable (h·KM = 6 > 2), so the replica uses implicit Euler on ŵ (unconditiona
     scenarios: SCENARIOS,
     evaluate,
     figures,
+    tables: crate::registry::no_tables,
 };
 
 fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {

@@ -3,6 +3,7 @@
 #![warn(missing_docs)]
 
 mod aguilar2012;
+mod chen2024;
 pub mod claims;
 pub mod measure;
 pub mod outputs;

@@ -23,6 +23,14 @@ pub struct StudyDef {
     pub evaluate: fn(&[Run], &Options) -> Vec<Claim>,
     /// The report's figures.
     pub figures: fn(&[Run]) -> Vec<(String, Figure)>,
+    /// Extra report sections computed from the runs (Markdown; e.g. a paper's tables), placed
+    /// after the claims.
+    pub tables: fn(&[Run]) -> String,
+}
+
+/// No extra report sections.
+pub fn no_tables(_: &[Run]) -> String {
+    String::new()
 }
 
 /// Every study, by name.
@@ -31,6 +39,7 @@ pub const STUDIES: &[&StudyDef] = &[
     &crate::aguilar2012::STUDY,
     &crate::shtessel2012::STUDY,
     &crate::taleb2013::STUDY,
+    &crate::chen2024::STUDY,
 ];
 
 /// The study called `name`.

@@ -139,6 +139,10 @@ fn report(
         }
         let _ = writeln!(md);
     }
+    let tables = (def.tables)(runs);
+    if !tables.is_empty() {
+        let _ = writeln!(md, "{tables}");
+    }
     let _ = writeln!(md, "## Substitutes and readings\n\n{}\n", def.substitutes);
     let _ = writeln!(md, "## Runs\n");
     for r in runs {

@@ -105,6 +105,7 @@ last 5 s above 0.05 rad on a joint.",
     scenarios: SCENARIOS,
     evaluate,
     figures,
+    tables: crate::registry::no_tables,
 };
 
 fn m2(v: [f64; 4]) -> Matrix {

@@ -71,6 +71,7 @@ limits how fast α and β = 2εα can follow).",
     scenarios: SCENARIOS,
     evaluate,
     figures,
+    tables: crate::registry::no_tables,
 };
 
 const ERROR: &str = "error.position";

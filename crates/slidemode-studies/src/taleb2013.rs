@@ -70,6 +70,7 @@ drive K there decides the adaptive runs, and a stronger valve than the substitut
     scenarios: SCENARIOS,
     evaluate,
     figures,
+    tables: crate::registry::no_tables,
 };
 
 /// `(id, claim text, metric, (adaptive, constant))`.

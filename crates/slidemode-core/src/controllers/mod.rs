@@ -10,10 +10,12 @@
 //! | [`AdaptiveTwisting`] | C6 | twisting with a detector, gradual law and leap, discrete at τ |
 //! | [`SlidingPd`] | C7 | `u = −(k1 e + k2 d + k3 sign(c1 e + c2 d))` (SPDSTA with A1) |
 //! | [`PdUncertaintyEstimator`] | C8 | PD + smooth uncertainty estimator ŵ |
+//! | [`backstepping_super_twisting`] | C9 | adaptive backstepping super-twisting for N hydraulic joints, PFTO / ESO / none |
 //! | [`projection`] | C10 | projection of an adaptive law onto a box |
 
 mod adaptive_super_twisting;
 mod adaptive_twisting;
+pub mod backstepping_super_twisting;
 mod pd_uncertainty_estimator;
 mod pid;
 pub mod projection;
