@@ -115,6 +115,48 @@ fn analysis_tools() -> bool {
     lyapunov_ok && report.solutions == 2 && (stabilizing - 3.0_f64).abs() < 1e-9
 }
 
+/// C9 with PFTOs on the hydraulic manipulator's own model, in f64: a few 5 ms samples at the
+/// pressure equilibrium must give finite valve commands within the limit.
+fn hydraulic_backstepping() -> bool {
+    use slidemode_core::controllers::backstepping_super_twisting::{
+        BacksteppingInput, BacksteppingJointParams, BacksteppingParams, BacksteppingSuperTwisting, Compensation,
+        HydraulicModel,
+    };
+    use slidemode_plants::HydraulicManipulator;
+    let arm = HydraulicManipulator::<f64>::chen2024();
+    let nominal = arm.nominal_parameters();
+    let joint = |j: usize| BacksteppingJointParams {
+        theta_initial: nominal[j],
+        theta_min: [nominal[j][0] * 0.5, nominal[j][1] * 0.5, nominal[j][2] * 0.5],
+        theta_max: [nominal[j][0] * 1.5, nominal[j][1] * 1.5, nominal[j][2] * 1.5],
+        ..BacksteppingJointParams::example()
+    };
+    let Ok(mut law) = BacksteppingSuperTwisting::new(
+        arm,
+        BacksteppingParams {
+            joints: [joint(0), joint(1)],
+            compensation: Compensation::Pfto,
+            sample_time: 5e-3,
+            differentiator_discretization: Discretization::ImplicitEuler,
+            sliding_discretization: Discretization::ImplicitEuler,
+            input_limit: Some(1.0),
+        },
+    ) else {
+        return false;
+    };
+    let mut ok = true;
+    for _ in 0..10 {
+        let out = law.step(BacksteppingInput {
+            position: [0.0, 0.0],
+            chamber1: [6.65e6, 6.86e6],
+            chamber2: [6.65e6, 6.44e6],
+            reference: [[0.0; 3]; 2],
+        });
+        ok &= out.iter().all(|o| o.u.is_finite() && o.u.abs() <= 1.0);
+    }
+    ok
+}
+
 #[no_mangle]
 pub extern "C" fn main(_argc: isize, _argv: *const *const u8) -> isize {
     let final_angle = pendulum_pd_f32();
@@ -123,7 +165,7 @@ pub extern "C" fn main(_argc: isize, _argv: *const *const u8) -> isize {
         Ok(mut t) => t.step(TrackingInput { error: 1.0, error_rate: 1.0 }).u == -3.0,
         Err(_) => false,
     };
-    if final_angle.is_finite() && final_angle.abs() < 1e-2 && twisting_ok && sliding_mode_blocks_f32() && analysis_tools() {
+    if final_angle.is_finite() && final_angle.abs() < 1e-2 && twisting_ok && sliding_mode_blocks_f32() && analysis_tools() && hydraulic_backstepping() {
         0
     } else {
         1

@@ -82,18 +82,20 @@ the loop implementable (below).",
 Fc = 5 N m, b = 2 N m s, bore 40 mm / rod 20 mm (A = 9.42e-4 m²), V0 = 1.2e-4 m³, lever 0.05 m (stroke ±0.1 m: end stops at ±2 rad), \
 Pr = 0.3 MPa, βe = 700 MPa, valve 100 Hz, ζ = 0.7; Ps = 13 MPa (seed 004). Gravity acts on the pitch joint as m2 g r2 cos q2.\n\
 - **Valve gain: the one departure from the spec.** The spec's `kq = 1.8e-7 m³/(s√Pa)` per unit u ∈ [−1, 1] makes the paper's PID \
-(kp = 75, 225 per rad on the valve command) unstable: with it the PID's pressures hit their limits for half the run \
-(`sens_pid_spec_valve`). The PID gains and the PID errors the paper reports (AME ≈ 4e-2 rad ≈ q̇d/(kp·Kv)) pin the valve's \
-velocity gain Kv near 0.1 rad/s per unit command; the study therefore reads u as the valve voltage, ±10 V, with \
-`kq = 1.8e-9 m³/(s√Pa V)` (2.7 L/min at full scale). Both the spec valve and this one are in the sensitivity rows.\n\
+(kp = 75, 225 per rad on the valve command) oscillate with its chamber pressures at their limits (row \
+`beyond_sensitivity_pid_spec_valve`: its AME and `plant_projections`, the steps that needed clamping). A P-controlled valve is a \
+velocity source, so the paper's PID errors bound its velocity gain: AME ≈ q̇d,max / (kp · Kv) with the paper's AMEs (Tables I–II) \
+gives the Kv the paper's bench had (row `paper_pid_valve_gain`, which also lists the spec valve's). The study therefore reads u as the valve voltage, \
+±10 V (`valve_range = 10`), with `kq = 1.8e-9 m³/(s√Pa V)`, i.e. the spec valve's full-scale flow divided by ten, reached at \
+10 V. Both valves are in the sensitivity rows.\n\
 - **Not given by the paper (named, chosen):** integral-manifold gains a1 = a2 = 10 1/s; σ-modification ψ = 1e-3; projection box \
 [0.5, 1.5] × the nominal θ with θ̂(0) = 0.8 × nominal (the model's φ's are the plant's; the 20 % error in θ is what adaptation \
-must remove); A1 gains ℓ1 = 1.5√L, ℓ2 = 1.1 L with L = 10 rad/s² (the reference's acceleration is at most 0.55 rad/s²), implicit \
+must remove); A1 gains ℓ1 = 1.5√L, ℓ2 = 1.1 L with L = 10 rad/s² (above the reference's largest acceleration, 0.35 · 1.25² rad/s²), implicit \
 Euler at the 5 ms sample; C3 uses C1's Γ (the paper lists none for it); α2c′ is the backward difference of α2 (spec C9).\n\
 - **Units of the printed gains.** k1, k11, k21 are rates [1/s] in any unit system, so h·k11 = 2.5 and h·k21 = 10 at 5 ms whatever \
-the paper's units (row `printed_sampling_supports_gains`). Γ is not: in SI the regressors of θ2 and θ3 (φ4 v z3, φ5 u z3) are \
-10⁵–10⁹ times θ2, θ3, so the printed Γ drive θ̂2, θ̂3 from bound to bound every few samples, and in the chattering \
-printed runs θ̂1 too (figure `case1_adaptation`).\n\
+the paper's units (row `printed_sampling_supports_gains`). Γ is not: in SI the regressors of θ2 and θ3 (φ4 v z3, φ5 u z3, with φ4, φ5 of order 1/V0 and √Ps/V0) are many orders of \
+magnitude larger than θ2, θ3, so the printed Γ throw the estimates from bound to bound (rows `*_adaptation_settles`, figure \
+`case1_adaptation`).\n\
 - **Design reading (beyond the paper).** To see what the printed structure does when the loop can be implemented: sampled at \
 0.1 ms, the sliding gains k11, k12, k21, k22 divided by 10, adaptation off (θ̂ frozen at 0.8 × nominal), L = 200 rad/s² \
 (the observers read A1's velocity, so it must be fast next to the loop); C4 sampled at 0.1 ms too. These choices follow from \
@@ -102,6 +104,7 @@ the sampling and force-slew limits above, not from the claims; rows `beyond_desi
 joint angles at every integration step; observer errors from the recorded (1 ms) samples: x̂2 against the true joint velocity, \
 x̂3 against the measured pressure force A(P1 − P2); \"converges\" = the time after which the error stays within twice \
 its own late maximum; \"late\" = the last 5 s.\n\
+- **Paper tables.** Table I labels the pitch joint's last row \"C1\"; it is read as C4 (the other three rows are C1–C3).\n\
 - **Sensitivity.** Each `sens_*` run changes one substitute of `case1_pfto_abstc` (or of `case1_pid`); its row says whether \
 C1's Case-1 AME stays within a factor 2.",
     scenarios: SCENARIOS,
@@ -352,8 +355,45 @@ fn reading_claims(runs: &[Run], options: &Options, reading: Reading, case: usize
         runs_text.clone(),
     ));
 
+    let late_from = options.fast_duration.map_or(15.0, |d| 0.75 * d);
+    let c1 = reading.run(case, "pfto_abstc");
+    let input = |run: &str, j: usize| {
+        metrics(runs, run)
+            .and_then(|m| m.inputs.get(["u1", "u2"][j]))
+            .map(|c| (c.high_frequency_power_share, c.total_variation_per_second))
+    };
+    let shares: Option<Vec<f64>> = (0..2).map(|j| input(&c1, j).and_then(|c| c.0)).collect();
+    claims.push(Claim::new(
+        &format!("{p}_case{case}_c1_chattering_free"),
+        &format!("Case {case}: C1's control is chattering-free"),
+        "abstract; §I contribution 2",
+        "share of the valve command's power above 20 Hz (the references are below 0.2 Hz) per joint; holds if below 1 % on both; \
+         value also gives the total variation per second, and C4's for comparison",
+        json!({
+            "c1_power_share_above_20hz": shares,
+            "c1_total_variation_per_s": (0..2).map(|j| num(input(&c1, j).map(|c| c.1))).collect::<Vec<_>>(),
+            "c4_power_share_above_20hz": (0..2).map(|j| num(input(&reading.run(case, "pid"), j).and_then(|c| c.0))).collect::<Vec<_>>(),
+            "c4_total_variation_per_s": (0..2).map(|j| num(input(&reading.run(case, "pid"), j).map(|c| c.1))).collect::<Vec<_>>(),
+        }),
+        Verdict::judge(shares, |v| v.iter().all(|x| *x < 0.01)),
+        format!("run {c1}"),
+    ));
+    if reading != Reading::Design {
+        let swings = adaptation_swings(runs, &c1, late_from);
+        claims.push(Claim::new(
+            &format!("{p}_case{case}_adaptation_settles"),
+            &format!("Case {case}: the projection adaptation of θ1…θ3 settles inside its bounds"),
+            "§III-A (11)–(12), (31); Fig. 6",
+            "per joint and parameter, over the last 5 s: swings from one projection bound to the other per second and the share of \
+             samples at a bound; holds if every estimate swings less than once per second",
+            json!(swings),
+            Verdict::judge(swings.as_ref(), |s| {
+                s.iter().all(|joint| joint.iter().all(|(rate, _)| *rate < 1.0))
+            }),
+            format!("run {c1}; bounds from its scenario (theta_min_factor, theta_max_factor × nominal)"),
+        ));
+    }
     {
-        let late_from = options.fast_duration.map_or(15.0, |d| 0.75 * d);
         let (c1, c2) = (
             reading.run(case, "pfto_abstc"),
             reading.run(case, "eso_abstc"),
@@ -411,6 +451,53 @@ fn reading_claims(runs: &[Run], options: &Options, reading: Reading, case: usize
         ));
     }
     claims
+}
+
+/// Per joint and parameter of run `name` over `t ≥ from`: `(bound-to-bound swings per second,
+/// share of samples at a bound)`.
+fn adaptation_swings(runs: &[Run], name: &str, from: f64) -> Option<Vec<Vec<(f64, f64)>>> {
+    let ts = series(runs, name)?;
+    let (law, _) = law_of(runs, name)?;
+    let nominal = nominal_theta(runs, name)?;
+    JOINTS
+        .iter()
+        .map(|(joint, _)| {
+            (0..3)
+                .map(|k| {
+                    let (t, v) =
+                        crate::measure::column(ts, &format!("controller.{joint}.theta{}", k + 1))?;
+                    let (lo, hi) = (
+                        law.theta_min_factor[k] * nominal[k],
+                        law.theta_max_factor[k] * nominal[k],
+                    );
+                    let tol = 1e-9 * hi.abs();
+                    let (mut last, mut swings, mut at, mut n) = (0_i8, 0usize, 0usize, 0usize);
+                    for (t, v) in t.iter().zip(&v) {
+                        if *t < from {
+                            continue;
+                        }
+                        n += 1;
+                        let side = if *v <= lo + tol {
+                            -1
+                        } else if *v >= hi - tol {
+                            1
+                        } else {
+                            0
+                        };
+                        if side != 0 {
+                            at += 1;
+                            if last != 0 && side != last {
+                                swings += 1;
+                            }
+                            last = side;
+                        }
+                    }
+                    let span = t.last()? - from.max(t[0]);
+                    (n > 0 && span > 0.0).then(|| (swings as f64 / span, at as f64 / n as f64))
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// Does not hold if any channel is farther or slower; not testable if a run is missing or the
@@ -519,6 +606,7 @@ fn paper_claims(runs: &[Run]) -> Vec<Claim> {
         Verdict::from(agree),
         "paper-internal consistency; no run involved".into(),
     ));
+    claims.push(valve_gain_claim(runs));
     for case in 1..=2 {
         let t = table(runs, Reading::Printed, case);
         let ratios: Option<Vec<f64>> = (0..2)
@@ -536,6 +624,54 @@ fn paper_claims(runs: &[Run]) -> Vec<Claim> {
         ));
     }
     claims
+}
+
+/// The no-load velocity gain `kq sqrt((Ps − Pr)/2) / (A ra)` [rad/s per unit command] of a
+/// run's valve.
+fn valve_gain(runs: &[Run], name: &str) -> Option<f64> {
+    let s = Scenario::from_toml(&run(runs, name)?.text).ok()?;
+    match s.plant {
+        PlantSpec::HydraulicManipulator(p) => Some(
+            p.flow_gain * (0.5 * (p.supply_pressure - p.return_pressure)).sqrt()
+                / (p.piston_area * p.lever_arm),
+        ),
+        _ => None,
+    }
+}
+
+fn valve_gain_claim(runs: &[Run]) -> Claim {
+    let kp = Scenario::from_toml(run(runs, "case1_pid").map_or("", |r| &r.text))
+        .ok()
+        .and_then(|s| match s.controller.law {
+            LawSpec::Pid { kp, .. } => Some(kp),
+            _ => None,
+        });
+    // A P-loop on a velocity source lags a ramp-like reference by q̇d/(kp Kv): the paper's PID
+    // AME and kp give Kv ≈ q̇d,max / (kp · AME).
+    let implied: Option<Vec<f64>> = kp.as_ref().map(|kp| {
+        (0..2)
+            .flat_map(|c| (0..2).map(move |j| (c, j)))
+            .map(|(c, j)| 0.35 * [0.6, 1.25][c] / (kp[j] * PAPER[c][j][3].0))
+            .collect()
+    });
+    let (study, spec) = (
+        valve_gain(runs, "case1_pid"),
+        valve_gain(runs, "sens_pid_spec_valve"),
+    );
+    let within = implied
+        .as_ref()
+        .zip(study)
+        .map(|(imp, k)| imp.iter().all(|i| (0.1..=10.0).contains(&(k / i))));
+    Claim::new(
+        "paper_pid_valve_gain",
+        "the study's valve has the velocity gain the paper's PID results imply",
+        "Tables I–II (C4), §IV-A (C4 gains)",
+        "Kv implied = q̇d,max / (kp · AME_C4,paper) per case and joint (case 1 rotary, pitch, case 2 rotary, pitch) against the \
+         no-load Kv = kq √((Ps − Pr)/2) / (A ra) of the study's and the spec's valve; holds if the study's is within ×10 of every implied value",
+        json!({ "implied": implied, "study_valve": num(study), "spec_valve": num(spec) }),
+        Verdict::judge(within, |b| *b),
+        "runs case1_pid (study valve) and sens_pid_spec_valve (spec valve); the paper's values are hardware results".into(),
+    )
 }
 
 /// `(run, base run, what changed)` of the sensitivity rows.
