@@ -1,4 +1,5 @@
-//! Throughput of the closed loop: one simulated second of each shipped PD scenario's loop
+//! Throughput of the closed loop: one simulated second of each shipped PD scenario's loop and of
+//! the hydraulic manipulator under C9
 //! (10 000 RK4 steps at dt = 1e-4), recording every 20th step, metrics included; and the whole
 //! 20 s pendulum scenario.
 //! Run with `cargo bench -p slidemode-sim` (CI only compiles it).
@@ -12,13 +13,22 @@ fn one_second(path: &str) -> String {
     ))
     .unwrap();
     text.replace("duration = 20.0", "duration = 1.0")
+        .replace("duration = 10.0", "duration = 1.0")
+        .replace("window = [0.0, 10.0]", "window = [0.0, 1.0]")
         .replace("final_window = 5.0", "final_window = 0.5")
+        .replace("final_window = 3.0", "final_window = 0.5")
 }
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("closed_loop_1s");
     group.sample_size(20);
-    for name in ["pendulum_pd", "two_link_arm_pd", "dc_motor_pendulum_pd"] {
+    // The hydraulic manipulator under C9 (12 plant states, controller at every step).
+    for name in [
+        "pendulum_pd",
+        "two_link_arm_pd",
+        "dc_motor_pendulum_pd",
+        "hydraulic_manipulator_pfto_abstc",
+    ] {
         let text = one_second(&format!("{name}.toml"));
         group.bench_function(name, |b| {
             b.iter(|| {

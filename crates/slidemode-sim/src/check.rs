@@ -5,8 +5,9 @@
 
 use serde::Serialize;
 use slidemode_core::analysis::conditions::{
-    adaptive_twisting_q_condition, pd_estimator_bound, pd_estimator_conditions,
-    super_twisting_conditions, twisting_conditions,
+    adaptive_twisting_q_condition, backstepping_conditions, pd_estimator_bound,
+    pd_estimator_conditions, pfto_exponent_condition, super_twisting_conditions,
+    twisting_conditions,
 };
 use slidemode_core::analysis::gains::{
     super_twisting_differentiator_conditions, super_twisting_differentiator_gains,
@@ -122,7 +123,12 @@ fn derivative_rows(
     }
 }
 
-fn law_rows(spec: &LawSpec, a: &AssumptionsSpec, out: &mut Vec<CheckRow>) {
+fn law_rows(
+    spec: &LawSpec,
+    sample_time: Option<f64>,
+    a: &AssumptionsSpec,
+    out: &mut Vec<CheckRow>,
+) {
     let block = "controller.law";
     let (phi_m, phi_max) = (
         a.input_gain_min.unwrap_or(1.0),
@@ -163,6 +169,58 @@ fn law_rows(spec: &LawSpec, a: &AssumptionsSpec, out: &mut Vec<CheckRow>) {
                 "disturbance_rate_bound",
             )),
         },
+        LawSpec::BacksteppingSuperTwisting(c9) => {
+            let explicit =
+                c9.sliding_discretization == crate::scenario::DiscretizationSpec::ExplicitEuler;
+            for i in 0..c9
+                .k1
+                .len()
+                .min(c9.a1.len())
+                .min(c9.k11.len())
+                .min(c9.k21.len())
+            {
+                let b = format!("{block}[{i}]");
+                let h = sample_time.unwrap_or(f64::NAN);
+                let [lambda, outer, inner] =
+                    backstepping_conditions(c9.k1[i], c9.a1[i], c9.k11[i], c9.k21[i], h);
+                out.push(row(
+                    &b,
+                    &lambda,
+                    format!("k1 = {}, a1 = {}", c9.k1[i], c9.a1[i]),
+                ));
+                if explicit {
+                    for c in [outer, inner] {
+                        out.push(row(&b, &c, format!("h = {h} s (controller.sample_time)")));
+                    }
+                }
+                let l1 = c9.differentiator_l1.get(i).copied();
+                let l2 = c9.differentiator_l2.get(i).copied();
+                match (l1, l2, a.lipschitz) {
+                    (Some(k1), Some(k2), Some(l)) => {
+                        for c in super_twisting_differentiator_conditions(k1, k2, l) {
+                            out.push(row(
+                                &b,
+                                &c,
+                                format!("the law's A1: l1 = {k1}, l2 = {k2}, L = {l}"),
+                            ));
+                        }
+                    }
+                    _ => out.push(missing(
+                        &b,
+                        "levant1998",
+                        "the law's A1 gains against |q''| <= L (Levant 1998)",
+                        "lipschitz",
+                    )),
+                }
+            }
+            for (i, r) in c9.pfto_r.iter().flatten().enumerate() {
+                out.push(row(
+                    &format!("{block}.pfto_r[{i}]"),
+                    &pfto_exponent_condition(*r),
+                    format!("r = {r}"),
+                ));
+            }
+        }
         LawSpec::AdaptiveTwisting { q, beta, .. } => {
             out.push(row(
                 block,
@@ -245,5 +303,10 @@ pub fn check(file: &ScenarioFile) -> Vec<CheckRow> {
 
 fn check_closed_loop(s: &Scenario, out: &mut Vec<CheckRow>) {
     derivative_rows("derivative", &s.derivative, &s.assumptions, out);
-    law_rows(&s.controller.law, &s.assumptions, out);
+    law_rows(
+        &s.controller.law,
+        s.controller.sample_time,
+        &s.assumptions,
+        out,
+    );
 }

@@ -159,3 +159,32 @@ fn misuse_of_the_law_is_refused_with_its_key() {
         "",
     );
 }
+
+#[test]
+fn check_reports_the_sampling_limit_of_the_printed_gains() {
+    let file = slidemode_sim::ScenarioFile::from_toml(&study("case1_pfto_abstc")).unwrap();
+    let rows = slidemode_sim::check::check(&file);
+    let find = |block: &str, id: &str| {
+        rows.iter()
+            .find(|r| r.block == block && r.id == id)
+            .unwrap_or_else(|| panic!("no row {block} {id}: {rows:?}"))
+    };
+    // h k21 = 5e-3 · 2000 = 10 on joint 1; h k11 = 5e-3 · 300 = 1.5 on joint 2.
+    let inner = find("controller.law[0]", "c9_sampled_inner");
+    assert_eq!(inner.verdict, "violated");
+    assert!((inner.rhs.unwrap() - 10.0).abs() < 1e-12);
+    assert_eq!(
+        find("controller.law[1]", "c9_sampled_outer").verdict,
+        "holds"
+    );
+    assert_eq!(
+        find("controller.law.pfto_r[1]", "pfto_r").verdict,
+        "violated"
+    );
+    // The implicit form has no sampling limit to report.
+    let implicit =
+        slidemode_sim::ScenarioFile::from_toml(&study("case1_pfto_abstc_implicit")).unwrap();
+    assert!(!slidemode_sim::check::check(&implicit)
+        .iter()
+        .any(|r| r.id.starts_with("c9_sampled")));
+}

@@ -1,4 +1,4 @@
-//! Gain-condition checkers for the controllers (spec C3, C4, C6, C8).
+//! Gain-condition checkers for the controllers (spec C3, C4, C6, C8, C9).
 //!
 //! | function | condition |
 //! |---|---|
@@ -6,6 +6,8 @@
 //! | [`super_twisting_conditions`] | C4 on `σ' = u + δ`, `|δ'| ≤ C` (Levant 1993 / Moreno–Osorio form) |
 //! | [`adaptive_twisting_q_condition`] | C6 (9): `q > max{(1+β)/(1−β), (1+β)/β}` |
 //! | [`pd_estimator_conditions`] | C8 feasibility, and the bound (25) as a number |
+//! | [`backstepping_conditions`] | C9: Theorem 3's `Λ1 > 0`, and the sampled loops' `h k < 2` |
+//! | [`pfto_exponent_condition`] | B3: seed 004 Theorem 1's `r > 2` |
 //!
 //! ```
 //! use slidemode_core::analysis::conditions::pd_estimator_bound;
@@ -172,5 +174,52 @@ mod tests {
         assert!(c[0].holds && c[2].holds && c[3].holds);
         assert!(!c[1].holds);
         assert!((c[1].rhs - 40.0 * 4.0 * 15.32 * 15.32).abs() < 1e-9);
+    }
+}
+
+/// C9 for one joint: Theorem 3's block `Λ1 = [[k1, −1/2, 0], [−1/2, a1, 0], [0, 0, a2]] > 0`,
+/// i.e. `k1 a1 > 1/4` (with `k1, a2 > 0` checked by the law), and, for a law evaluated at the
+/// sampled sliding variables (explicit), `h k11 < 2` and `h k21 < 2`: a sampled correction
+/// `s⁺ = (1 − h k) s` overshoots without bound beyond that (the implicit form has no such limit).
+pub fn backstepping_conditions(k1: f64, a1: f64, k11: f64, k21: f64, h: f64) -> [Condition; 3] {
+    [
+        Condition::greater(
+            "c9_lambda1",
+            "k1 a1 > 1/4: the block Lambda1 of seed 004 (30) is positive definite",
+            k1 * a1,
+            0.25,
+        ),
+        Condition::greater(
+            "c9_sampled_outer",
+            "2 > h k11: the explicitly sampled s1 correction does not overshoot (seed 004 C1 at 5 ms)",
+            2.0,
+            h * k11,
+        ),
+        Condition::greater(
+            "c9_sampled_inner",
+            "2 > h k21: the explicitly sampled s2 correction does not overshoot (seed 004 C1 at 5 ms)",
+            2.0,
+            h * k21,
+        ),
+    ]
+}
+
+/// B3: seed 004 Theorem 1 asks `r > 2` (its own gains list `r = 2` twice).
+pub fn pfto_exponent_condition(r: f64) -> Condition {
+    Condition::greater("pfto_r", "r > 2 (seed 004 Theorem 1)", r, 2.0)
+}
+
+#[cfg(test)]
+mod backstepping_tests {
+    use super::*;
+
+    #[test]
+    fn seed_004_gains_at_5_ms() {
+        let [lambda, outer, inner] = backstepping_conditions(50.0, 10.0, 500.0, 2000.0, 5e-3);
+        assert!(lambda.holds);
+        assert!(!outer.holds && (outer.rhs - 2.5).abs() < 1e-12);
+        assert!(!inner.holds && (inner.rhs - 10.0).abs() < 1e-12);
+        assert!(backstepping_conditions(50.0, 10.0, 500.0, 2000.0, 1e-4)[2].holds);
+        assert!(!pfto_exponent_condition(2.0).holds && pfto_exponent_condition(3.0).holds);
     }
 }
