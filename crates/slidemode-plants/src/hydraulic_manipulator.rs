@@ -1,10 +1,11 @@
 //! P5, the 2-DOF deep-sea hydraulic manipulator of seed 004 (1), (4)–(10): a rotary joint
-//! (about the vertical) and a pitch joint, each driven by a symmetric cylinder through a lever
-//! `y = ra q`, fed by a servo valve with second-order dynamics.
+//! (about the vertical) and a pitch joint, each driven by a symmetric cylinder through a
+//! [`Linkage`] (the lever `y = ra q`, or a slider–crank), fed by a servo valve with second-order
+//! dynamics.
 //!
 //! ```text
-//! M(q) q'' + C(q, q') q' + H(q') q' + G(q) = τ + D,     τ = ra A (P1 − P2)
-//! ((V01 + A y)/βe) P1' = −A ra q' + Q1,   ((V02 − A y)/βe) P2' = A ra q' − Q2
+//! M(q) q'' + C(q, q') q' + H(q') q' + G(q) = τ + D,     τ = (∂y/∂q) A (P1 − P2)
+//! ((V01 + A y)/βe) P1' = −A (∂y/∂q) q' + Q1,   ((V02 − A y)/βe) P2' = A (∂y/∂q) q' − Q2
 //! Q1 = kq g1 x_v,  Q2 = kq g2 x_v
 //! g1 = n(x_v) sqrt(Ps − P1) + n(−x_v) sqrt(P1 − Pr),  g2 = n(x_v) sqrt(P2 − Pr) + n(−x_v) sqrt(Ps − P2)
 //! x_v'' = ωv² (u − x_v) − 2 ζv ωv x_v'        (x_v clipped to ±valve_range in the flow)
@@ -28,7 +29,7 @@
 //! | Fc, b | `coulomb_friction`, `viscous_friction` | N m, N m s | 5, 2 | **\[S\]** |
 //! | A | `piston_area` | \[m²\] | 9.42e-4 | **\[S\]** bore 40 mm, rod 20 mm |
 //! | V01 = V02 | `chamber_volume` | \[m³\] | 1.2e-4 | **\[S\]** |
-//! | ra | `lever_arm` | \[m\] | 0.05 | **\[S\]** |
+//! | ra | `linkage` = [`Linkage::Lever`] | \[m\] | 0.05 | **\[S\]** (or a [`Linkage::SliderCrank`]) |
 //! | | `half_stroke` | \[m\] | 0.1 | **\[S\]** stroke 0.2 m: end stops at `q = ±2 rad` |
 //! | Ps, Pr | `supply_pressure`, `return_pressure` | \[Pa\] | 13e6, 0.3e6 | seed 004, **\[S\]** |
 //! | βe | `bulk_modulus` | \[Pa\] | 700e6 | **\[S\]** |
@@ -47,7 +48,8 @@
 //!
 //! The state form of seed 004 (10) is [`HydraulicManipulator`]'s [`HydraulicModel`]
 //! implementation: `x3 = A (P1 − P2)`, `φ4 = 1/V1 + 1/V2`, `φ5 = g1/V1 + g2/V2`,
-//! `θ1 = ra`, `θ2 = A² ra βe`, `θ3 = A βe kq`.
+//! `θ1 = ∂y/∂q` (at `q = 0` for a slider–crank, whose ratio varies), `θ2 = A² θ1 βe`,
+//! `θ3 = A βe kq`.
 //!
 //! Reference solution: with the valves closed and no friction, drag or disturbance,
 //! [`HydraulicManipulator::energy`] (kinetic + gravity + the oil's compression energy) is
@@ -91,8 +93,8 @@ pub struct HydraulicManipulatorParams<T: Real> {
     pub piston_area: T,
     /// Chamber volume at mid-stroke `V01 = V02` \[m³\], > 0.
     pub chamber_volume: T,
-    /// Lever `ra = ∂y/∂q` \[m/rad\], > 0.
-    pub lever_arm: T,
+    /// How a cylinder's stroke follows its joint (the lever `y = ra q`, or a slider–crank).
+    pub linkage: Linkage<T>,
     /// Half stroke \[m\] (`|y| ≤ half_stroke`, end stops), > 0 and `A · half_stroke < V0`.
     pub half_stroke: T,
     /// Supply `Ps` \[Pa\], > `Pr`.
@@ -125,7 +127,7 @@ impl<T: Real> HydraulicManipulatorParams<T> {
             viscous_friction: l(2.0),
             piston_area: l(9.42e-4),
             chamber_volume: l(1.2e-4),
-            lever_arm: l(0.05),
+            linkage: Linkage::Lever { arm: l(0.05) },
             half_stroke: l(0.1),
             supply_pressure: l(13e6),
             return_pressure: l(0.3e6),
@@ -135,6 +137,116 @@ impl<T: Real> HydraulicManipulatorParams<T> {
             valve_frequency: l(2.0 * core::f64::consts::PI * 100.0),
             valve_damping: l(0.7),
         }
+    }
+}
+
+/// How a cylinder's stroke `y` (0 at mid-stroke) follows its joint angle `q` (0 there too).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Linkage<T: Real> {
+    /// `y = ra q` (spec P5's default), `∂y/∂q = ra`.
+    Lever {
+        /// `ra` \[m/rad\], > 0.
+        arm: T,
+    },
+    /// A slider–crank: the cylinder pivots at distance `base` from the joint, the rod at
+    /// distance `crank` on the link, the angle between them `q + offset`; `y(q) = L(q) − L(0)`
+    /// with `L(q) = sqrt(base² + crank² − 2 base crank cos(q + offset))`, so
+    /// `∂y/∂q = base crank sin(q + offset) / L(q)`.
+    SliderCrank {
+        /// `a` \[m\], > 0.
+        base: T,
+        /// `b` \[m\], > 0.
+        crank: T,
+        /// `q0` \[rad\], in (0, π).
+        offset: T,
+    },
+}
+
+impl<T: Real> Linkage<T> {
+    fn length(base: T, crank: T, angle: T) -> T {
+        (base * base + crank * crank - T::lit(2.0) * base * crank * angle.cos()).sqrt()
+    }
+
+    /// `y(q)` \[m\].
+    pub fn stroke(&self, q: T) -> T {
+        match *self {
+            Linkage::Lever { arm } => arm * q,
+            Linkage::SliderCrank {
+                base,
+                crank,
+                offset,
+            } => Self::length(base, crank, q + offset) - Self::length(base, crank, offset),
+        }
+    }
+
+    /// `∂y/∂q(q)` \[m/rad\].
+    pub fn ratio(&self, q: T) -> T {
+        match *self {
+            Linkage::Lever { arm } => arm,
+            Linkage::SliderCrank {
+                base,
+                crank,
+                offset,
+            } => base * crank * (q + offset).sin() / Self::length(base, crank, q + offset),
+        }
+    }
+
+    /// The joint range `[q_low, q_high]` over which `|y| ≤ half_stroke` (the end stops).
+    pub fn joint_range(&self, half_stroke: T) -> (T, T) {
+        match *self {
+            Linkage::Lever { arm } => (-half_stroke / arm, half_stroke / arm),
+            Linkage::SliderCrank {
+                base,
+                crank,
+                offset,
+            } => {
+                // L grows with q + offset on (0, π): invert the law of cosines at L(0) ± h.
+                let l0 = Self::length(base, crank, offset);
+                let angle = |l: T| {
+                    let c = (base * base + crank * crank - l * l) / (T::lit(2.0) * base * crank);
+                    c.max(-T::one()).min(T::one()).acos()
+                };
+                (
+                    angle(l0 - half_stroke) - offset,
+                    angle(l0 + half_stroke) - offset,
+                )
+            }
+        }
+    }
+
+    /// Positive dimensions, and for a slider–crank a stroke that stays where `y` grows with `q`.
+    fn validate(&self, half_stroke: T) -> Result<(), ParamError> {
+        match *self {
+            Linkage::Lever { arm } => {
+                ensure_positive("lever_arm", arm)?;
+            }
+            Linkage::SliderCrank {
+                base,
+                crank,
+                offset,
+            } => {
+                ensure_positive("slider_crank.base", base)?;
+                ensure_positive("slider_crank.crank", crank)?;
+                if !(offset > T::zero() && offset < T::PI()) {
+                    return Err(ParamError::OutOfRange {
+                        name: "slider_crank.offset",
+                        value: offset.as_f64(),
+                        min: 0.0,
+                        max: core::f64::consts::PI,
+                    });
+                }
+                let l0 = Self::length(base, crank, offset);
+                if l0 - half_stroke <= (base - crank).abs() || l0 + half_stroke >= base + crank {
+                    return Err(ParamError::OutOfRange {
+                        name: "half_stroke",
+                        value: half_stroke.as_f64(),
+                        min: 0.0,
+                        max: (l0 - (base - crank).abs()).min(base + crank - l0).as_f64(),
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 }
 
@@ -194,8 +306,8 @@ impl<T: Real> HydraulicManipulator<T> {
         ensure_non_negative("viscous_friction", p.viscous_friction)?;
         ensure_positive("piston_area", p.piston_area)?;
         ensure_positive("chamber_volume", p.chamber_volume)?;
-        ensure_positive("lever_arm", p.lever_arm)?;
         ensure_positive("half_stroke", p.half_stroke)?;
+        p.linkage.validate(p.half_stroke)?;
         if p.piston_area * p.half_stroke >= p.chamber_volume {
             return Err(ParamError::OutOfRange {
                 name: "half_stroke",
@@ -283,7 +395,7 @@ impl<T: Real> HydraulicManipulator<T> {
     /// The chamber volumes `(V01 + A y, V02 − A y)` of joint `i` at angle `q_i`.
     pub fn volumes(&self, q: T) -> (T, T) {
         let p = &self.params;
-        let ay = p.piston_area * p.lever_arm * q;
+        let ay = p.piston_area * p.linkage.stroke(q);
         (p.chamber_volume + ay, p.chamber_volume - ay)
     }
 
@@ -299,10 +411,10 @@ impl<T: Real> HydraulicManipulator<T> {
         }
     }
 
-    /// The joint torques `τ = ra A (P1 − P2)` [N m] at state `x`.
+    /// The joint torques `τ = (∂y/∂q) A (P1 − P2)` [N m] at state `x`.
     pub fn actuator_torque(&self, x: &[T]) -> [T; 2] {
         let p = &self.params;
-        core::array::from_fn(|i| p.lever_arm * p.piston_area * (x[P1 + i] - x[P2 + i]))
+        core::array::from_fn(|i| p.linkage.ratio(x[i]) * p.piston_area * (x[P1 + i] - x[P2 + i]))
     }
 
     /// Kinetic + gravity + oil compression energy \[J\]. The oil of a chamber at volume V and
@@ -363,7 +475,7 @@ impl<T: Real> Plant<T> for HydraulicManipulator<T> {
             let xv = x[SPOOL + i].max(-range).min(range);
             let (g1, g2) = self.flow_roots(xv, x[P1 + i], x[P2 + i]);
             let (v1, v2) = self.volumes(q[i]);
-            let displacement = p.piston_area * p.lever_arm * qd[i];
+            let displacement = p.piston_area * p.linkage.ratio(q[i]) * qd[i];
             dx[P1 + i] = p.bulk_modulus / v1 * (-displacement + p.flow_gain * g1 * xv);
             dx[P2 + i] = p.bulk_modulus / v2 * (displacement - p.flow_gain * g2 * xv);
             dx[SPOOL + i] = x[SPOOL + 2 + i];
@@ -388,10 +500,10 @@ impl<T: Real> Plant<T> for HydraulicManipulator<T> {
         let mut clamped = false;
         // End stops at |y| = half_stroke: an inelastic impact (position held, the velocity
         // towards the stop removed).
-        let limit = self.params.half_stroke / self.params.lever_arm;
+        let (low, high) = self.params.linkage.joint_range(self.params.half_stroke);
         for i in 0..2 {
-            if x[i] > limit || x[i] < -limit {
-                x[i] = x[i].max(-limit).min(limit);
+            if x[i] > high || x[i] < low {
+                x[i] = x[i].max(low).min(high);
                 if x[2 + i] * x[i] > T::zero() {
                     x[2 + i] = T::zero();
                 }
@@ -444,9 +556,10 @@ impl<T: Real> HydraulicModel<T, 2> for HydraulicManipulator<T> {
     fn nominal_parameters(&self) -> [[T; 3]; 2] {
         let p = &self.params;
         let a = p.piston_area;
+        let ra = p.linkage.ratio(T::zero());
         let theta = [
-            p.lever_arm,
-            a * a * p.lever_arm * p.bulk_modulus,
+            ra,
+            a * a * ra * p.bulk_modulus,
             a * p.bulk_modulus * p.flow_gain,
         ];
         [theta, theta]
@@ -501,7 +614,7 @@ mod tests {
         let p = arm.params();
         let q2 = 0.2_f64;
         let gravity = p.link_mass[1] * p.gravity * 0.5 * p.link_length[1] * q2.cos();
-        let dp = gravity / (p.lever_arm * p.piston_area);
+        let dp = gravity / (p.linkage.ratio(q2) * p.piston_area);
         let x = at_rest([5e6, 5e6 + dp], [5e6, 5e6]);
         let mut dx = [0.0; 12];
         arm.rhs(0.0, &x, &[0.0, 0.0], &[0.0, 0.0], &mut dx);
@@ -529,7 +642,7 @@ mod tests {
         let x = at_rest([6e6, 5e6], [5e6, 5e6]);
         let mut dx = [0.0; 12];
         arm.rhs(0.0, &x, &[0.0, 0.0], &[0.0, 0.0], &mut dx);
-        let tau = p.lever_arm * p.piston_area * 1e6;
+        let tau = p.linkage.ratio(x[0]) * p.piston_area * 1e6;
         let m = arm.mass_matrix(&x[..2]);
         // M q'' = (τ, 0).
         assert_relative_eq!(m[0][0] * dx[2] + m[0][1] * dx[3], tau, max_relative = 1e-12);
@@ -562,6 +675,60 @@ mod tests {
         .unwrap();
         let x = integrate(&damped, &x0, 0.5, 2e-6);
         assert!(damped.energy(&x) < e0 - 1e-3);
+    }
+
+    #[test]
+    fn slider_crank_balances_energy_and_stops_at_the_stroke() {
+        let p = HydraulicManipulatorParams {
+            drag_coefficient: 0.0,
+            coulomb_friction: 0.0,
+            viscous_friction: 0.0,
+            linkage: Linkage::SliderCrank {
+                base: 0.5,
+                crank: 0.25,
+                offset: 1.5,
+            },
+            ..HydraulicManipulatorParams::<f64>::chen2024()
+        };
+        let arm = HydraulicManipulator::new(p).unwrap();
+        // ∂y/∂q is the derivative of y.
+        let (q, dq) = (0.3, 1e-6);
+        let numeric = (p.linkage.stroke(q + dq) - p.linkage.stroke(q - dq)) / (2.0 * dq);
+        assert_relative_eq!(p.linkage.ratio(q), numeric, max_relative = 1e-8);
+        assert_eq!(p.linkage.stroke(0.0), 0.0);
+        // Without valve flow or losses, energy is conserved along the slider-crank too.
+        let mut x0 = at_rest([5e6, 6e6], [4e6, 5e6]);
+        x0[2] = 0.3;
+        x0[3] = -0.4;
+        let x = integrate(&arm, &x0, 0.5, 2e-6);
+        // The stiffer linkage turns the motion into pressure: the oil spring is exercised.
+        assert!((x[4] - x0[4]).abs() > 1e4 && (x[2] - x0[2]).abs() > 1e-3);
+        assert_relative_eq!(arm.energy(&x), arm.energy(&x0), max_relative = 1e-6);
+        // The end stops sit where |y| = half_stroke.
+        let (low, high) = p.linkage.joint_range(p.half_stroke);
+        assert_relative_eq!(p.linkage.stroke(high), p.half_stroke, max_relative = 1e-9);
+        assert_relative_eq!(p.linkage.stroke(low), -p.half_stroke, max_relative = 1e-9);
+        let mut beyond = x0;
+        beyond[0] = high + 0.1;
+        assert!(arm.project(&mut beyond));
+        assert_eq!(beyond[0], high);
+        // A stroke the crank cannot reach is refused.
+        let bad = HydraulicManipulatorParams {
+            half_stroke: 0.1,
+            linkage: Linkage::SliderCrank {
+                base: 0.1,
+                crank: 0.05,
+                offset: 1.2,
+            },
+            ..p
+        };
+        assert!(matches!(
+            HydraulicManipulator::new(bad),
+            Err(ParamError::OutOfRange {
+                name: "half_stroke",
+                ..
+            })
+        ));
     }
 
     #[test]

@@ -14,7 +14,7 @@ pub use dc_motor_pendulum::{DcMotorPendulum, DcMotorPendulumParams};
 pub use electropneumatic::{
     ElectropneumaticActuator, FrictionParams, PneumaticControlModel, PneumaticParams,
 };
-pub use hydraulic_manipulator::{HydraulicManipulator, HydraulicManipulatorParams};
+pub use hydraulic_manipulator::{HydraulicManipulator, HydraulicManipulatorParams, Linkage};
 pub use pendulum::{Pendulum, PendulumParams};
 pub use plant::{Plant, SignalInfo};
 pub use two_link_arm::{TwoLinkArm, TwoLinkArmParams};

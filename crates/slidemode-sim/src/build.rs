@@ -163,7 +163,7 @@ fn build_plant(spec: &PlantSpec) -> Result<BuiltPlant, ScenarioError> {
             &p.initial_state,
         ),
         PlantSpec::HydraulicManipulator(p) => (
-            Box::new(HydraulicManipulator::new(p.params()).map_err(param(s))?),
+            Box::new(HydraulicManipulator::new(p.params()?).map_err(param(s))?),
             &p.initial_state,
         ),
         PlantSpec::DcMotorPendulum {

@@ -236,7 +236,7 @@ pub(crate) fn build(
             ));
         }
     }
-    let model = HydraulicManipulator::new(plant.params())
+    let model = HydraulicManipulator::new(plant.params()?)
         .map_err(|e| ScenarioError::from_param("plant", e))?;
     let nominal = model.nominal_parameters();
     let joints = core::array::from_fn(|j| {

@@ -273,8 +273,12 @@ pub struct HydraulicManipulatorSpec {
     pub piston_area: f64,
     /// `V01 = V02` \[m^3\].
     pub chamber_volume: f64,
-    /// `ra = dy/dq` \[m/rad\].
-    pub lever_arm: f64,
+    /// The lever `y = ra q`: `ra` \[m/rad\] (give this or `slider_crank`).
+    #[serde(default)]
+    pub lever_arm: Option<f64>,
+    /// A slider–crank linkage instead of the lever.
+    #[serde(default)]
+    pub slider_crank: Option<SliderCrankSpec>,
     /// Half stroke \[m\] (end stops).
     pub half_stroke: f64,
     /// `Ps` \[Pa\].
@@ -295,10 +299,43 @@ pub struct HydraulicManipulatorSpec {
     pub initial_state: Vec<f64>,
 }
 
+/// `plant.slider_crank`: `y(q) = L(q) − L(0)`, `L = sqrt(a² + b² − 2ab cos(q + q0))`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SliderCrankSpec {
+    /// `a` \[m\]: joint to the cylinder's pivot.
+    pub base: f64,
+    /// `b` \[m\]: joint to the rod's attachment on the link.
+    pub crank: f64,
+    /// `q0` \[rad\]: the angle between them at q = 0, in (0, π).
+    pub offset: f64,
+}
+
 impl HydraulicManipulatorSpec {
-    /// The physical parameters.
-    pub fn params(&self) -> slidemode_plants::HydraulicManipulatorParams<f64> {
-        slidemode_plants::HydraulicManipulatorParams {
+    /// The physical parameters; exactly one of `lever_arm` and `slider_crank` must be given.
+    pub fn params(
+        &self,
+    ) -> Result<slidemode_plants::HydraulicManipulatorParams<f64>, crate::ScenarioError> {
+        use slidemode_plants::Linkage;
+        let linkage = match (self.lever_arm, self.slider_crank) {
+            (Some(arm), None) => Linkage::Lever { arm },
+            (None, Some(c)) => Linkage::SliderCrank {
+                base: c.base,
+                crank: c.crank,
+                offset: c.offset,
+            },
+            (Some(_), Some(_)) => {
+                return Err(crate::ScenarioError::new(
+                    "plant.slider_crank",
+                    "give either lever_arm or slider_crank, not both",
+                ))
+            }
+            (None, None) => return Err(crate::ScenarioError::new(
+                "plant.lever_arm",
+                "missing: give lever_arm (y = ra q) or a slider_crank = { base, crank, offset }",
+            )),
+        };
+        Ok(slidemode_plants::HydraulicManipulatorParams {
             link_mass: self.link_mass,
             link_length: self.link_length,
             added_inertia_fraction: self.added_inertia_fraction,
@@ -308,7 +345,7 @@ impl HydraulicManipulatorSpec {
             viscous_friction: self.viscous_friction,
             piston_area: self.piston_area,
             chamber_volume: self.chamber_volume,
-            lever_arm: self.lever_arm,
+            linkage,
             half_stroke: self.half_stroke,
             supply_pressure: self.supply_pressure,
             return_pressure: self.return_pressure,
@@ -317,7 +354,7 @@ impl HydraulicManipulatorSpec {
             valve_range: self.valve_range,
             valve_frequency: self.valve_frequency,
             valve_damping: self.valve_damping,
-        }
+        })
     }
 }
 

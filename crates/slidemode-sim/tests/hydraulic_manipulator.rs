@@ -158,6 +158,35 @@ fn misuse_of_the_law_is_refused_with_its_key() {
         "plant.half_stroke",
         "",
     );
+    assert_refused(
+        load(&c1.replace("lever_arm = 0.05\n", "")),
+        "plant.lever_arm",
+        "slider_crank",
+    );
+    let crank = "slider_crank = { base = 0.5, crank = 0.25, offset = 1.5 }\n";
+    assert_refused(
+        load(&c1.replace("lever_arm = 0.05\n", &format!("lever_arm = 0.05\n{crank}"))),
+        "plant.slider_crank",
+        "not both",
+    );
+    assert_refused(
+        load(&c1.replace(
+            "lever_arm = 0.05\n",
+            "slider_crank = { base = 0.5, crank = -0.25, offset = 1.5 }\n",
+        )),
+        "plant.slider_crank.crank",
+        "",
+    );
+}
+
+#[test]
+fn a_slider_crank_linkage_runs_in_the_loop() {
+    let text = shortened(&study("case1_pid"), 1.0).replace(
+        "lever_arm = 0.05\n",
+        "slider_crank = { base = 0.5, crank = 0.25, offset = 1.5 }\n",
+    );
+    let r = run(&text);
+    assert!(r.metrics.errors["q1"].ame.is_finite());
 }
 
 #[test]

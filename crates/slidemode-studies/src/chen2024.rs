@@ -535,7 +535,7 @@ fn nominal_theta(runs: &[Run], name: &str) -> Option<[f64; 3]> {
     let s = Scenario::from_toml(&run(runs, name)?.text).ok()?;
     match s.plant {
         PlantSpec::HydraulicManipulator(p) => Some(
-            HydraulicManipulator::new(p.params())
+            HydraulicManipulator::new(p.params().ok()?)
                 .ok()?
                 .nominal_parameters()[0],
         ),
@@ -631,10 +631,15 @@ fn paper_claims(runs: &[Run]) -> Vec<Claim> {
 fn valve_gain(runs: &[Run], name: &str) -> Option<f64> {
     let s = Scenario::from_toml(&run(runs, name)?.text).ok()?;
     match s.plant {
-        PlantSpec::HydraulicManipulator(p) => Some(
-            p.flow_gain * (0.5 * (p.supply_pressure - p.return_pressure)).sqrt()
-                / (p.piston_area * p.lever_arm),
-        ),
+        PlantSpec::HydraulicManipulator(p) => {
+            let ra = HydraulicManipulator::new(p.params().ok()?)
+                .ok()?
+                .nominal_parameters()[0][0];
+            Some(
+                p.flow_gain * (0.5 * (p.supply_pressure - p.return_pressure)).sqrt()
+                    / (p.piston_area * ra),
+            )
+        }
         _ => None,
     }
 }
