@@ -36,6 +36,7 @@
 //! | kq | `flow_gain` | [m³/(s √Pa)] | 1.8e-7 | **\[S\]** per unit of u |
 //! | | `valve_range` | \[u\] | 1 | **\[S\]** spool travel, u ∈ [−1, 1] |
 //! | ωv, ζv | `valve_frequency`, `valve_damping` | rad/s, - | 2π·100, 0.7 | **\[S\]** |
+//! | Cl | `internal_leakage` | [m³/(s Pa)] | 0 | seed 004 (no leakage); `Q = Cl (P1 − P2)` from chamber 1 to 2 |
 //!
 //! State `(q1, q2, q1', q2', P1_1, P1_2, P2_1, P2_2, x_v1, x_v2, x_v1', x_v2')` (chamber 1 and 2
 //! pressures of joints 1 and 2, then the spools); inputs the valve commands u ∈ [−1, 1]; outputs
@@ -107,6 +108,9 @@ pub struct HydraulicManipulatorParams<T: Real> {
     pub flow_gain: T,
     /// The spool's travel in command units (the flow saturates at `|x_v| = valve_range`), > 0.
     pub valve_range: T,
+    /// Internal (cross-piston) leakage `Cl` [m³/(s Pa)], `Q = Cl (P1 − P2)` from chamber 1 to
+    /// 2, ≥ 0 (seed 004 assumes none; it damps the hydraulic resonance).
+    pub internal_leakage: T,
     /// Valve natural frequency `ωv` [rad/s], > 0.
     pub valve_frequency: T,
     /// Valve damping `ζv`, > 0.
@@ -134,6 +138,7 @@ impl<T: Real> HydraulicManipulatorParams<T> {
             bulk_modulus: l(700e6),
             flow_gain: l(1.8e-7),
             valve_range: l(1.0),
+            internal_leakage: T::zero(),
             valve_frequency: l(2.0 * core::f64::consts::PI * 100.0),
             valve_damping: l(0.7),
         }
@@ -329,6 +334,7 @@ impl<T: Real> HydraulicManipulator<T> {
         ensure_positive("bulk_modulus", p.bulk_modulus)?;
         ensure_positive("flow_gain", p.flow_gain)?;
         ensure_positive("valve_range", p.valve_range)?;
+        ensure_non_negative("internal_leakage", p.internal_leakage)?;
         ensure_positive("valve_frequency", p.valve_frequency)?;
         ensure_positive("valve_damping", p.valve_damping)?;
         let [m1, m2] = p.link_mass;
@@ -476,8 +482,9 @@ impl<T: Real> Plant<T> for HydraulicManipulator<T> {
             let (g1, g2) = self.flow_roots(xv, x[P1 + i], x[P2 + i]);
             let (v1, v2) = self.volumes(q[i]);
             let displacement = p.piston_area * p.linkage.ratio(q[i]) * qd[i];
-            dx[P1 + i] = p.bulk_modulus / v1 * (-displacement + p.flow_gain * g1 * xv);
-            dx[P2 + i] = p.bulk_modulus / v2 * (displacement - p.flow_gain * g2 * xv);
+            let leak = p.internal_leakage * (x[P1 + i] - x[P2 + i]);
+            dx[P1 + i] = p.bulk_modulus / v1 * (-displacement + p.flow_gain * g1 * xv - leak);
+            dx[P2 + i] = p.bulk_modulus / v2 * (displacement - p.flow_gain * g2 * xv + leak);
             dx[SPOOL + i] = x[SPOOL + 2 + i];
             dx[SPOOL + 2 + i] =
                 wv * wv * (u[i] - x[SPOOL + i]) - T::lit(2.0) * zv * wv * x[SPOOL + 2 + i];
@@ -729,6 +736,25 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    #[test]
+    fn leakage_equalizes_the_chambers_and_dissipates() {
+        let p = HydraulicManipulatorParams {
+            drag_coefficient: 0.0,
+            coulomb_friction: 0.0,
+            viscous_friction: 0.0,
+            gravity: 0.0,
+            internal_leakage: 1e-11,
+            ..HydraulicManipulatorParams::<f64>::chen2024()
+        };
+        let arm = HydraulicManipulator::new(p).unwrap();
+        let x0 = at_rest([6e6, 5e6], [4e6, 5e6]);
+        let mut dx = [0.0; 12];
+        arm.rhs(0.0, &x0, &[0.0, 0.0], &[0.0, 0.0], &mut dx);
+        assert!(dx[4] < 0.0 && dx[6] > 0.0, "chamber 1 leaks into chamber 2");
+        let x = integrate(&arm, &x0, 0.5, 2e-6);
+        assert!(arm.energy(&x) < arm.energy(&x0) - 1e-3);
     }
 
     #[test]

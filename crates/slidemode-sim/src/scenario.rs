@@ -291,6 +291,9 @@ pub struct HydraulicManipulatorSpec {
     pub flow_gain: f64,
     /// Spool travel in command units (flow saturates beyond it).
     pub valve_range: f64,
+    /// Internal leakage `Cl` [m^3/(s Pa)] from chamber 1 to 2; absent: 0 (seed 004's assumption).
+    #[serde(default)]
+    pub internal_leakage: Option<f64>,
     /// Valve `ωv` [rad/s].
     pub valve_frequency: f64,
     /// Valve `ζv`.
@@ -352,6 +355,7 @@ impl HydraulicManipulatorSpec {
             bulk_modulus: self.bulk_modulus,
             flow_gain: self.flow_gain,
             valve_range: self.valve_range,
+            internal_leakage: self.internal_leakage.unwrap_or(0.0),
             valve_frequency: self.valve_frequency,
             valve_damping: self.valve_damping,
         })

@@ -53,7 +53,10 @@ const SCENARIOS: &[(&str, &str)] = &[
     scenario!("design_case2_pid"),
     scenario!("sens_pfto_levant_l200"),
     scenario!("sens_pfto_integral_1"),
-    scenario!("sens_pfto_leakage_1"),
+    scenario!("sens_pfto_sigma_modification_1"),
+    scenario!("sens_pfto_initial_pressure_1pa"),
+    scenario!("sens_pfto_internal_leakage"),
+    scenario!("sens_pid_internal_leakage"),
     scenario!("sens_pfto_box_30"),
     scenario!("sens_pfto_links_plus30"),
     scenario!("sens_pfto_spec_valve"),
@@ -105,8 +108,13 @@ joint angles at every integration step; observer errors from the recorded (1 ms)
 x̂3 against the measured pressure force A(P1 − P2); \"converges\" = the time after which the error stays within twice \
 its own late maximum; \"late\" = the last 5 s.\n\
 - **Paper tables.** Table I labels the pitch joint's last row \"C1\"; it is read as C4 (the other three rows are C1–C3).\n\
+- **Leakage.** Seed 004's model has no internal leakage and neither has the plant by default; without it the hydraulic \
+resonance is damped only by friction and drag, and C4's rotary joint rings at it (figure `case1_errors`). `internal_leakage` \
+is a plant parameter; two sensitivity rows add Cl = 2e-12 m³/(s Pa).\n\
 - **Sensitivity.** Each `sens_*` run changes one substitute of `case1_pfto_abstc` (or of `case1_pid`); its row says whether \
-C1's Case-1 AME stays within a factor 2.",
+C1's Case-1 AME stays within a factor 2. `sens_pfto_initial_pressure_1pa` changes nothing physical: its ratio is the spread \
+of the chattering loop's indices under a negligible perturbation, so differences between C1, C2 and C3 in the printed and \
+implicit readings that are of that size are not resolved by a single run.",
     scenarios: SCENARIOS,
     evaluate,
     figures,
@@ -682,6 +690,11 @@ fn valve_gain_claim(runs: &[Run]) -> Claim {
 /// `(run, base run, what changed)` of the sensitivity rows.
 const SENSITIVITY: &[(&str, &str, &str)] = &[
     (
+        "sens_pfto_initial_pressure_1pa",
+        "case1_pfto_abstc",
+        "1 Pa more in one chamber at t = 0",
+    ),
+    (
         "sens_pfto_levant_l200",
         "case1_pfto_abstc",
         "the differentiator's L = 200 instead of 10 rad/s²",
@@ -692,9 +705,19 @@ const SENSITIVITY: &[(&str, &str, &str)] = &[
         "a1 = a2 = 1 instead of 10 1/s",
     ),
     (
-        "sens_pfto_leakage_1",
+        "sens_pfto_sigma_modification_1",
         "case1_pfto_abstc",
-        "ψ = 1 instead of 1e-3",
+        "the σ-modification ψ = 1 instead of 1e-3",
+    ),
+    (
+        "sens_pfto_internal_leakage",
+        "case1_pfto_abstc",
+        "internal leakage Cl = 2e-12 m³/(s Pa) (seed 004 assumes none)",
+    ),
+    (
+        "sens_pid_internal_leakage",
+        "case1_pid",
+        "internal leakage Cl = 2e-12 m³/(s Pa) under C4 PID",
     ),
     (
         "sens_pfto_box_30",
