@@ -120,7 +120,7 @@ fn analysis_tools() -> bool {
 fn hydraulic_backstepping() -> bool {
     use slidemode_core::controllers::backstepping_super_twisting::{
         BacksteppingInput, BacksteppingJointParams, BacksteppingParams, BacksteppingSuperTwisting, Compensation,
-        HydraulicModel,
+        HydraulicModel, PftoGains,
     };
     use slidemode_plants::HydraulicManipulator;
     let arm = HydraulicManipulator::<f64>::chen2024();
@@ -135,7 +135,7 @@ fn hydraulic_backstepping() -> bool {
         arm,
         BacksteppingParams {
             joints: [joint(0), joint(1)],
-            compensation: Compensation::Pfto,
+            compensation: Compensation::Pfto([PftoGains::example(); 2]),
             sample_time: 5e-3,
             differentiator_discretization: Discretization::ImplicitEuler,
             sliding_discretization: Discretization::ImplicitEuler,

@@ -498,10 +498,6 @@ impl<T: Real> Plant<T> for HydraulicManipulator<T> {
         dy[0] = x[2];
         dy[1] = x[3];
     }
-    fn input_matrix(&self, y: &[T], b: &mut [T]) -> bool {
-        let _ = (y, b);
-        false
-    }
     fn project(&self, x: &mut [T]) -> bool {
         let (pr, ps) = (self.params.return_pressure, self.params.supply_pressure);
         let mut clamped = false;

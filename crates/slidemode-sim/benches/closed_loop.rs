@@ -19,6 +19,16 @@ fn one_second(path: &str) -> String {
         .replace("final_window = 3.0", "final_window = 0.5")
 }
 
+/// Builds and runs a scenario; the step count keeps the work observable.
+fn run(text: &str) -> u64 {
+    slidemode_sim::load(text)
+        .unwrap()
+        .run(&mut |_, _| {})
+        .unwrap()
+        .metrics
+        .steps
+}
+
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("closed_loop_1s");
     group.sample_size(20);
@@ -30,16 +40,7 @@ fn bench(c: &mut Criterion) {
         "hydraulic_manipulator_pfto_abstc",
     ] {
         let text = one_second(&format!("{name}.toml"));
-        group.bench_function(name, |b| {
-            b.iter(|| {
-                slidemode_sim::load(&text)
-                    .unwrap()
-                    .run(&mut |_, _| {})
-                    .unwrap()
-                    .metrics
-                    .steps
-            })
-        });
+        group.bench_function(name, |b| b.iter(|| run(&text)));
     }
     group.finish();
 
@@ -52,16 +53,7 @@ fn bench(c: &mut Criterion) {
         env!("CARGO_MANIFEST_DIR")
     ))
     .unwrap();
-    full.bench_function("pendulum_pd_20s", |b| {
-        b.iter(|| {
-            slidemode_sim::load(&text)
-                .unwrap()
-                .run(&mut |_, _| {})
-                .unwrap()
-                .metrics
-                .steps
-        })
-    });
+    full.bench_function("pendulum_pd_20s", |b| b.iter(|| run(&text)));
     full.finish();
 }
 

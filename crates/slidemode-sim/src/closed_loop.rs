@@ -288,9 +288,10 @@ impl ClosedLoop {
                     self.controller.held_u[0] = pf.apply(xp, &sig.r[0], sliding, nu);
                 }
                 None => {
-                    let mut measured = std::mem::take(&mut self.sig.measured_states);
-                    self.plant
-                        .measure_states(&x[self.layout.plant.clone()], &mut measured);
+                    self.plant.measure_states(
+                        &x[self.layout.plant.clone()],
+                        &mut self.sig.measured_states,
+                    );
                     let sig = &self.sig;
                     self.controller.sample(
                         k,
@@ -299,9 +300,8 @@ impl ClosedLoop {
                         &sig.r,
                         self.plant.as_ref(),
                         &sig.y_m,
-                        &measured,
+                        &sig.measured_states,
                     );
-                    self.sig.measured_states = measured;
                 }
             }
         }

@@ -204,8 +204,9 @@ impl Controller {
             gain: InputGain::Identity,
             held_diag: vec![0.0; inputs * width],
             held_u: vec![0.0; inputs],
-            nu: vec![0.0; inputs],
-            matrix: vec![0.0; inputs * inputs],
+            // The stage writes u itself: no input gain to apply.
+            nu: Vec::new(),
+            matrix: Vec::new(),
         }
     }
 

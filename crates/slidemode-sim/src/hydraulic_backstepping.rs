@@ -8,6 +8,7 @@ use slidemode_core::controllers::backstepping_super_twisting::{
 };
 use slidemode_core::diagnostics::{Diagnostics, Field};
 use slidemode_core::discretization::Discretization;
+use slidemode_core::DiscreteBlock;
 use slidemode_plants::HydraulicManipulator;
 
 use crate::error::ScenarioError;
@@ -239,18 +240,30 @@ pub(crate) fn build(
     let model = HydraulicManipulator::new(plant.params()?)
         .map_err(|e| ScenarioError::from_param("plant", e))?;
     let nominal = model.nominal_parameters();
+    // `given` holds exactly the keys of the chosen compensation (checked above).
+    let compensation = match compensation {
+        CompensationSpec::None => Compensation::None,
+        CompensationSpec::Eso => {
+            let w = |key: &str, j: usize| given[key][j];
+            Compensation::Eso(core::array::from_fn(|j| {
+                [w("eso_bandwidth1", j), w("eso_bandwidth2", j)]
+            }))
+        }
+        CompensationSpec::Pfto => {
+            // Seed 004's order: the x2 observer per joint, then the x3 observer per joint.
+            let at = |key: &str, c: usize, j: usize| given[key][c * n + j];
+            Compensation::Pfto(core::array::from_fn(|j| {
+                core::array::from_fn(|c| PftoGains {
+                    kf1: at("pfto_kf1", c, j),
+                    kf2: at("pfto_kf2", c, j),
+                    r: at("pfto_r", c, j),
+                    omega1: at("pfto_omega1", c, j),
+                    omega2: at("pfto_omega2", c, j),
+                })
+            }))
+        }
+    };
     let joints = core::array::from_fn(|j| {
-        let pfto = |c: usize| {
-            let at = |key: &str| given.get(key).map_or(1.0, |v| v[c * n + j]);
-            PftoGains {
-                kf1: at("pfto_kf1"),
-                kf2: at("pfto_kf2"),
-                r: given.get("pfto_r").map_or(2.0, |v| v[c * n + j]),
-                omega1: at("pfto_omega1"),
-                omega2: at("pfto_omega2"),
-            }
-        };
-        let eso = |key: &str| given.get(key).map_or(1.0, |v| v[j]);
         let th = nominal[j];
         BacksteppingJointParams {
             k1: k1[j],
@@ -270,19 +283,13 @@ pub(crate) fn build(
             theta_min: core::array::from_fn(|k| f_min[k] * th[k]),
             theta_max: core::array::from_fn(|k| f_max[k] * th[k]),
             differentiator: [l1[j], l2[j]],
-            eso_bandwidth: [eso("eso_bandwidth1"), eso("eso_bandwidth2")],
-            pfto: [pfto(0), pfto(1)],
         }
     });
     let law = HydraulicLaw::new(
         model,
         BacksteppingParams {
             joints,
-            compensation: match compensation {
-                CompensationSpec::Pfto => Compensation::Pfto,
-                CompensationSpec::Eso => Compensation::Eso,
-                CompensationSpec::None => Compensation::None,
-            },
+            compensation,
             sample_time: h,
             differentiator_discretization: Discretization::from(*differentiator_discretization),
             sliding_discretization: Discretization::from(*sliding_discretization),

@@ -540,13 +540,13 @@ fn law_of(
 
 /// The nominal `(θ1, θ2, θ3)` of a run's plant.
 fn nominal_theta(runs: &[Run], name: &str) -> Option<[f64; 3]> {
-    let s = Scenario::from_toml(&run(runs, name)?.text).ok()?;
-    match s.plant {
-        PlantSpec::HydraulicManipulator(p) => Some(
-            HydraulicManipulator::new(p.params().ok()?)
-                .ok()?
-                .nominal_parameters()[0],
-        ),
+    Some(plant_of(runs, name)?.nominal_parameters()[0])
+}
+
+/// The hydraulic manipulator of a run's scenario.
+fn plant_of(runs: &[Run], name: &str) -> Option<HydraulicManipulator<f64>> {
+    match Scenario::from_toml(&run(runs, name)?.text).ok()?.plant {
+        PlantSpec::HydraulicManipulator(p) => HydraulicManipulator::new(p.params().ok()?).ok(),
         _ => None,
     }
 }
@@ -637,19 +637,12 @@ fn paper_claims(runs: &[Run]) -> Vec<Claim> {
 /// The no-load velocity gain `kq sqrt((Ps − Pr)/2) / (A ra)` [rad/s per unit command] of a
 /// run's valve.
 fn valve_gain(runs: &[Run], name: &str) -> Option<f64> {
-    let s = Scenario::from_toml(&run(runs, name)?.text).ok()?;
-    match s.plant {
-        PlantSpec::HydraulicManipulator(p) => {
-            let ra = HydraulicManipulator::new(p.params().ok()?)
-                .ok()?
-                .nominal_parameters()[0][0];
-            Some(
-                p.flow_gain * (0.5 * (p.supply_pressure - p.return_pressure)).sqrt()
-                    / (p.piston_area * ra),
-            )
-        }
-        _ => None,
-    }
+    let plant = plant_of(runs, name)?;
+    let p = plant.params();
+    let ra = plant.nominal_parameters()[0][0];
+    Some(
+        p.flow_gain * (0.5 * (p.supply_pressure - p.return_pressure)).sqrt() / (p.piston_area * ra),
+    )
 }
 
 fn valve_gain_claim(runs: &[Run]) -> Claim {

@@ -54,6 +54,7 @@
 //!
 //! ```
 //! use slidemode_core::controllers::backstepping_super_twisting::*;
+//! use slidemode_core::DiscreteBlock;
 //! # use slidemode_core::discretization::Discretization;
 //! // One joint, x2' = x3 / J, x3' = θ3 u (φ's constant): the law drives q to qd.
 //! struct Toy;
@@ -86,13 +87,17 @@
 
 use crate::controllers::projection::projected_step;
 use crate::diagnostics::{Diagnostics, Field, Quantity};
-use crate::differentiators::{SuperTwistingDifferentiator, SuperTwistingDifferentiatorParams};
+use crate::differentiators::{
+    SuperTwistingDifferentiator, SuperTwistingDifferentiatorParams,
+    SuperTwistingDifferentiatorState,
+};
 use crate::discretization::{implicit_proportional_root, Discretization};
 use crate::error::{ensure_finite, ensure_non_negative, ensure_positive, ParamError};
 use crate::functions::{clamp_symmetric, sig, sign};
 use crate::observers::{
     DisturbanceObserverInput, ExtendedStateObserver, ExtendedStateObserverParams,
-    PracticalFiniteTimeObserver, PracticalFiniteTimeObserverParams,
+    ExtendedStateObserverState, PracticalFiniteTimeObserver, PracticalFiniteTimeObserverParams,
+    PracticalFiniteTimeObserverState,
 };
 use crate::{ContinuousBlock, DiscreteBlock, Real};
 
@@ -131,15 +136,39 @@ pub struct PftoGains<T: Real> {
     pub omega2: T,
 }
 
-/// Which lumped-disturbance estimates enter `α2a` and `u_a`.
+/// Which lumped-disturbance estimates enter `α2a` and `u_a`, with the observers' gains per
+/// joint, `[on x2, on x3]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Compensation {
+pub enum Compensation<T: Real, const N: usize> {
     /// C3 (ABSTC): `û1 = û2 = 0`.
     None,
-    /// C2 (ESO-ABSTC): B2 on `x2` and `x3` with each joint's `eso_bandwidth`.
-    Eso,
-    /// C1 (PFTO-ABSTC): B3 on `x2` and `x3` with each joint's `pfto` gains.
-    Pfto,
+    /// C2 (ESO-ABSTC): B2 with bandwidths `[ωe1, ωe2]` [rad/s] per joint.
+    Eso([[T; 2]; N]),
+    /// C1 (PFTO-ABSTC): B3 per joint.
+    Pfto([[PftoGains<T>; 2]; N]),
+}
+
+impl<T: Real> PftoGains<T> {
+    /// Seed 004's gains of joint 1, `[on x2, on x3]`.
+    pub fn example() -> [Self; 2] {
+        let l = T::lit;
+        [
+            PftoGains {
+                kf1: l(100.0),
+                kf2: l(50.0),
+                r: l(3.0),
+                omega1: l(110.0),
+                omega2: l(225.0),
+            },
+            PftoGains {
+                kf1: l(50.0),
+                kf2: l(35.0),
+                r: l(2.0),
+                omega1: l(65.0),
+                omega2: l(175.0),
+            },
+        ]
+    }
 }
 
 /// Parameters of one joint.
@@ -179,10 +208,6 @@ pub struct BacksteppingJointParams<T: Real> {
     pub theta_max: [T; 3],
     /// A1 gains `(ℓ1, ℓ2)` of the velocity estimate, > 0.
     pub differentiator: [T; 2],
-    /// Observer on `x2`: B2 bandwidth `[rad/s]` (ESO) — used when compensation is ESO.
-    pub eso_bandwidth: [T; 2],
-    /// B3 gains on `x2` and on `x3` — used when compensation is PFTO.
-    pub pfto: [PftoGains<T>; 2],
 }
 
 impl<T: Real> BacksteppingJointParams<T> {
@@ -208,23 +233,6 @@ impl<T: Real> BacksteppingJointParams<T> {
             theta_min: [l(0.5); 3],
             theta_max: [l(20.0); 3],
             differentiator: [l(4.7), l(11.0)],
-            eso_bandwidth: [l(100.0), l(120.0)],
-            pfto: [
-                PftoGains {
-                    kf1: l(100.0),
-                    kf2: l(50.0),
-                    r: l(3.0),
-                    omega1: l(110.0),
-                    omega2: l(225.0),
-                },
-                PftoGains {
-                    kf1: l(50.0),
-                    kf2: l(35.0),
-                    r: l(2.0),
-                    omega1: l(65.0),
-                    omega2: l(175.0),
-                },
-            ],
         }
     }
 }
@@ -235,7 +243,7 @@ pub struct BacksteppingParams<T: Real, const N: usize> {
     /// Per joint.
     pub joints: [BacksteppingJointParams<T>; N],
     /// C1, C2 or C3.
-    pub compensation: Compensation,
+    pub compensation: Compensation<T, N>,
     /// Period `h` \[s\], > 0.
     pub sample_time: T,
     /// A1's scheme (explicit or implicit Euler).
@@ -368,6 +376,40 @@ impl<T: Real> Estimator<T> {
             }
         }
     }
+    /// `(x̂, the observer's second state)`; zeros without an observer.
+    fn state(&self) -> [T; 2] {
+        match self {
+            Estimator::None => [T::zero(); 2],
+            Estimator::Eso(o) => {
+                let s = o.state();
+                [s.estimate, s.disturbance]
+            }
+            Estimator::Pfto(o) => {
+                let s = o.state();
+                [s.estimate, s.eta]
+            }
+        }
+    }
+    fn set_state(&mut self, [estimate, second]: [T; 2]) {
+        match self {
+            Estimator::None => {}
+            Estimator::Eso(o) => o.set_state(ExtendedStateObserverState {
+                estimate,
+                disturbance: second,
+            }),
+            Estimator::Pfto(o) => o.set_state(PracticalFiniteTimeObserverState {
+                estimate,
+                eta: second,
+            }),
+        }
+    }
+    fn reset(&mut self) {
+        match self {
+            Estimator::None => {}
+            Estimator::Eso(o) => o.reset(),
+            Estimator::Pfto(o) => o.reset(),
+        }
+    }
     /// Advances one sample with the known part of the derivative.
     fn advance(&mut self, measured: T, known: T) {
         let input = DisturbanceObserverInput { measured, known };
@@ -383,15 +425,32 @@ impl<T: Real> Estimator<T> {
     }
 }
 
-/// The state of one joint besides its blocks.
+/// The law's own state of one joint (its blocks' states are in [`BacksteppingState`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct JointState<T: Real> {
-    integral1: T,
-    integral2: T,
-    aux1: T,
-    aux2: T,
-    theta: [T; 3],
-    previous_alpha2: Option<T>,
+pub struct BacksteppingJointState<T: Real> {
+    /// `∫ a1 z2`.
+    pub integral1: T,
+    /// `∫ a2 z3`.
+    pub integral2: T,
+    /// `α_aux`.
+    pub aux1: T,
+    /// `u_aux`.
+    pub aux2: T,
+    /// `θ̂`.
+    pub theta: [T; 3],
+    /// `α2` at the previous sample (for `α2c'`; `None` before the first).
+    pub previous_alpha2: Option<T>,
+}
+
+/// Everything [`BacksteppingSuperTwisting::step`] depends on besides the parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BacksteppingState<T: Real, const N: usize> {
+    /// Per joint.
+    pub joints: [BacksteppingJointState<T>; N],
+    /// Each joint's A1 state.
+    pub differentiators: [SuperTwistingDifferentiatorState<T>; N],
+    /// Each joint's observers on `x2` and `x3`: `(x̂, η̂)` (PFTO) or `(x̂, f̂)` (ESO); zeros for C3.
+    pub observers: [[[T; 2]; 2]; N],
 }
 
 /// The C9 controller for `N` joints of a model `M`.
@@ -401,14 +460,14 @@ pub struct BacksteppingSuperTwisting<T: Real, M, const N: usize> {
     params: BacksteppingParams<T, N>,
     differentiators: [SuperTwistingDifferentiator<T>; N],
     observers: [[Estimator<T>; 2]; N],
-    state: [JointState<T>; N],
-    nominal: [[T; 3]; N],
+    state: [BacksteppingJointState<T>; N],
 }
 
-/// `M⁻¹ b` for a small symmetric positive definite `M` (Gaussian elimination, partial pivoting).
-fn solve<T: Real, const N: usize>(m: &[[T; N]; N], b: &[T; N]) -> [T; N] {
+/// `M⁻¹ b` for each of `K` right-hand sides, with one elimination of the small symmetric positive
+/// definite `M` (Gaussian elimination, partial pivoting).
+fn solve<T: Real, const N: usize, const K: usize>(m: &[[T; N]; N], b: [[T; N]; K]) -> [[T; N]; K] {
     let mut a = *m;
-    let mut x = *b;
+    let mut x = b;
     for col in 0..N {
         let pivot = (col..N)
             .max_by(|&i, &j| {
@@ -419,7 +478,7 @@ fn solve<T: Real, const N: usize>(m: &[[T; N]; N], b: &[T; N]) -> [T; N] {
             })
             .unwrap_or(col);
         a.swap(col, pivot);
-        x.swap(col, pivot);
+        x.iter_mut().for_each(|x| x.swap(col, pivot));
         let d = a[col][col];
         for row in col + 1..N {
             let f = a[row][col] / d;
@@ -427,15 +486,19 @@ fn solve<T: Real, const N: usize>(m: &[[T; N]; N], b: &[T; N]) -> [T; N] {
                 let v = a[col][k];
                 a[row][k] = a[row][k] - f * v;
             }
-            x[row] = x[row] - f * x[col];
+            for x in &mut x {
+                x[row] = x[row] - f * x[col];
+            }
         }
     }
-    for col in (0..N).rev() {
-        let mut s = x[col];
-        for k in col + 1..N {
-            s = s - a[col][k] * x[k];
+    for x in &mut x {
+        for col in (0..N).rev() {
+            let mut s = x[col];
+            for k in col + 1..N {
+                s = s - a[col][k] * x[k];
+            }
+            x[col] = s / a[col][col];
         }
-        x[col] = s / a[col][col];
     }
     x
 }
@@ -509,15 +572,15 @@ impl<T: Real, M: HydraulicModel<T, N>, const N: usize> BacksteppingSuperTwisting
             let channel = |c: usize| -> Result<Estimator<T>, ParamError> {
                 Ok(match params.compensation {
                     Compensation::None => Estimator::None,
-                    Compensation::Eso => {
+                    Compensation::Eso(bandwidth) => {
                         Estimator::Eso(ExtendedStateObserver::new(ExtendedStateObserverParams {
-                            bandwidth: j.eso_bandwidth[c],
+                            bandwidth: bandwidth[i][c],
                             sample_time: h,
                             initial_state: [T::zero(); 2],
                         })?)
                     }
-                    Compensation::Pfto => {
-                        let g = j.pfto[c];
+                    Compensation::Pfto(gains) => {
+                        let g = gains[i][c];
                         Estimator::Pfto(PracticalFiniteTimeObserver::new(
                             PracticalFiniteTimeObserverParams {
                                 kf1: g.kf1,
@@ -534,22 +597,24 @@ impl<T: Real, M: HydraulicModel<T, N>, const N: usize> BacksteppingSuperTwisting
             };
             observers[i] = Some([channel(0)?, channel(1)?]);
         }
-        let state = core::array::from_fn(|i| JointState {
-            integral1: T::zero(),
-            integral2: T::zero(),
-            aux1: T::zero(),
-            aux2: T::zero(),
-            theta: params.joints[i].theta_initial,
-            previous_alpha2: None,
-        });
-        let nominal = model.nominal_parameters();
+        let state = Self::initial_joint_states(&params);
         Ok(BacksteppingSuperTwisting {
             model,
             params,
             differentiators: differentiators.map(|d| d.expect("built above")),
             observers: observers.map(|o| o.expect("built above")),
             state,
-            nominal,
+        })
+    }
+
+    fn initial_joint_states(params: &BacksteppingParams<T, N>) -> [BacksteppingJointState<T>; N] {
+        core::array::from_fn(|i| BacksteppingJointState {
+            integral1: T::zero(),
+            integral2: T::zero(),
+            aux1: T::zero(),
+            aux2: T::zero(),
+            theta: params.joints[i].theta_initial,
+            previous_alpha2: None,
         })
     }
 
@@ -562,14 +627,17 @@ impl<T: Real, M: HydraulicModel<T, N>, const N: usize> BacksteppingSuperTwisting
             _ => s,
         }
     }
+}
 
-    /// The model's nominal `(θ1, θ2, θ3)` per joint (what the adaptation estimates).
-    pub fn nominal_parameters(&self) -> [[T; 3]; N] {
-        self.nominal
-    }
+impl<T: Real, M: HydraulicModel<T, N>, const N: usize> DiscreteBlock<T>
+    for BacksteppingSuperTwisting<T, M, N>
+{
+    type Input = BacksteppingInput<T, N>;
+    type Output = [BacksteppingOutput<T>; N];
+    type State = BacksteppingState<T, N>;
 
     /// One sample: the valve commands and every joint's internals.
-    pub fn step(&mut self, input: BacksteppingInput<T, N>) -> [BacksteppingOutput<T>; N] {
+    fn step(&mut self, input: BacksteppingInput<T, N>) -> [BacksteppingOutput<T>; N] {
         let h = self.params.sample_time;
         let half = T::lit(0.5);
         let q = input.position;
@@ -577,8 +645,6 @@ impl<T: Real, M: HydraulicModel<T, N>, const N: usize> BacksteppingSuperTwisting
         let mut v = [T::zero(); N];
         for i in 0..N {
             v[i] = self.differentiators[i].step(q[i]).z0_rate;
-            // A diverging differentiator would poison everything downstream; it cannot be
-            // non-finite for finite inputs, so no guard is needed beyond the simulator's.
         }
         let m = self.model.inertia(&q);
         let bias = self.model.bias_forces(&q, &v);
@@ -653,8 +719,7 @@ impl<T: Real, M: HydraulicModel<T, N>, const N: usize> BacksteppingSuperTwisting
         // Advance: observers, integrals, auxiliary filters, adaptation.
         let theta1_force: [T; N] = core::array::from_fn(|i| self.state[i].theta[0] * x3[i]);
         let rest: [T; N] = core::array::from_fn(|i| theta1_force[i] - bias[i]);
-        let known2_acc = solve(&m, &rest);
-        let minv_z2 = solve(&m, &z2);
+        let [known2_acc, minv_z2] = solve(&m, [rest, z2]);
         for i in 0..N {
             let p = self.params.joints[i];
             let s = &mut self.state[i];
@@ -689,6 +754,35 @@ impl<T: Real, M: HydraulicModel<T, N>, const N: usize> BacksteppingSuperTwisting
             o.force_estimate = x_hat[i][1];
         }
         out
+    }
+    fn reset(&mut self) {
+        self.differentiators
+            .iter_mut()
+            .for_each(DiscreteBlock::reset);
+        self.observers
+            .iter_mut()
+            .flatten()
+            .for_each(Estimator::reset);
+        self.state = Self::initial_joint_states(&self.params);
+    }
+    fn sample_time(&self) -> T {
+        self.params.sample_time
+    }
+    fn state(&self) -> BacksteppingState<T, N> {
+        BacksteppingState {
+            joints: self.state,
+            differentiators: core::array::from_fn(|i| self.differentiators[i].state()),
+            observers: core::array::from_fn(|i| self.observers[i].each_ref().map(Estimator::state)),
+        }
+    }
+    fn set_state(&mut self, state: BacksteppingState<T, N>) {
+        self.state = state.joints;
+        for i in 0..N {
+            self.differentiators[i].set_state(state.differentiators[i]);
+            for c in 0..2 {
+                self.observers[i][c].set_state(state.observers[i][c]);
+            }
+        }
     }
 }
 
@@ -726,7 +820,7 @@ mod tests {
     }
 
     fn params(
-        compensation: Compensation,
+        compensation: Compensation<f64, 1>,
         joint: BacksteppingJointParams<f64>,
     ) -> BacksteppingParams<f64, 1> {
         BacksteppingParams {
@@ -844,9 +938,13 @@ mod tests {
         // must converge to it (PFTO and ESO), and compensation must shrink the error of C3.
         let d = 3.0;
         let mut late_error = [0.0; 3];
-        for (i, compensation) in [Compensation::Pfto, Compensation::Eso, Compensation::None]
-            .into_iter()
-            .enumerate()
+        for (i, compensation) in [
+            Compensation::Pfto([PftoGains::example()]),
+            Compensation::Eso([[100.0, 120.0]]),
+            Compensation::None,
+        ]
+        .into_iter()
+        .enumerate()
         {
             // The observers read A1's velocity: it must be fast next to the loop (L = 1000).
             let joint = BacksteppingJointParams {
@@ -879,6 +977,39 @@ mod tests {
             late_error[0] < late_error[2] && late_error[1] < late_error[2],
             "compensated errors {late_error:?} must beat the uncompensated one"
         );
+    }
+
+    #[test]
+    fn state_round_trips_and_reset_restarts() {
+        // A checkpoint taken mid-run continues bit for bit; reset repeats the first samples.
+        let p = params(
+            Compensation::Pfto([PftoGains::example()]),
+            BacksteppingJointParams {
+                gamma: [1e-3, 1e-3, 1e-2],
+                ..BacksteppingJointParams::example()
+            },
+        );
+        let input = |k: usize| BacksteppingInput {
+            position: [0.01 * (k as f64 * 1e-3).sin()],
+            chamber1: [5.0 + k as f64 * 1e-3],
+            chamber2: [0.0],
+            reference: [[0.0; 3]],
+        };
+        let mut a = BacksteppingSuperTwisting::new(Toy, p).unwrap();
+        let first: [f64; 3] = core::array::from_fn(|k| a.step(input(k))[0].u);
+        for k in 3..200 {
+            a.step(input(k));
+        }
+        let checkpoint = a.state();
+        let next = a.step(input(200));
+        let mut b = BacksteppingSuperTwisting::new(Toy, p).unwrap();
+        b.set_state(checkpoint);
+        assert_eq!(b.step(input(200)), next);
+        a.reset();
+        for (k, u) in first.iter().enumerate() {
+            assert_eq!(a.step(input(k))[0].u, *u);
+        }
+        assert_eq!(a.sample_time(), 1e-4);
     }
 
     #[test]
