@@ -33,7 +33,7 @@ use crate::pre_feedback::{AccelerationSource, PreFeedback, SlidingVariable};
 use crate::rng::Rng;
 use crate::scenario::*;
 use crate::sensor::{Noise, NoiseKind, Sampling, Sensor};
-use crate::signal::SignalSpec;
+use crate::signal::{SignalSpec, MAX_DERIVATIVE};
 use crate::simulation::Simulation;
 
 /// Default `simulation.divergence_bound`.
@@ -1074,6 +1074,10 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
         reference_x0.len(),
     );
     lp.pre_feedback = pre_feedback;
+    // The channel laws and derivative sources read r, r', r'' (LawInput); the pneumatic
+    // pre-feedback and C9 read higher derivatives.
+    let reads_jerk = lp.pre_feedback.is_some() || lp.controller.hydraulic.is_some();
+    lp.set_reference_order(if reads_jerk { MAX_DERIVATIVE } else { 2 });
     let x0 = lp.initial_state(&x0, &reference_x0);
     let state_names = state_names(&lp);
     Ok(Simulation {

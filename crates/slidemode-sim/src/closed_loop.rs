@@ -112,6 +112,18 @@ impl Layout {
     }
 }
 
+/// The time-only terms of the loop at one instant: each reference channel's stateless part (the
+/// signal, or a filter's input ρ) and each disturbance. RK4 evaluates the loop at three distinct
+/// times per step (t, t + h/2 twice, t + h, which is the next step's t), so two cached instants
+/// halve the number of evaluations without changing a bit of any value.
+#[derive(Debug, Clone)]
+struct TimeTerms {
+    /// The instant (NaN: empty).
+    t: f64,
+    r: Vec<Derivatives>,
+    w: Vec<f64>,
+}
+
 /// The wired loop.
 pub(crate) struct ClosedLoop {
     pub plant: Box<dyn Plant<f64> + Send + Sync>,
@@ -125,6 +137,14 @@ pub(crate) struct ClosedLoop {
     pub pre_feedback: Option<PreFeedback>,
     pub layout: Layout,
     pub sig: Signals,
+    /// Highest reference derivative any stage reads (see [`ClosedLoop::set_reference_order`]).
+    reference_order: usize,
+    time_terms: [TimeTerms; 2],
+    /// The slot the next new instant overwrites.
+    oldest: usize,
+    /// `sig` holds the evaluation at the last sampled `(t, x)`: the first integrator stage, which
+    /// evaluates at that same point, reuses it.
+    fresh: bool,
 }
 
 impl ClosedLoop {
@@ -153,7 +173,16 @@ impl ClosedLoop {
             controller.state_dim(),
             actuator.state_dim(nu),
         ]);
+        let empty = TimeTerms {
+            t: f64::NAN,
+            r: vec![[0.0; MAX_DERIVATIVE + 1]; references.len()],
+            w: vec![0.0; disturbances.len()],
+        };
         ClosedLoop {
+            reference_order: MAX_DERIVATIVE,
+            time_terms: [empty.clone(), empty],
+            oldest: 0,
+            fresh: false,
             plant,
             references,
             disturbances,
@@ -182,22 +211,49 @@ impl ClosedLoop {
         x
     }
 
+    /// Reference derivatives above `order` are not evaluated (they read as 0): the build sets
+    /// the highest order any stage of this loop reads.
+    pub fn set_reference_order(&mut self, order: usize) {
+        self.reference_order = order.min(MAX_DERIVATIVE);
+    }
+
+    /// The cache slot holding the time-only terms at `t`, computing them if `t` is new.
+    fn time_terms(&mut self, t: f64) -> usize {
+        if let Some(i) = self.time_terms.iter().position(|s| s.t == t) {
+            return i;
+        }
+        let i = self.oldest;
+        self.oldest = 1 - i;
+        let slot = &mut self.time_terms[i];
+        slot.t = t;
+        for (r, ch) in slot.r.iter_mut().zip(&self.references) {
+            *r = match ch {
+                ReferenceChannel::Signal(s) => s.eval_to(t, self.reference_order),
+                ReferenceChannel::Filter { input, .. } => input.eval_to(t, 0),
+            };
+        }
+        for (w, s) in slot.w.iter_mut().zip(&self.disturbances) {
+            *w = s.eval_to(t, 0)[0];
+        }
+        i
+    }
+
     /// Fills `self.sig` at `(t, x)` with the held discrete values.
     pub fn evaluate(&mut self, t: f64, x: &[f64]) {
+        let slot = self.time_terms(t);
+        let terms = &self.time_terms[slot];
         let l = &self.layout;
         let xp = &x[l.plant.clone()];
         let xr = &x[l.reference.clone()];
         let sig = &mut self.sig;
-        for (r, ch) in sig.r.iter_mut().zip(&self.references) {
+        for ((r, ch), timed) in sig.r.iter_mut().zip(&self.references).zip(&terms.r) {
             *r = match ch {
-                ReferenceChannel::Signal(s) => s.eval(t),
+                ReferenceChannel::Signal(_) => *timed,
                 ReferenceChannel::Filter {
-                    pole: a,
-                    input,
-                    offset,
+                    pole: a, offset, ..
                 } => {
                     let z = &xr[*offset..offset + 3];
-                    let rho = input.eval(t)[0];
+                    let rho = timed[0];
                     let jerk = a * a * a * (rho - z[0]) - 3.0 * a * a * z[1] - 3.0 * a * z[2];
                     // The filter's states stop at the third derivative; higher ones are not defined.
                     [z[0], z[1], z[2], jerk, 0.0, 0.0]
@@ -250,17 +306,14 @@ impl ClosedLoop {
         self.actuator.command(&sig.u_c, &mut sig.u_cmd);
         self.actuator
             .output(&x[l.actuator.clone()], &sig.u_cmd, &mut sig.u_a);
-        for (w, s) in sig.w.iter_mut().zip(&self.disturbances) {
-            *w = s.eval(t)[0];
-        }
+        sig.w.copy_from_slice(&terms.w);
     }
 
     /// Updates every discrete part whose instant is step `k`, in pipeline order.
     pub fn sample(&mut self, k: u64, t: f64, x: &[f64]) {
         if self.sensor.is_instant(k) {
             self.evaluate(t, x);
-            let y = self.sig.y.clone();
-            self.sensor.sample(k, &y);
+            self.sensor.sample(k, &self.sig.y);
         }
         if self.derivative.is_instant(k) {
             self.evaluate(t, x);
@@ -310,12 +363,17 @@ impl ClosedLoop {
             self.actuator.sample(&self.sig.u_c);
         }
         self.evaluate(t, x);
+        self.fresh = true;
     }
 }
 
 impl OdeSystem for ClosedLoop {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
-        self.evaluate(t, x);
+        // The first stage of a step evaluates where `sample` just did (evaluation depends only
+        // on (t, x) and the held values, which nothing changed since).
+        if !std::mem::take(&mut self.fresh) {
+            self.evaluate(t, x);
+        }
         let l = &self.layout;
         let sig = &self.sig;
         self.plant.rhs(

@@ -138,10 +138,11 @@ fn constant(v: f64) -> Derivatives {
     out
 }
 
-/// Value and derivatives of `Σ c_j τ^j` at τ (Horner form for each derivative).
-fn polynomial(coefficients: &[f64], tau: f64) -> Derivatives {
+/// Value and derivatives up to `max_order` of `Σ c_j τ^j` at τ (Horner form for each
+/// derivative); higher entries are 0.
+fn polynomial(coefficients: &[f64], tau: f64, max_order: usize) -> Derivatives {
     let mut out = [0.0; MAX_DERIVATIVE + 1];
-    for (order, o) in out.iter_mut().enumerate() {
+    for (order, o) in out.iter_mut().enumerate().take(max_order + 1) {
         let mut acc = 0.0;
         for j in (order..coefficients.len()).rev() {
             // j! / (j − order)!
@@ -156,15 +157,20 @@ fn polynomial(coefficients: &[f64], tau: f64) -> Derivatives {
 /// Value and derivatives of `A sin(g(t))`, `g = phase + ω0 t + ½ β t²`, by Taylor-mode
 /// differentiation: with the Taylor coefficients g_k, s_k, c_k of g, sin g, cos g at t,
 /// `s_k = (1/k) Σ_{j=1..k} j g_j c_{k−j}`, `c_k = −(1/k) Σ j g_j s_{k−j}`, and `f^(k) = k! A s_k`.
-fn chirp(amplitude: f64, w0: f64, beta: f64, phase: f64, t: f64) -> Derivatives {
+/// Orders above `max_order` are left 0 (the value alone needs one `sin`, not `sin_cos`).
+fn chirp(amplitude: f64, w0: f64, beta: f64, phase: f64, t: f64, max_order: usize) -> Derivatives {
     let g = [
         phase + w0 * t + 0.5 * beta * t * t,
         w0 + beta * t,
         0.5 * beta,
     ];
     let (mut sc, mut cc) = ([0.0; MAX_DERIVATIVE + 1], [0.0; MAX_DERIVATIVE + 1]);
-    (sc[0], cc[0]) = g[0].sin_cos();
-    for k in 1..=MAX_DERIVATIVE {
+    if max_order == 0 {
+        sc[0] = g[0].sin();
+    } else {
+        (sc[0], cc[0]) = g[0].sin_cos();
+    }
+    for k in 1..=max_order {
         let (mut sk, mut ck) = (0.0, 0.0);
         for j in 1..=k.min(2) {
             sk += j as f64 * g[j] * cc[k - j];
@@ -175,7 +181,7 @@ fn chirp(amplitude: f64, w0: f64, beta: f64, phase: f64, t: f64) -> Derivatives 
     }
     let mut out = [0.0; MAX_DERIVATIVE + 1];
     let mut factorial = 1.0;
-    for k in 0..=MAX_DERIVATIVE {
+    for k in 0..=max_order {
         if k > 0 {
             factorial *= k as f64;
         }
@@ -345,6 +351,14 @@ impl SignalSpec {
 
     /// Value and derivatives at `t` of a stateless signal (a filter's come from its loop states).
     pub fn eval(&self, t: f64) -> Derivatives {
+        self.eval_to(t, MAX_DERIVATIVE)
+    }
+
+    /// Value and derivatives up to `max_order` at `t` (higher entries 0): the loop evaluates
+    /// each signal only to the order it reads. Entries up to `max_order` are bit-identical to
+    /// [`Self::eval`]'s.
+    pub fn eval_to(&self, t: f64, max_order: usize) -> Derivatives {
+        let n = max_order.min(MAX_DERIVATIVE);
         match self {
             SignalSpec::Constant { value } => constant(*value),
             SignalSpec::Step {
@@ -356,7 +370,7 @@ impl SignalSpec {
                 if t < *start {
                     constant(0.0)
                 } else {
-                    polynomial(&[0.0, *slope], t - start)
+                    polynomial(&[0.0, *slope], t - start, n)
                 }
             }
             SignalSpec::Sine {
@@ -365,7 +379,7 @@ impl SignalSpec {
                 phase,
                 offset,
             } => {
-                let mut out = chirp(*amplitude, *angular_frequency, 0.0, *phase, t);
+                let mut out = chirp(*amplitude, *angular_frequency, 0.0, *phase, t, n);
                 out[0] += offset;
                 out
             }
@@ -389,23 +403,24 @@ impl SignalSpec {
                 *sweep_rate,
                 *phase,
                 t,
+                n,
             ),
-            SignalSpec::Polynomial { coefficients } => polynomial(coefficients, t),
+            SignalSpec::Polynomial { coefficients } => polynomial(coefficients, t, n),
             SignalSpec::PiecewisePolynomial { pieces } => {
                 let i = pieces.iter().rposition(|p| p.start <= t).unwrap_or(0);
-                polynomial(&pieces[i].coefficients, t - pieces[i].start)
+                polynomial(&pieces[i].coefficients, t - pieces[i].start, n)
             }
             SignalSpec::Sum { terms } => {
                 let mut out = [0.0; MAX_DERIVATIVE + 1];
                 for term in terms {
-                    for (o, v) in out.iter_mut().zip(term.eval(t)) {
+                    for (o, v) in out.iter_mut().zip(term.eval_to(t, n)) {
                         *o += v;
                     }
                 }
                 out
             }
             // Validation keeps filters out of stateless positions; their value comes from states.
-            SignalSpec::ThirdOrderFilter { input, .. } => input.eval(t),
+            SignalSpec::ThirdOrderFilter { input, .. } => input.eval_to(t, n),
         }
     }
 }

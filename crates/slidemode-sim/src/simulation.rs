@@ -216,6 +216,14 @@ impl Simulation {
         Ok(())
     }
 
+    /// Runs without recording a time series; returns the metrics.
+    pub fn run_metrics(
+        self,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<Metrics, DivergenceError> {
+        self.run(progress).map(|r| r.metrics)
+    }
+
     /// Runs from the initial state; `progress(k, steps)` is called now and then.
     pub fn run(
         mut self,

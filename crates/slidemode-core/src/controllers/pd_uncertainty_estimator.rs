@@ -230,14 +230,15 @@ impl<T: Real> PdUncertaintyEstimator<T> {
         let x2_hat = input.error_rate + input.reference_rate;
         let feedforward = p.f0 * x2_hat + input.reference_acceleration;
         let ls = p.tanh_slope * s;
-        let sech2 = T::one() - ls.tanh() * ls.tanh();
+        let tanh = ls.tanh();
+        let sech2 = T::one() - tanh * tanh;
         let gain = match p.sign {
             EstimatorSign::Printed => p.k * p.tanh_slope * sech2,
             EstimatorSign::Lemma1 => -(p.k * p.tanh_slope * sech2),
         };
         // ŵ' = −KM (ŵ − k tanh(L s)) ± k L sech²(L s) (ki s + ŵ) = a ŵ + b.
         let a = -p.km + gain;
-        let b = p.km * p.k * ls.tanh() + gain * self.ki * s;
+        let b = p.km * p.k * tanh + gain * self.ki * s;
         let out = PdUncertaintyEstimatorOutput {
             u: pd_term + feedforward - w,
             sliding_variable: s,
