@@ -5,6 +5,7 @@
 mod actuator;
 mod build;
 pub mod catalog;
+pub mod chattering;
 pub mod check;
 mod closed_loop;
 mod controller;

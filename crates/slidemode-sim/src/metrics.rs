@@ -1,7 +1,8 @@
 //! Metrics of spec §E on the tracking error `e(t)` and the applied input `u(t)`, over a window.
 //!
 //! Samples are taken at every integration step `t_k = k·dt` inside the window (not the
-//! decimated record). Integrals use the trapezoidal rule.
+//! decimated record) and accumulated online: memory does not grow with the duration. Integrals
+//! use the trapezoidal rule.
 //!
 //! | metric | definition |
 //! |---|---|
@@ -18,11 +19,11 @@
 //! | `energy` | `∫ u² dt` |
 //! | `peak` | `max |u|` |
 //! | `total_variation_per_second` | `Σ |u_{k+1} − u_k| / window length` (chattering index) |
-//! | `high_frequency_power_share` | share of u's power (mean removed) above `chattering_cutoff` |
+//! | `high_frequency_power_share` | share of u's power (mean removed) above `chattering_cutoff`, from a fixed-size periodogram ([`crate::chattering`]) |
 
 use serde::Serialize;
 
-use crate::fft::fft;
+use crate::chattering::HighFrequencyShare;
 
 /// Settings resolved from `[metrics]`.
 #[derive(Debug, Clone, PartialEq)]
@@ -82,130 +83,215 @@ pub struct ControlMetrics {
     pub high_frequency_power_share: Option<f64>,
 }
 
-/// Samples collected during a run.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct MetricsCollector {
-    pub time: Vec<f64>,
-    pub errors: Vec<Vec<f64>>,
-    pub inputs: Vec<Vec<f64>>,
+/// Online accumulation of one channel's error metrics: O(1) memory whatever the duration.
+///
+/// Every metric but the variance is the same sum, in the same order, as a pass over the stored
+/// samples would make (bit-identical to it). The variance uses Welford's update (a two-pass
+/// variance would need the samples): it agrees with the two-pass value to rounding.
+#[derive(Debug, Clone)]
+pub struct ErrorAccumulator {
+    band: Option<f64>,
+    final_start: f64,
+    n: u64,
+    sum: f64,
+    sum_sq: f64,
+    welford_mean: f64,
+    welford_m2: f64,
+    ame: f64,
+    iae: f64,
+    ise: f64,
+    itae: f64,
+    previous: Option<(f64, f64)>,
+    was_outside: bool,
+    time_to_band: Option<f64>,
+    settling_time: Option<f64>,
+    tail_n: u64,
+    tail_sum: f64,
+    tail_max: f64,
+    initial_sign: f64,
+    overshoot: f64,
 }
 
-impl MetricsCollector {
-    pub fn new(outputs: usize, inputs: usize) -> Self {
-        MetricsCollector {
-            time: Vec::new(),
-            errors: vec![Vec::new(); outputs],
-            inputs: vec![Vec::new(); inputs],
+impl ErrorAccumulator {
+    /// For the window and band of `settings`.
+    pub fn new(settings: &MetricsSettings) -> Self {
+        ErrorAccumulator {
+            band: settings.band,
+            final_start: settings.window[1] - settings.final_window,
+            n: 0,
+            sum: -0.0,
+            sum_sq: -0.0,
+            welford_mean: 0.0,
+            welford_m2: 0.0,
+            ame: 0.0,
+            iae: -0.0,
+            ise: -0.0,
+            itae: -0.0,
+            previous: None,
+            was_outside: false,
+            time_to_band: None,
+            settling_time: None,
+            tail_n: 0,
+            tail_sum: -0.0,
+            tail_max: 0.0,
+            initial_sign: 0.0,
+            overshoot: 0.0,
         }
     }
 
-    pub fn push(&mut self, t: f64, e: &[f64], u: &[f64]) {
-        self.time.push(t);
-        for (c, v) in self.errors.iter_mut().zip(e) {
-            c.push(*v);
+    /// Adds the sample `e` at time `t` (times increasing).
+    #[inline]
+    pub fn push(&mut self, t: f64, e: f64) {
+        let a = e.abs();
+        if self.n == 0 {
+            self.initial_sign = slidemode_core::functions::sign(e);
         }
-        for (c, v) in self.inputs.iter_mut().zip(u) {
-            c.push(*v);
+        self.n += 1;
+        self.sum += e;
+        self.sum_sq += e * e;
+        let delta = e - self.welford_mean;
+        self.welford_mean += delta / self.n as f64;
+        self.welford_m2 += delta * (e - self.welford_mean);
+        self.ame = self.ame.max(a);
+        if let Some((t0, e0)) = self.previous {
+            let dt = t - t0;
+            self.iae += 0.5 * (a + e0.abs()) * dt;
+            self.ise += 0.5 * (e * e + e0 * e0) * dt;
+            self.itae += 0.5 * (t * a + t0 * e0.abs()) * dt;
+        }
+        self.previous = Some((t, e));
+        if let Some(band) = self.band {
+            if self.time_to_band.is_none() && a < band {
+                self.time_to_band = Some(t);
+            }
+            if a >= band {
+                self.settling_time = None;
+            } else if self.settling_time.is_none() && (self.n == 1 || self.was_outside) {
+                self.settling_time = Some(t);
+            }
+            self.was_outside = a >= band;
+        }
+        if t >= self.final_start {
+            self.tail_n += 1;
+            self.tail_sum += a;
+            self.tail_max = self.tail_max.max(a);
+        }
+        self.overshoot = self.overshoot.max(-self.initial_sign * e);
+    }
+
+    /// The metrics of the samples pushed so far (at least one).
+    pub fn finish(&self) -> ErrorMetrics {
+        let n = self.n as f64;
+        let mse = self.welford_m2 / n;
+        ErrorMetrics {
+            ame: self.ame,
+            mean: self.sum / n,
+            mse,
+            sd: mse.sqrt(),
+            rms: (self.sum_sq / n).sqrt(),
+            iae: self.iae,
+            ise: self.ise,
+            itae: self.itae,
+            time_to_band: self.time_to_band,
+            settling_time: self.settling_time,
+            steady_state_mean_abs: self.tail_sum / self.tail_n.max(1) as f64,
+            steady_state_max_abs: self.tail_max,
+            overshoot: self.overshoot,
         }
     }
 }
 
-fn trapezoid(t: &[f64], f: impl Fn(usize) -> f64) -> f64 {
-    (1..t.len())
-        .map(|i| 0.5 * (f(i) + f(i - 1)) * (t[i] - t[i - 1]))
-        .sum()
+/// Online accumulation of one input channel's metrics; the chattering share comes from the
+/// bounded-memory spectral estimate of [`crate::chattering`].
+#[derive(Debug, Clone)]
+pub struct ControlAccumulator {
+    energy: f64,
+    peak: f64,
+    variation: f64,
+    first_time: Option<f64>,
+    previous: Option<(f64, f64)>,
+    spectrum: Option<HighFrequencyShare>,
 }
 
-/// Error metrics of one channel.
+impl ControlAccumulator {
+    /// For `settings`; `dt` is the spacing of the samples.
+    pub fn new(settings: &MetricsSettings, dt: f64) -> Self {
+        ControlAccumulator {
+            energy: -0.0,
+            peak: 0.0,
+            variation: -0.0,
+            first_time: None,
+            previous: None,
+            spectrum: settings
+                .chattering_cutoff
+                .map(|fc| HighFrequencyShare::new(dt, fc)),
+        }
+    }
+
+    /// Adds the sample `u` at time `t`.
+    #[inline]
+    pub fn push(&mut self, t: f64, u: f64) {
+        if let Some((t0, u0)) = self.previous {
+            self.energy += 0.5 * (u * u + u0 * u0) * (t - t0);
+            self.variation += (u - u0).abs();
+        } else {
+            self.first_time = Some(t);
+        }
+        self.previous = Some((t, u));
+        self.peak = self.peak.max(u.abs());
+        if let Some(s) = &mut self.spectrum {
+            s.push(u);
+        }
+    }
+
+    /// Reserves room for `samples` pushes, so that pushing does not allocate.
+    pub fn reserve(&mut self, samples: usize) {
+        if let Some(s) = &mut self.spectrum {
+            s.reserve(samples);
+        }
+    }
+
+    /// The metrics of the samples pushed so far (at least one).
+    pub fn finish(&self) -> ControlMetrics {
+        let length = match (self.first_time, self.previous) {
+            (Some(t0), Some((t1, _))) => t1 - t0,
+            _ => 0.0,
+        };
+        ControlMetrics {
+            energy: self.energy,
+            peak: self.peak,
+            total_variation_per_second: self.variation / length,
+            high_frequency_power_share: self.spectrum.as_ref().map(HighFrequencyShare::finish),
+        }
+    }
+}
+
+/// Error metrics of one channel from stored samples (the online accumulator, fed in order).
 pub fn error_metrics(t: &[f64], e: &[f64], settings: &MetricsSettings) -> ErrorMetrics {
-    let n = e.len() as f64;
-    let ame = e.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let mean = e.iter().sum::<f64>() / n;
-    let mse = e.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
-    let rms = (e.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
-    let iae = trapezoid(t, |i| e[i].abs());
-    let ise = trapezoid(t, |i| e[i] * e[i]);
-    let itae = trapezoid(t, |i| t[i] * e[i].abs());
-    let (time_to_band, settling_time) = match settings.band {
-        Some(band) => {
-            let first = e.iter().position(|v| v.abs() < band).map(|i| t[i]);
-            let settling = match e.iter().rposition(|v| v.abs() >= band) {
-                None => Some(t[0]),
-                Some(last) if last + 1 < e.len() => Some(t[last + 1]),
-                Some(_) => None,
-            };
-            (first, settling)
-        }
-        None => (None, None),
-    };
-    let final_start = settings.window[1] - settings.final_window;
-    let tail: Vec<f64> = t
-        .iter()
-        .zip(e)
-        .filter(|(ti, _)| **ti >= final_start)
-        .map(|(_, v)| v.abs())
-        .collect();
-    let steady_state_mean_abs = tail.iter().sum::<f64>() / tail.len().max(1) as f64;
-    let steady_state_max_abs = tail.iter().fold(0.0_f64, |m, v| m.max(*v));
-    let s0 = slidemode_core::functions::sign(e[0]);
-    let overshoot = e.iter().fold(0.0_f64, |m, v| m.max(-s0 * v));
-    ErrorMetrics {
-        ame,
-        mean,
-        mse,
-        sd: mse.sqrt(),
-        rms,
-        iae,
-        ise,
-        itae,
-        time_to_band,
-        settling_time,
-        steady_state_mean_abs,
-        steady_state_max_abs,
-        overshoot,
+    let mut acc = ErrorAccumulator::new(settings);
+    for (ti, ei) in t.iter().zip(e) {
+        acc.push(*ti, *ei);
     }
+    acc.finish()
 }
 
-/// Input metrics of one channel.
+/// Input metrics of one channel from stored samples (uniformly spaced).
 pub fn control_metrics(t: &[f64], u: &[f64], settings: &MetricsSettings) -> ControlMetrics {
-    let energy = trapezoid(t, |i| u[i] * u[i]);
-    let peak = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let length = t[t.len() - 1] - t[0];
-    let tv: f64 = u.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
-    let high_frequency_power_share = settings.chattering_cutoff.map(|fc| {
-        let dt = t[1] - t[0];
-        high_frequency_share(u, dt, fc)
-    });
-    ControlMetrics {
-        energy,
-        peak,
-        total_variation_per_second: tv / length,
-        high_frequency_power_share,
+    let dt = if t.len() > 1 { t[1] - t[0] } else { 0.0 };
+    let mut acc = ControlAccumulator::new(settings, dt);
+    for (ti, ui) in t.iter().zip(u) {
+        acc.push(*ti, *ui);
     }
+    acc.finish()
 }
 
-/// Share of the (mean-removed) power of `u` above `cutoff` \[Hz\], from a zero-padded periodogram.
+/// Share of the (mean-removed) power of `u` above `cutoff` \[Hz\] (see [`crate::chattering`]).
 pub fn high_frequency_share(u: &[f64], dt: f64, cutoff: f64) -> f64 {
-    let n = u.len().next_power_of_two();
-    let mean = u.iter().sum::<f64>() / u.len() as f64;
-    let mut re: Vec<f64> = u.iter().map(|v| v - mean).collect();
-    re.resize(n, 0.0);
-    let mut im = vec![0.0; n];
-    fft(&mut re, &mut im);
-    let (mut total, mut high) = (0.0, 0.0);
-    // One-sided spectrum: bins 1..=n/2, frequency k / (n dt).
-    for k in 1..=n / 2 {
-        let p = re[k] * re[k] + im[k] * im[k];
-        total += p;
-        if k as f64 / (n as f64 * dt) > cutoff {
-            high += p;
-        }
+    let mut s = HighFrequencyShare::new(dt, cutoff);
+    for v in u {
+        s.push(*v);
     }
-    if total > 0.0 {
-        high / total
-    } else {
-        0.0
-    }
+    s.finish()
 }
 
 #[cfg(test)]

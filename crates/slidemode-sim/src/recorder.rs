@@ -25,8 +25,105 @@ pub struct TimeSeries {
     pub data: Vec<f64>,
 }
 
+/// Where a run's recorded rows go, one at a time, as they are computed.
+pub trait RowSink {
+    /// One row, in the order of the simulation's columns (time first).
+    fn row(&mut self, row: &[f64]);
+}
+
+/// Drops every row (metrics-only runs).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NullSink;
+
+impl RowSink for NullSink {
+    fn row(&mut self, _row: &[f64]) {}
+}
+
+impl RowSink for TimeSeries {
+    fn row(&mut self, row: &[f64]) {
+        self.data.extend_from_slice(row);
+    }
+}
+
+/// Writes the header line `name[unit],...` and a newline.
+pub fn write_csv_header(out: &mut String, columns: &[Column]) {
+    for (j, c) in columns.iter().enumerate() {
+        if j > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "{}[{}]", c.name, c.unit);
+    }
+    out.push('\n');
+}
+
+/// Writes one row's numbers (shortest round-trip form) and a newline.
+pub fn write_csv_row(out: &mut String, row: &[f64]) {
+    for (j, v) in row.iter().enumerate() {
+        if j > 0 {
+            out.push(',');
+        }
+        write_number(out, *v);
+    }
+    out.push('\n');
+}
+
+/// A bounded copy of a streamed record for figures: every row while fewer than `capacity`
+/// have been kept; then every other kept row is dropped and the stride doubles, so memory stays
+/// below `capacity` rows whatever the duration (figures of very long runs are drawn from every
+/// 2^m-th recorded row).
+#[derive(Debug, Clone)]
+pub struct ThinnedSeries {
+    series: TimeSeries,
+    capacity: usize,
+    stride: u64,
+    seen: u64,
+}
+
+impl ThinnedSeries {
+    /// Keeps at most `capacity` (≥ 2) rows of `columns`.
+    pub fn new(columns: Vec<Column>, capacity: usize) -> Self {
+        ThinnedSeries {
+            series: TimeSeries::new(columns),
+            capacity: capacity.max(2),
+            stride: 1,
+            seen: 0,
+        }
+    }
+
+    /// The kept rows.
+    pub fn into_series(self) -> TimeSeries {
+        self.series
+    }
+}
+
+impl RowSink for ThinnedSeries {
+    fn row(&mut self, row: &[f64]) {
+        let keep = self.seen % self.stride == 0;
+        self.seen += 1;
+        if !keep {
+            return;
+        }
+        if self.series.rows() == self.capacity {
+            let w = self.series.columns.len();
+            let rows = self.series.rows();
+            for i in 0..rows.div_ceil(2) {
+                self.series
+                    .data
+                    .copy_within(2 * i * w..(2 * i + 1) * w, i * w);
+            }
+            self.series.data.truncate(rows.div_ceil(2) * w);
+            self.stride *= 2;
+            if (self.seen - 1) % self.stride != 0 {
+                return;
+            }
+        }
+        self.series.data.extend_from_slice(row);
+    }
+}
+
 impl TimeSeries {
-    pub(crate) fn new(columns: Vec<Column>) -> Self {
+    /// An empty table of `columns`.
+    pub fn new(columns: Vec<Column>) -> Self {
         TimeSeries {
             columns,
             data: Vec::new(),
@@ -57,21 +154,9 @@ impl TimeSeries {
     /// CSV with a header `name\[unit\]`; numbers in the shortest form that reads back exactly.
     pub fn to_csv(&self) -> String {
         let mut out = String::with_capacity(self.data.len() * 12);
-        let header: Vec<String> = self
-            .columns
-            .iter()
-            .map(|c| format!("{}[{}]", c.name, c.unit))
-            .collect();
-        out.push_str(&header.join(","));
-        out.push('\n');
+        write_csv_header(&mut out, &self.columns);
         for row in self.data.chunks(self.columns.len().max(1)) {
-            for (j, v) in row.iter().enumerate() {
-                if j > 0 {
-                    out.push(',');
-                }
-                write_number(&mut out, *v);
-            }
-            out.push('\n');
+            write_csv_row(&mut out, row);
         }
         out
     }

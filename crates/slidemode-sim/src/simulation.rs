@@ -12,9 +12,9 @@ use crate::closed_loop::ClosedLoop;
 use crate::error::DivergenceError;
 use crate::integrator::Integrator;
 use crate::metrics::{
-    control_metrics, error_metrics, ControlMetrics, ErrorMetrics, MetricsCollector, MetricsSettings,
+    ControlAccumulator, ControlMetrics, ErrorAccumulator, ErrorMetrics, MetricsSettings,
 };
-use crate::recorder::{Column, TimeSeries};
+use crate::recorder::{Column, NullSink, RowSink, TimeSeries};
 
 /// Everything a run produces.
 #[derive(Debug, Clone, PartialEq)]
@@ -183,6 +183,7 @@ impl Simulation {
     }
 
     fn record_row(&self, t: f64, x: &[f64], out: &mut Vec<f64>) {
+        out.clear();
         let sig = &self.lp.sig;
         out.push(t);
         out.extend_from_slice(&x[self.lp.layout.plant.clone()]);
@@ -221,34 +222,62 @@ impl Simulation {
         self,
         progress: &mut dyn FnMut(u64, u64),
     ) -> Result<Metrics, DivergenceError> {
-        self.run(progress).map(|r| r.metrics)
+        self.run_into(&mut NullSink, progress)
     }
 
-    /// Runs from the initial state; `progress(k, steps)` is called now and then.
+    /// Runs from the initial state and keeps the decimated record in memory.
     pub fn run(
-        mut self,
+        self,
         progress: &mut dyn FnMut(u64, u64),
     ) -> Result<SimulationResult, DivergenceError> {
-        let columns = self.columns();
-        let mut series = TimeSeries::new(columns);
-        let ny = self.lp.plant.outputs().len();
-        let nu = self.lp.plant.inputs().len();
-        let mut collector = MetricsCollector::new(ny, nu);
-        let mut x = self.x0.clone();
-        let report_every = (self.steps / 200).max(1);
+        let mut series = TimeSeries::new(self.columns());
+        let metrics = self.run_into(&mut series, progress)?;
+        Ok(SimulationResult { series, metrics })
+    }
+
+    /// Runs from the initial state, handing each recorded row (every `decimation`-th step and
+    /// the last) to `sink` as it is computed; `progress(k, steps)` is called now and then.
+    /// Memory does not grow with the duration: metrics accumulate online.
+    pub fn run_into(
+        mut self,
+        sink: &mut dyn RowSink,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<Metrics, DivergenceError> {
+        let p = self.lp.plant.as_ref();
+        let mut errors: Vec<ErrorAccumulator> = p
+            .outputs()
+            .iter()
+            .map(|_| ErrorAccumulator::new(&self.metrics))
+            .collect();
+        let mut inputs: Vec<ControlAccumulator> = p
+            .inputs()
+            .iter()
+            .map(|_| ControlAccumulator::new(&self.metrics, self.dt))
+            .collect();
         let [w0, w1] = self.metrics.window;
         let half = 0.5 * self.dt;
+        let window_samples = ((w1 - w0) / self.dt).round() as usize + 1;
+        for acc in &mut inputs {
+            acc.reserve(window_samples);
+        }
+        let mut x = self.x0.clone();
+        let mut row = Vec::with_capacity(self.columns().len());
+        let report_every = (self.steps / 200).max(1);
         let mut plant_projections = 0u64;
         for k in 0..=self.steps {
             let t = k as f64 * self.dt;
             self.lp.sample(k, t, &x);
             if k % self.decimation == 0 || k == self.steps {
-                let mut row = Vec::with_capacity(series.columns.len());
                 self.record_row(t, &x, &mut row);
-                series.data.extend(row);
+                sink.row(&row);
             }
             if t >= w0 - half && t <= w1 + half {
-                collector.push(t, &self.lp.sig.e, &self.lp.sig.u_a);
+                for (acc, e) in errors.iter_mut().zip(&self.lp.sig.e) {
+                    acc.push(t, *e);
+                }
+                for (acc, u) in inputs.iter_mut().zip(&self.lp.sig.u_a) {
+                    acc.push(t, *u);
+                }
             }
             if k % report_every == 0 {
                 progress(k, self.steps);
@@ -269,26 +298,16 @@ impl Simulation {
         let errors = p
             .outputs()
             .iter()
-            .zip(&collector.errors)
-            .map(|(s, e)| {
-                (
-                    s.name.to_string(),
-                    error_metrics(&collector.time, e, &self.metrics),
-                )
-            })
+            .zip(&errors)
+            .map(|(s, e)| (s.name.to_string(), e.finish()))
             .collect();
         let inputs = p
             .inputs()
             .iter()
-            .zip(&collector.inputs)
-            .map(|(s, u)| {
-                (
-                    s.name.to_string(),
-                    control_metrics(&collector.time, u, &self.metrics),
-                )
-            })
+            .zip(&inputs)
+            .map(|(s, u)| (s.name.to_string(), u.finish()))
             .collect();
-        let metrics = Metrics {
+        Ok(Metrics {
             scenario: self.name.clone(),
             window: self.metrics.window,
             final_window: [w1 - self.metrics.final_window, w1],
@@ -298,7 +317,6 @@ impl Simulation {
             inputs,
             steps: self.steps,
             plant_projections,
-        };
-        Ok(SimulationResult { series, metrics })
+        })
     }
 }
