@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use slidemode_sim::catalog::CATALOG;
 use slidemode_sim::check::{check, CheckRow};
-use slidemode_sim::{Job, ScenarioError, ScenarioFile};
+use slidemode_sim::{Job, JobOutput, ScenarioError, ScenarioFile};
 
 /// Closed-loop simulation of sliding-mode control.
 #[derive(Debug, Parser)]
@@ -31,6 +31,15 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// What to write, a comma list of: timeseries, metrics, plots, scenario (default all).
+        /// A long run or a sweep need not draw: `--outputs metrics`.
+        #[arg(
+            long,
+            value_name = "LIST",
+            value_delimiter = ',',
+            default_value = "timeseries,metrics,plots,scenario"
+        )]
+        outputs: Vec<OutputKind>,
     },
     /// Check a scenario without running it.
     Validate {
@@ -68,6 +77,22 @@ enum Command {
     List,
 }
 
+/// The files `run` can write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum OutputKind {
+    /// `timeseries.csv`, streamed to disk while the run computes it.
+    Timeseries,
+    /// `metrics.json`.
+    Metrics,
+    /// The figures (PNG and SVG).
+    Plots,
+    /// `scenario.toml`, the exact input.
+    Scenario,
+}
+
+/// Rows kept in memory for the figures of a streamed run (beyond that, every other one).
+const PLOT_ROWS: usize = 100_000;
+
 /// Exit codes: 2 for a refused scenario, 3 for a diverged run, 1 for I/O.
 enum Failure {
     Scenario(String),
@@ -86,20 +111,112 @@ fn scenario_failure(file: &Path, e: ScenarioError) -> Failure {
     Failure::Scenario(format!("{}: invalid scenario: {e}", file.display()))
 }
 
-fn run(file: &Path, out: &Path, quiet: bool) -> Result<(), Failure> {
+fn run(file: &Path, out: &Path, quiet: bool, outputs: &[OutputKind]) -> Result<(), Failure> {
     let (text, job) = read_job(file)?;
     let name = job.name().to_string();
     let mut bar = progress::Bar::new(!quiet);
-    let result = job.run(&mut |k, n| bar.update(k, n));
-    bar.finish();
-    let result = result.map_err(|e| Failure::Diverged(format!("{}: {e}", file.display())))?;
-    let files =
-        slidemode_studies::outputs::run_files(&text, &result, &name).map_err(Failure::Io)?;
-    output::write_all(out, &files).map_err(Failure::Io)?;
+    // The folder exists while the time series streams into it; a failure removes it again
+    // when this run created it (an error leaves no files).
+    let existed = out.exists();
+    std::fs::create_dir_all(out)
+        .map_err(|e| Failure::Io(format!("cannot create {}: {e}", out.display())))?;
+    let written = run_into_folder(file, out, &text, &name, job, &mut bar, outputs);
+    if written.is_err() && !existed {
+        let _ = std::fs::remove_dir(out);
+    }
+    let count = written?;
     if !quiet {
-        eprintln!("wrote {} files to {}", files.len(), out.display());
+        eprintln!("wrote {count} files to {}", out.display());
     }
     Ok(())
+}
+
+/// Runs `job` and stages its files in `out`; returns how many were written.
+fn run_into_folder(
+    file: &Path,
+    out: &Path,
+    text: &str,
+    name: &str,
+    job: Job,
+    bar: &mut progress::Bar,
+    outputs: &[OutputKind],
+) -> Result<usize, Failure> {
+    let wants = |k: OutputKind| outputs.contains(&k);
+    let mut staging = output::Staging::new(out);
+    let result = match job {
+        // A closed loop streams its record: the CSV to disk, a bounded copy for the figures.
+        Job::ClosedLoop(sim) => {
+            let columns = sim.columns();
+            let mut csv = if wants(OutputKind::Timeseries) {
+                Some(
+                    staging
+                        .csv("timeseries.csv", &columns)
+                        .map_err(Failure::Io)?,
+                )
+            } else {
+                None
+            };
+            let mut thinned = wants(OutputKind::Plots)
+                .then(|| slidemode_sim::recorder::ThinnedSeries::new(columns.clone(), PLOT_ROWS));
+            let mut sinks: Vec<&mut dyn slidemode_sim::recorder::RowSink> = Vec::new();
+            if let Some(c) = csv.as_mut() {
+                sinks.push(c);
+            }
+            if let Some(t) = thinned.as_mut() {
+                sinks.push(t);
+            }
+            let metrics = sim.run_into(&mut output::Tee(sinks), &mut |k, n| bar.update(k, n));
+            bar.finish();
+            let metrics =
+                metrics.map_err(|e| Failure::Diverged(format!("{}: {e}", file.display())))?;
+            if let Some(c) = csv {
+                c.finish().map_err(Failure::Io)?;
+            }
+            let series = thinned.map_or_else(
+                || slidemode_sim::recorder::TimeSeries::new(columns),
+                |t| t.into_series(),
+            );
+            JobOutput::ClosedLoop(slidemode_sim::SimulationResult { series, metrics })
+        }
+        job => {
+            let result = job.run(&mut |k, n| bar.update(k, n));
+            bar.finish();
+            let result =
+                result.map_err(|e| Failure::Diverged(format!("{}: {e}", file.display())))?;
+            if wants(OutputKind::Timeseries) {
+                staging
+                    .write("timeseries.csv", result.series().to_csv().as_bytes())
+                    .map_err(Failure::Io)?;
+            }
+            result
+        }
+    };
+    if wants(OutputKind::Scenario) {
+        staging
+            .write("scenario.toml", text.as_bytes())
+            .map_err(Failure::Io)?;
+    }
+    if wants(OutputKind::Metrics) {
+        staging
+            .write("metrics.json", result.metrics_json().as_bytes())
+            .map_err(Failure::Io)?;
+    }
+    if wants(OutputKind::Plots) {
+        for (stem, fig) in slidemode_plot::figures(&result, name) {
+            let png = fig
+                .to_png()
+                .map_err(|e| Failure::Io(format!("cannot encode {stem}.png: {e}")))?;
+            staging
+                .write(&format!("{stem}.png"), &png)
+                .map_err(Failure::Io)?;
+            staging
+                .write(&format!("{stem}.svg"), fig.to_svg().as_bytes())
+                .map_err(Failure::Io)?;
+        }
+    }
+    let count = staging.len();
+    staging.commit().map_err(Failure::Io)?;
+    Ok(count)
 }
 
 fn study(
@@ -225,7 +342,12 @@ fn list() {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { file, out, quiet } => run(&file, &out, quiet),
+        Command::Run {
+            file,
+            out,
+            quiet,
+            outputs,
+        } => run(&file, &out, quiet, &outputs),
         Command::Validate { file } => validate(&file),
         Command::Check { file, json } => check_file(&file, json),
         Command::Study {

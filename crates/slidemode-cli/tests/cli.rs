@@ -372,3 +372,83 @@ fn study_lists_and_runs_a_fast_variant() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("salgado2014"));
     assert!(!out.exists());
 }
+
+#[test]
+fn outputs_selects_the_files_and_streams_the_same_bytes() {
+    let file = root().join("scenarios/pendulum_pd.toml");
+    let (all, lean) = (tmp("outputs-all"), tmp("outputs-lean"));
+    let o = slidemode(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        all.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success());
+    let o = slidemode(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        lean.to_str().unwrap(),
+        "--quiet",
+        "--outputs",
+        "metrics,timeseries",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut names: Vec<String> = std::fs::read_dir(&lean)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["metrics.json", "timeseries.csv"]);
+    // The streamed CSV and the metrics equal those of a full run, byte for byte.
+    for f in ["timeseries.csv", "metrics.json"] {
+        assert_eq!(
+            std::fs::read(all.join(f)).unwrap(),
+            std::fs::read(lean.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+    let bad = slidemode(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        tmp("outputs-bad").to_str().unwrap(),
+        "--outputs",
+        "metrics,figures",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(stderr.contains("figures") && stderr.contains("timeseries, metrics, plots, scenario"));
+    let _ = std::fs::remove_dir_all(&all);
+    let _ = std::fs::remove_dir_all(&lean);
+}
+
+#[test]
+fn a_diverged_run_leaves_no_folder() {
+    let text = std::fs::read_to_string(root().join("scenarios/pendulum_pd.toml")).unwrap();
+    let dir = tmp("diverged");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("unstable.toml");
+    // A huge integral gain without damping: the pendulum runs away past the divergence bound.
+    let unstable = text
+        .replacen("kp = [110.0]", "kp = [110.0]\nki = [1e9]", 1)
+        .replacen("kd = [85.0]", "kd = [0.0]", 1);
+    std::fs::write(&file, unstable).unwrap();
+    let out = dir.join("out");
+    let o = slidemode(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!out.exists(), "a diverged run left {}", out.display());
+    let _ = std::fs::remove_dir_all(&dir);
+}
