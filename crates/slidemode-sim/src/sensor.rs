@@ -95,19 +95,16 @@ impl Sensor {
         if k % period != 0 {
             return;
         }
-        let values: Vec<f64> = y
-            .iter()
-            .enumerate()
-            .map(|(i, v)| self.noisy(i, *v))
-            .collect();
-        let s = self.sampling.as_mut().expect("checked above");
-        for (i, v) in values.into_iter().enumerate() {
+        for (i, y) in y.iter().enumerate() {
+            let v = self.noisy(i, *y);
+            let s = self.sampling.as_mut().expect("checked above");
             let buf = &mut s.buffers[i];
             if buf.is_empty() {
                 buf.extend(std::iter::repeat(v).take(s.delay + 1));
             } else {
-                buf.push_back(v);
+                // Oldest out first, so the buffer never outgrows its delay (no allocation).
                 buf.pop_front();
+                buf.push_back(v);
             }
             s.held[i] = buf[0];
         }

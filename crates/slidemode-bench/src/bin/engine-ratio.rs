@@ -1,5 +1,8 @@
 //! `scripts/bench`: slidemode ns/step, plain C ns/step and their ratio for each benchmarked
-//! loop, measured in this process, interleaved, best of several runs.
+//! loop, measured in this process, interleaved, best of five runs.
+//!
+//! `engine-ratio [SECONDS [LOOP]]`: simulated seconds per run (default 20, at least the
+//! scenarios' 5 s final window), and optionally one loop by name.
 
 use slidemode_bench::{ns_per_step, run_c, run_slidemode, scenario_text, CASES, DT};
 
@@ -8,12 +11,16 @@ fn main() {
         .nth(1)
         .map(|s| s.parse().expect("simulated seconds"))
         .unwrap_or(20.0);
+    let only = std::env::args().nth(2);
     let steps = (seconds / DT).round() as u64;
     println!(
         "{:<26} {:>14} {:>10} {:>8}",
         "loop", "slidemode ns", "C ns", "ratio"
     );
-    for case in &CASES {
+    for case in CASES
+        .iter()
+        .filter(|c| only.as_deref().is_none_or(|o| c.name == o))
+    {
         let text = scenario_text(case, seconds);
         let (mut rust, mut c) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..5 {
