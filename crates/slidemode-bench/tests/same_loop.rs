@@ -10,7 +10,10 @@ fn c_references_follow_the_scenarios() {
     let steps = (seconds / DT).round() as u64;
     for case in &CASES {
         let text = scenario_text(case, seconds);
-        let result = slidemode_sim::load(&text).unwrap().run(&mut |_, _| {}).unwrap();
+        let result = slidemode_sim::load(&text)
+            .unwrap()
+            .run(&mut |_, _| {})
+            .unwrap();
         let series = &result.series;
         let c = run_c(case, steps);
         for (j, name) in ["state.theta", "state.omega"].iter().enumerate() {

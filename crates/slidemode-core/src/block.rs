@@ -49,6 +49,20 @@ pub trait ContinuousBlock<T: Real> {
     /// The output at `(t, x, input)`.
     fn output(&self, t: T, x: &[T], input: &Self::Input) -> Self::Output;
 
+    /// [`Self::output`] and [`Self::derivative`] at the same point in one evaluation (a loop
+    /// needs both at every stage); blocks whose two share work override it. Must give exactly
+    /// what the two calls give.
+    fn output_and_derivative(
+        &self,
+        t: T,
+        x: &[T],
+        input: &Self::Input,
+        dx: &mut [T],
+    ) -> Self::Output {
+        self.derivative(t, x, input, dx);
+        self.output(t, x, input)
+    }
+
     /// Puts `x` back into the block's admissible set after an integration step (default: no
     /// constraint). A law whose state is confined, such as an adaptive gain that cannot fall below
     /// its floor, needs this: a fixed-step integrator steps over the boundary where the vector

@@ -261,7 +261,10 @@ impl ClosedLoop {
             };
         }
         self.plant.output(t, xp, &sig.u_a, &mut sig.y);
-        self.plant.output_rate(t, xp, &sig.u_a, &mut sig.y_rate);
+        // Only the ideal velocity sensor reads the output rate.
+        if matches!(self.derivative, DerivativeSource::Measured) {
+            self.plant.output_rate(t, xp, &sig.u_a, &mut sig.y_rate);
+        }
         self.sensor.measure(&sig.y, &mut sig.y_m);
         for i in 0..sig.e.len() {
             sig.e[i] = sig.y_m[i] - sig.r[i][0];
@@ -400,20 +403,9 @@ impl OdeSystem for ClosedLoop {
             &sig.u_a,
             &mut dx[l.derivative.clone()],
         );
-        // `evaluate` computed the sliding variable for a continuous law (sampled laws have no
+        // `evaluate` computed the laws' derivatives with their outputs (sampled laws have no
         // continuous state to integrate).
-        let (law_e, law_d): (&[f64], &[f64]) = match &sig.sliding {
-            Some((s0, s1)) => (core::slice::from_ref(s0), core::slice::from_ref(s1)),
-            None => (&sig.e, &sig.d),
-        };
-        self.controller.derivative(
-            t,
-            &x[l.controller.clone()],
-            law_e,
-            law_d,
-            &sig.r,
-            &mut dx[l.controller.clone()],
-        );
+        self.controller.derivative(&mut dx[l.controller.clone()]);
         self.actuator.derivative(
             &x[l.actuator.clone()],
             &sig.u_cmd,

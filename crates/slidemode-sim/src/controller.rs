@@ -119,11 +119,16 @@ impl Law {
         let none = LawInput::new(0.0, 0.0, &[0.0; 6]);
         continuous!(self, none, b, _i => ContinuousBlock::initial_state(b, x), ())
     }
-    fn derivative(&self, t: f64, x: &[f64], input: &LawInput, dx: &mut [f64]) {
-        continuous!(self, input, b, i => ContinuousBlock::derivative(b, t, x, i, dx), ())
-    }
-    fn output(&self, t: f64, x: &[f64], input: &LawInput, diag: &mut [f64]) {
-        continuous!(self, input, b, i => ContinuousBlock::output(b, t, x, i).write(diag), ())
+    /// The output into `diag` and the state derivative into `dx`, in one evaluation.
+    fn output_and_derivative(
+        &self,
+        t: f64,
+        x: &[f64],
+        input: &LawInput,
+        diag: &mut [f64],
+        dx: &mut [f64],
+    ) {
+        continuous!(self, input, b, i => ContinuousBlock::output_and_derivative(b, t, x, i, dx).write(diag), ())
     }
     fn project(&self, x: &mut [f64]) {
         let none = LawInput::new(0.0, 0.0, &[0.0; 6]);
@@ -176,12 +181,18 @@ pub(crate) struct Controller {
     /// Scratch for `ν` and the input matrix.
     nu: Vec<f64>,
     matrix: Vec<f64>,
+    /// Continuous mode: the laws' state derivatives, computed with their outputs.
+    dx: Vec<f64>,
 }
 
 impl Controller {
     pub fn new(laws: Vec<Law>, mode: Mode, gain: InputGain, inputs: usize) -> Self {
         let n = laws.len();
         let width = laws[0].fields().len();
+        let states = match mode {
+            Mode::Continuous => laws.iter().map(Law::state_dim).sum(),
+            Mode::Sampled { .. } => 0,
+        };
         Controller {
             laws,
             hydraulic: None,
@@ -191,6 +202,7 @@ impl Controller {
             held_u: vec![0.0; inputs],
             nu: vec![0.0; n],
             matrix: vec![0.0; n * inputs],
+            dx: vec![0.0; states],
         }
     }
 
@@ -207,6 +219,7 @@ impl Controller {
             // The stage writes u itself: no input gain to apply.
             nu: Vec::new(),
             matrix: Vec::new(),
+            dx: Vec::new(),
         }
     }
 
@@ -287,7 +300,8 @@ impl Controller {
                     let n = self.laws[i].state_dim();
                     let input = LawInput::new(e[i], d[i], &r[i]);
                     let (law, diag) = (&self.laws[i], &mut self.held_diag[i * w..(i + 1) * w]);
-                    law.output(t, &xc[off..off + n], &input, diag);
+                    let dx = &mut self.dx[off..off + n];
+                    law.output_and_derivative(t, &xc[off..off + n], &input, diag, dx);
                     off += n;
                 }
                 self.apply_gain(plant, y_m, u_c);
@@ -295,25 +309,11 @@ impl Controller {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub fn derivative(
-        &self,
-        t: f64,
-        xc: &[f64],
-        e: &[f64],
-        d: &[f64],
-        r: &[Derivatives],
-        dxc: &mut [f64],
-    ) {
-        if self.mode != Mode::Continuous {
-            return;
-        }
-        let mut off = 0;
-        for (i, law) in self.laws.iter().enumerate() {
-            let n = law.state_dim();
-            let input = LawInput::new(e[i], d[i], &r[i]);
-            law.derivative(t, &xc[off..off + n], &input, &mut dxc[off..off + n]);
-            off += n;
+    /// The laws' state derivatives at the point of the last [`Self::output`] (continuous mode
+    /// computes them together; the loop integrates where it evaluated).
+    pub fn derivative(&self, dxc: &mut [f64]) {
+        if self.mode == Mode::Continuous {
+            dxc.copy_from_slice(&self.dx);
         }
     }
 

@@ -308,6 +308,17 @@ impl<T: Real> ContinuousBlock<T> for PdUncertaintyEstimator<T> {
     ) -> PdUncertaintyEstimatorOutput<T> {
         self.evaluate(x[0], input).1
     }
+    fn output_and_derivative(
+        &self,
+        _t: T,
+        x: &[T],
+        input: &ReferenceTrackingInput<T>,
+        dx: &mut [T],
+    ) -> PdUncertaintyEstimatorOutput<T> {
+        let (rate, out) = self.evaluate(x[0], input);
+        dx[0] = rate;
+        out
+    }
 }
 
 #[cfg(test)]

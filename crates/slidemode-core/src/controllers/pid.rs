@@ -188,6 +188,17 @@ impl<T: Real> ContinuousBlock<T> for Pid<T> {
     fn output(&self, _t: T, x: &[T], input: &TrackingInput<T>) -> PidOutput<T> {
         self.law(x[0], input).0
     }
+    fn output_and_derivative(
+        &self,
+        _t: T,
+        x: &[T],
+        input: &TrackingInput<T>,
+        dx: &mut [T],
+    ) -> PidOutput<T> {
+        let (out, integrate) = self.law(x[0], input);
+        dx[0] = if integrate { input.error } else { T::zero() };
+        out
+    }
 }
 
 #[cfg(test)]
