@@ -80,7 +80,7 @@ pub fn run_c(case: &Case, steps: u64) -> CResult {
     out
 }
 
-/// Builds and runs the slidemode scenario (metrics only); returns the steps taken.
+/// Builds and runs the slidemode scenario, recording nothing; returns its metrics.
 pub fn run_slidemode(text: &str) -> slidemode_sim::Metrics {
     slidemode_sim::load(text)
         .expect("benchmark scenario is valid")
@@ -88,13 +88,9 @@ pub fn run_slidemode(text: &str) -> slidemode_sim::Metrics {
         .expect("benchmark scenario does not diverge")
 }
 
-/// Nanoseconds per RK4 step of `f` (which takes `steps` steps), the best of `repeats` runs.
-pub fn ns_per_step(steps: u64, repeats: usize, mut f: impl FnMut()) -> f64 {
-    let mut best = f64::INFINITY;
-    for _ in 0..repeats {
-        let start = Instant::now();
-        f();
-        best = best.min(start.elapsed().as_secs_f64());
-    }
-    best * 1e9 / steps as f64
+/// Nanoseconds per RK4 step of one call of `f`, which takes `steps` steps.
+pub fn ns_per_step(steps: u64, f: impl FnOnce()) -> f64 {
+    let start = Instant::now();
+    f();
+    start.elapsed().as_secs_f64() * 1e9 / steps as f64
 }

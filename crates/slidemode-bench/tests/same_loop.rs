@@ -25,6 +25,17 @@ fn c_references_follow_the_scenarios() {
                 c.final_state[j]
             );
         }
+        // C sums e² dt at the start of each step (a left sum); slidemode's ISE is the trapezoid
+        // over the same samples, which differs by exactly dt (e_0² − e_N²) / 2.
+        let e = series.column("error.theta").unwrap();
+        let (e0, en) = (e[0], *e.last().unwrap());
+        let ise = result.metrics.errors["theta"].ise + 0.5 * DT * (e0 * e0 - en * en);
+        assert!(
+            (ise - c.ise).abs() < 1e-6 * c.ise,
+            "{}: ISE {ise} vs C {}",
+            case.name,
+            c.ise
+        );
         let ame = result.metrics.errors["theta"].ame;
         assert!(
             (ame - c.max_abs_error).abs() < 1e-9,

@@ -26,6 +26,19 @@ fn slidemode(args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// `slidemode run FILE --out OUT --quiet EXTRA...`.
+fn run_quiet(file: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    slidemode(&args)
+}
+
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("slidemode-cli-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -78,13 +91,7 @@ fn shipped_scenarios_match_their_golden_metrics() {
     for file in list {
         let stem = file.file_stem().unwrap().to_str().unwrap().to_string();
         let out = tmp(&stem);
-        let o = slidemode(&[
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ]);
+        let o = run_quiet(&file, &out, &[]);
         assert!(
             o.status.success(),
             "{stem}: {}",
@@ -132,13 +139,7 @@ fn same_scenario_twice_gives_identical_bytes() {
     let file = root().join("scenarios/pendulum_pd.toml");
     let (a, b) = (tmp("det-a"), tmp("det-b"));
     for d in [&a, &b] {
-        let o = slidemode(&[
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            d.to_str().unwrap(),
-            "--quiet",
-        ]);
+        let o = run_quiet(&file, d, &[]);
         assert!(o.status.success());
     }
     for f in [
@@ -377,23 +378,9 @@ fn study_lists_and_runs_a_fast_variant() {
 fn outputs_selects_the_files_and_streams_the_same_bytes() {
     let file = root().join("scenarios/pendulum_pd.toml");
     let (all, lean) = (tmp("outputs-all"), tmp("outputs-lean"));
-    let o = slidemode(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        all.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let o = run_quiet(&file, &all, &[]);
     assert!(o.status.success());
-    let o = slidemode(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        lean.to_str().unwrap(),
-        "--quiet",
-        "--outputs",
-        "metrics,timeseries",
-    ]);
+    let o = run_quiet(&file, &lean, &["--outputs", "metrics,timeseries"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let mut names: Vec<String> = std::fs::read_dir(&lean)
         .unwrap()
@@ -436,13 +423,7 @@ fn a_diverged_run_leaves_no_folder() {
         .replacen("kd = [85.0]", "kd = [0.0]", 1);
     std::fs::write(&file, unstable).unwrap();
     let out = dir.join("out");
-    let o = slidemode(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let o = run_quiet(&file, &out, &[]);
     assert_eq!(
         o.status.code(),
         Some(3),

@@ -261,7 +261,7 @@ impl Simulation {
             acc.reserve(window_samples);
         }
         let mut x = self.x0.clone();
-        let mut row = Vec::with_capacity(self.columns().len());
+        let mut row = Vec::new(); // sized by the first record, reused after
         let report_every = (self.steps / 200).max(1);
         let mut plant_projections = 0u64;
         for k in 0..=self.steps {

@@ -24,10 +24,10 @@ fn main() {
         let text = scenario_text(case, seconds);
         let (mut rust, mut c) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..5 {
-            rust = rust.min(ns_per_step(steps, 1, || {
+            rust = rust.min(ns_per_step(steps, || {
                 std::hint::black_box(run_slidemode(&text));
             }));
-            c = c.min(ns_per_step(steps, 1, || {
+            c = c.min(ns_per_step(steps, || {
                 std::hint::black_box(run_c(case, steps));
             }));
         }
