@@ -2,6 +2,7 @@
 
 mod output;
 mod progress;
+mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -73,6 +74,27 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         scenarios: Option<PathBuf>,
     },
+    /// Run many variants of a scenario on all cores (grids and Monte-Carlo draws of any key
+    /// path); write summary.csv (one row per run), summary.json and figures into DIR.
+    Sweep {
+        /// The base scenario (TOML).
+        scenario: PathBuf,
+        /// The sweep file: runs, seed and [[parameter]] tables (see docs/sweep.md).
+        #[arg(long, value_name = "SWEEP.toml")]
+        sweep: PathBuf,
+        /// Output folder.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Worker threads (default: every core); results do not depend on it.
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Keep each run's folder (runs/NNNN: scenario.toml, timeseries.csv, metrics.json).
+        #[arg(long)]
+        keep_runs: bool,
+        /// No progress bar and no summary on stderr.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// List every plant, controller, derivative source, signal and option a scenario can name.
     List,
 }
@@ -94,7 +116,7 @@ enum OutputKind {
 const PLOT_ROWS: usize = 100_000;
 
 /// Exit codes: 2 for a refused scenario, 3 for a diverged run, 1 for I/O.
-enum Failure {
+pub(crate) enum Failure {
     Scenario(String),
     Diverged(String),
     Io(String),
@@ -357,6 +379,21 @@ fn main() -> ExitCode {
             fast,
             scenarios,
         } => study(name, out, list, fast, scenarios),
+        Command::Sweep {
+            scenario,
+            sweep,
+            out,
+            jobs,
+            keep_runs,
+            quiet,
+        } => sweep::sweep(sweep::Args {
+            scenario: &scenario,
+            sweep: &sweep,
+            out: &out,
+            jobs,
+            keep_runs,
+            quiet,
+        }),
         Command::List => {
             list();
             Ok(())

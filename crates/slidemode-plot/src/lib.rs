@@ -3,12 +3,15 @@
 #![warn(missing_docs)]
 
 mod figure;
+mod heatmap;
 mod raster;
 pub mod standard;
 mod svg;
+pub mod sweep;
 mod ticks;
 
 pub use figure::{Figure, Panel, Series};
+pub use heatmap::Heatmap;
 pub use standard::{differentiation_figures, figures, standard_figures};
 
 impl Figure {

@@ -6,16 +6,16 @@ use crate::figure::{colours, envelope, Figure, Frame};
 use crate::ticks::{label, ticks};
 
 const SCALE: i64 = 2;
-const GLYPH: i64 = 8 * SCALE;
+pub(crate) const GLYPH: i64 = 8 * SCALE;
 
-struct Canvas {
+pub(crate) struct Canvas {
     w: i64,
     h: i64,
     px: Vec<u8>,
 }
 
 impl Canvas {
-    fn new(w: u32, h: u32) -> Self {
+    pub(crate) fn new(w: u32, h: u32) -> Self {
         Canvas {
             w: w as i64,
             h: h as i64,
@@ -23,14 +23,14 @@ impl Canvas {
         }
     }
 
-    fn set(&mut self, x: i64, y: i64, c: [u8; 3]) {
+    pub(crate) fn set(&mut self, x: i64, y: i64, c: [u8; 3]) {
         if x >= 0 && y >= 0 && x < self.w && y < self.h {
             let i = ((y * self.w + x) * 3) as usize;
             self.px[i..i + 3].copy_from_slice(&c);
         }
     }
 
-    fn rect(&mut self, x0: i64, y0: i64, x1: i64, y1: i64, c: [u8; 3]) {
+    pub(crate) fn rect(&mut self, x0: i64, y0: i64, x1: i64, y1: i64, c: [u8; 3]) {
         for y in y0..=y1 {
             for x in x0..=x1 {
                 self.set(x, y, c);
@@ -70,7 +70,7 @@ impl Canvas {
         *phase += len;
     }
 
-    fn text(&mut self, x: i64, y: i64, s: &str, c: [u8; 3]) {
+    pub(crate) fn text(&mut self, x: i64, y: i64, s: &str, c: [u8; 3]) {
         for (k, ch) in s.chars().enumerate() {
             let glyph = BASIC_LEGACY[(ch as usize).min(127)];
             for (gy, row) in glyph.iter().enumerate() {
@@ -86,7 +86,7 @@ impl Canvas {
 
     /// Text rotated 90° counter-clockwise, starting at the bottom (x, y) and reading upwards,
     /// with glyphs `scale` times 8 px.
-    fn text_up(&mut self, x: i64, y: i64, s: &str, c: [u8; 3], scale: i64) {
+    pub(crate) fn text_up(&mut self, x: i64, y: i64, s: &str, c: [u8; 3], scale: i64) {
         let advance = 8 * scale;
         for (k, ch) in s.chars().enumerate() {
             let glyph = BASIC_LEGACY[(ch as usize).min(127)];
@@ -103,11 +103,11 @@ impl Canvas {
     }
 }
 
-fn text_width(s: &str) -> i64 {
+pub(crate) fn text_width(s: &str) -> i64 {
     s.chars().count() as i64 * GLYPH
 }
 
-fn ascii(s: &str) -> String {
+pub(crate) fn ascii(s: &str) -> String {
     s.chars()
         .map(|c| if c.is_ascii() { c } else { '?' })
         .collect()
@@ -190,6 +190,8 @@ pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
             }
         }
         // Legend, top right inside the panel.
+        // Series without a label (e.g. the 2nd..20th run of an overlay) stay out of the legend.
+        let labelled = panel.series.iter().filter(|s| !s.label.is_empty()).count() as i64;
         let widest = panel
             .series
             .iter()
@@ -198,8 +200,8 @@ pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
             .unwrap_or(0);
         let lx = (f.left + f.width) as i64 - widest - 56;
         let mut ly = f.top as i64 + 6;
-        if !panel.series.is_empty() {
-            let h = panel.series.len() as i64 * (GLYPH + 4) + 4;
+        if labelled > 0 {
+            let h = labelled * (GLYPH + 4) + 4;
             cv.rect(
                 lx - 6,
                 ly - 2,
@@ -209,6 +211,9 @@ pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
             );
         }
         for (s, &c) in panel.series.iter().zip(&palette) {
+            if s.label.is_empty() {
+                continue;
+            }
             let mut phase = 0.0;
             let y = (ly + GLYPH / 2) as f64;
             cv.line(
@@ -223,9 +228,14 @@ pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
             ly += GLYPH + 4;
         }
     }
+    encode_png(&cv)
+}
+
+/// The canvas as an RGB PNG file.
+pub(crate) fn encode_png(cv: &Canvas) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
     {
-        let mut enc = png::Encoder::new(&mut out, fig.width, fig.height);
+        let mut enc = png::Encoder::new(&mut out, cv.w as u32, cv.h as u32);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
         let mut writer = enc.write_header().map_err(|e| e.to_string())?;

@@ -5,14 +5,14 @@ use std::fmt::Write;
 use crate::figure::{colours, envelope, Figure};
 use crate::ticks::{label, ticks};
 
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
 }
 
-fn rgb(c: [u8; 3]) -> String {
+pub(crate) fn rgb(c: [u8; 3]) -> String {
     format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
 }
 
@@ -118,7 +118,9 @@ pub(crate) fn render_svg(fig: &Figure) -> String {
                 rgb(c),
                 pts.trim_end()
             );
-            legend.push((c, dash, &series.label));
+            if !series.label.is_empty() {
+                legend.push((c, dash, &series.label));
+            }
         }
         let lx = r - 190.0;
         for (k, (c, dash, text)) in legend.iter().enumerate() {

@@ -3,6 +3,7 @@
 #![warn(missing_docs)]
 
 mod actuator;
+pub mod batch;
 mod build;
 pub mod catalog;
 pub mod chattering;
@@ -17,6 +18,7 @@ mod hydraulic_backstepping;
 pub mod integrator;
 pub mod job;
 pub mod metrics;
+pub mod overrides;
 mod pre_feedback;
 pub mod recorder;
 pub mod rng;
@@ -24,6 +26,7 @@ pub mod scenario;
 mod sensor;
 pub mod signal;
 pub mod simulation;
+pub mod sweep;
 
 pub use build::{build, DEFAULT_DIVERGENCE_BOUND};
 pub use error::{DivergenceError, ScenarioError};

@@ -1003,7 +1003,8 @@ pub enum ScenarioFile {
     Differentiation(Box<DifferentiationScenario>),
 }
 
-fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
+/// Parses TOML text into a table (syntax only).
+pub(crate) fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
     text.parse().map_err(|e: toml::de::Error| {
         ScenarioError::new(
             "",
@@ -1102,7 +1103,11 @@ fn take_labels(table: &mut toml::Table) -> Result<Vec<String>, ScenarioError> {
 impl ScenarioFile {
     /// Parses any scenario file; errors carry the key path.
     pub fn from_toml(text: &str) -> Result<ScenarioFile, ScenarioError> {
-        let mut table = parse_table(text)?;
+        ScenarioFile::from_table(parse_table(text)?)
+    }
+
+    /// Reads a scenario from an already parsed TOML table (e.g. one with overrides applied).
+    pub fn from_table(mut table: toml::Table) -> Result<ScenarioFile, ScenarioError> {
         match table.remove("type") {
             None => {}
             Some(toml::Value::String(t)) if t == "closed_loop" => {}
@@ -1191,7 +1196,7 @@ fn retag(value: toml::Value, path: String, tables: &mut BTreeMap<String, bool>) 
 }
 
 /// `controller.law.kp[1]`: map keys joined by dots, indices in brackets, variants left out.
-fn key_path(path: &serde_path_to_error::Path) -> String {
+pub(crate) fn key_path(path: &serde_path_to_error::Path) -> String {
     use serde_path_to_error::Segment;
     let mut out = String::new();
     for segment in path.iter() {

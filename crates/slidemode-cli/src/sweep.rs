@@ -1,0 +1,221 @@
+//! `slidemode sweep`: runs a sweep on all cores and writes `summary.csv`, `summary.json`, the
+//! figures and, with `--keep-runs`, one folder per run.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+
+use slidemode_sim::batch::{BatchOptions, RunHook, RunOutcome, RunRecorder};
+use slidemode_sim::recorder::{Column, RowSink};
+use slidemode_sim::sweep::Sweep;
+
+use crate::output::{CsvSink, Staging};
+use crate::progress::Bar;
+use crate::Failure;
+
+/// Rows of each run kept for the overlay figure.
+const OVERLAY_ROWS: usize = 2000;
+
+pub struct Args<'a> {
+    pub scenario: &'a Path,
+    pub sweep: &'a Path,
+    pub out: &'a Path,
+    pub jobs: Option<usize>,
+    pub keep_runs: bool,
+    pub quiet: bool,
+}
+
+fn read(path: &Path) -> Result<String, Failure> {
+    std::fs::read_to_string(path)
+        .map_err(|e| Failure::Io(format!("cannot read {}: {e}", path.display())))
+}
+
+/// Progress across the workers, and the per-run folders of `--keep-runs`.
+struct Hook {
+    done: AtomicU64,
+    total: u64,
+    bar: Mutex<Bar>,
+    keep: Option<PathBuf>,
+    digits: usize,
+    error: Arc<Mutex<Option<String>>>,
+}
+
+impl RunHook for Hook {
+    fn start(
+        &self,
+        index: usize,
+        scenario: &toml::Table,
+        columns: &[Column],
+    ) -> Option<Box<dyn RunRecorder>> {
+        let root = self.keep.as_ref()?;
+        let dir = root.join(format!("{index:0width$}", width = self.digits));
+        match KeptRun::new(&dir, scenario, columns, self.error.clone()) {
+            Ok(k) => Some(Box::new(k)),
+            Err(e) => {
+                keep_first(&self.error, e);
+                None
+            }
+        }
+    }
+
+    fn done(&self, _outcome: &RunOutcome) {
+        let k = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Ok(mut bar) = self.bar.lock() {
+            bar.update(k, self.total);
+        }
+    }
+}
+
+/// One run's folder: `scenario.toml` (resolved), `timeseries.csv` (streamed) and, when the run
+/// completed, `metrics.json`; staged and renamed into place when the run ends.
+struct KeptRun {
+    staging: Staging,
+    csv: Option<CsvSink>,
+    error: Arc<Mutex<Option<String>>>,
+}
+
+/// Keeps the first error the workers report.
+fn keep_first(slot: &Mutex<Option<String>>, e: String) {
+    if let Ok(mut g) = slot.lock() {
+        g.get_or_insert(e);
+    }
+}
+
+impl KeptRun {
+    fn new(
+        dir: &Path,
+        scenario: &toml::Table,
+        columns: &[Column],
+        error: Arc<Mutex<Option<String>>>,
+    ) -> Result<KeptRun, String> {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let mut staging = Staging::new(dir);
+        let text = toml::to_string(scenario)
+            .map_err(|e| format!("cannot encode the scenario of {}: {e}", dir.display()))?;
+        staging.write("scenario.toml", text.as_bytes())?;
+        let csv = staging.csv("timeseries.csv", columns)?;
+        Ok(KeptRun {
+            staging,
+            csv: Some(csv),
+            error,
+        })
+    }
+
+    fn close(mut self, outcome: &RunOutcome) -> Result<(), String> {
+        if let Some(csv) = self.csv.take() {
+            csv.finish()?;
+        }
+        if let Some(m) = &outcome.metrics {
+            let mut json = serde_json::to_string_pretty(m)
+                .map_err(|e| format!("cannot encode metrics: {e}"))?;
+            json.push('\n');
+            self.staging.write("metrics.json", json.as_bytes())?;
+        }
+        self.staging.commit()
+    }
+}
+
+impl RowSink for KeptRun {
+    fn row(&mut self, row: &[f64]) {
+        if let Some(c) = self.csv.as_mut() {
+            c.row(row);
+        }
+    }
+}
+
+impl RunRecorder for KeptRun {
+    fn finish(self: Box<Self>, outcome: &RunOutcome) {
+        let error = self.error.clone();
+        if let Err(e) = self.close(outcome) {
+            keep_first(&error, e);
+        }
+    }
+}
+
+pub fn sweep(args: Args) -> Result<(), Failure> {
+    let scenario_text = read(args.scenario)?;
+    let sweep_text = read(args.sweep)?;
+    let sweep = Sweep::from_toml(&scenario_text, &sweep_text).map_err(|(in_sweep, e)| {
+        if in_sweep {
+            Failure::Scenario(format!("{}: invalid sweep: {e}", args.sweep.display()))
+        } else {
+            Failure::Scenario(format!("{}: invalid scenario: {e}", args.scenario.display()))
+        }
+    })?;
+    let threads = match args.jobs {
+        Some(0) => {
+            return Err(Failure::Scenario(
+                "--jobs must be at least 1 (omit it to use every core)".into(),
+            ))
+        }
+        Some(n) => n,
+        None => 0,
+    };
+    let total = sweep.spec.run_count();
+    std::fs::create_dir_all(args.out)
+        .map_err(|e| Failure::Io(format!("cannot create {}: {e}", args.out.display())))?;
+    let hook = Hook {
+        done: AtomicU64::new(0),
+        total: total as u64,
+        bar: Mutex::new(Bar::counting(!args.quiet, "runs")),
+        keep: args.keep_runs.then(|| args.out.join("runs")),
+        digits: total.saturating_sub(1).to_string().len().max(4),
+        error: Arc::new(Mutex::new(None)),
+    };
+    let options = BatchOptions {
+        threads,
+        record_runs: slidemode_plot::sweep::OVERLAY_RUNS,
+        record_rows: OVERLAY_ROWS,
+    };
+    let result = sweep.run(&options, &hook).map_err(Failure::Io)?;
+    if let Ok(mut bar) = hook.bar.lock() {
+        bar.finish();
+    }
+    if let Some(e) = hook.error.lock().ok().and_then(|mut g| g.take()) {
+        return Err(Failure::Io(e));
+    }
+    let mut staging = Staging::new(args.out);
+    staging
+        .write("summary.csv", result.summary_csv().as_bytes())
+        .map_err(Failure::Io)?;
+    staging
+        .write("summary.json", result.summary_json().as_bytes())
+        .map_err(Failure::Io)?;
+    staging
+        .write("sweep.toml", sweep_text.as_bytes())
+        .map_err(Failure::Io)?;
+    staging
+        .write("scenario.toml", scenario_text.as_bytes())
+        .map_err(Failure::Io)?;
+    for (stem, plot) in slidemode_plot::sweep::sweep_figures(&result) {
+        let png = plot
+            .to_png()
+            .map_err(|e| Failure::Io(format!("cannot encode {stem}.png: {e}")))?;
+        staging
+            .write(&format!("{stem}.png"), &png)
+            .map_err(Failure::Io)?;
+        staging
+            .write(&format!("{stem}.svg"), plot.to_svg().as_bytes())
+            .map_err(Failure::Io)?;
+    }
+    let count = staging.len();
+    staging.commit().map_err(Failure::Io)?;
+    let counts = result.counts();
+    if !args.quiet {
+        eprintln!(
+            "{total} runs: {} ok, {} diverged, {} refused; wrote {count} files to {}",
+            counts["ok"],
+            counts["diverged"],
+            counts["refused"],
+            args.out.display()
+        );
+        for o in result.failures().take(5) {
+            eprintln!("  run {}: {}: {}", o.index, o.status.as_str(), o.message);
+        }
+        if counts["diverged"] + counts["refused"] > 5 {
+            eprintln!("  (every run's status and message: summary.csv)");
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,275 @@
+//! Batches: many variants of one closed-loop scenario, run in parallel on a rayon pool.
+//!
+//! A variant is the base scenario with a seed and key-path overrides ([`crate::overrides`]).
+//! Each variant is resolved, validated, built and run on its own, so a variant the simulator
+//! refuses or one that diverges becomes an outcome with its status and message, never an abort
+//! of the batch. Outcomes come back in variant order and each depends only on its variant, so a
+//! batch gives the same results, bit for bit, on any number of threads.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::ScenarioError;
+use crate::overrides::KeyPath;
+use crate::recorder::{Column, RowSink, ThinnedSeries, TimeSeries};
+use crate::scenario::{parse_table, ScenarioFile};
+use crate::simulation::Metrics;
+
+/// How one run of a batch ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    /// Ran to the end.
+    Ok,
+    /// Stopped: a state left the admissible region.
+    Diverged,
+    /// Not run: the variant is not a valid scenario.
+    Refused,
+}
+
+impl RunStatus {
+    /// `ok`, `diverged` or `refused`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Ok => "ok",
+            RunStatus::Diverged => "diverged",
+            RunStatus::Refused => "refused",
+        }
+    }
+}
+
+/// One variant of the base scenario.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Variant {
+    /// Replaces the scenario's `seed` (applied before the overrides).
+    pub seed: Option<u64>,
+    /// Values set in order, e.g. `(plant.gravity_coefficient, 13.1)`.
+    pub overrides: Vec<(KeyPath, toml::Value)>,
+}
+
+/// What one run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutcome {
+    /// Position of the variant in the batch.
+    pub index: usize,
+    /// The seed the run used (`None` when refused before the seed was read).
+    pub seed: Option<u64>,
+    /// How it ended.
+    pub status: RunStatus,
+    /// Empty when ok; the divergence or the refusal otherwise (with the key path).
+    pub message: String,
+    /// The metrics of a completed run.
+    pub metrics: Option<Metrics>,
+    /// The thinned record, for the first [`BatchOptions::record_runs`] runs.
+    pub record: Option<TimeSeries>,
+}
+
+/// How a batch runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BatchOptions {
+    /// Worker threads; 0 uses every core.
+    pub threads: usize,
+    /// The first this many runs keep a thinned record (e.g. for an overlay figure).
+    pub record_runs: usize,
+    /// Rows of each such record (at most).
+    pub record_rows: usize,
+}
+
+impl Default for BatchOptions {
+    fn default() -> Self {
+        BatchOptions {
+            threads: 0,
+            record_runs: 0,
+            record_rows: 2000,
+        }
+    }
+}
+
+/// Receives each run's rows and its end; e.g. the CLI's per-run folders (`--keep-runs`).
+pub trait RunRecorder: RowSink {
+    /// The run ended (any status).
+    fn finish(self: Box<Self>, outcome: &RunOutcome);
+}
+
+/// Called by the workers around each run; must be cheap and thread-safe.
+pub trait RunHook: Sync {
+    /// Run `index` is about to start from `scenario` (resolved); a recorder returned here
+    /// receives every recorded row. Not called for a refused variant.
+    fn start(
+        &self,
+        _index: usize,
+        _scenario: &toml::Table,
+        _columns: &[Column],
+    ) -> Option<Box<dyn RunRecorder>> {
+        None
+    }
+    /// Run `index` ended (called for every run, refused ones included).
+    fn done(&self, _outcome: &RunOutcome) {}
+}
+
+/// A hook that does nothing.
+pub struct NoHook;
+impl RunHook for NoHook {}
+
+/// A base scenario, validated, from which variants are run.
+#[derive(Debug, Clone)]
+pub struct Batch {
+    base: toml::Table,
+    name: String,
+}
+
+struct Both {
+    recorder: Option<Box<dyn RunRecorder>>,
+    thinned: Option<ThinnedSeries>,
+}
+
+impl RowSink for Both {
+    fn row(&mut self, row: &[f64]) {
+        if let Some(r) = self.recorder.as_mut() {
+            r.row(row);
+        }
+        if let Some(t) = self.thinned.as_mut() {
+            t.row(row);
+        }
+    }
+}
+
+impl Batch {
+    /// Parses, validates and builds the base scenario once (a batch of a scenario that is
+    /// itself refused is refused as a whole).
+    pub fn from_toml(text: &str) -> Result<Batch, ScenarioError> {
+        Batch::from_table(parse_table(text)?)
+    }
+
+    /// As [`Batch::from_toml`], from a parsed table.
+    pub fn from_table(base: toml::Table) -> Result<Batch, ScenarioError> {
+        let name = match ScenarioFile::from_table(base.clone())? {
+            ScenarioFile::ClosedLoop(s) => {
+                crate::build(&s)?;
+                s.name
+            }
+            ScenarioFile::Differentiation(_) => {
+                return Err(ScenarioError::new(
+                    "type",
+                    "batches and sweeps run closed-loop scenarios; this is a differentiation study",
+                ))
+            }
+        };
+        Ok(Batch { base, name })
+    }
+
+    /// The base scenario's `name`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The base scenario as parsed.
+    pub fn base(&self) -> &toml::Table {
+        &self.base
+    }
+
+    /// The scenario of one variant: the base with its seed and overrides applied.
+    pub fn resolve(&self, variant: &Variant) -> Result<toml::Table, ScenarioError> {
+        let mut table = self.base.clone();
+        if let Some(seed) = variant.seed {
+            // TOML integers are i64: a seed above i64::MAX is refused by the scenario parser.
+            let value = i64::try_from(seed).map_err(|_| {
+                ScenarioError::new("seed", format!("{seed} does not fit a TOML integer (at most {})", i64::MAX))
+            })?;
+            table.insert("seed".into(), toml::Value::Integer(value));
+        }
+        for (path, value) in &variant.overrides {
+            path.set(&mut table, value.clone())
+                .map_err(|m| ScenarioError::new(path.as_str(), m))?;
+        }
+        Ok(table)
+    }
+
+    /// Runs every variant; outcomes come back in variant order.
+    pub fn run(
+        &self,
+        variants: &[Variant],
+        options: &BatchOptions,
+        hook: &dyn RunHook,
+    ) -> Result<Vec<RunOutcome>, String> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(options.threads)
+            .build()
+            .map_err(|e| format!("cannot start the worker threads: {e}"))?;
+        Ok(pool.install(|| {
+            variants
+                .par_iter()
+                .enumerate()
+                .map(|(index, v)| {
+                    let outcome = self.run_one(index, v, options, hook);
+                    hook.done(&outcome);
+                    outcome
+                })
+                .collect()
+        }))
+    }
+
+    /// Runs one variant on the calling thread.
+    pub fn run_one(
+        &self,
+        index: usize,
+        variant: &Variant,
+        options: &BatchOptions,
+        hook: &dyn RunHook,
+    ) -> RunOutcome {
+        let refused = |seed: Option<u64>, e: ScenarioError| RunOutcome {
+            index,
+            seed,
+            status: RunStatus::Refused,
+            message: e.to_string(),
+            metrics: None,
+            record: None,
+        };
+        let table = match self.resolve(variant) {
+            Ok(t) => t,
+            Err(e) => return refused(variant.seed, e),
+        };
+        let scenario = match ScenarioFile::from_table(table.clone()) {
+            Ok(ScenarioFile::ClosedLoop(s)) => s,
+            Ok(ScenarioFile::Differentiation(_)) => {
+                return refused(
+                    variant.seed,
+                    ScenarioError::new("type", "a variant must stay a closed-loop scenario"),
+                )
+            }
+            Err(e) => return refused(variant.seed, e),
+        };
+        let seed = Some(scenario.seed);
+        let sim = match crate::build(&scenario) {
+            Ok(sim) => sim,
+            Err(e) => return refused(seed, e),
+        };
+        let columns = sim.columns();
+        let mut sink = Both {
+            recorder: hook.start(index, &table, &columns),
+            thinned: (index < options.record_runs)
+                .then(|| ThinnedSeries::new(columns, options.record_rows)),
+        };
+        let result = sim.run_into(&mut sink, &mut |_, _| {});
+        let Both { recorder, thinned } = sink;
+        let mut outcome = RunOutcome {
+            index,
+            seed,
+            status: RunStatus::Ok,
+            message: String::new(),
+            metrics: None,
+            record: thinned.map(ThinnedSeries::into_series),
+        };
+        match result {
+            Ok(m) => outcome.metrics = Some(m),
+            Err(e) => {
+                outcome.status = RunStatus::Diverged;
+                outcome.message = e.to_string();
+            }
+        }
+        if let Some(r) = recorder {
+            r.finish(&outcome);
+        }
+        outcome
+    }
+}

@@ -1,0 +1,831 @@
+//! Sweeps: grids and Monte-Carlo draws over any scenario values, as a [`Batch`] of variants.
+//!
+//! A sweep file (`SWEEP.toml`) names parameters by key path, each either a grid axis
+//! (`values = [..]`) or a random draw (`relative = 0.2`: uniform within ±20 % of the scenario's
+//! value; `uniform = [lo, hi]`; `normal = { mean = .., sd = .. }`):
+//!
+//! ```toml
+//! runs = 1000          # random draws (omit for a pure grid); grid axes multiply with the draws
+//! seed = 7             # master seed of the draws and of the per-run noise seeds
+//! common_draws = true  # default: every grid point sees the same draws (common random numbers)
+//! [[parameter]]
+//! key = "plant.gravity_coefficient"
+//! relative = 0.2
+//! ```
+//!
+//! **Run order.** Grid points in row-major order (the first axis varies slowest), and within a
+//! point the draws `0..runs`: run `i = g · runs + j`. **Seeds.** Draw `d` takes its parameter
+//! values from the stream `Rng::new(seed, 2d)` and its noise seed (the scenario's `seed`) from
+//! `Rng::new(seed, 2d + 1)` (its top 63 bits: a TOML integer is signed), where `d = j` with common draws and `d = i` without, so every run
+//! is a pure function of (sweep seed, run index) and a sweep's results do not depend on the
+//! number of threads or the order the runs finish in. With common draws the grid points differ
+//! only in their grid values, which makes their comparison sharper (common random numbers).
+//! A pure grid (no `runs`) keeps the scenario's own seed, so each point reproduces
+//! `slidemode run` of the scenario with those values.
+
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+use serde::Deserialize;
+
+use crate::batch::{Batch, BatchOptions, RunHook, RunOutcome, RunStatus, Variant};
+use crate::error::ScenarioError;
+use crate::metrics::{ControlMetrics, ErrorMetrics};
+use crate::overrides::KeyPath;
+use crate::rng::Rng;
+use crate::scenario::{key_path, ScenarioFile};
+use crate::simulation::Metrics;
+
+/// The most runs one sweep may ask for.
+pub const MAX_RUNS: usize = 1_000_000;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    #[serde(default)]
+    runs: Option<u64>,
+    #[serde(default)]
+    seed: u64,
+    #[serde(default = "default_common_draws")]
+    common_draws: bool,
+    #[serde(default)]
+    parameter: Vec<ParameterFile>,
+}
+
+fn default_common_draws() -> bool {
+    true
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ParameterFile {
+    key: String,
+    #[serde(default)]
+    relative: Option<f64>,
+    #[serde(default)]
+    uniform: Option<Vec<f64>>,
+    #[serde(default)]
+    normal: Option<NormalFile>,
+    #[serde(default)]
+    values: Option<Vec<toml::Value>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NormalFile {
+    mean: f64,
+    sd: f64,
+}
+
+/// How a parameter varies.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Distribution {
+    /// Uniform in `[v (1 − r), v (1 + r)]` around the scenario's value `v` (stored here).
+    Relative {
+        /// `r`.
+        fraction: f64,
+        /// The scenario's value.
+        nominal: f64,
+    },
+    /// Uniform in `[lo, hi)`.
+    Uniform(f64, f64),
+    /// Normal with this mean and standard deviation.
+    Normal {
+        /// Mean.
+        mean: f64,
+        /// Standard deviation (> 0).
+        sd: f64,
+    },
+    /// A grid axis.
+    Values(Vec<toml::Value>),
+}
+
+impl Distribution {
+    /// A random draw (not a grid axis).
+    pub fn is_random(&self) -> bool {
+        !matches!(self, Distribution::Values(_))
+    }
+
+    fn draw(&self, rng: &mut Rng) -> f64 {
+        match *self {
+            Distribution::Relative { fraction, nominal } => {
+                nominal * (1.0 + fraction * rng.symmetric())
+            }
+            Distribution::Uniform(lo, hi) => lo + (hi - lo) * 0.5 * (rng.symmetric() + 1.0),
+            Distribution::Normal { mean, sd } => mean + sd * rng.gaussian(),
+            Distribution::Values(_) => unreachable!("grid axes are not drawn"),
+        }
+    }
+
+    fn describe(&self) -> serde_json::Value {
+        use serde_json::json;
+        match self {
+            Distribution::Relative { fraction, nominal } => {
+                json!({ "relative": fraction, "nominal": nominal })
+            }
+            Distribution::Uniform(lo, hi) => json!({ "uniform": [lo, hi] }),
+            Distribution::Normal { mean, sd } => json!({ "normal": { "mean": mean, "sd": sd } }),
+            Distribution::Values(v) => json!({ "values": v.iter().map(to_json).collect::<Vec<_>>() }),
+        }
+    }
+}
+
+/// One swept parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    /// Which scenario value.
+    pub key: KeyPath,
+    /// How it varies.
+    pub distribution: Distribution,
+}
+
+/// A validated sweep file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    /// Random draws per grid point (`None`: a pure grid).
+    pub runs: Option<usize>,
+    /// Master seed.
+    pub seed: u64,
+    /// Whether every grid point sees the same draws.
+    pub common_draws: bool,
+    /// The parameters, in file order.
+    pub parameters: Vec<Parameter>,
+}
+
+/// One run of a sweep: where it sits and the values it uses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPoint {
+    /// Run index.
+    pub run: usize,
+    /// Index along each grid axis (in the order of the grid parameters).
+    pub grid: Vec<usize>,
+    /// Draw index within the grid point.
+    pub draw: usize,
+    /// The value of every parameter, in file order.
+    pub values: Vec<toml::Value>,
+    /// The variant of the base scenario.
+    pub variant: Variant,
+}
+
+fn sweep_error(path: impl Into<String>, message: impl Into<String>) -> ScenarioError {
+    ScenarioError::new(path, message)
+}
+
+impl SweepSpec {
+    /// Parses a sweep file and checks it against the base scenario table: every key path must
+    /// name a value the scenario can hold, with a value of the right type.
+    pub fn from_toml(text: &str, base: &toml::Table) -> Result<SweepSpec, ScenarioError> {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            sweep_error(
+                "",
+                format!("TOML syntax error: {}", e.to_string().trim_end()),
+            )
+        })?;
+        let file: SweepFile = serde_path_to_error::deserialize(toml::Value::Table(table))
+            .map_err(|err| {
+                let path = key_path(err.path());
+                let raw = err.into_inner().to_string();
+                let message = raw.split("\nin `").next().unwrap_or_default().trim_end();
+                let message = if message.starts_with("unknown field") {
+                    format!("{message} (a sweep file has runs, seed, common_draws and [[parameter]] tables of key and one of relative, uniform, normal, values)")
+                } else {
+                    message.to_string()
+                };
+                sweep_error(path, message)
+            })?;
+        let runs = match file.runs {
+            None => None,
+            Some(0) => {
+                return Err(sweep_error(
+                    "runs",
+                    "must be at least 1 (omit it for a pure grid)",
+                ))
+            }
+            Some(n) => Some(usize::try_from(n).unwrap_or(usize::MAX)),
+        };
+        let mut parameters: Vec<Parameter> = Vec::with_capacity(file.parameter.len());
+        for (i, p) in file.parameter.into_iter().enumerate() {
+            let at = |k: &str| format!("parameter[{i}].{k}");
+            let key = KeyPath::parse(&p.key).map_err(|m| sweep_error(at("key"), m))?;
+            if let Some(j) = parameters.iter().position(|q| q.key == key) {
+                return Err(sweep_error(
+                    at("key"),
+                    format!("`{key}` is swept twice (also parameter[{j}]); give each key once"),
+                ));
+            }
+            let given: Vec<&str> = [
+                ("relative", p.relative.is_some()),
+                ("uniform", p.uniform.is_some()),
+                ("normal", p.normal.is_some()),
+                ("values", p.values.is_some()),
+            ]
+            .iter()
+            .filter(|(_, g)| *g)
+            .map(|(n, _)| *n)
+            .collect();
+            if given.len() != 1 {
+                return Err(sweep_error(
+                    format!("parameter[{i}]"),
+                    format!(
+                        "give exactly one of relative, uniform, normal, values; got {}",
+                        if given.is_empty() {
+                            "none".to_string()
+                        } else {
+                            given.join(" and ")
+                        }
+                    ),
+                ));
+            }
+            let distribution = if let Some(r) = p.relative {
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(sweep_error(
+                        at("relative"),
+                        format!("must be a finite fraction > 0 (0.2 is ±20 %), got {r}"),
+                    ));
+                }
+                let nominal = match key.get(base) {
+                    Ok(toml::Value::Float(v)) => *v,
+                    Ok(toml::Value::Integer(v)) => {
+                        return Err(sweep_error(
+                            at("relative"),
+                            format!("`{key}` holds the integer {v}; random draws are real numbers: sweep it with values = [..]"),
+                        ))
+                    }
+                    Ok(other) => {
+                        return Err(sweep_error(
+                            at("relative"),
+                            format!("`{key}` holds {other}, not a number; relative needs a number (select an array element with [i])"),
+                        ))
+                    }
+                    Err(m) => return Err(sweep_error(at("key"), m)),
+                };
+                Distribution::Relative {
+                    fraction: r,
+                    nominal,
+                }
+            } else if let Some(u) = p.uniform {
+                match u[..] {
+                    [lo, hi] if lo.is_finite() && hi.is_finite() && lo < hi => {
+                        Distribution::Uniform(lo, hi)
+                    }
+                    _ => {
+                        return Err(sweep_error(
+                            at("uniform"),
+                            format!("must be [lo, hi] with finite lo < hi, got {u:?}"),
+                        ))
+                    }
+                }
+            } else if let Some(n) = p.normal {
+                if !n.mean.is_finite() {
+                    return Err(sweep_error(
+                        at("normal.mean"),
+                        format!("must be finite, got {}", n.mean),
+                    ));
+                }
+                if !(n.sd.is_finite() && n.sd > 0.0) {
+                    return Err(sweep_error(
+                        at("normal.sd"),
+                        format!("must be finite and > 0, got {}", n.sd),
+                    ));
+                }
+                Distribution::Normal {
+                    mean: n.mean,
+                    sd: n.sd,
+                }
+            } else {
+                let values = p.values.unwrap_or_default();
+                if values.is_empty() {
+                    return Err(sweep_error(
+                        at("values"),
+                        "a grid axis needs at least one value",
+                    ));
+                }
+                Distribution::Values(values)
+            };
+            if distribution.is_random() && runs.is_none() {
+                return Err(sweep_error(
+                    format!("parameter[{i}]"),
+                    format!("`{key}` is drawn at random but the sweep has no `runs`; add e.g. runs = 100 at the top"),
+                ));
+            }
+            // Every value must fit the scenario's schema (types, known keys); values the
+            // simulator refuses (a negative mass) are left to the runs, as refused rows.
+            let samples: Vec<(String, toml::Value)> = match &distribution {
+                Distribution::Values(v) => v
+                    .iter()
+                    .enumerate()
+                    .map(|(k, v)| (at(&format!("values[{k}]")), v.clone()))
+                    .collect(),
+                Distribution::Relative { nominal, .. } => {
+                    vec![(at("relative"), toml::Value::Float(*nominal))]
+                }
+                Distribution::Uniform(lo, _) => vec![(at("uniform"), toml::Value::Float(*lo))],
+                Distribution::Normal { mean, .. } => {
+                    vec![(at("normal"), toml::Value::Float(*mean))]
+                }
+            };
+            for (path, value) in samples {
+                let mut trial = base.clone();
+                key.set(&mut trial, value.clone())
+                    .map_err(|m| sweep_error(at("key"), m))?;
+                if let Err(e) = ScenarioFile::from_table(trial) {
+                    let own = e.path == key.as_str()
+                        || e.path.starts_with(&format!("{key}."))
+                        || e.path.starts_with(&format!("{key}["));
+                    let unknown = e.message.starts_with("unknown field");
+                    if own || unknown {
+                        let (path, why) = if unknown {
+                            (at("key"), format!("`{key}`: {}", e.message))
+                        } else {
+                            (path, format!("`{key}` = {value}: {}", e.message))
+                        };
+                        return Err(sweep_error(path, why));
+                    }
+                }
+            }
+            parameters.push(Parameter { key, distribution });
+        }
+        let spec = SweepSpec {
+            runs,
+            seed: file.seed,
+            common_draws: file.common_draws,
+            parameters,
+        };
+        let total = spec.grid_size().and_then(|g| g.checked_mul(spec.draws()));
+        match total {
+            Some(n) if n <= MAX_RUNS => Ok(spec),
+            _ => Err(sweep_error(
+                "runs",
+                format!(
+                    "the sweep asks for {} runs ({} grid points × {} draws); at most {MAX_RUNS}",
+                    total.map_or_else(|| "more than 2^64".to_string(), |n| n.to_string()),
+                    spec.grid_size()
+                        .map_or_else(|| "more than 2^64".to_string(), |n| n.to_string()),
+                    spec.draws()
+                ),
+            )),
+        }
+    }
+
+    /// Draws per grid point (1 for a pure grid).
+    pub fn draws(&self) -> usize {
+        self.runs.unwrap_or(1)
+    }
+
+    /// The grid axes' lengths, in file order.
+    pub fn grid_axes(&self) -> Vec<(usize, usize)> {
+        self.parameters
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| match &p.distribution {
+                Distribution::Values(v) => Some((i, v.len())),
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn grid_size(&self) -> Option<usize> {
+        self.grid_axes()
+            .iter()
+            .try_fold(1usize, |acc, (_, n)| acc.checked_mul(*n))
+    }
+
+    /// Total runs: grid points × draws.
+    pub fn run_count(&self) -> usize {
+        self.grid_size().unwrap_or(0) * self.draws()
+    }
+
+    /// Every run, in run order.
+    pub fn points(&self) -> Vec<SweepPoint> {
+        let axes = self.grid_axes();
+        let draws = self.draws();
+        (0..self.run_count())
+            .map(|run| {
+                let (mut g, draw) = (run / draws, run % draws);
+                let mut grid = vec![0; axes.len()];
+                for (slot, (_, len)) in grid.iter_mut().zip(&axes).rev() {
+                    *slot = g % len;
+                    g /= len;
+                }
+                let stream = if self.common_draws { draw } else { run } as u64;
+                let mut rng = Rng::new(self.seed, 2 * stream);
+                let seed = self
+                    .runs
+                    .map(|_| Rng::new(self.seed, 2 * stream + 1).next_u64() >> 1);
+                let mut axis = 0;
+                let values: Vec<toml::Value> = self
+                    .parameters
+                    .iter()
+                    .map(|p| match &p.distribution {
+                        Distribution::Values(v) => {
+                            axis += 1;
+                            v[grid[axis - 1]].clone()
+                        }
+                        d => toml::Value::Float(d.draw(&mut rng)),
+                    })
+                    .collect();
+                let overrides = self
+                    .parameters
+                    .iter()
+                    .zip(&values)
+                    .map(|(p, v)| (p.key.clone(), v.clone()))
+                    .collect();
+                SweepPoint {
+                    run,
+                    grid,
+                    draw,
+                    values,
+                    variant: Variant { seed, overrides },
+                }
+            })
+            .collect()
+    }
+
+    /// The file, as `summary.json` restates it.
+    pub fn describe(&self) -> serde_json::Value {
+        serde_json::json!({
+            "runs": self.runs,
+            "seed": self.seed,
+            "common_draws": self.common_draws,
+            "parameters": self.parameters.iter().map(|p| {
+                let mut d = p.distribution.describe();
+                d["key"] = serde_json::Value::String(p.key.to_string());
+                d
+            }).collect::<Vec<_>>(),
+        })
+    }
+}
+
+/// A base scenario and a sweep over it.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The base scenario.
+    pub batch: Batch,
+    /// The sweep file.
+    pub spec: SweepSpec,
+}
+
+/// A finished sweep: each run's point and outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepResult {
+    /// The base scenario's name.
+    pub scenario: String,
+    /// The sweep file.
+    pub spec: SweepSpec,
+    /// Every run, in run order.
+    pub points: Vec<SweepPoint>,
+    /// Its outcome, same order.
+    pub outcomes: Vec<RunOutcome>,
+}
+
+impl Sweep {
+    /// Reads the base scenario (validated and built once) and the sweep file.
+    pub fn from_toml(scenario: &str, sweep: &str) -> Result<Sweep, (bool, ScenarioError)> {
+        let batch = Batch::from_toml(scenario).map_err(|e| (false, e))?;
+        let spec = SweepSpec::from_toml(sweep, batch.base()).map_err(|e| (true, e))?;
+        Ok(Sweep { batch, spec })
+    }
+
+    /// Runs every point.
+    pub fn run(&self, options: &BatchOptions, hook: &dyn RunHook) -> Result<SweepResult, String> {
+        let points = self.spec.points();
+        let variants: Vec<Variant> = points.iter().map(|p| p.variant.clone()).collect();
+        let outcomes = self.batch.run(&variants, options, hook)?;
+        Ok(SweepResult {
+            scenario: self.batch.name().to_string(),
+            spec: self.spec.clone(),
+            points,
+            outcomes,
+        })
+    }
+}
+
+/// The metrics of one run, flattened to `output.<name>.<metric>` / `input.<name>.<metric>`
+/// columns, in a fixed order (channel name, then the metric's place in `metrics.json`).
+pub fn metric_cells(m: &Metrics) -> Vec<(String, Option<f64>)> {
+    let mut out = Vec::new();
+    for (name, e) in &m.errors {
+        for (metric, v) in error_cells(e) {
+            out.push((format!("output.{name}.{metric}"), v));
+        }
+    }
+    for (name, u) in &m.inputs {
+        for (metric, v) in control_cells(u) {
+            out.push((format!("input.{name}.{metric}"), v));
+        }
+    }
+    out
+}
+
+fn error_cells(e: &ErrorMetrics) -> [(&'static str, Option<f64>); 13] {
+    [
+        ("ame", Some(e.ame)),
+        ("mean", Some(e.mean)),
+        ("mse", Some(e.mse)),
+        ("sd", Some(e.sd)),
+        ("rms", Some(e.rms)),
+        ("iae", Some(e.iae)),
+        ("ise", Some(e.ise)),
+        ("itae", Some(e.itae)),
+        ("time_to_band", e.time_to_band),
+        ("settling_time", e.settling_time),
+        ("steady_state_mean_abs", Some(e.steady_state_mean_abs)),
+        ("steady_state_max_abs", Some(e.steady_state_max_abs)),
+        ("overshoot", Some(e.overshoot)),
+    ]
+}
+
+fn control_cells(u: &ControlMetrics) -> [(&'static str, Option<f64>); 4] {
+    [
+        ("energy", Some(u.energy)),
+        ("peak", Some(u.peak)),
+        ("total_variation_per_second", Some(u.total_variation_per_second)),
+        ("high_frequency_power_share", u.high_frequency_power_share),
+    ]
+}
+
+/// A float in shortest round-trip form (`14`, `0.0001`, `1e-12`).
+fn number(v: f64) -> String {
+    format!("{v}")
+}
+
+fn cell_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(f) => number(*f),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+fn to_json(v: &toml::Value) -> serde_json::Value {
+    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
+}
+
+/// RFC 4180: quoted when it holds a comma, a quote or a line break.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Statistics of one metric over the runs that completed.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Statistics {
+    /// Runs with a value.
+    pub n: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation (0 for one value).
+    pub sd: f64,
+    /// Smallest.
+    pub min: f64,
+    /// 5th percentile (linear interpolation between order statistics).
+    pub p05: f64,
+    /// Median.
+    pub median: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Largest.
+    pub max: f64,
+}
+
+impl Statistics {
+    /// Of the finite values; `None` if there are none.
+    pub fn of(values: &[f64]) -> Option<Statistics> {
+        let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+        if v.is_empty() {
+            return None;
+        }
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let sd = if n > 1 {
+            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+        } else {
+            0.0
+        };
+        let q = |p: f64| {
+            let h = p * (n - 1) as f64;
+            let (lo, frac) = (h.floor() as usize, h - h.floor());
+            let hi = (lo + 1).min(n - 1);
+            v[lo] + frac * (v[hi] - v[lo])
+        };
+        Some(Statistics {
+            n,
+            mean,
+            sd,
+            min: v[0],
+            p05: q(0.05),
+            median: q(0.5),
+            p95: q(0.95),
+            max: v[n - 1],
+        })
+    }
+}
+
+impl SweepResult {
+    /// Every metric column, in order of first appearance over the runs.
+    pub fn metric_columns(&self) -> Vec<String> {
+        let mut seen = Vec::new();
+        for m in self.outcomes.iter().filter_map(|o| o.metrics.as_ref()) {
+            for (name, _) in metric_cells(m) {
+                if !seen.contains(&name) {
+                    seen.push(name);
+                }
+            }
+        }
+        seen
+    }
+
+    /// The value of metric column `column` for each run (`None`: not ok, or no value).
+    pub fn metric(&self, column: &str) -> Vec<Option<f64>> {
+        self.outcomes
+            .iter()
+            .map(|o| {
+                o.metrics.as_ref().and_then(|m| {
+                    metric_cells(m)
+                        .into_iter()
+                        .find(|(n, _)| n == column)
+                        .and_then(|(_, v)| v.filter(|v| v.is_finite()))
+                })
+            })
+            .collect()
+    }
+
+    /// How many runs ended with each status.
+    pub fn counts(&self) -> BTreeMap<&'static str, usize> {
+        let mut c = BTreeMap::from([("ok", 0), ("diverged", 0), ("refused", 0)]);
+        for o in &self.outcomes {
+            *c.entry(o.status.as_str()).or_default() += 1;
+        }
+        c
+    }
+
+    /// `summary.csv`: `run`, a column per parameter (its key), `seed`, `status`, `message`,
+    /// then every metric. Missing values (a failed run, a band never reached) are empty cells.
+    pub fn summary_csv(&self) -> String {
+        let columns = self.metric_columns();
+        let mut s = String::from("run");
+        for p in &self.spec.parameters {
+            s.push(',');
+            s.push_str(&csv_field(p.key.as_str()));
+        }
+        s.push_str(",seed,status,message");
+        for c in &columns {
+            s.push(',');
+            s.push_str(&csv_field(c));
+        }
+        s.push('\n');
+        for (point, o) in self.points.iter().zip(&self.outcomes) {
+            let _ = write!(s, "{}", point.run);
+            for v in &point.values {
+                s.push(',');
+                s.push_str(&csv_field(&cell_text(v)));
+            }
+            let _ = write!(
+                s,
+                ",{},{},{}",
+                o.seed.map_or(String::new(), |v| v.to_string()),
+                o.status.as_str(),
+                csv_field(&o.message)
+            );
+            let cells: BTreeMap<String, Option<f64>> =
+                o.metrics.as_ref().map(metric_cells).unwrap_or_default().into_iter().collect();
+            for c in &columns {
+                s.push(',');
+                if let Some(Some(v)) = cells.get(c) {
+                    if v.is_finite() {
+                        s.push_str(&number(*v));
+                    }
+                }
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// `summary.json`: the sweep, the status counts, statistics of every metric over the
+    /// completed runs, and every run.
+    pub fn summary_json(&self) -> String {
+        use serde_json::{json, Map, Value};
+        let columns = self.metric_columns();
+        let mut statistics = Map::new();
+        for c in &columns {
+            let values: Vec<f64> = self.metric(c).into_iter().flatten().collect();
+            if let Some(st) = Statistics::of(&values) {
+                statistics.insert(c.clone(), serde_json::to_value(st).unwrap_or(Value::Null));
+            }
+        }
+        let runs: Vec<Value> = self
+            .points
+            .iter()
+            .zip(&self.outcomes)
+            .map(|(p, o)| {
+                let parameters: Map<String, Value> = self
+                    .spec
+                    .parameters
+                    .iter()
+                    .zip(&p.values)
+                    .map(|(q, v)| (q.key.to_string(), to_json(v)))
+                    .collect();
+                let metrics: Map<String, Value> = o
+                    .metrics
+                    .as_ref()
+                    .map(metric_cells)
+                    .unwrap_or_default()
+                    .into_iter()
+                    .map(|(k, v)| (k, v.filter(|v| v.is_finite()).map_or(Value::Null, Value::from)))
+                    .collect();
+                json!({
+                    "run": p.run,
+                    "parameters": parameters,
+                    "seed": o.seed,
+                    "status": o.status.as_str(),
+                    "message": o.message,
+                    "metrics": metrics,
+                })
+            })
+            .collect();
+        let summary = json!({
+            "scenario": self.scenario,
+            "sweep": self.spec.describe(),
+            "run_count": self.outcomes.len(),
+            "grid_points": self.spec.run_count() / self.spec.draws(),
+            "draws_per_point": self.spec.draws(),
+            "status_counts": self.counts(),
+            "statistics": statistics,
+            "runs": runs,
+        });
+        let mut text = serde_json::to_string_pretty(&summary).unwrap_or_default();
+        text.push('\n');
+        text
+    }
+
+    /// Runs that did not complete.
+    pub fn failures(&self) -> impl Iterator<Item = &RunOutcome> {
+        self.outcomes.iter().filter(|o| o.status != RunStatus::Ok)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_interpolate() {
+        let s = Statistics::of(&[4.0, 1.0, 3.0, 2.0, f64::NAN]).unwrap();
+        assert_eq!((s.n, s.min, s.max, s.median), (4, 1.0, 4.0, 2.5));
+        assert!((s.p05 - 1.15).abs() < 1e-12 && (s.p95 - 3.85).abs() < 1e-12);
+        assert!((s.sd - (5.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        assert_eq!(Statistics::of(&[f64::NAN]), None);
+    }
+
+    #[test]
+    fn csv_fields_are_quoted_when_needed() {
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert_eq!(csv_field("say \"x\""), "\"say \"\"x\"\"\"");
+        assert_eq!(csv_field("plain"), "plain");
+    }
+
+    #[test]
+    fn metric_cells_cover_every_serialized_metric() {
+        // A metric added to metrics.json must appear in the sweep summary too.
+        let e = ErrorMetrics {
+            ame: 1.0,
+            mean: 0.0,
+            mse: 0.0,
+            sd: 0.0,
+            rms: 0.0,
+            iae: 0.0,
+            ise: 0.0,
+            itae: 0.0,
+            time_to_band: Some(1.0),
+            settling_time: Some(1.0),
+            steady_state_mean_abs: 0.0,
+            steady_state_max_abs: 0.0,
+            overshoot: 0.0,
+        };
+        let u = ControlMetrics {
+            energy: 0.0,
+            peak: 0.0,
+            total_variation_per_second: 0.0,
+            high_frequency_power_share: Some(0.0),
+        };
+        let keys = |v: serde_json::Value| -> Vec<String> {
+            v.as_object().unwrap().keys().cloned().collect()
+        };
+        let mut a: Vec<String> = error_cells(&e).iter().map(|(k, _)| k.to_string()).collect();
+        let mut b = keys(serde_json::to_value(&e).unwrap());
+        a.sort();
+        b.sort();
+        assert_eq!(a, b);
+        let mut a: Vec<String> = control_cells(&u).iter().map(|(k, _)| k.to_string()).collect();
+        let mut b = keys(serde_json::to_value(&u).unwrap());
+        a.sort();
+        b.sort();
+        assert_eq!(a, b);
+    }
+}
