@@ -41,11 +41,18 @@ enum Command {
             default_value = "timeseries,metrics,plots,scenario"
         )]
         outputs: Vec<OutputKind>,
+        /// Override a value: `key.path=VALUE` in TOML syntax (repeatable), e.g.
+        /// `--set controller.law.kp[0]=55.0 --set simulation.integrator='"euler"'`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Check a scenario without running it.
     Validate {
         /// The scenario file (TOML).
         file: PathBuf,
+        /// Override a value, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Evaluate every gain condition that applies to the scenario's blocks, against the bounds
     /// in its \[assumptions\] table.
@@ -94,6 +101,9 @@ enum Command {
         /// No progress bar and no summary on stderr.
         #[arg(long)]
         quiet: bool,
+        /// Override a value of the base scenario, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// List every plant, controller, derivative source, signal and option a scenario can name.
     List,
@@ -123,18 +133,63 @@ pub(crate) enum Failure {
 }
 
 fn read_job(file: &Path) -> Result<(String, Job), Failure> {
+    read_job_with(file, &[])
+}
+
+/// Reads a scenario and applies `--set` overrides; the text returned is the scenario as run
+/// (the file's own bytes when nothing is overridden).
+fn read_job_with(file: &Path, set: &[String]) -> Result<(String, Job), Failure> {
     let text = std::fs::read_to_string(file)
         .map_err(|e| Failure::Io(format!("cannot read {}: {e}", file.display())))?;
-    let job = Job::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
+    if set.is_empty() {
+        let job = Job::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
+        return Ok((text, job));
+    }
+    let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        Failure::Scenario(format!(
+            "{}: invalid scenario: TOML syntax error: {}",
+            file.display(),
+            e.to_string().trim_end()
+        ))
+    })?;
+    apply_set(&mut table, set)?;
+    let job = Job::from_table(table.clone()).map_err(|e| scenario_failure(file, e))?;
+    let resolved = toml::to_string(&table)
+        .map_err(|e| Failure::Io(format!("cannot encode the scenario: {e}")))?;
+    let overridden = set
+        .iter()
+        .map(|a| format!("#   --set {a}\n"))
+        .collect::<String>();
+    let text = format!(
+        "# {} with overrides:\n{overridden}{resolved}",
+        file.display()
+    );
     Ok((text, job))
+}
+
+/// Applies `--set key.path=VALUE` overrides in order.
+pub(crate) fn apply_set(table: &mut toml::Table, set: &[String]) -> Result<(), Failure> {
+    for assignment in set {
+        let (key, value) = slidemode_sim::overrides::parse_assignment(assignment)
+            .map_err(|m| Failure::Scenario(format!("--set {assignment}: {m}")))?;
+        key.set(table, value)
+            .map_err(|m| Failure::Scenario(format!("--set {assignment}: {m}")))?;
+    }
+    Ok(())
 }
 
 fn scenario_failure(file: &Path, e: ScenarioError) -> Failure {
     Failure::Scenario(format!("{}: invalid scenario: {e}", file.display()))
 }
 
-fn run(file: &Path, out: &Path, quiet: bool, outputs: &[OutputKind]) -> Result<(), Failure> {
-    let (text, job) = read_job(file)?;
+fn run(
+    file: &Path,
+    out: &Path,
+    quiet: bool,
+    outputs: &[OutputKind],
+    set: &[String],
+) -> Result<(), Failure> {
+    let (text, job) = read_job_with(file, set)?;
     let name = job.name().to_string();
     let mut bar = progress::Bar::new(!quiet);
     // The folder exists while the time series streams into it; a failure removes it again
@@ -283,8 +338,8 @@ fn study(
     Ok(())
 }
 
-fn validate(file: &Path) -> Result<(), Failure> {
-    let (_, job) = read_job(file)?;
+fn validate(file: &Path, set: &[String]) -> Result<(), Failure> {
+    let (_, job) = read_job_with(file, set)?;
     println!("{}: valid ({} steps)", file.display(), job.steps());
     Ok(())
 }
@@ -369,8 +424,9 @@ fn main() -> ExitCode {
             out,
             quiet,
             outputs,
-        } => run(&file, &out, quiet, &outputs),
-        Command::Validate { file } => validate(&file),
+            set,
+        } => run(&file, &out, quiet, &outputs, &set),
+        Command::Validate { file, set } => validate(&file, &set),
         Command::Check { file, json } => check_file(&file, json),
         Command::Study {
             name,
@@ -386,6 +442,7 @@ fn main() -> ExitCode {
             jobs,
             keep_runs,
             quiet,
+            set,
         } => sweep::sweep(sweep::Args {
             scenario: &scenario,
             sweep: &sweep,
@@ -393,6 +450,7 @@ fn main() -> ExitCode {
             jobs,
             keep_runs,
             quiet,
+            set: &set,
         }),
         Command::List => {
             list();

@@ -47,7 +47,9 @@ impl Bar {
         } else {
             String::new()
         };
-        let count = self.unit.map_or(String::new(), |u| format!("  {k}/{n} {u}"));
+        let count = self
+            .unit
+            .map_or(String::new(), |u| format!("  {k}/{n} {u}"));
         let mut err = std::io::stderr();
         let _ = write!(
             err,
@@ -73,8 +75,16 @@ fn duration(seconds: f64) -> String {
     if seconds < 60.0 {
         format!("{seconds:.0} s")
     } else if seconds < 3600.0 {
-        format!("{:.0} min {:02.0} s", (seconds / 60.0).floor(), (seconds % 60.0).floor())
+        format!(
+            "{:.0} min {:02.0} s",
+            (seconds / 60.0).floor(),
+            (seconds % 60.0).floor()
+        )
     } else {
-        format!("{:.0} h {:02.0} min", (seconds / 3600.0).floor(), ((seconds % 3600.0) / 60.0).floor())
+        format!(
+            "{:.0} h {:02.0} min",
+            (seconds / 3600.0).floor(),
+            ((seconds % 3600.0) / 60.0).floor()
+        )
     }
 }

@@ -23,6 +23,7 @@ pub struct Args<'a> {
     pub jobs: Option<usize>,
     pub keep_runs: bool,
     pub quiet: bool,
+    pub set: &'a [String],
 }
 
 fn read(path: &Path) -> Result<String, Failure> {
@@ -136,11 +137,22 @@ impl RunRecorder for KeptRun {
 pub fn sweep(args: Args) -> Result<(), Failure> {
     let scenario_text = read(args.scenario)?;
     let sweep_text = read(args.sweep)?;
-    let sweep = Sweep::from_toml(&scenario_text, &sweep_text).map_err(|(in_sweep, e)| {
+    let mut base: toml::Table = scenario_text.parse().map_err(|e: toml::de::Error| {
+        Failure::Scenario(format!(
+            "{}: invalid scenario: TOML syntax error: {}",
+            args.scenario.display(),
+            e.to_string().trim_end()
+        ))
+    })?;
+    crate::apply_set(&mut base, args.set)?;
+    let sweep = Sweep::from_table(base, &sweep_text).map_err(|(in_sweep, e)| {
         if in_sweep {
             Failure::Scenario(format!("{}: invalid sweep: {e}", args.sweep.display()))
         } else {
-            Failure::Scenario(format!("{}: invalid scenario: {e}", args.scenario.display()))
+            Failure::Scenario(format!(
+                "{}: invalid scenario: {e}",
+                args.scenario.display()
+            ))
         }
     })?;
     let threads = match args.jobs {

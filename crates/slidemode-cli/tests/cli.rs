@@ -6,25 +6,13 @@
 //! the analytic tests in the crates). Regenerate after an intended change with
 //! `SLIDEMODE_UPDATE_GOLDEN=1 cargo test -p slidemode-cli --test cli` and review the diff.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
+use common::{root, slidemode, tmp};
 use serde_json::Value;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .canonicalize()
-        .unwrap()
-}
-
-fn slidemode(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_slidemode"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
 
 /// `slidemode run FILE --out OUT --quiet EXTRA...`.
 fn run_quiet(file: &Path, out: &Path, extra: &[&str]) -> Output {
@@ -37,12 +25,6 @@ fn run_quiet(file: &Path, out: &Path, extra: &[&str]) -> Output {
     ];
     args.extend_from_slice(extra);
     slidemode(&args)
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("slidemode-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
 }
 
 fn scenarios() -> Vec<PathBuf> {

@@ -96,7 +96,13 @@ impl Heatmap {
             .fold(None, |acc: Option<(f64, f64)>, &v| {
                 Some(acc.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))))
             })
-            .map(|(lo, hi)| if hi > lo { (lo, hi) } else { (lo - 0.5, hi + 0.5) })
+            .map(|(lo, hi)| {
+                if hi > lo {
+                    (lo, hi)
+                } else {
+                    (lo - 0.5, hi + 0.5)
+                }
+            })
             .unwrap_or((0.0, 1.0));
         Layout {
             left: LEFT,
@@ -126,7 +132,12 @@ impl Heatmap {
         let mut cv = Canvas::new(self.width, self.height);
         let black = [0, 0, 0];
         let title = ascii(&self.title);
-        cv.text((self.width as i64 - text_width(&title)) / 2, 14, &title, black);
+        cv.text(
+            (self.width as i64 - text_width(&title)) / 2,
+            14,
+            &title,
+            black,
+        );
         for row in 0..l.rows {
             for col in 0..l.cols {
                 let x0 = (l.left + col as f64 * l.cell_w).round() as i64;
@@ -298,7 +309,10 @@ impl Heatmap {
             (0..VIRIDIS.len())
                 .map(|k| {
                     let t = k as f64 / (VIRIDIS.len() - 1) as f64;
-                    format!(r#"<stop offset="{t:.3}" stop-color="{}"/>"#, rgb(viridis(t)))
+                    format!(
+                        r#"<stop offset="{t:.3}" stop-color="{}"/>"#,
+                        rgb(viridis(t))
+                    )
                 })
                 .collect::<String>()
         );
@@ -344,7 +358,10 @@ mod tests {
             y_label: "kd".into(),
             x_values: vec!["1".into(), "2".into(), "3".into()],
             y_values: vec!["a".into(), "b".into()],
-            z: vec![vec![Some(1.0), Some(2.0), None], vec![Some(3.0), Some(4.0), Some(5.0)]],
+            z: vec![
+                vec![Some(1.0), Some(2.0), None],
+                vec![Some(3.0), Some(4.0), Some(5.0)],
+            ],
             colour_label: "rms [rad]".into(),
             width: 800,
             height: 500,
@@ -353,7 +370,11 @@ mod tests {
         assert_eq!(&png[..4], b"\x89PNG");
         assert_eq!(png, h.to_png().unwrap());
         let svg = h.to_svg();
-        assert_eq!(svg.matches("<rect x=").count(), 6 + 1, "six cells and the colour bar");
+        assert_eq!(
+            svg.matches("<rect x=").count(),
+            6 + 1,
+            "six cells and the colour bar"
+        );
         assert!(svg.contains("url(#missing)") && svg.contains("rms [rad]"));
         assert_eq!(viridis(0.0), [68, 1, 84]);
         assert_eq!(significant(0.412_37), "0.4124");

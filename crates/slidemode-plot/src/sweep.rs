@@ -184,7 +184,10 @@ fn histogram(result: &SweepResult, column: &str) -> Option<Figure> {
     let (lo, hi) = if hi > lo {
         (lo, hi)
     } else {
-        (lo - 0.5 * lo.abs().max(1e-12), hi + 0.5 * hi.abs().max(1e-12))
+        (
+            lo - 0.5 * lo.abs().max(1e-12),
+            hi + 0.5 * hi.abs().max(1e-12),
+        )
     };
     let width = (hi - lo) / bins as f64;
     let mut series = Vec::new();
@@ -257,14 +260,23 @@ fn against_axis(result: &SweepResult, metrics: &[String]) -> Figure {
             let v = result.metric(m);
             let stats: Vec<Option<slidemode_sim::sweep::Statistics>> = (0..len)
                 .map(|g| {
-                    let vals: Vec<f64> = v[g * draws..(g + 1) * draws].iter().flatten().copied().collect();
+                    let vals: Vec<f64> = v[g * draws..(g + 1) * draws]
+                        .iter()
+                        .flatten()
+                        .copied()
+                        .collect();
                     slidemode_sim::sweep::Statistics::of(&vals)
                 })
                 .collect();
-            let line = |label: &str, f: &dyn Fn(&slidemode_sim::sweep::Statistics) -> f64, dashed| Series {
+            let line = |label: &str,
+                        f: &dyn Fn(&slidemode_sim::sweep::Statistics) -> f64,
+                        dashed| Series {
                 label: label.to_string(),
                 x: x.clone(),
-                y: stats.iter().map(|s| s.as_ref().map_or(f64::NAN, f)).collect(),
+                y: stats
+                    .iter()
+                    .map(|s| s.as_ref().map_or(f64::NAN, f))
+                    .collect(),
                 dashed,
                 colour: None,
             };

@@ -143,18 +143,17 @@ impl Batch {
 
     /// As [`Batch::from_toml`], from a parsed table.
     pub fn from_table(base: toml::Table) -> Result<Batch, ScenarioError> {
-        let name = match ScenarioFile::from_table(base.clone())? {
-            ScenarioFile::ClosedLoop(s) => {
-                crate::build(&s)?;
-                s.name
-            }
-            ScenarioFile::Differentiation(_) => {
-                return Err(ScenarioError::new(
+        let name =
+            match ScenarioFile::from_table(base.clone())? {
+                ScenarioFile::ClosedLoop(s) => {
+                    crate::build(&s)?;
+                    s.name
+                }
+                ScenarioFile::Differentiation(_) => return Err(ScenarioError::new(
                     "type",
                     "batches and sweeps run closed-loop scenarios; this is a differentiation study",
-                ))
-            }
-        };
+                )),
+            };
         Ok(Batch { base, name })
     }
 
@@ -174,7 +173,10 @@ impl Batch {
         if let Some(seed) = variant.seed {
             // TOML integers are i64: a seed above i64::MAX is refused by the scenario parser.
             let value = i64::try_from(seed).map_err(|_| {
-                ScenarioError::new("seed", format!("{seed} does not fit a TOML integer (at most {})", i64::MAX))
+                ScenarioError::new(
+                    "seed",
+                    format!("{seed} does not fit a TOML integer (at most {})", i64::MAX),
+                )
             })?;
             table.insert("seed".into(), toml::Value::Integer(value));
         }

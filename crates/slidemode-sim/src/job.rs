@@ -26,7 +26,12 @@ pub enum JobOutput {
 impl Job {
     /// Parses and validates any scenario file.
     pub fn from_toml(text: &str) -> Result<Job, ScenarioError> {
-        Ok(match ScenarioFile::from_toml(text)? {
+        Job::from_table(crate::scenario::parse_table(text)?)
+    }
+
+    /// Validates a parsed scenario table (e.g. one with overrides applied).
+    pub fn from_table(table: toml::Table) -> Result<Job, ScenarioError> {
+        Ok(match ScenarioFile::from_table(table)? {
             ScenarioFile::ClosedLoop(s) => Job::ClosedLoop(Box::new(crate::build(&s)?)),
             ScenarioFile::Differentiation(s) => {
                 Job::Differentiation(Box::new(DifferentiationStudy::build(&s)?))

@@ -61,11 +61,9 @@ impl KeyPath {
                         steps.push(Step::Index(i));
                         rest = &rest[c + 1..];
                     }
-                    _ => {
-                        return Err(format!(
-                            "`{text}`: `{rest}` after `{name}` is not an index such as [0]; {grammar}"
-                        ))
-                    }
+                    _ => return Err(format!(
+                        "`{text}`: `{rest}` after `{name}` is not an index such as [0]; {grammar}"
+                    )),
                 }
             }
         }
@@ -328,7 +326,10 @@ kp = [16.0, 4.0]
     fn errors_name_the_path_and_what_exists() {
         let mut t = table();
         let e = KeyPath::parse("plantz.mass").unwrap().get(&t).unwrap_err();
-        assert!(e.contains("`plantz` is not in the scenario") && e.contains("plant"), "{e}");
+        assert!(
+            e.contains("`plantz` is not in the scenario") && e.contains("plant"),
+            "{e}"
+        );
         let e = KeyPath::parse("controller.lawz.kp")
             .unwrap()
             .set(&mut t, toml::Value::Float(1.0))
@@ -357,7 +358,9 @@ kp = [16.0, 4.0]
         assert_eq!(v, toml::Value::Array(vec![toml::Value::Float(55.0)]));
         let (_, v) = parse_assignment("simulation.integrator = \"euler\"").unwrap();
         assert_eq!(v.as_str(), Some("euler"));
-        assert!(parse_assignment("plant.mass").unwrap_err().contains("key.path=VALUE"));
+        assert!(parse_assignment("plant.mass")
+            .unwrap_err()
+            .contains("key.path=VALUE"));
         assert!(parse_assignment("plant.mass=euler")
             .unwrap_err()
             .contains("strings in quotes"));

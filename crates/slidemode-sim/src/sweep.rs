@@ -8,6 +8,8 @@
 //! runs = 1000          # random draws (omit for a pure grid); grid axes multiply with the draws
 //! seed = 7             # master seed of the draws and of the per-run noise seeds
 //! common_draws = true  # default: every grid point sees the same draws (common random numbers)
+//! [set]                # values every run overrides (key paths), e.g. a shorter horizon
+//! "simulation.duration" = 2.0
 //! [[parameter]]
 //! key = "plant.gravity_coefficient"
 //! relative = 0.2
@@ -48,6 +50,8 @@ struct SweepFile {
     seed: u64,
     #[serde(default = "default_common_draws")]
     common_draws: bool,
+    #[serde(default)]
+    set: toml::Table,
     #[serde(default)]
     parameter: Vec<ParameterFile>,
 }
@@ -125,7 +129,9 @@ impl Distribution {
             }
             Distribution::Uniform(lo, hi) => json!({ "uniform": [lo, hi] }),
             Distribution::Normal { mean, sd } => json!({ "normal": { "mean": mean, "sd": sd } }),
-            Distribution::Values(v) => json!({ "values": v.iter().map(to_json).collect::<Vec<_>>() }),
+            Distribution::Values(v) => {
+                json!({ "values": v.iter().map(to_json).collect::<Vec<_>>() })
+            }
         }
     }
 }
@@ -148,8 +154,34 @@ pub struct SweepSpec {
     pub seed: u64,
     /// Whether every grid point sees the same draws.
     pub common_draws: bool,
+    /// Values every run overrides (`[set]`), applied before the parameters.
+    pub fixed: Vec<(KeyPath, toml::Value)>,
     /// The parameters, in file order.
     pub parameters: Vec<Parameter>,
+}
+
+/// `[set]` as key paths: quoted keys (`"simulation.duration" = 2.0`) and nested tables
+/// (`simulation.duration = 2.0`) both name `simulation.duration`.
+fn flatten_set(
+    prefix: &str,
+    table: &toml::Table,
+    out: &mut Vec<(KeyPath, toml::Value)>,
+) -> Result<(), ScenarioError> {
+    for (key, value) in table {
+        let path = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        match value {
+            toml::Value::Table(t) => flatten_set(&path, t, out)?,
+            v => {
+                let k = KeyPath::parse(&path).map_err(|m| sweep_error(format!("set.{path}"), m))?;
+                out.push((k, v.clone()));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// One run of a sweep: where it sits and the values it uses.
@@ -187,12 +219,53 @@ impl SweepSpec {
                 let raw = err.into_inner().to_string();
                 let message = raw.split("\nin `").next().unwrap_or_default().trim_end();
                 let message = if message.starts_with("unknown field") {
-                    format!("{message} (a sweep file has runs, seed, common_draws and [[parameter]] tables of key and one of relative, uniform, normal, values)")
+                    format!("{message} (a sweep file has runs, seed, common_draws, [set] and [[parameter]] tables of key and one of relative, uniform, normal, values)")
                 } else {
                     message.to_string()
                 };
                 sweep_error(path, message)
             })?;
+        for key in ["runs", "common_draws", "parameter"] {
+            if file.set.contains_key(key) {
+                return Err(sweep_error(
+                    format!("set.{key}"),
+                    format!("`{key}` is a sweep setting but sits under [set] (TOML puts every key after a [table] header into that table); move it above [set]"),
+                ));
+            }
+        }
+        if file.set.contains_key("seed") && file.runs.is_some() {
+            return Err(sweep_error(
+                "set.seed",
+                "would give every run the same noise seed, but `runs` draws one per run; for the sweep's master seed write `seed` above [set]",
+            ));
+        }
+        let mut fixed = Vec::new();
+        flatten_set("", &file.set, &mut fixed)?;
+        let mut fixed_base = base.clone();
+        for (k, v) in &fixed {
+            k.set(&mut fixed_base, v.clone())
+                .map_err(|m| sweep_error(format!("set.{k}"), m))?;
+        }
+        if !fixed.is_empty() {
+            let refused = |e: ScenarioError| {
+                sweep_error(
+                    "set",
+                    format!("with these values the scenario is refused: {e}"),
+                )
+            };
+            match ScenarioFile::from_table(fixed_base.clone()).map_err(refused)? {
+                ScenarioFile::ClosedLoop(s) => {
+                    crate::build(&s).map_err(refused)?;
+                }
+                ScenarioFile::Differentiation(_) => {
+                    return Err(sweep_error(
+                        "set",
+                        "a sweep's scenario must stay a closed loop",
+                    ))
+                }
+            }
+        }
+        let base = &fixed_base;
         let runs = match file.runs {
             None => None,
             Some(0) => {
@@ -349,6 +422,7 @@ impl SweepSpec {
             runs,
             seed: file.seed,
             common_draws: file.common_draws,
+            fixed,
             parameters,
         };
         let total = spec.grid_size().and_then(|g| g.checked_mul(spec.draws()));
@@ -425,10 +499,15 @@ impl SweepSpec {
                     })
                     .collect();
                 let overrides = self
-                    .parameters
+                    .fixed
                     .iter()
-                    .zip(&values)
-                    .map(|(p, v)| (p.key.clone(), v.clone()))
+                    .cloned()
+                    .chain(
+                        self.parameters
+                            .iter()
+                            .zip(&values)
+                            .map(|(p, v)| (p.key.clone(), v.clone())),
+                    )
                     .collect();
                 SweepPoint {
                     run,
@@ -447,6 +526,7 @@ impl SweepSpec {
             "runs": self.runs,
             "seed": self.seed,
             "common_draws": self.common_draws,
+            "set": self.fixed.iter().map(|(k, v)| (k.to_string(), to_json(v))).collect::<serde_json::Map<_, _>>(),
             "parameters": self.parameters.iter().map(|p| {
                 let mut d = p.distribution.describe();
                 d["key"] = serde_json::Value::String(p.key.to_string());
@@ -479,9 +559,16 @@ pub struct SweepResult {
 }
 
 impl Sweep {
-    /// Reads the base scenario (validated and built once) and the sweep file.
+    /// Reads the base scenario (validated and built once) and the sweep file; the error says
+    /// whether it is the sweep file's (`true`) or the scenario's.
     pub fn from_toml(scenario: &str, sweep: &str) -> Result<Sweep, (bool, ScenarioError)> {
-        let batch = Batch::from_toml(scenario).map_err(|e| (false, e))?;
+        let base = crate::scenario::parse_table(scenario).map_err(|e| (false, e))?;
+        Sweep::from_table(base, sweep)
+    }
+
+    /// As [`Sweep::from_toml`], from a parsed scenario table.
+    pub fn from_table(base: toml::Table, sweep: &str) -> Result<Sweep, (bool, ScenarioError)> {
+        let batch = Batch::from_table(base).map_err(|e| (false, e))?;
         let spec = SweepSpec::from_toml(sweep, batch.base()).map_err(|e| (true, e))?;
         Ok(Sweep { batch, spec })
     }
@@ -539,7 +626,10 @@ fn control_cells(u: &ControlMetrics) -> [(&'static str, Option<f64>); 4] {
     [
         ("energy", Some(u.energy)),
         ("peak", Some(u.peak)),
-        ("total_variation_per_second", Some(u.total_variation_per_second)),
+        (
+            "total_variation_per_second",
+            Some(u.total_variation_per_second),
+        ),
         ("high_frequency_power_share", u.high_frequency_power_share),
     ]
 }
@@ -692,8 +782,13 @@ impl SweepResult {
                 o.status.as_str(),
                 csv_field(&o.message)
             );
-            let cells: BTreeMap<String, Option<f64>> =
-                o.metrics.as_ref().map(metric_cells).unwrap_or_default().into_iter().collect();
+            let cells: BTreeMap<String, Option<f64>> = o
+                .metrics
+                .as_ref()
+                .map(metric_cells)
+                .unwrap_or_default()
+                .into_iter()
+                .collect();
             for c in &columns {
                 s.push(',');
                 if let Some(Some(v)) = cells.get(c) {
@@ -737,7 +832,12 @@ impl SweepResult {
                     .map(metric_cells)
                     .unwrap_or_default()
                     .into_iter()
-                    .map(|(k, v)| (k, v.filter(|v| v.is_finite()).map_or(Value::Null, Value::from)))
+                    .map(|(k, v)| {
+                        (
+                            k,
+                            v.filter(|v| v.is_finite()).map_or(Value::Null, Value::from),
+                        )
+                    })
                     .collect();
                 json!({
                     "run": p.run,
@@ -822,7 +922,10 @@ mod tests {
         a.sort();
         b.sort();
         assert_eq!(a, b);
-        let mut a: Vec<String> = control_cells(&u).iter().map(|(k, _)| k.to_string()).collect();
+        let mut a: Vec<String> = control_cells(&u)
+            .iter()
+            .map(|(k, _)| k.to_string())
+            .collect();
         let mut b = keys(serde_json::to_value(&u).unwrap());
         a.sort();
         b.sort();
