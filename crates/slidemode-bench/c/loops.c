@@ -46,8 +46,9 @@ static void aguilar_rhs(const aguilar_params *p, double t, const double *x, doub
     *u_out = u;
 }
 
-void slidemode_c_aguilar(uint64_t steps, double dt, loop_result *out) {
-    aguilar_params p = {0.1, 1.3, 14.03, 5.4, 3.7, 41.6, 0.1, 5.4,
+/* The loop with gravity coefficient `gml` (14.03 printed): the unit of the batch references. */
+void slidemode_c_aguilar_gravity(double gml, uint64_t steps, double dt, loop_result *out) {
+    aguilar_params p = {0.1, 1.3, gml, 5.4, 3.7, 41.6, 0.1, 5.4,
                         16.0, 8.4, 0.1, 40.0, 12000.0, 61.28, 0.0, 0.0};
     double c = p.kd + p.f0c, root = 0.5 * sqrt(c * c - 4.0 * p.kp);
     p.ki = 0.5 * c + root;
@@ -72,6 +73,10 @@ void slidemode_c_aguilar(uint64_t steps, double dt, loop_result *out) {
     out->ise = ise;
     out->energy = energy;
     for (int i = 0; i < 5; i++) out->final_state[i] = x[i];
+}
+
+void slidemode_c_aguilar(uint64_t steps, double dt, loop_result *out) {
+    slidemode_c_aguilar_gravity(14.03, steps, dt, out);
 }
 
 /* ---- seed 000 section 4.1: pendulum, PD with a 1 ms backward difference, x* = pi/2 ----

@@ -27,6 +27,24 @@ pub struct CResult {
 extern "C" {
     fn slidemode_c_aguilar(steps: u64, dt: f64, out: *mut CResult);
     fn slidemode_c_pendulum_pd(steps: u64, dt: f64, out: *mut CResult);
+    fn slidemode_c_aguilar_gravity(gml: f64, steps: u64, dt: f64, out: *mut CResult);
+    fn slidemode_c_aguilar_batch(
+        runs: u64,
+        steps: u64,
+        dt: f64,
+        gml: *const f64,
+        out: *mut CResult,
+        threads: i32,
+    );
+    #[cfg(c_lockstep)]
+    fn slidemode_c_aguilar_lockstep(
+        runs: u64,
+        steps: u64,
+        dt: f64,
+        gml: *const f64,
+        out: *mut CResult,
+        threads: i32,
+    );
 }
 
 /// One benchmarked loop: a scenario file and its C twin.
@@ -93,4 +111,135 @@ pub fn ns_per_step(steps: u64, f: impl FnOnce()) -> f64 {
     let start = Instant::now();
     f();
     start.elapsed().as_secs_f64() * 1e9 / steps as f64
+}
+
+/// The batch benchmark: the shipped Monte-Carlo sweep (1000 runs × 2 s of the seed-001 §4.1
+/// loop, gravity coefficient ±20 %) over its scenario.
+pub const BATCH_SCENARIO: &str = "scenarios/studies/aguilar2012/sim_printed.toml";
+/// See [`BATCH_SCENARIO`].
+pub const BATCH_SWEEP: &str = "sweeps/gravity_monte_carlo.toml";
+
+fn repository_file(path: &str) -> String {
+    let path = format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// The batch benchmark's sweep with `runs` draws (the shipped file has 1000).
+pub fn batch_sweep(runs: usize) -> slidemode_sim::sweep::Sweep {
+    let sweep = repository_file(BATCH_SWEEP).replace("runs = 1000", &format!("runs = {runs}"));
+    slidemode_sim::sweep::Sweep::from_toml(&repository_file(BATCH_SCENARIO), &sweep)
+        .unwrap_or_else(|(_, e)| panic!("batch benchmark: {e}"))
+}
+
+/// The gravity coefficient of every run of the sweep, in run order.
+pub fn gravities(sweep: &slidemode_sim::sweep::Sweep) -> Vec<f64> {
+    sweep
+        .spec
+        .points()
+        .iter()
+        .map(|p| {
+            p.values[0]
+                .as_float()
+                .expect("the swept gravity coefficient")
+        })
+        .collect()
+}
+
+/// Steps of one run of the batch sweep.
+pub fn batch_steps(sweep: &slidemode_sim::sweep::Sweep) -> u64 {
+    let duration = sweep
+        .spec
+        .fixed
+        .iter()
+        .find(|(k, _)| k.as_str() == "simulation.duration")
+        .and_then(|(_, v)| v.as_float())
+        .expect("the batch sweep sets simulation.duration");
+    (duration / DT).round() as u64
+}
+
+/// Runs the sweep through slidemode's batch on `threads` threads.
+pub fn run_slidemode_batch(
+    sweep: &slidemode_sim::sweep::Sweep,
+    threads: usize,
+) -> slidemode_sim::sweep::SweepResult {
+    let options = slidemode_sim::batch::BatchOptions {
+        threads,
+        record_runs: 0,
+        record_rows: 0,
+    };
+    sweep
+        .run(&options, &slidemode_sim::batch::NoHook)
+        .expect("worker threads start")
+}
+
+/// The scalar C loop with gravity coefficient `gml`.
+pub fn run_c_gravity(gml: f64, steps: u64) -> CResult {
+    let mut out = CResult::default();
+    // SAFETY: writes one `CResult` through a valid pointer.
+    unsafe { slidemode_c_aguilar_gravity(gml, steps, DT, &mut out) };
+    out
+}
+
+/// The C OpenMP batch: one scalar run per thread at a time.
+pub fn run_c_batch(gml: &[f64], steps: u64, threads: usize) -> Vec<CResult> {
+    let mut out = vec![CResult::default(); gml.len()];
+    // SAFETY: `gml` and `out` hold `gml.len()` elements each; C reads and writes only those.
+    unsafe {
+        slidemode_c_aguilar_batch(
+            gml.len() as u64,
+            steps,
+            DT,
+            gml.as_ptr(),
+            out.as_mut_ptr(),
+            threads as i32,
+        )
+    };
+    out
+}
+
+/// Whether this build has the AVX-512 lockstep reference and this CPU can run it.
+pub fn lockstep_available() -> bool {
+    #[cfg(c_lockstep)]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+    }
+    #[cfg(not(c_lockstep))]
+    {
+        false
+    }
+}
+
+/// The C SIMD-across-runs batch (8 runs per AVX-512 vector); `None` where unavailable.
+pub fn run_c_lockstep(gml: &[f64], steps: u64, threads: usize) -> Option<Vec<CResult>> {
+    if !lockstep_available() {
+        return None;
+    }
+    // Whole vectors: the last group is padded with copies of the last run.
+    let mut padded = gml.to_vec();
+    while padded.len() % 8 != 0 {
+        padded.push(*gml.last()?);
+    }
+    let mut out = vec![CResult::default(); padded.len()];
+    #[cfg(c_lockstep)]
+    // SAFETY: both buffers hold `padded.len()` elements, a multiple of 8; the CPU has AVX-512F/DQ.
+    unsafe {
+        slidemode_c_aguilar_lockstep(
+            padded.len() as u64,
+            steps,
+            DT,
+            padded.as_ptr(),
+            out.as_mut_ptr(),
+            threads as i32,
+        )
+    };
+    out.truncate(gml.len());
+    Some(out)
+}
+
+/// Runs per second of one call of `f`, which does `runs` runs.
+pub fn runs_per_second(runs: usize, f: impl FnOnce()) -> f64 {
+    let start = Instant::now();
+    f();
+    runs as f64 / start.elapsed().as_secs_f64()
 }

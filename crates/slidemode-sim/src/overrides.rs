@@ -61,9 +61,11 @@ impl KeyPath {
                         steps.push(Step::Index(i));
                         rest = &rest[c + 1..];
                     }
-                    _ => return Err(format!(
+                    _ => {
+                        return Err(format!(
                         "`{text}`: `{rest}` after `{name}` is not an index such as [0]; {grammar}"
-                    )),
+                    ))
+                    }
                 }
             }
         }

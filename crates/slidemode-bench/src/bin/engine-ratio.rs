@@ -1,10 +1,16 @@
 //! `scripts/bench`: slidemode ns/step, plain C ns/step and their ratio for each benchmarked
-//! loop, measured in this process, interleaved, best of five runs.
+//! loop, measured in this process, interleaved, best of five runs; then the batch: runs per
+//! second of the shipped Monte-Carlo sweep through `slidemode sweep`'s batch, of the C OpenMP
+//! reference and of the C AVX-512 lockstep reference, on the same threads, best of three.
 //!
-//! `engine-ratio [SECONDS [LOOP]]`: simulated seconds per run (default 20, at least the
-//! scenarios' 5 s final window), and optionally one loop by name.
+//! `engine-ratio [SECONDS [LOOP]]`: simulated seconds per loop run (default 20, at least the
+//! scenarios' 5 s final window), and optionally one loop by name (`batch` for the batch only).
+//! `SLIDEMODE_BENCH_THREADS` sets the batch's threads (default 2, the setting).
 
-use slidemode_bench::{ns_per_step, run_c, run_slidemode, scenario_text, CASES, DT};
+use slidemode_bench::{
+    batch_steps, batch_sweep, gravities, ns_per_step, run_c, run_c_batch, run_c_lockstep,
+    run_slidemode, run_slidemode_batch, runs_per_second, scenario_text, CASES, DT,
+};
 
 fn main() {
     let seconds: f64 = std::env::args()
@@ -13,31 +19,84 @@ fn main() {
         .unwrap_or(20.0);
     let only = std::env::args().nth(2);
     let steps = (seconds / DT).round() as u64;
-    println!(
-        "{:<26} {:>14} {:>10} {:>8}",
-        "loop", "slidemode ns", "C ns", "ratio"
-    );
-    for case in CASES
-        .iter()
-        .filter(|c| only.as_deref().map_or(true, |o| c.name == o))
-    {
-        let text = scenario_text(case, seconds);
-        let (mut rust, mut c) = (f64::INFINITY, f64::INFINITY);
-        for _ in 0..5 {
-            rust = rust.min(ns_per_step(steps, || {
-                std::hint::black_box(run_slidemode(&text));
-            }));
-            c = c.min(ns_per_step(steps, || {
-                std::hint::black_box(run_c(case, steps));
-            }));
-        }
+    if only.as_deref() != Some("batch") {
         println!(
-            "{:<26} {:>14.1} {:>10.1} {:>8.3}",
-            case.name,
-            rust,
-            c,
-            rust / c
+            "{:<26} {:>14} {:>10} {:>8}",
+            "loop", "slidemode ns", "C ns", "ratio"
         );
+        for case in CASES
+            .iter()
+            .filter(|c| only.as_deref().map_or(true, |o| c.name == o))
+        {
+            let text = scenario_text(case, seconds);
+            let (mut rust, mut c) = (f64::INFINITY, f64::INFINITY);
+            for _ in 0..5 {
+                rust = rust.min(ns_per_step(steps, || {
+                    std::hint::black_box(run_slidemode(&text));
+                }));
+                c = c.min(ns_per_step(steps, || {
+                    std::hint::black_box(run_c(case, steps));
+                }));
+            }
+            println!(
+                "{:<26} {:>14.1} {:>10.1} {:>8.3}",
+                case.name,
+                rust,
+                c,
+                rust / c
+            );
+        }
+        println!("({steps} RK4 steps of {DT} s per run; ratio = slidemode / C, lower is faster)");
     }
-    println!("({steps} RK4 steps of {DT} s per run; ratio = slidemode / C, lower is faster)");
+    if only.as_deref().is_some_and(|o| o != "batch") {
+        return;
+    }
+    let threads: usize = std::env::var("SLIDEMODE_BENCH_THREADS")
+        .ok()
+        .map(|s| s.parse().expect("SLIDEMODE_BENCH_THREADS: a thread count"))
+        .unwrap_or(2);
+    let sweep = batch_sweep(1000);
+    let gml = gravities(&sweep);
+    let (runs, steps) = (gml.len(), batch_steps(&sweep));
+    let (mut rust, mut c, mut simd) = (0.0f64, 0.0f64, None::<f64>);
+    for _ in 0..3 {
+        rust = rust.max(runs_per_second(runs, || {
+            std::hint::black_box(run_slidemode_batch(&sweep, threads));
+        }));
+        c = c.max(runs_per_second(runs, || {
+            std::hint::black_box(run_c_batch(&gml, steps, threads));
+        }));
+        let mut available = false;
+        let r = runs_per_second(runs, || {
+            available = std::hint::black_box(run_c_lockstep(&gml, steps, threads)).is_some();
+        });
+        if available {
+            simd = Some(simd.map_or(r, |s: f64| s.max(r)));
+        }
+    }
+    println!();
+    println!(
+        "batch: {runs} runs x {steps} steps (sweeps/gravity_monte_carlo.toml), {threads} threads"
+    );
+    println!("{:<34} {:>10} {:>16}", "", "runs/s", "slidemode / it");
+    println!(
+        "{:<34} {:>10.0} {:>16}",
+        "slidemode sweep (batch)", rust, ""
+    );
+    println!(
+        "{:<34} {:>10.0} {:>16.3}",
+        "C OpenMP, scalar loop per run",
+        c,
+        rust / c
+    );
+    match simd {
+        Some(s) => println!(
+            "{:<34} {:>10.0} {:>16.3}",
+            "C OpenMP + AVX-512 lockstep x8",
+            s,
+            rust / s
+        ),
+        None => println!("C AVX-512 lockstep: not available on this CPU or target"),
+    }
+    println!("(ratio = slidemode runs/s / reference runs/s, higher is faster; >= 1 beats it)");
 }
