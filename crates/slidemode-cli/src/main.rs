@@ -198,7 +198,10 @@ fn run(
     std::fs::create_dir_all(out)
         .map_err(|e| Failure::Io(format!("cannot create {}: {e}", out.display())))?;
     let written = run_into_folder(file, out, &text, &name, job, &mut bar, outputs);
-    if written.is_err() && !existed {
+    // A refusal or an I/O failure leaves no folder this run created; a diverged closed loop
+    // keeps its files up to the divergence (metrics.json says so) for the user to inspect.
+    let keep = matches!(written, Ok(_) | Err(Failure::Diverged(_)));
+    if !keep && !existed {
         let _ = std::fs::remove_dir(out);
     }
     let count = written?;
@@ -206,6 +209,24 @@ fn run(
         eprintln!("wrote {count} files to {}", out.display());
     }
     Ok(())
+}
+
+/// `metrics.json` of a diverged run: where it stopped, then the metrics of the samples before.
+#[derive(serde::Serialize)]
+struct DivergedMetrics<'a> {
+    diverged: Divergence<'a>,
+    #[serde(flatten)]
+    metrics: &'a slidemode_sim::Metrics,
+}
+
+#[derive(serde::Serialize)]
+struct Divergence<'a> {
+    message: String,
+    time: f64,
+    step: u64,
+    channel: &'a str,
+    /// As text: JSON has no NaN or infinity.
+    value: String,
 }
 
 /// Runs `job` and stages its files in `out`; returns how many were written.
@@ -220,6 +241,7 @@ fn run_into_folder(
 ) -> Result<usize, Failure> {
     let wants = |k: OutputKind| outputs.contains(&k);
     let mut staging = output::Staging::new(out);
+    let mut diverged: Option<(String, slidemode_sim::DivergenceError)> = None;
     let result = match job {
         // A closed loop streams its record: the CSV to disk, a bounded copy for the figures.
         Job::ClosedLoop(sim) => {
@@ -244,8 +266,6 @@ fn run_into_folder(
             }
             let metrics = sim.run_into(&mut output::Tee(sinks), &mut |k, n| bar.update(k, n));
             bar.finish();
-            let metrics =
-                metrics.map_err(|e| Failure::Diverged(format!("{}: {e}", file.display())))?;
             if let Some(c) = csv {
                 c.finish().map_err(Failure::Io)?;
             }
@@ -253,7 +273,22 @@ fn run_into_folder(
                 || slidemode_sim::recorder::TimeSeries::new(columns),
                 |t| t.into_series(),
             );
-            JobOutput::ClosedLoop(slidemode_sim::SimulationResult { series, metrics })
+            match metrics {
+                Ok(metrics) => {
+                    JobOutput::ClosedLoop(slidemode_sim::SimulationResult { series, metrics })
+                }
+                Err(e) => {
+                    let message = format!("{}: {e}", file.display());
+                    let Some(partial) = e.partial.as_deref() else {
+                        return Err(Failure::Diverged(message));
+                    };
+                    diverged = Some((message, e.clone()));
+                    JobOutput::ClosedLoop(slidemode_sim::SimulationResult {
+                        series,
+                        metrics: partial.clone(),
+                    })
+                }
+            }
         }
         job => {
             let result = job.run(&mut |k, n| bar.update(k, n));
@@ -274,8 +309,27 @@ fn run_into_folder(
             .map_err(Failure::Io)?;
     }
     if wants(OutputKind::Metrics) {
+        let json = match (&diverged, &result) {
+            (Some((message, e)), JobOutput::ClosedLoop(r)) => {
+                let doc = DivergedMetrics {
+                    diverged: Divergence {
+                        message: message.clone(),
+                        time: e.time,
+                        step: e.step,
+                        channel: &e.state,
+                        value: slidemode_sim::error::number(e.value),
+                    },
+                    metrics: &r.metrics,
+                };
+                let mut json = serde_json::to_string_pretty(&doc)
+                    .map_err(|e| Failure::Io(format!("cannot encode metrics: {e}")))?;
+                json.push('\n');
+                json
+            }
+            _ => result.metrics_json(),
+        };
         staging
-            .write("metrics.json", result.metrics_json().as_bytes())
+            .write("metrics.json", json.as_bytes())
             .map_err(Failure::Io)?;
     }
     if wants(OutputKind::Plots) {
@@ -293,7 +347,13 @@ fn run_into_folder(
     }
     let count = staging.len();
     staging.commit().map_err(Failure::Io)?;
-    Ok(count)
+    match diverged {
+        Some((message, _)) => Err(Failure::Diverged(format!(
+            "{message}\n(wrote {count} files up to the divergence to {})",
+            out.display()
+        ))),
+        None => Ok(count),
+    }
 }
 
 fn study(

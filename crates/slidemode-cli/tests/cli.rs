@@ -394,7 +394,7 @@ fn outputs_selects_the_files_and_streams_the_same_bytes() {
 }
 
 #[test]
-fn a_diverged_run_leaves_no_folder() {
+fn a_diverged_run_keeps_its_files_up_to_the_divergence() {
     let text = std::fs::read_to_string(root().join("scenarios/pendulum_pd.toml")).unwrap();
     let dir = tmp("diverged");
     std::fs::create_dir_all(&dir).unwrap();
@@ -412,6 +412,41 @@ fn a_diverged_run_leaves_no_folder() {
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
-    assert!(!out.exists(), "a diverged run left {}", out.display());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("state `plant.") && stderr.contains("wrote"),
+        "{stderr}"
+    );
+    let metrics: Value =
+        serde_json::from_slice(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap();
+    let step = metrics["diverged"]["step"].as_u64().unwrap();
+    assert!(
+        step > 0 && metrics["steps"].as_u64() == Some(step),
+        "{metrics}"
+    );
+    // The time series stops before the divergence, with no non-finite value in it.
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(!csv.contains("NaN") && !csv.contains("inf"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_non_finite_signal_is_a_divergence_naming_its_channel() {
+    // An error gain of 1e308 makes the applied voltage infinite while the states stay finite.
+    let out = tmp("nan-signal");
+    let file = root().join("scenarios/electropneumatic_astw.toml");
+    let o = run_quiet(&file, &out, &["--set", "controller.law.error_gain=[1e308]"]);
+    assert_eq!(o.status.code(), Some(3));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("signal `") && stderr.contains("became non-finite"),
+        "{stderr}"
+    );
+    let metrics: Value =
+        serde_json::from_slice(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap();
+    assert!(
+        metrics["diverged"]["channel"].as_str().is_some(),
+        "{metrics}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
 }

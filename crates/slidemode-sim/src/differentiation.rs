@@ -371,6 +371,8 @@ impl DifferentiationStudy {
                         ),
                         value: x[i],
                         bound: DEFAULT_DIVERGENCE_BOUND,
+                        signal: false,
+                        partial: None,
                     });
                 }
             }

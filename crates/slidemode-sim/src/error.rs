@@ -48,32 +48,60 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
-/// A run that stopped because a state left the admissible region.
+/// A run that stopped because a state left the admissible region or a signal of the loop
+/// became non-finite.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DivergenceError {
-    /// Time of the first bad state \[s\].
+    /// Time of the first bad value \[s\].
     pub time: f64,
     /// Integration step index at that time.
     pub step: u64,
-    /// Which state, e.g. `plant.omega`.
+    /// Which state (e.g. `plant.omega`) or recorded signal (a `timeseries.csv` column such as
+    /// `input.voltage` or `controller.theta.alpha`).
     pub state: String,
-    /// Its value (non-finite or beyond the bound).
+    /// Its value (non-finite, or a state beyond the bound).
     pub value: f64,
     /// The configured bound `simulation.divergence_bound`.
     pub bound: f64,
+    /// Whether `state` names a signal (non-finite) rather than a state.
+    pub signal: bool,
+    /// The metrics of the samples before the divergence (closed loops).
+    pub partial: Option<Box<crate::simulation::Metrics>>,
+}
+
+/// A number in shortest round-trip form, in scientific notation when very large or small
+/// (`1e110`, not 111 digits).
+pub fn number(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-5..1e16).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 impl fmt::Display for DivergenceError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let why = if self.value.is_finite() {
-            format!("exceeded simulation.divergence_bound = {}", self.bound)
+        let (what, why) = if self.value.is_finite() {
+            (
+                "state",
+                format!(
+                    "exceeded simulation.divergence_bound = {}",
+                    number(self.bound)
+                ),
+            )
+        } else if self.signal {
+            ("signal", "became non-finite".to_string())
         } else {
-            "became non-finite".to_string()
+            ("state", "became non-finite".to_string())
         };
         write!(
             f,
-            "simulation diverged at t = {} s (step {}): state `{}` = {} {why}",
-            self.time, self.step, self.state, self.value
+            "simulation diverged at t = {} s (step {}): {what} `{}` = {} {why}",
+            number(self.time),
+            self.step,
+            self.state,
+            number(self.value)
         )
     }
 }

@@ -211,10 +211,71 @@ impl Simulation {
                     state: self.state_names[i].clone(),
                     value: *v,
                     bound: self.divergence_bound,
+                    signal: false,
+                    partial: None,
                 });
             }
         }
         Ok(())
+    }
+
+    /// Whether every recorded signal besides the state (references, outputs, measurements,
+    /// errors, rates, commands, applied inputs, the blocks' internals, disturbances) is finite:
+    /// `v − v` is NaN exactly when `v` is NaN or infinite, so one sum tells.
+    fn signals_finite(&self) -> bool {
+        let sig = &self.lp.sig;
+        let pieces: [&[f64]; 10] = [
+            &sig.u_a,
+            &sig.y,
+            &sig.y_m,
+            &sig.e,
+            &sig.d,
+            &sig.u_c,
+            &sig.u_cmd,
+            self.lp.derivative.diagnostics(),
+            &self.lp.controller.held_diag,
+            &sig.w,
+        ];
+        let mut acc = 0.0;
+        for piece in pieces {
+            for v in piece {
+                acc += v - v;
+            }
+        }
+        for r in &sig.r {
+            acc += r[0] - r[0];
+        }
+        if let Some(pf) = &self.lp.pre_feedback {
+            for v in &pf.last {
+                acc += v - v;
+            }
+        }
+        acc == 0.0
+    }
+
+    /// The first non-finite recorded signal at step `k`, named by its column.
+    fn signal_divergence(&self, k: u64, t: f64, x: &[f64]) -> DivergenceError {
+        let mut row = Vec::new();
+        self.record_row(t, x, &mut row);
+        let columns = self.columns();
+        let (name, value) = row
+            .iter()
+            .zip(&columns)
+            .find(|(v, _)| !v.is_finite())
+            .map_or_else(
+                // `u_cmd` is not recorded when the actuator leaves the command unchanged.
+                || ("command".to_string(), f64::NAN),
+                |(v, c)| (c.name.clone(), *v),
+            );
+        DivergenceError {
+            time: t,
+            step: k,
+            state: name,
+            value,
+            bound: self.divergence_bound,
+            signal: true,
+            partial: None,
+        }
     }
 
     /// Runs without recording a time series; returns the metrics.
@@ -264,9 +325,25 @@ impl Simulation {
         let mut row = Vec::new(); // sized by the first record, reused after
         let report_every = (self.steps / 200).max(1);
         let mut plant_projections = 0u64;
+        // The metrics so far, for a run that stops early (a diverged run still reports them).
+        macro_rules! diverged {
+            ($error:expr, $k:expr) => {{
+                let mut error = $error;
+                error.partial = Some(Box::new(self.finish(
+                    &errors,
+                    &inputs,
+                    $k,
+                    plant_projections,
+                )));
+                return Err(error);
+            }};
+        }
         for k in 0..=self.steps {
             let t = k as f64 * self.dt;
             self.lp.sample(k, t, &x);
+            if !self.signals_finite() {
+                diverged!(self.signal_divergence(k, t, &x), k);
+            }
             if k % self.decimation == 0 || k == self.steps {
                 self.record_row(t, &x, &mut row);
                 sink.row(&row);
@@ -291,23 +368,37 @@ impl Simulation {
             }
             let range = self.lp.layout.controller.clone();
             self.lp.controller.project(&mut x[range]);
-            self.check(k + 1, &x)?;
+            if let Err(e) = self.check(k + 1, &x) {
+                diverged!(e, k + 1);
+            }
         }
         progress(self.steps, self.steps);
+        Ok(self.finish(&errors, &inputs, self.steps, plant_projections))
+    }
+
+    /// The metrics of the samples accumulated over `steps` steps.
+    fn finish(
+        &self,
+        errors: &[ErrorAccumulator],
+        inputs: &[ControlAccumulator],
+        steps: u64,
+        plant_projections: u64,
+    ) -> Metrics {
         let p = self.lp.plant.as_ref();
+        let [_, w1] = self.metrics.window;
         let errors = p
             .outputs()
             .iter()
-            .zip(&errors)
+            .zip(errors)
             .map(|(s, e)| (s.name.to_string(), e.finish()))
             .collect();
         let inputs = p
             .inputs()
             .iter()
-            .zip(&inputs)
+            .zip(inputs)
             .map(|(s, u)| (s.name.to_string(), u.finish()))
             .collect();
-        Ok(Metrics {
+        Metrics {
             scenario: self.name.clone(),
             window: self.metrics.window,
             final_window: [w1 - self.metrics.final_window, w1],
@@ -315,8 +406,8 @@ impl Simulation {
             chattering_cutoff: self.metrics.chattering_cutoff,
             errors,
             inputs,
-            steps: self.steps,
+            steps,
             plant_projections,
-        })
+        }
     }
 }
