@@ -221,7 +221,7 @@ impl Simulation {
 
     /// Whether every recorded signal besides the state (references, outputs, measurements,
     /// errors, rates, commands, applied inputs, the blocks' internals, disturbances) is finite:
-    /// `v − v` is NaN exactly when `v` is NaN or infinite, so one sum tells.
+    /// `v · 0` is NaN exactly when `v` is NaN or infinite (else ±0), so one sum tells.
     fn signals_finite(&self) -> bool {
         let sig = &self.lp.sig;
         let pieces: [&[f64]; 10] = [
@@ -239,15 +239,15 @@ impl Simulation {
         let mut acc = 0.0;
         for piece in pieces {
             for v in piece {
-                acc += v - v;
+                acc += v * 0.0;
             }
         }
         for r in &sig.r {
-            acc += r[0] - r[0];
+            acc += r[0] * 0.0;
         }
         if let Some(pf) = &self.lp.pre_feedback {
             for v in &pf.last {
-                acc += v - v;
+                acc += v * 0.0;
             }
         }
         acc == 0.0
