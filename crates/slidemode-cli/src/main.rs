@@ -26,9 +26,12 @@ enum Command {
     Run {
         /// The scenario file (TOML).
         file: PathBuf,
-        /// Output folder (created; existing files of the same names are replaced).
+        /// Output folder, written whole or not at all (an existing one needs --force).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
+        /// Replace an existing output folder whole.
+        #[arg(long)]
+        force: bool,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -68,9 +71,12 @@ enum Command {
     Study {
         /// The study (see --list).
         name: Option<String>,
-        /// Output folder.
+        /// Output folder, written whole or not at all (an existing one needs --force).
         #[arg(long, value_name = "DIR", required_unless_present = "list")]
         out: Option<PathBuf>,
+        /// Replace an existing output folder whole.
+        #[arg(long)]
+        force: bool,
         /// List the studies.
         #[arg(long)]
         list: bool,
@@ -89,9 +95,12 @@ enum Command {
         /// The sweep file: runs, seed and [[parameter]] tables (see docs/sweep.md).
         #[arg(long, value_name = "SWEEP.toml")]
         sweep: PathBuf,
-        /// Output folder.
+        /// Output folder, written whole or not at all (an existing one needs --force).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
+        /// Replace an existing output folder whole.
+        #[arg(long)]
+        force: bool,
         /// Worker threads (default: every core); results do not depend on it.
         #[arg(long, value_name = "N")]
         jobs: Option<usize>,
@@ -188,23 +197,16 @@ fn run(
     quiet: bool,
     outputs: &[OutputKind],
     set: &[String],
+    force: bool,
 ) -> Result<(), Failure> {
     let (text, job) = read_job_with(file, set)?;
     let name = job.name().to_string();
     let mut bar = progress::Bar::new(!quiet);
-    // The folder exists while the time series streams into it; a failure removes it again
-    // when this run created it (an error leaves no files).
-    let existed = out.exists();
-    std::fs::create_dir_all(out)
-        .map_err(|e| Failure::Io(format!("cannot create {}: {e}", out.display())))?;
-    let written = run_into_folder(file, out, &text, &name, job, &mut bar, outputs);
-    // A refusal or an I/O failure leaves no folder this run created; a diverged closed loop
-    // keeps its files up to the divergence (metrics.json says so) for the user to inspect.
-    let keep = matches!(written, Ok(_) | Err(Failure::Diverged(_)));
-    if !keep && !existed {
-        let _ = std::fs::remove_dir(out);
-    }
-    let count = written?;
+    // The whole folder is staged and renamed into place: a refusal or an I/O failure leaves no
+    // folder; a diverged closed loop is committed with its files up to the divergence
+    // (metrics.json says so) for the user to inspect.
+    let staging = output::Staging::new(out, force)?;
+    let count = run_into_folder(file, out, staging, &text, &name, job, &mut bar, outputs)?;
     if !quiet {
         eprintln!("wrote {count} files to {}", out.display());
     }
@@ -229,10 +231,12 @@ struct Divergence<'a> {
     value: String,
 }
 
-/// Runs `job` and stages its files in `out`; returns how many were written.
+/// Runs `job`, stages its files and commits them to `out`; returns how many were written.
+#[allow(clippy::too_many_arguments)]
 fn run_into_folder(
     file: &Path,
     out: &Path,
+    mut staging: output::Staging,
     text: &str,
     name: &str,
     job: Job,
@@ -240,7 +244,6 @@ fn run_into_folder(
     outputs: &[OutputKind],
 ) -> Result<usize, Failure> {
     let wants = |k: OutputKind| outputs.contains(&k);
-    let mut staging = output::Staging::new(out);
     let mut diverged: Option<(String, slidemode_sim::DivergenceError)> = None;
     let result = match job {
         // A closed loop streams its record: the CSV to disk, a bounded copy for the figures.
@@ -362,6 +365,7 @@ fn study(
     list: bool,
     fast: bool,
     folder: Option<PathBuf>,
+    force: bool,
 ) -> Result<(), Failure> {
     if list {
         for s in slidemode_studies::STUDIES {
@@ -384,9 +388,14 @@ fn study(
     let options = slidemode_studies::Options {
         fast_duration: fast.then_some(4.0),
     };
+    // Refused before the study runs: an existing folder without --force, a held lock.
+    let mut staging = output::Staging::new(&out, force)?;
     let (files, claims) = slidemode_studies::run_study(def, &options, folder.as_deref())
         .map_err(Failure::Scenario)?;
-    output::write_all(&out, &files).map_err(Failure::Io)?;
+    for (name, bytes) in &files {
+        staging.write(name, bytes).map_err(Failure::Io)?;
+    }
+    staging.commit().map_err(Failure::Io)?;
     for c in &claims {
         println!("{:<14} {}", c.verdict.as_str(), c.id);
     }
@@ -485,7 +494,8 @@ fn main() -> ExitCode {
             quiet,
             outputs,
             set,
-        } => run(&file, &out, quiet, &outputs, &set),
+            force,
+        } => run(&file, &out, quiet, &outputs, &set, force),
         Command::Validate { file, set } => validate(&file, &set),
         Command::Check { file, json } => check_file(&file, json),
         Command::Study {
@@ -494,7 +504,8 @@ fn main() -> ExitCode {
             list,
             fast,
             scenarios,
-        } => study(name, out, list, fast, scenarios),
+            force,
+        } => study(name, out, list, fast, scenarios, force),
         Command::Sweep {
             scenario,
             sweep,
@@ -503,6 +514,7 @@ fn main() -> ExitCode {
             keep_runs,
             quiet,
             set,
+            force,
         } => sweep::sweep(sweep::Args {
             scenario: &scenario,
             sweep: &sweep,
@@ -511,6 +523,7 @@ fn main() -> ExitCode {
             keep_runs,
             quiet,
             set: &set,
+            force,
         }),
         Command::List => {
             list();

@@ -9,7 +9,7 @@ use slidemode_sim::batch::{BatchOptions, RunHook, RunOutcome, RunRecorder};
 use slidemode_sim::recorder::{Column, RowSink};
 use slidemode_sim::sweep::Sweep;
 
-use crate::output::{CsvSink, Staging};
+use crate::output::{write_file, CsvSink, Staging};
 use crate::progress::Bar;
 use crate::Failure;
 
@@ -24,6 +24,7 @@ pub struct Args<'a> {
     pub keep_runs: bool,
     pub quiet: bool,
     pub set: &'a [String],
+    pub force: bool,
 }
 
 fn read(path: &Path) -> Result<String, Failure> {
@@ -67,10 +68,10 @@ impl RunHook for Hook {
     }
 }
 
-/// One run's folder: `scenario.toml` (resolved), `timeseries.csv` (streamed) and, when the run
-/// completed, `metrics.json`; staged and renamed into place when the run ends.
+/// One run's folder in the staged sweep folder: `scenario.toml` (resolved), `timeseries.csv`
+/// (streamed) and, when the run completed, `metrics.json`.
 struct KeptRun {
-    staging: Staging,
+    dir: PathBuf,
     csv: Option<CsvSink>,
     error: Arc<Mutex<Option<String>>>,
 }
@@ -91,13 +92,12 @@ impl KeptRun {
     ) -> Result<KeptRun, String> {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-        let mut staging = Staging::new(dir);
         let text = toml::to_string(scenario)
             .map_err(|e| format!("cannot encode the scenario of {}: {e}", dir.display()))?;
-        staging.write("scenario.toml", text.as_bytes())?;
-        let csv = staging.csv("timeseries.csv", columns)?;
+        write_file(&dir.join("scenario.toml"), text.as_bytes())?;
+        let csv = CsvSink::create(&dir.join("timeseries.csv"), columns)?;
         Ok(KeptRun {
-            staging,
+            dir: dir.to_path_buf(),
             csv: Some(csv),
             error,
         })
@@ -111,9 +111,9 @@ impl KeptRun {
             let mut json = serde_json::to_string_pretty(m)
                 .map_err(|e| format!("cannot encode metrics: {e}"))?;
             json.push('\n');
-            self.staging.write("metrics.json", json.as_bytes())?;
+            write_file(&self.dir.join("metrics.json"), json.as_bytes())?;
         }
-        self.staging.commit()
+        Ok(())
     }
 }
 
@@ -165,13 +165,13 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
         None => 0,
     };
     let total = sweep.spec.run_count();
-    std::fs::create_dir_all(args.out)
-        .map_err(|e| Failure::Io(format!("cannot create {}: {e}", args.out.display())))?;
+    // Refused before any run: an existing folder without --force, a held lock.
+    let mut staging = Staging::new(args.out, args.force)?;
     let hook = Hook {
         done: AtomicU64::new(0),
         total: total as u64,
         bar: Mutex::new(Bar::counting(!args.quiet, "runs")),
-        keep: args.keep_runs.then(|| args.out.join("runs")),
+        keep: args.keep_runs.then(|| staging.dir().join("runs")),
         digits: total.saturating_sub(1).to_string().len().max(4),
         error: Arc::new(Mutex::new(None)),
     };
@@ -187,7 +187,6 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
     if let Some(e) = hook.error.lock().ok().and_then(|mut g| g.take()) {
         return Err(Failure::Io(e));
     }
-    let mut staging = Staging::new(args.out);
     staging
         .write("summary.csv", result.summary_csv().as_bytes())
         .map_err(Failure::Io)?;
@@ -216,11 +215,16 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
     let counts = result.counts();
     if !args.quiet {
         eprintln!(
-            "{total} runs: {} ok, {} diverged, {} refused; wrote {count} files to {}",
+            "{total} runs: {} ok, {} diverged, {} refused; wrote {count} files to {}{}",
             counts["ok"],
             counts["diverged"],
             counts["refused"],
-            args.out.display()
+            args.out.display(),
+            if args.keep_runs {
+                " and a folder per run to runs/"
+            } else {
+                ""
+            }
         );
         for o in result.failures().take(5) {
             eprintln!("  run {}: {}: {}", o.index, o.status.as_str(), o.message);

@@ -450,3 +450,53 @@ fn a_non_finite_signal_is_a_divergence_naming_its_channel() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn study_scenario_folders_must_hold_exactly_the_studys_files() {
+    let dir = tmp("study-folder");
+    let o = slidemode(&[
+        "study",
+        "aguilar2012",
+        "--fast",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--scenarios",
+        dir.join("missing").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("cannot read the folder") && stderr.contains("sim_printed.toml"),
+        "{stderr}"
+    );
+    let copy = dir.join("copy");
+    std::fs::create_dir_all(&copy).unwrap();
+    for e in std::fs::read_dir(root().join("scenarios/studies/aguilar2012")).unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, copy.join(p.file_name().unwrap())).unwrap();
+    }
+    std::fs::copy(
+        copy.join("sim_printed.toml"),
+        copy.join("sim_printed_v2.toml"),
+    )
+    .unwrap();
+    std::fs::remove_file(copy.join("lab_pd.toml")).unwrap();
+    let o = slidemode(&[
+        "study",
+        "aguilar2012",
+        "--fast",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--scenarios",
+        copy.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("missing: lab_pd.toml")
+            && stderr.contains("would not run): sim_printed_v2.toml"),
+        "{stderr}"
+    );
+    assert!(!dir.join("out").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

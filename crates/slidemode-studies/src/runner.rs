@@ -22,8 +22,54 @@ pub struct Options {
     pub fast_duration: Option<f64>,
 }
 
-/// Reads `DIR/NAME.toml` for every expected name, instead of the embedded copies.
+/// Reads `DIR/NAME.toml` for every expected name, instead of the embedded copies. The folder
+/// must hold exactly the study's scenarios: a missing one, or a `.toml` the study does not know
+/// (a renamed copy that would silently not run), is an error listing them all.
 pub fn read_folder(dir: &Path, names: &[&str]) -> Result<Vec<(String, String)>, String> {
+    let entries =
+        std::fs::read_dir(dir).map_err(|e| {
+            format!(
+            "--scenarios {}: cannot read the folder: {e}; it must hold the study's scenarios: {}",
+            dir.display(),
+            names.iter().map(|n| format!("{n}.toml")).collect::<Vec<_>>().join(", ")
+        )
+        })?;
+    let mut unknown: Vec<String> = entries
+        .flatten()
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let stem = name.strip_suffix(".toml")?.to_string();
+            (!names.contains(&stem.as_str())).then_some(name)
+        })
+        .collect();
+    unknown.sort();
+    let missing: Vec<String> = names
+        .iter()
+        .filter(|n| !dir.join(format!("{n}.toml")).is_file())
+        .map(|n| format!("{n}.toml"))
+        .collect();
+    if !missing.is_empty() || !unknown.is_empty() {
+        let mut why = Vec::new();
+        if !missing.is_empty() {
+            why.push(format!("missing: {}", missing.join(", ")));
+        }
+        if !unknown.is_empty() {
+            why.push(format!(
+                "not scenarios of this study (they would not run): {}",
+                unknown.join(", ")
+            ));
+        }
+        return Err(format!(
+            "--scenarios {}: {}; the study runs exactly: {}",
+            dir.display(),
+            why.join("; "),
+            names
+                .iter()
+                .map(|n| format!("{n}.toml"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
     names
         .iter()
         .map(|n| {
