@@ -409,8 +409,25 @@ fn study(
 
 fn validate(file: &Path, set: &[String]) -> Result<(), Failure> {
     let (_, job) = read_job_with(file, set)?;
-    println!("{}: valid ({} steps)", file.display(), job.steps());
+    let (rows, columns) = job.record_size();
+    // About 20 bytes a CSV number (shortest round-trip digits and a comma).
+    let bytes = rows as f64 * columns as f64 * 20.0;
+    println!(
+        "{}: valid ({} steps; timeseries.csv: {rows} rows × {columns} columns, about {})",
+        file.display(),
+        job.steps(),
+        human_bytes(bytes)
+    );
     Ok(())
+}
+
+fn human_bytes(b: f64) -> String {
+    match b {
+        b if b < 1e3 => format!("{b:.0} B"),
+        b if b < 1e6 => format!("{:.0} kB", b / 1e3),
+        b if b < 1e9 => format!("{:.0} MB", b / 1e6),
+        b => format!("{:.1} GB", b / 1e9),
+    }
 }
 
 fn number(v: Option<f64>) -> String {

@@ -69,10 +69,12 @@ pub(crate) fn steps_of(path: &str, period: f64, dt: f64) -> Result<u64, Scenario
         return Err(err(
             path,
             format!(
-                "{period} s is not an integer multiple of simulation.dt = {dt} s; \
+                "{} s is not an integer multiple of simulation.dt = {} s; \
                  valid: k·dt, e.g. {} or {}",
-                lower * dt,
-                (lower + 1.0) * dt
+                crate::error::number(period),
+                crate::error::number(dt),
+                crate::error::number(lower * dt),
+                crate::error::number((lower + 1.0) * dt)
             ),
         ));
     }
@@ -888,7 +890,25 @@ fn build_pre_feedback(
 pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
     let sim = &s.simulation;
     let dt = positive("simulation.dt", sim.dt)?;
-    let steps = steps_of("simulation.duration", sim.duration, dt)?;
+    let steps = sim.steps(dt)?;
+    s.assumptions.validate()?;
+    // A block that samples less often than once per run would act only at t = 0.
+    for (path, ts) in [
+        ("controller.sample_time", s.controller.sample_time),
+        ("sensor.sample_time", s.sensor.sample_time),
+    ] {
+        if let Some(ts) = ts.filter(|ts| *ts > sim.duration) {
+            return Err(err(
+                path,
+                format!(
+                    "{} s is longer than the run (simulation.duration = {} s): it would sample \
+                     only at t = 0; valid: at most the duration",
+                    crate::error::number(ts),
+                    crate::error::number(sim.duration)
+                ),
+            ));
+        }
+    }
     let divergence_bound = match sim.divergence_bound {
         Some(b) => positive("simulation.divergence_bound", b)?,
         None => DEFAULT_DIVERGENCE_BOUND,

@@ -12,9 +12,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use crate::build::{
-    build_derivative_block, build_sensor, positive, steps_of, DEFAULT_DIVERGENCE_BOUND,
-};
+use crate::build::{build_derivative_block, build_sensor, positive, DEFAULT_DIVERGENCE_BOUND};
 use crate::controller::Mode;
 use crate::derivative::{DerivativeBlock, DerivativeInput};
 use crate::error::{DivergenceError, ScenarioError};
@@ -134,7 +132,7 @@ impl DifferentiationStudy {
     /// Validates the study.
     pub fn build(s: &DifferentiationScenario) -> Result<Self, ScenarioError> {
         let dt = positive("simulation.dt", s.simulation.dt)?;
-        let steps = steps_of("simulation.duration", s.simulation.duration, dt)?;
+        let steps = s.simulation.steps(dt)?;
         s.signal.validate("signal", false)?;
         let sensor = build_sensor(&s.sensor, s.seed, 1, dt)?;
         if s.differentiator.is_empty() {
@@ -242,6 +240,16 @@ impl DifferentiationStudy {
             1 => format!("{}/s", self.unit),
             k => format!("{}/s^{k}", self.unit),
         }
+    }
+
+    /// Rows of the record: every `decimation`-th step and the last.
+    pub fn rows(&self) -> u64 {
+        self.steps / self.decimation + 1 + u64::from(self.steps % self.decimation != 0)
+    }
+
+    /// Columns of the record.
+    pub fn column_count(&self) -> usize {
+        self.columns().len()
     }
 
     fn columns(&self) -> Vec<Column> {

@@ -73,7 +73,7 @@ pub struct DivergenceError {
 /// (`1e110`, not 111 digits).
 pub fn number(v: f64) -> String {
     let a = v.abs();
-    if v.is_finite() && a != 0.0 && !(1e-5..1e16).contains(&a) {
+    if v.is_finite() && a != 0.0 && !(1e-5..1e6).contains(&a) {
         format!("{v:e}")
     } else {
         format!("{v}")
@@ -107,3 +107,32 @@ impl fmt::Display for DivergenceError {
 }
 
 impl std::error::Error for DivergenceError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(number(1e110), "1e110");
+        assert_eq!(number(-2.5e-7), "-2.5e-7");
+        assert_eq!(number(0.0001), "0.0001");
+        assert_eq!(number(1.61), "1.61");
+        assert_eq!(number(f64::INFINITY), "inf");
+        let e = DivergenceError {
+            time: 1.5,
+            step: 15,
+            state: "plant.omega".into(),
+            value: 1e110,
+            bound: 1e6,
+            signal: false,
+            partial: None,
+        };
+        let text = e.to_string();
+        assert!(
+            text.contains("= 1e110 exceeded simulation.divergence_bound = 1e6"),
+            "{text}"
+        );
+        assert!(text.len() < 150, "{text}");
+    }
+}

@@ -55,6 +55,14 @@ impl Job {
         }
     }
 
+    /// Rows and columns of its `timeseries.csv`.
+    pub fn record_size(&self) -> (u64, usize) {
+        match self {
+            Job::ClosedLoop(s) => (s.rows(), s.columns().len()),
+            Job::Differentiation(s) => (s.rows(), s.column_count()),
+        }
+    }
+
     /// Runs it.
     pub fn run(self, progress: &mut dyn FnMut(u64, u64)) -> Result<JobOutput, DivergenceError> {
         Ok(match self {

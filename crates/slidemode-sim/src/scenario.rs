@@ -84,6 +84,66 @@ pub struct AssumptionsSpec {
     pub observer_p: Option<f64>,
 }
 
+impl AssumptionsSpec {
+    /// Checks every bound like any other scenario value: finite, non-negative bounds, `p` in
+    /// (0, 1), input-gain bounds positive with min ≤ max.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let at = |k: &str| format!("assumptions.{k}");
+        let num = crate::error::number;
+        for (key, v) in [
+            ("lipschitz", self.lipschitz),
+            ("disturbance_bound", self.disturbance_bound),
+            ("uncertainty_bound", self.uncertainty_bound),
+            ("disturbance_rate_bound", self.disturbance_rate_bound),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(ScenarioError::new(
+                        at(key),
+                        format!("a bound must be a finite number ≥ 0, got {}", num(v)),
+                    ));
+                }
+            }
+        }
+        for (key, v) in [
+            ("input_gain_min", self.input_gain_min),
+            ("input_gain_max", self.input_gain_max),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(ScenarioError::new(
+                        at(key),
+                        format!("an input-gain bound must be finite and > 0, got {}", num(v)),
+                    ));
+                }
+            }
+        }
+        let (lo, hi) = (
+            self.input_gain_min.unwrap_or(1.0),
+            self.input_gain_max.unwrap_or(1.0),
+        );
+        if lo > hi {
+            return Err(ScenarioError::new(
+                at("input_gain_min"),
+                format!(
+                    "{} is above input_gain_max = {} (an omitted bound is 1); valid: min ≤ max",
+                    num(lo),
+                    num(hi)
+                ),
+            ));
+        }
+        if let Some(p) = self.observer_p {
+            if !(p > 0.0 && p < 1.0) {
+                return Err(ScenarioError::new(
+                    at("observer_p"),
+                    format!("must lie in (0, 1) (the B1 gain rule's p), got {}", num(p)),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// `[simulation]`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -97,6 +157,44 @@ pub struct SimulationSpec {
     /// A state whose magnitude exceeds this stops the run as diverged (default 1e6).
     #[serde(default)]
     pub divergence_bound: Option<f64>,
+    /// The most integration steps a run may take (default [`DEFAULT_MAX_STEPS`]): a typo in
+    /// `duration` or `dt` is refused before it runs for hours. Raise it for a longer run.
+    #[serde(default)]
+    pub max_steps: Option<u64>,
+}
+
+/// Default `simulation.max_steps`: 10⁹ steps, some minutes of a typical loop on one core.
+pub const DEFAULT_MAX_STEPS: u64 = 1_000_000_000;
+
+impl SimulationSpec {
+    /// Steps of the run, checked against `max_steps` (overflow included).
+    pub fn steps(&self, dt: f64) -> Result<u64, ScenarioError> {
+        let limit = self.max_steps.unwrap_or(DEFAULT_MAX_STEPS);
+        if limit == 0 {
+            return Err(ScenarioError::new(
+                "simulation.max_steps",
+                "must be at least 1",
+            ));
+        }
+        let n = self.duration / dt;
+        if !n.is_finite() || n > limit as f64 + 0.5 {
+            return Err(ScenarioError::new(
+                "simulation.duration",
+                format!(
+                    "{} s at simulation.dt = {} s is {} steps, more than simulation.max_steps = {limit}; \
+                     shorten the run, or raise max_steps if it is meant",
+                    crate::error::number(self.duration),
+                    crate::error::number(dt),
+                    if n.is_finite() {
+                        crate::error::number(n.round())
+                    } else {
+                        "too many".to_string()
+                    }
+                ),
+            ));
+        }
+        crate::build::steps_of("simulation.duration", self.duration, dt)
+    }
 }
 
 /// Fixed-step integrators.
@@ -1017,6 +1115,7 @@ pub(crate) fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
 fn deserialize_table<T: serde::de::DeserializeOwned>(
     table: toml::Table,
 ) -> Result<T, ScenarioError> {
+    shape_errors(&table)?;
     let mut tables = BTreeMap::new();
     let value = retag(toml::Value::Table(table), String::new(), &mut tables);
     serde_path_to_error::deserialize(value).map_err(|err| {
@@ -1040,6 +1139,80 @@ fn deserialize_table<T: serde::de::DeserializeOwned>(
         }
         ScenarioError::new(path, message)
     })
+}
+
+/// The top-level tables a scenario holds once (`[simulation]`) and the arrays of tables it
+/// holds as lists (`[[reference]]`).
+const SINGLE_TABLES: [&str; 10] = [
+    "simulation",
+    "plant",
+    "sensor",
+    "derivative",
+    "controller",
+    "actuator",
+    "metrics",
+    "output",
+    "assumptions",
+    "signal",
+];
+const TABLE_LISTS: [&str; 3] = ["reference", "disturbance", "differentiator"];
+
+/// Errors serde would word poorly: a table written as an array of tables or the other way
+/// round, and a `kind` that is not a string.
+fn shape_errors(table: &toml::Table) -> Result<(), ScenarioError> {
+    for (key, value) in table {
+        match value {
+            toml::Value::Array(a)
+                if SINGLE_TABLES.contains(&key.as_str()) && a.iter().all(|v| v.is_table()) =>
+            {
+                return Err(ScenarioError::new(
+                    key.as_str(),
+                    format!("is an array of tables ([[{key}]]); a scenario has one [{key}] table"),
+                ))
+            }
+            toml::Value::Table(_) if TABLE_LISTS.contains(&key.as_str()) => {
+                return Err(ScenarioError::new(
+                    key.as_str(),
+                    format!("is a single table ([{key}]); write [[{key}]], one per channel"),
+                ))
+            }
+            _ => {}
+        }
+    }
+    fn kinds(value: &toml::Value, path: &str) -> Result<(), ScenarioError> {
+        match value {
+            toml::Value::Table(t) => {
+                if let Some(k) = t.get("kind").filter(|k| !k.is_str()) {
+                    let at = if path.is_empty() {
+                        "kind".to_string()
+                    } else {
+                        format!("{path}.kind")
+                    };
+                    return Err(ScenarioError::new(
+                        at,
+                        format!("must be a string naming the kind (e.g. kind = \"pid\"), got {k}; `slidemode list` shows the kinds"),
+                    ));
+                }
+                for (k, v) in t {
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    kinds(v, &p)?;
+                }
+                Ok(())
+            }
+            toml::Value::Array(items) => {
+                for (i, v) in items.iter().enumerate() {
+                    kinds(v, &format!("{path}[{i}]"))?;
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+    kinds(&toml::Value::Table(table.clone()), "")
 }
 
 fn check_schema(version: u32) -> Result<(), ScenarioError> {

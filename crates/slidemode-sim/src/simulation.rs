@@ -74,6 +74,11 @@ impl Simulation {
         self.steps
     }
 
+    /// Rows of the record: every `decimation`-th step and the last.
+    pub fn rows(&self) -> u64 {
+        self.steps / self.decimation + 1 + u64::from(self.steps % self.decimation != 0)
+    }
+
     /// The recorded columns, in order.
     pub fn columns(&self) -> Vec<Column> {
         let p = self.lp.plant.as_ref();

@@ -1,0 +1,145 @@
+//! Bad input is refused with its key path and a message that says what is valid; a run never
+//! writes a non-finite value as a result (issue 15's findings, one test each).
+
+use slidemode_sim::overrides::{apply, parse_assignment};
+use slidemode_sim::scenario::ScenarioFile;
+use slidemode_sim::{Job, ScenarioError};
+
+fn scenario(name: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../scenarios/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+fn with(name: &str, sets: &[&str]) -> toml::Table {
+    let mut table: toml::Table = scenario(name).parse().unwrap();
+    let overrides: Vec<_> = sets.iter().map(|s| parse_assignment(s).unwrap()).collect();
+    apply(&mut table, &overrides).unwrap();
+    table
+}
+
+fn refused(name: &str, sets: &[&str]) -> ScenarioError {
+    match Job::from_table(with(name, sets)) {
+        Ok(_) => panic!("{sets:?} was accepted"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn step_counts_are_bounded_and_never_saturate() {
+    let e = refused("pendulum_pd", &["simulation.duration=1e30"]);
+    assert_eq!(e.path, "simulation.duration");
+    assert!(
+        e.message.contains("1e34 steps") && e.message.contains("max_steps"),
+        "{e}"
+    );
+    let e = refused("pendulum_pd", &["simulation.dt=1e-320"]);
+    assert!(
+        e.message.contains("too many steps") && e.message.len() < 200,
+        "{e}"
+    );
+    // Raising the limit lets a long run through (validated, not run here).
+    let job = Job::from_table(with(
+        "pendulum_pd",
+        &["simulation.duration=2e5", "simulation.max_steps=3000000000"],
+    ))
+    .unwrap();
+    assert_eq!(job.steps(), 2_000_000_000);
+    assert_eq!(job.record_size(), (100_000_001, 17));
+    let e = refused("pendulum_pd", &["simulation.max_steps=0"]);
+    assert_eq!(e.path, "simulation.max_steps");
+}
+
+#[test]
+fn assumptions_are_validated_like_every_table() {
+    let cases = [
+        (
+            "assumptions.disturbance_bound=-7.0",
+            "assumptions.disturbance_bound",
+            "≥ 0",
+        ),
+        (
+            "assumptions.lipschitz=inf",
+            "assumptions.lipschitz",
+            "finite",
+        ),
+        (
+            "assumptions.observer_p=1.5",
+            "assumptions.observer_p",
+            "(0, 1)",
+        ),
+        (
+            "assumptions.observer_p=nan",
+            "assumptions.observer_p",
+            "NaN",
+        ),
+        (
+            "assumptions.input_gain_min=2.0",
+            "assumptions.input_gain_min",
+            "min ≤ max",
+        ),
+        (
+            "assumptions.input_gain_max=-1.0",
+            "assumptions.input_gain_max",
+            "> 0",
+        ),
+    ];
+    for (set, path, words) in cases {
+        let e = refused("dc_motor_pendulum_observer_pd", &[set]);
+        assert_eq!(e.path, path, "{set}: {e}");
+        assert!(e.message.contains(words), "{set}: {e}");
+    }
+}
+
+#[test]
+fn a_sample_time_longer_than_the_run_is_refused() {
+    let e = refused(
+        "dc_motor_pendulum_lab_smc",
+        &["controller.sample_time=30.0"],
+    );
+    assert_eq!(e.path, "controller.sample_time");
+    assert!(e.message.contains("longer than the run"), "{e}");
+    let e = refused("dc_motor_pendulum_lab_smc", &["sensor.sample_time=30.0"]);
+    assert_eq!(e.path, "sensor.sample_time");
+}
+
+#[test]
+fn shape_mistakes_get_messages_that_say_what_is_expected() {
+    let e = refused("pendulum_pd", &["plant.kind=3"]);
+    assert_eq!(e.path, "plant.kind");
+    assert!(
+        e.message.contains("must be a string naming the kind"),
+        "{e}"
+    );
+    let text = scenario("pendulum_pd");
+    let e = ScenarioFile::from_toml(&text.replace("[simulation]", "[[simulation]]")).unwrap_err();
+    assert_eq!(e.path, "simulation");
+    assert!(e.message.contains("one [simulation] table"), "{e}");
+    let e = ScenarioFile::from_toml(&text.replace("[[reference]]", "[reference]")).unwrap_err();
+    assert_eq!(e.path, "reference");
+    assert!(e.message.contains("write [[reference]]"), "{e}");
+    let e = refused("pendulum_pd", &["derivative.sample_time=1.5e-4"]);
+    assert!(e.message.contains("e.g. 0.0001 or 0.0002"), "{e}");
+}
+
+#[test]
+fn a_non_finite_command_is_a_divergence_with_partial_metrics() {
+    // The states stay finite; the applied voltage does not.
+    let sim = match Job::from_table(with(
+        "electropneumatic_astw",
+        &["controller.law.error_gain=[1e308]"],
+    ))
+    .unwrap()
+    {
+        Job::ClosedLoop(s) => s,
+        Job::Differentiation(_) => unreachable!(),
+    };
+    let e = sim.run_metrics(&mut |_, _| {}).unwrap_err();
+    assert!(e.signal, "{e}");
+    assert!(!e.value.is_finite());
+    assert!(e.to_string().contains("signal `"), "{e}");
+    let partial = e.partial.expect("partial metrics");
+    assert_eq!(partial.steps, e.step);
+}
