@@ -15,7 +15,7 @@ use serde::Serialize;
 use crate::build::{build_derivative_block, build_sensor, positive, DEFAULT_DIVERGENCE_BOUND};
 use crate::controller::Mode;
 use crate::derivative::{DerivativeBlock, DerivativeInput};
-use crate::error::{DivergenceError, ScenarioError};
+use crate::error::{DivergenceError, DivergenceKind, ScenarioError};
 use crate::integrator::{Integrator, OdeSystem};
 use crate::recorder::{Column, TimeSeries};
 use crate::scenario::{DerivativeSpec, DifferentiationScenario};
@@ -336,6 +336,36 @@ impl DifferentiationStudy {
                     errors.push(err);
                 }
             }
+            // A non-finite signal, measurement or estimate ends the run (never recorded).
+            let finite = truth[..=self.max_order]
+                .iter()
+                .chain(&y)
+                .chain(&errors)
+                .fold(0.0, |acc, v| acc + v * 0.0)
+                == 0.0;
+            if !finite {
+                let columns = self.columns();
+                let mut row: Vec<f64> = truth[..=self.max_order].to_vec();
+                row.push(y[0]);
+                // The record's order: signal, measurement, estimates, errors.
+                row.extend(
+                    self.entries
+                        .iter()
+                        .enumerate()
+                        .flat_map(|(j, e)| estimates[j].iter().map(|(_, field)| e.diag[*field])),
+                );
+                row.extend_from_slice(&errors);
+                let i = row.iter().position(|v| !v.is_finite()).unwrap_or(0);
+                return Err(DivergenceError {
+                    time: t,
+                    step: k,
+                    state: columns[1 + i].name.clone(),
+                    value: row.get(i).copied().unwrap_or(f64::NAN),
+                    bound: DEFAULT_DIVERGENCE_BOUND,
+                    kind: DivergenceKind::Signal,
+                    partial: None,
+                });
+            }
             if record {
                 series.data.push(t);
                 series.data.extend_from_slice(&truth[..=self.max_order]);
@@ -379,7 +409,7 @@ impl DifferentiationStudy {
                         ),
                         value: x[i],
                         bound: DEFAULT_DIVERGENCE_BOUND,
-                        signal: false,
+                        kind: DivergenceKind::State,
                         partial: None,
                     });
                 }

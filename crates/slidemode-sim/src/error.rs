@@ -63,10 +63,21 @@ pub struct DivergenceError {
     pub value: f64,
     /// The configured bound `simulation.divergence_bound`.
     pub bound: f64,
-    /// Whether `state` names a signal (non-finite) rather than a state.
-    pub signal: bool,
+    /// What `state` names: a state, a recorded signal, or a metric.
+    pub kind: DivergenceKind,
     /// The metrics of the samples before the divergence (closed loops).
     pub partial: Option<Box<crate::simulation::Metrics>>,
+}
+
+/// What left the admissible region.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DivergenceKind {
+    /// A state: non-finite, or beyond `simulation.divergence_bound`.
+    State,
+    /// A recorded signal (a `timeseries.csv` column): non-finite.
+    Signal,
+    /// A metric (`output.q1.ise`): it overflowed although every sample was finite.
+    Metric,
 }
 
 /// A number in shortest round-trip form, in scientific notation when very large or small
@@ -82,18 +93,20 @@ pub fn number(v: f64) -> String {
 
 impl fmt::Display for DivergenceError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let (what, why) = if self.value.is_finite() {
-            (
+        let (what, why) = match self.kind {
+            DivergenceKind::State if self.value.is_finite() => (
                 "state",
                 format!(
                     "exceeded simulation.divergence_bound = {}",
                     number(self.bound)
                 ),
-            )
-        } else if self.signal {
-            ("signal", "became non-finite".to_string())
-        } else {
-            ("state", "became non-finite".to_string())
+            ),
+            DivergenceKind::State => ("state", "became non-finite".to_string()),
+            DivergenceKind::Signal => ("signal", "became non-finite".to_string()),
+            DivergenceKind::Metric => (
+                "metric",
+                "overflowed (its samples are finite but too large to sum)".to_string(),
+            ),
         };
         write!(
             f,
@@ -125,7 +138,7 @@ mod tests {
             state: "plant.omega".into(),
             value: 1e110,
             bound: 1e6,
-            signal: false,
+            kind: DivergenceKind::State,
             partial: None,
         };
         let text = e.to_string();

@@ -29,7 +29,7 @@ pub mod simulation;
 pub mod sweep;
 
 pub use build::{build, DEFAULT_DIVERGENCE_BOUND};
-pub use error::{DivergenceError, ScenarioError};
+pub use error::{DivergenceError, DivergenceKind, ScenarioError};
 pub use job::{Job, JobOutput};
 pub use scenario::{Scenario, ScenarioFile};
 pub use simulation::{Metrics, Simulation, SimulationResult};

@@ -9,7 +9,7 @@ use serde::Serialize;
 use slidemode_core::diagnostics::Quantity;
 
 use crate::closed_loop::ClosedLoop;
-use crate::error::DivergenceError;
+use crate::error::{DivergenceError, DivergenceKind};
 use crate::integrator::Integrator;
 use crate::metrics::{
     ControlAccumulator, ControlMetrics, ErrorAccumulator, ErrorMetrics, MetricsSettings,
@@ -216,7 +216,7 @@ impl Simulation {
                     state: self.state_names[i].clone(),
                     value: *v,
                     bound: self.divergence_bound,
-                    signal: false,
+                    kind: DivergenceKind::State,
                     partial: None,
                 });
             }
@@ -278,7 +278,7 @@ impl Simulation {
             state: name,
             value,
             bound: self.divergence_bound,
-            signal: true,
+            kind: DivergenceKind::Signal,
             partial: None,
         }
     }
@@ -378,7 +378,25 @@ impl Simulation {
             }
         }
         progress(self.steps, self.steps);
-        Ok(self.finish(&errors, &inputs, self.steps, plant_projections))
+        let metrics = self.finish(&errors, &inputs, self.steps, plant_projections);
+        // Finite samples can still sum past f64's range (a reference of 1e308): a metric that
+        // overflows is reported, never written as null.
+        let overflow = crate::sweep::metric_cells(&metrics)
+            .into_iter()
+            .find(|(_, v)| v.is_some_and(|v| !v.is_finite()));
+        if let Some((name, value)) = overflow {
+            return Err(DivergenceError {
+                time: self.steps as f64 * self.dt,
+                step: self.steps,
+                state: name,
+                value: value.unwrap_or(f64::NAN),
+                bound: self.divergence_bound,
+                kind: DivergenceKind::Metric,
+                // Its metrics are the overflowed ones: none to report.
+                partial: None,
+            });
+        }
+        Ok(metrics)
     }
 
     /// The metrics of the samples accumulated over `steps` steps.

@@ -137,9 +137,52 @@ fn a_non_finite_command_is_a_divergence_with_partial_metrics() {
         Job::Differentiation(_) => unreachable!(),
     };
     let e = sim.run_metrics(&mut |_, _| {}).unwrap_err();
-    assert!(e.signal, "{e}");
+    assert_eq!(e.kind, slidemode_sim::DivergenceKind::Signal, "{e}");
     assert!(!e.value.is_finite());
     assert!(e.to_string().contains("signal `"), "{e}");
     let partial = e.partial.expect("partial metrics");
     assert_eq!(partial.steps, e.step);
+}
+
+#[test]
+fn a_metric_that_overflows_is_reported_not_written_as_null() {
+    // Fuzz finding (seed 42): a reference of 1e308 keeps every sample finite, but the error's
+    // integrals overflow.
+    let sim = match Job::from_table(with(
+        "pendulum_twisting",
+        &[
+            "reference[0].value=1e308",
+            "simulation.duration=0.04",
+            "metrics.final_window=0.01",
+        ],
+    ))
+    .unwrap()
+    {
+        Job::ClosedLoop(s) => s,
+        Job::Differentiation(_) => unreachable!(),
+    };
+    let e = sim.run_metrics(&mut |_, _| {}).unwrap_err();
+    assert_eq!(e.kind, slidemode_sim::DivergenceKind::Metric, "{e}");
+    assert!(e.state.starts_with("output.theta."), "{e}");
+    assert!(e.to_string().contains("overflowed"), "{e}");
+}
+
+#[test]
+fn a_non_finite_signal_ends_a_differentiation_study() {
+    // Fuzz finding (seed 42, case 39154): a chirp starting at -1e308 rad/s has a finite value
+    // but infinite derivatives; the study stops instead of recording them.
+    let mut table = with(
+        "differentiation_chirp_quantized",
+        &[
+            "simulation.duration=0.04",
+            "signal.initial_angular_frequency=-1e308",
+        ],
+    );
+    table["metrics"].as_table_mut().unwrap().remove("window");
+    let e = Job::from_table(table)
+        .unwrap()
+        .run(&mut |_, _| {})
+        .unwrap_err();
+    assert_eq!(e.kind, slidemode_sim::DivergenceKind::Signal, "{e}");
+    assert!(e.state.starts_with("signal.d"), "{e}");
 }
