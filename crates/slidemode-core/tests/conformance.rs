@@ -2,7 +2,8 @@
 //! bit-identical, the state round-trips (checkpoint and resume), f32 and f64 agree within a
 //! stated tolerance, and finite inputs give finite outputs.
 //!
-//! Adding a block = one `impl Subject` and one line in `every_block_conforms`.
+//! Adding a block = one `impl Subject` and one line in `every_subject!`. The same subjects are
+//! fuzzed (`fuzz_every_block`): arbitrary finite and non-finite inputs, no panic, reset recovers.
 
 use slidemode_core::controllers::{
     AdaptiveSuperTwisting, AdaptiveSuperTwistingParams, AdaptiveTwisting, AdaptiveTwistingParams,
@@ -508,29 +509,100 @@ impl Subject for PdEstimatorSubject {
     }
 }
 
+/// Calls `$f::<S>()` for every block under test: adding a block = one line here.
+macro_rules! every_subject {
+    ($f:ident) => {
+        $f::<StaSubject<false>>();
+        $f::<StaSubject<true>>();
+        $f::<AstwSubject>();
+        $f::<AdaptiveTwistingSubject<false>>();
+        $f::<AdaptiveTwistingSubject<true>>();
+        $f::<SlidingPdSubject>();
+        $f::<PdEstimatorSubject>();
+        $f::<StdSubject<false>>();
+        $f::<StdSubject<true>>();
+        $f::<LevantSubject<1, false>>();
+        $f::<LevantSubject<3, false>>();
+        $f::<LevantSubject<2, true>>();
+        $f::<LevantSubject<5, true>>();
+        $f::<FilteredDerivativeSubject>();
+        $f::<StoSubject>();
+        $f::<EsoSubject>();
+        $f::<PftoSubject>();
+        $f::<PidSubject>();
+        $f::<SmcSubject<0>>();
+        $f::<SmcSubject<1>>();
+        $f::<SmcSubject<2>>();
+        $f::<TwistingSubject>();
+        $f::<BackwardDifferenceSubject>();
+    };
+}
+
 #[test]
 fn every_block_conforms() {
-    conforms::<StaSubject<false>>();
-    conforms::<StaSubject<true>>();
-    conforms::<AstwSubject>();
-    conforms::<AdaptiveTwistingSubject<false>>();
-    conforms::<AdaptiveTwistingSubject<true>>();
-    conforms::<SlidingPdSubject>();
-    conforms::<PdEstimatorSubject>();
-    conforms::<StdSubject<false>>();
-    conforms::<StdSubject<true>>();
-    conforms::<LevantSubject<1, false>>();
-    conforms::<LevantSubject<3, false>>();
-    conforms::<LevantSubject<2, true>>();
-    conforms::<LevantSubject<5, true>>();
-    conforms::<FilteredDerivativeSubject>();
-    conforms::<StoSubject>();
-    conforms::<EsoSubject>();
-    conforms::<PftoSubject>();
-    conforms::<PidSubject>();
-    conforms::<SmcSubject<0>>();
-    conforms::<SmcSubject<1>>();
-    conforms::<SmcSubject<2>>();
-    conforms::<TwistingSubject>();
-    conforms::<BackwardDifferenceSubject>();
+    every_subject!(conforms);
+}
+
+/// A small deterministic generator (SplitMix64) for the fuzzer's inputs.
+struct Mix(u64);
+impl Mix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// A scale for one input: log-uniform over 1e-300..1e300 with either sign, or 0, or
+    /// NaN or ±inf (one step in eight).
+    fn scale(&mut self) -> f64 {
+        match self.next() % 16 {
+            0 => f64::NAN,
+            1 => f64::INFINITY,
+            2 => f64::NEG_INFINITY,
+            3 => 0.0,
+            _ => {
+                let e = (self.next() % 601) as i32 - 300;
+                let sign = if self.next() % 2 == 0 { 1.0 } else { -1.0 };
+                sign * 10f64.powi(e) * (1.0 + (self.next() % 1000) as f64 / 1000.0)
+            }
+        }
+    }
+}
+
+/// Block fuzzing: arbitrary finite and non-finite inputs never panic; a non-finite input may
+/// poison the state (the documented behaviour: NaN in, NaN out, which the simulator reports as
+/// a divergence), and `reset` always recovers the fresh behaviour exactly.
+fn fuzz<S: Subject>() {
+    let sequences: u64 = std::env::var("SLIDEMODE_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .map_or(40, |n: u64| (n / 20).max(1));
+    let seed: u64 = std::env::var("SLIDEMODE_FUZZ_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1);
+    let mut rng = Mix(seed ^ S::NAME.len() as u64 * 0x1234_5678);
+    let fresh = run(&mut S::make::<f64>(), (0..100).map(|k| S::input::<f64>(k, 1.0)));
+    for sequence in 0..sequences {
+        let inputs: Vec<_> = (0..50)
+            .map(|_| {
+                let k = (rng.next() % 100_000) as usize;
+                S::input::<f64>(k, rng.scale())
+            })
+            .collect();
+        let mut block = S::make::<f64>();
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            run(&mut block, inputs.iter().copied());
+        }));
+        assert!(outcome.is_ok(), "{}: panicked on fuzz sequence {sequence}", S::NAME);
+        block.reset();
+        let again = run(&mut block, (0..100).map(|k| S::input::<f64>(k, 1.0)));
+        assert_eq!(again, fresh, "{}: reset does not recover after sequence {sequence}", S::NAME);
+    }
+}
+
+#[test]
+fn fuzz_every_block() {
+    every_subject!(fuzz);
 }

@@ -19,6 +19,8 @@ pub mod integrator;
 pub mod job;
 pub mod metrics;
 pub mod overrides;
+#[cfg(test)]
+mod plant_fuzz;
 mod pre_feedback;
 pub mod recorder;
 pub mod rng;
