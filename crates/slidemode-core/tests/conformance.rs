@@ -582,7 +582,7 @@ fn fuzz<S: Subject>() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(1);
-    let mut rng = Mix(seed ^ S::NAME.len() as u64 * 0x1234_5678);
+    let mut rng = Mix(seed ^ (S::NAME.len() as u64 * 0x1234_5678));
     let fresh = run(&mut S::make::<f64>(), (0..100).map(|k| S::input::<f64>(k, 1.0)));
     for sequence in 0..sequences {
         let inputs: Vec<_> = (0..50)
