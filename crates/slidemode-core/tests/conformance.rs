@@ -583,7 +583,10 @@ fn fuzz<S: Subject>() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(1);
     let mut rng = Mix(seed ^ (S::NAME.len() as u64 * 0x1234_5678));
-    let fresh = run(&mut S::make::<f64>(), (0..100).map(|k| S::input::<f64>(k, 1.0)));
+    let fresh = run(
+        &mut S::make::<f64>(),
+        (0..100).map(|k| S::input::<f64>(k, 1.0)),
+    );
     for sequence in 0..sequences {
         let inputs: Vec<_> = (0..50)
             .map(|_| {
@@ -595,10 +598,19 @@ fn fuzz<S: Subject>() {
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             run(&mut block, inputs.iter().copied());
         }));
-        assert!(outcome.is_ok(), "{}: panicked on fuzz sequence {sequence}", S::NAME);
+        assert!(
+            outcome.is_ok(),
+            "{}: panicked on fuzz sequence {sequence}",
+            S::NAME
+        );
         block.reset();
         let again = run(&mut block, (0..100).map(|k| S::input::<f64>(k, 1.0)));
-        assert_eq!(again, fresh, "{}: reset does not recover after sequence {sequence}", S::NAME);
+        assert_eq!(
+            again,
+            fresh,
+            "{}: reset does not recover after sequence {sequence}",
+            S::NAME
+        );
     }
 }
 
