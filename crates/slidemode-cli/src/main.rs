@@ -92,7 +92,7 @@ enum Command {
     Sweep {
         /// The base scenario (TOML).
         scenario: PathBuf,
-        /// The sweep file: runs, seed and [[parameter]] tables (see docs/sweep.md).
+        /// The sweep file (TOML): runs, seed, a set table and parameter tables; see docs/sweep.md.
         #[arg(long, value_name = "SWEEP.toml")]
         sweep: PathBuf,
         /// Output folder, written whole or not at all (an existing one needs --force).

@@ -16,7 +16,7 @@ use crate::scenario::{parse_table, ScenarioFile};
 use crate::simulation::Metrics;
 
 /// How one run of a batch ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RunStatus {
     /// Ran to the end.
@@ -194,6 +194,18 @@ impl Batch {
         options: &BatchOptions,
         hook: &dyn RunHook,
     ) -> Result<Vec<RunOutcome>, String> {
+        self.run_from(0, variants, options, hook)
+    }
+
+    /// As [`Batch::run`], for a slice of a larger batch whose first variant has index `first`
+    /// (a chunk of a distributed sweep): outcomes carry their index in the whole batch.
+    pub fn run_from(
+        &self,
+        first: usize,
+        variants: &[Variant],
+        options: &BatchOptions,
+        hook: &dyn RunHook,
+    ) -> Result<Vec<RunOutcome>, String> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(options.threads)
             .build()
@@ -202,8 +214,8 @@ impl Batch {
             variants
                 .par_iter()
                 .enumerate()
-                .map(|(index, v)| {
-                    let outcome = self.run_one(index, v, options, hook);
+                .map(|(i, v)| {
+                    let outcome = self.run_one(first + i, v, options, hook);
                     hook.done(&outcome);
                     outcome
                 })

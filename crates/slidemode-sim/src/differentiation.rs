@@ -449,3 +449,104 @@ impl DifferentiationStudy {
         Ok(DifferentiationResult { series, metrics })
     }
 }
+
+/// `{ block = { kind = .., .. } }`, for [`differentiate_samples`] (errors name `block.<key>`).
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OneDifferentiator {
+    block: DerivativeSpec,
+}
+
+/// One differentiator over recorded samples `y[k]` at `t = k·dt`, held between samples (zero-
+/// order hold): a continuous block is integrated with RK4 at `dt` on the held sample, a sampled
+/// one steps at its instants. `spec` is a `[[differentiator]]` table without its label, e.g.
+/// `kind = "levant"`, `order = 2`, `lipschitz = 10.0`. Returns the derivative orders estimated
+/// and, per sample, the estimates in that order (row-major, `y.len() × orders.len()`), each row
+/// the estimate at the sample's instant after the block has read it.
+pub fn differentiate_samples(
+    spec: &toml::Table,
+    y: &[f64],
+    dt: f64,
+) -> Result<(Vec<usize>, Vec<f64>), ScenarioError> {
+    let dt = positive("dt", dt)?;
+    if let Some(k) = y.iter().position(|v| !v.is_finite()) {
+        return Err(ScenarioError::new(
+            format!("y[{k}]"),
+            format!("must be finite, got {}", y[k]),
+        ));
+    }
+    let mut table = toml::Table::new();
+    table.insert("block".into(), toml::Value::Table(spec.clone()));
+    let one: OneDifferentiator = crate::scenario::deserialize_table(table)?;
+    let (mut block, mode) =
+        match build_derivative_block(&one.block, "block", dt)? {
+            Some(b) => b,
+            None => return Err(ScenarioError::new(
+                "block.kind",
+                "`measured` needs a plant; valid here: backward_difference, filtered_derivative, \
+                 super_twisting, levant",
+            )),
+        };
+    if let DerivativeSpec::SuperTwistingObserver { .. } = one.block {
+        return Err(ScenarioError::new(
+            "block.kind",
+            "`super_twisting_observer` needs a plant input; valid here: backward_difference, \
+             filtered_derivative, super_twisting, levant",
+        ));
+    }
+    let estimates = block.estimates();
+    let orders: Vec<usize> = estimates.iter().map(|(o, _)| *o).collect();
+    let mut diag = vec![0.0; block.fields().len()];
+    let n = if mode == Mode::Continuous {
+        block.state_dim()
+    } else {
+        0
+    };
+    let mut x = vec![0.0; n];
+    if n > 0 {
+        block.initial_state(&mut x);
+    }
+    let mut integrator = Integrator::new(crate::scenario::IntegratorKind::Rk4, n);
+    let mut out = Vec::with_capacity(y.len() * orders.len());
+    for (k, &sample) in y.iter().enumerate() {
+        let t = k as f64 * dt;
+        let input = DerivativeInput {
+            time: t,
+            signal: sample,
+            input: 0.0,
+        };
+        match mode {
+            Mode::Sampled { period_steps } if (k as u64) % period_steps == 0 => {
+                block.step(&input, &mut diag)
+            }
+            Mode::Sampled { .. } => {}
+            Mode::Continuous => block.output(t, &x, &input, &mut diag),
+        }
+        out.extend(estimates.iter().map(|(_, field)| diag[*field]));
+        if n > 0 && k + 1 < y.len() {
+            let mut held = Held {
+                block: &block,
+                signal: sample,
+            };
+            integrator.step(&mut held, t, dt, &mut x);
+        }
+    }
+    Ok((orders, out))
+}
+
+/// A continuous differentiator reading a held sample.
+struct Held<'a> {
+    block: &'a DerivativeBlock,
+    signal: f64,
+}
+
+impl OdeSystem for Held<'_> {
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+        let input = DerivativeInput {
+            time: t,
+            signal: self.signal,
+            input: 0.0,
+        };
+        self.block.derivative(t, x, &input, dx);
+    }
+}

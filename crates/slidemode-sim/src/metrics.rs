@@ -39,7 +39,7 @@ pub struct MetricsSettings {
 }
 
 /// Error metrics of one output channel.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct ErrorMetrics {
     /// `max |e|`.
     pub ame: f64,
@@ -70,7 +70,7 @@ pub struct ErrorMetrics {
 }
 
 /// Input metrics of one input channel.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct ControlMetrics {
     /// `∫u² dt`.
     pub energy: f64,
@@ -79,7 +79,7 @@ pub struct ControlMetrics {
     /// Total variation per second.
     pub total_variation_per_second: f64,
     /// Power share above the cutoff (only with `chattering_cutoff`).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub high_frequency_power_share: Option<f64>,
 }
 

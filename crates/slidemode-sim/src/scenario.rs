@@ -1112,7 +1112,7 @@ pub(crate) fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
 }
 
 /// Deserializes a table with key paths in every error (see [`retag`]).
-fn deserialize_table<T: serde::de::DeserializeOwned>(
+pub(crate) fn deserialize_table<T: serde::de::DeserializeOwned>(
     table: toml::Table,
 ) -> Result<T, ScenarioError> {
     shape_errors(&table)?;

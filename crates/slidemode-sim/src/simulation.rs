@@ -26,7 +26,7 @@ pub struct SimulationResult {
 }
 
 /// `metrics.json`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Metrics {
     /// Scenario name.
     pub scenario: String,

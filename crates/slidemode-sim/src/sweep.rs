@@ -573,6 +573,48 @@ impl Sweep {
         Ok(Sweep { batch, spec })
     }
 
+    /// Runs the points `range` (a chunk of a distributed sweep); the outcomes carry their run
+    /// index and equal those of the whole sweep's run.
+    pub fn run_range(
+        &self,
+        range: std::ops::Range<usize>,
+        options: &BatchOptions,
+        hook: &dyn RunHook,
+    ) -> Result<Vec<RunOutcome>, String> {
+        let total = self.spec.run_count();
+        if range.start > range.end || range.end > total {
+            return Err(format!(
+                "runs {}..{} are outside the sweep's 0..{total}",
+                range.start, range.end
+            ));
+        }
+        let points = self.spec.points();
+        let variants: Vec<Variant> = points[range.clone()]
+            .iter()
+            .map(|p| p.variant.clone())
+            .collect();
+        self.batch.run_from(range.start, &variants, options, hook)
+    }
+
+    /// The result from every run's outcome (e.g. chunks gathered from a cluster), checked to
+    /// be exactly the sweep's runs.
+    pub fn assemble(&self, mut outcomes: Vec<RunOutcome>) -> Result<SweepResult, String> {
+        outcomes.sort_by_key(|o| o.index);
+        let total = self.spec.run_count();
+        if outcomes.len() != total || outcomes.iter().enumerate().any(|(i, o)| o.index != i) {
+            return Err(format!(
+                "the outcomes are not the sweep's {total} runs, each once ({} given)",
+                outcomes.len()
+            ));
+        }
+        Ok(SweepResult {
+            scenario: self.batch.name().to_string(),
+            spec: self.spec.clone(),
+            points: self.spec.points(),
+            outcomes,
+        })
+    }
+
     /// Runs every point.
     pub fn run(&self, options: &BatchOptions, hook: &dyn RunHook) -> Result<SweepResult, String> {
         let points = self.spec.points();
@@ -585,6 +627,48 @@ impl Sweep {
             outcomes,
         })
     }
+}
+
+/// One run's outcome as JSON (no record), for moving chunks between processes.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct OutcomeRecord {
+    index: usize,
+    seed: Option<u64>,
+    status: RunStatus,
+    message: String,
+    metrics: Option<Metrics>,
+}
+
+/// Outcomes as a JSON array (their records are dropped).
+pub fn outcomes_to_json(outcomes: &[RunOutcome]) -> String {
+    let records: Vec<OutcomeRecord> = outcomes
+        .iter()
+        .map(|o| OutcomeRecord {
+            index: o.index,
+            seed: o.seed,
+            status: o.status,
+            message: o.message.clone(),
+            metrics: o.metrics.clone(),
+        })
+        .collect();
+    serde_json::to_string(&records).unwrap_or_default()
+}
+
+/// The inverse of [`outcomes_to_json`].
+pub fn outcomes_from_json(text: &str) -> Result<Vec<RunOutcome>, String> {
+    let records: Vec<OutcomeRecord> =
+        serde_json::from_str(text).map_err(|e| format!("not a chunk of sweep outcomes: {e}"))?;
+    Ok(records
+        .into_iter()
+        .map(|r| RunOutcome {
+            index: r.index,
+            seed: r.seed,
+            status: r.status,
+            message: r.message,
+            metrics: r.metrics,
+            record: None,
+        })
+        .collect())
 }
 
 /// The metrics of one run, flattened to `output.<name>.<metric>` / `input.<name>.<metric>`

@@ -285,3 +285,23 @@ fn a_differentiation_study_is_not_a_batch() {
     let e = Batch::from_toml(&text).unwrap_err();
     assert!(e.message.contains("closed-loop"), "{e}");
 }
+
+#[test]
+fn chunks_through_json_assemble_to_the_whole_sweep() {
+    let s = Sweep::from_toml(&scenario(), GRID_AND_DRAWS).unwrap_or_else(|(_, e)| panic!("{e}"));
+    let options = BatchOptions::default();
+    let whole = s.run(&options, &NoHook).unwrap();
+    // Three uneven chunks, moved as JSON (as a cluster does), gathered out of order.
+    let mut outcomes = Vec::new();
+    for range in [17..24, 0..5, 5..17] {
+        let chunk = s.run_range(range, &options, &NoHook).unwrap();
+        let text = slidemode_sim::sweep::outcomes_to_json(&chunk);
+        outcomes.extend(slidemode_sim::sweep::outcomes_from_json(&text).unwrap());
+    }
+    let assembled = s.assemble(outcomes).unwrap();
+    assert_eq!(assembled.summary_csv(), whole.summary_csv());
+    assert_eq!(assembled.summary_json(), whole.summary_json());
+    assert!(s.run_range(20..30, &options, &NoHook).is_err());
+    let partial = s.run_range(0..3, &options, &NoHook).unwrap();
+    assert!(s.assemble(partial).unwrap_err().contains("24 runs"));
+}
