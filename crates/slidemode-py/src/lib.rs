@@ -1,0 +1,248 @@
+//! `slidemode._native`: the Rust side of the Python package. Every function takes scenarios and
+//! sweeps as TOML text (the Python layer converts dicts and values), releases the GIL while the
+//! simulator works, and raises `ScenarioError` (a `ValueError`: key path, message) for a refused
+//! input and `DivergedError` (time, step, state, message) for a diverged run.
+
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+use slidemode_sim::batch::{BatchOptions, NoHook};
+use slidemode_sim::overrides::parse_assignment;
+use slidemode_sim::recorder::TimeSeries;
+use slidemode_sim::sweep::{outcomes_from_json, outcomes_to_json, Sweep};
+use slidemode_sim::{DivergenceError, Job, JobOutput, ScenarioError as SimScenarioError};
+
+create_exception!(
+    _native,
+    ScenarioError,
+    PyValueError,
+    "A refused scenario or sweep: args (path, message, text)."
+);
+create_exception!(
+    _native,
+    DivergedError,
+    PyRuntimeError,
+    "A diverged run: args (time, step, state, text)."
+);
+
+/// Why a call failed, carried out of the GIL-free section.
+enum Failure {
+    Scenario(SimScenarioError),
+    Diverged(DivergenceError),
+    Other(String),
+}
+
+impl From<SimScenarioError> for Failure {
+    fn from(e: SimScenarioError) -> Self {
+        Failure::Scenario(e)
+    }
+}
+
+impl From<Failure> for PyErr {
+    fn from(f: Failure) -> PyErr {
+        match f {
+            Failure::Scenario(e) => {
+                let text = e.to_string();
+                ScenarioError::new_err((e.path, e.message, text))
+            }
+            Failure::Diverged(e) => {
+                let text = e.to_string();
+                DivergedError::new_err((e.time, e.step, e.state, text))
+            }
+            Failure::Other(m) => PyValueError::new_err(m),
+        }
+    }
+}
+
+/// The scenario table with `key=VALUE` overrides applied.
+fn table(scenario: &str, sets: &[String]) -> Result<toml::Table, Failure> {
+    let mut t: toml::Table = scenario.parse().map_err(|e: toml::de::Error| {
+        SimScenarioError::new(
+            "",
+            format!("TOML syntax error: {}", e.to_string().trim_end()),
+        )
+    })?;
+    for s in sets {
+        let (key, value) = parse_assignment(s).map_err(|m| SimScenarioError::new("", m))?;
+        key.set(&mut t, value)
+            .map_err(|m| SimScenarioError::new(key.as_str(), m))?;
+    }
+    Ok(t)
+}
+
+type RunParts = (Vec<String>, Vec<String>, usize, Vec<f64>, String, String);
+
+fn series_parts(ts: TimeSeries) -> (Vec<String>, Vec<String>, usize, Vec<f64>) {
+    let names = ts.columns.iter().map(|c| c.name.clone()).collect();
+    let units = ts.columns.iter().map(|c| c.unit.clone()).collect();
+    let rows = ts.rows();
+    (names, units, rows, ts.data)
+}
+
+/// Runs a scenario: `(columns, units, data (rows × columns), metrics.json, resolved TOML)`.
+#[pyfunction]
+#[pyo3(signature = (scenario, sets, series=true))]
+#[allow(clippy::type_complexity)]
+fn run<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    sets: Vec<String>,
+    series: bool,
+) -> PyResult<(
+    Vec<String>,
+    Vec<String>,
+    Bound<'py, PyArray2<f64>>,
+    String,
+    String,
+)> {
+    let scenario = scenario.to_string();
+    let parts: Result<RunParts, Failure> = py.detach(move || {
+        let t = table(&scenario, &sets)?;
+        let resolved = toml::to_string(&t).map_err(|e| Failure::Other(e.to_string()))?;
+        let job = Job::from_table(t)?;
+        let output = match job {
+            Job::ClosedLoop(sim) if !series => {
+                let metrics = sim.run_metrics(&mut |_, _| {}).map_err(Failure::Diverged)?;
+                JobOutput::ClosedLoop(slidemode_sim::SimulationResult {
+                    series: TimeSeries::new(Vec::new()),
+                    metrics,
+                })
+            }
+            job => job.run(&mut |_, _| {}).map_err(Failure::Diverged)?,
+        };
+        let metrics = output.metrics_json();
+        let ts = match output {
+            JobOutput::ClosedLoop(r) => r.series,
+            JobOutput::Differentiation(r) => r.series,
+        };
+        let (names, units, rows, data) = series_parts(ts);
+        Ok((names, units, rows, data, metrics, resolved))
+    });
+    let (names, units, rows, data, metrics, resolved) = parts?;
+    let width = names.len().max(1);
+    let array = PyArray1::from_vec(py, data).reshape([rows, if rows == 0 { 0 } else { width }])?;
+    Ok((names, units, array, metrics, resolved))
+}
+
+fn sweep_of(scenario: &str, sets: &[String], sweep: &str) -> Result<Sweep, Failure> {
+    let t = table(scenario, sets)?;
+    Sweep::from_table(t, sweep).map_err(|(in_sweep, e)| {
+        if in_sweep {
+            Failure::Scenario(SimScenarioError::new(
+                format!("sweep.{}", e.path).trim_end_matches('.'),
+                e.message,
+            ))
+        } else {
+            Failure::Scenario(e)
+        }
+    })
+}
+
+/// Runs a whole sweep on `threads` threads (0: every core); returns `summary.csv`.
+#[pyfunction]
+fn sweep(
+    py: Python<'_>,
+    scenario: &str,
+    sets: Vec<String>,
+    sweep: &str,
+    threads: usize,
+) -> PyResult<String> {
+    let (scenario, sweep) = (scenario.to_string(), sweep.to_string());
+    let csv: Result<String, Failure> = py.detach(move || {
+        let s = sweep_of(&scenario, &sets, &sweep)?;
+        let options = BatchOptions {
+            threads,
+            ..BatchOptions::default()
+        };
+        let r = s.run(&options, &NoHook).map_err(Failure::Other)?;
+        Ok(r.summary_csv())
+    });
+    Ok(csv?)
+}
+
+/// The number of runs of a sweep (validating it).
+#[pyfunction]
+fn sweep_count(scenario: &str, sets: Vec<String>, sweep: &str) -> PyResult<usize> {
+    Ok(sweep_of(scenario, &sets, sweep)?.spec.run_count())
+}
+
+/// Runs `start..stop` of a sweep; returns the outcomes as JSON (a chunk for a cluster task).
+#[pyfunction]
+fn sweep_chunk(
+    py: Python<'_>,
+    scenario: &str,
+    sets: Vec<String>,
+    sweep: &str,
+    start: usize,
+    stop: usize,
+    threads: usize,
+) -> PyResult<String> {
+    let (scenario, sweep) = (scenario.to_string(), sweep.to_string());
+    let json: Result<String, Failure> = py.detach(move || {
+        let s = sweep_of(&scenario, &sets, &sweep)?;
+        let options = BatchOptions {
+            threads,
+            ..BatchOptions::default()
+        };
+        let outcomes = s
+            .run_range(start..stop, &options, &NoHook)
+            .map_err(Failure::Other)?;
+        Ok(outcomes_to_json(&outcomes))
+    });
+    Ok(json?)
+}
+
+/// `summary.csv` from every chunk's outcomes.
+#[pyfunction]
+fn sweep_assemble(
+    scenario: &str,
+    sets: Vec<String>,
+    sweep: &str,
+    chunks: Vec<String>,
+) -> PyResult<String> {
+    let s = sweep_of(scenario, &sets, sweep)?;
+    let mut outcomes = Vec::new();
+    for c in &chunks {
+        outcomes.extend(outcomes_from_json(c).map_err(Failure::Other)?);
+    }
+    Ok(s.assemble(outcomes).map_err(Failure::Other)?.summary_csv())
+}
+
+/// One differentiator over samples `y` at step `dt`: `(orders, estimates (n × orders))`.
+#[pyfunction]
+fn differentiate<'py>(
+    py: Python<'py>,
+    y: PyReadonlyArray1<'py, f64>,
+    dt: f64,
+    spec: &str,
+) -> PyResult<(Vec<usize>, Bound<'py, PyArray2<f64>>)> {
+    let samples = y.as_slice()?.to_vec();
+    let spec: toml::Table = spec
+        .parse()
+        .map_err(|e: toml::de::Error| Failure::Other(format!("differentiator spec: {e}")))?;
+    let n = samples.len();
+    let result: Result<(Vec<usize>, Vec<f64>), Failure> = py.detach(move || {
+        Ok(slidemode_sim::differentiation::differentiate_samples(
+            &spec, &samples, dt,
+        )?)
+    });
+    let (orders, data) = result?;
+    let width = orders.len();
+    let array = PyArray1::from_vec(py, data).reshape([n, width])?;
+    Ok((orders, array))
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
+    m.add("DivergedError", m.py().get_type::<DivergedError>())?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_count, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(differentiate, m)?)?;
+    Ok(())
+}

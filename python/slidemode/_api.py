@@ -1,0 +1,309 @@
+"""The public API: runs, sweeps (local or on Dask) and differentiators on recorded data."""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Optional, Sequence, Union
+
+import numpy as np
+import pandas as pd
+
+from . import _native
+from . import _toml
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+
+
+class ScenarioError(ValueError):
+    """A scenario, override or sweep the simulator refuses.
+
+    ``path`` is the key path (e.g. ``controller.law.kp[0]``; ``sweep.parameter[0].key`` for the
+    sweep's own keys), ``message`` says why and what would be valid, as the CLI prints them.
+    """
+
+    def __init__(self, path: str, message: str, text: Optional[str] = None):
+        super().__init__(text or (f"`{path}`: {message}" if path else message))
+        self.path = path
+        self.message = message
+
+
+class DivergedError(RuntimeError):
+    """A run that diverged: ``time`` [s], ``step`` and ``state`` (a state or a column name)."""
+
+    def __init__(self, time: float, step: int, state: str, text: str):
+        super().__init__(text)
+        self.time = time
+        self.step = step
+        self.state = state
+
+
+def _call(f, *args):
+    """Calls the native function, turning its exceptions into the public ones."""
+    try:
+        return f(*args)
+    except _native.ScenarioError as e:
+        path, message, text = e.args
+        raise ScenarioError(path, message, text) from None
+    except _native.DivergedError as e:
+        time, step, state, text = e.args
+        raise DivergedError(time, step, state, text) from None
+
+
+def _scenario_text(scenario: ScenarioLike) -> str:
+    """TOML text from a path, a TOML string or a dict."""
+    if isinstance(scenario, Mapping):
+        return _toml.dumps(dict(scenario))
+    if isinstance(scenario, os.PathLike):
+        return Path(scenario).read_text()
+    if isinstance(scenario, str):
+        if "\n" not in scenario and "=" not in scenario:
+            path = Path(scenario)
+            if not path.is_file():
+                raise FileNotFoundError(f"no scenario file {scenario!r} (a TOML string holds '=')")
+            return path.read_text()
+        return scenario
+    raise TypeError(f"scenario must be a path, a TOML string or a dict, not {type(scenario).__name__}")
+
+
+def _assignments(overrides: Optional[Mapping[str, Any]]) -> list[str]:
+    """``key.path=VALUE`` lines, as ``slidemode run --set`` takes them."""
+    return [f"{k}={_toml.value(v)}" for k, v in (overrides or {}).items()]
+
+
+@dataclass
+class Run:
+    """The result of :func:`run`."""
+
+    #: The record, one column per CLI column (``time``, ``state.*``, ``output.*``, ...); units in
+    #: ``timeseries.attrs["units"]``. Empty when ``outputs`` left out ``"timeseries"``.
+    timeseries: pd.DataFrame
+    #: The same columns as numpy arrays.
+    arrays: dict[str, np.ndarray]
+    #: ``metrics.json`` as a dict (the CLI's numbers, bit for bit).
+    metrics: dict[str, Any]
+    #: The resolved scenario (overrides applied).
+    scenario: dict[str, Any]
+    units: dict[str, str] = field(default_factory=dict)
+
+    def plot(self):
+        """A matplotlib figure: outputs against references, and the applied inputs."""
+        import matplotlib.pyplot as plt
+
+        df = self.timeseries
+        outputs = [c for c in df.columns if c.startswith("output.")]
+        inputs = [c for c in df.columns if c.startswith("input.")]
+        panels = len(outputs) + (1 if inputs else 0)
+        fig, axes = plt.subplots(max(panels, 1), 1, sharex=True, figsize=(8, 2.6 * max(panels, 1)))
+        axes = np.atleast_1d(axes)
+        for ax, c in zip(axes, outputs):
+            name = c.split(".", 1)[1]
+            ax.plot(df["time"], df[c], label=name)
+            ref = f"reference.{name}"
+            if ref in df:
+                ax.plot(df["time"], df[ref], "--", color="0.3", label="reference")
+            ax.set_ylabel(f"{name} [{self.units.get(c, '')}]")
+            ax.legend(loc="best", framealpha=0.6)
+        if inputs:
+            ax = axes[len(outputs)]
+            for c in inputs:
+                ax.plot(df["time"], df[c], label=c.split(".", 1)[1])
+            ax.set_ylabel(f"input [{self.units.get(inputs[0], '')}]")
+            ax.legend(loc="best", framealpha=0.6)
+        axes[-1].set_xlabel("time [s]")
+        fig.suptitle(self.metrics.get("scenario", ""))
+        fig.tight_layout()
+        return fig
+
+
+def run(
+    scenario: ScenarioLike,
+    overrides: Optional[Mapping[str, Any]] = None,
+    outputs: Optional[Sequence[str]] = None,
+) -> Run:
+    """Runs a scenario (a path, a TOML string or a dict) with key-path ``overrides``.
+
+    ``overrides`` maps key paths to values, as ``slidemode run --set`` and sweeps name them:
+    ``{"controller.law.kp[0]": 55.0}`` or ``{"controller.law.kp": [55.0]}``. ``outputs`` picks
+    ``"timeseries"`` and/or ``"metrics"`` (default both; metrics only skips the record).
+    Raises :class:`ScenarioError` for a refused scenario and :class:`DivergedError` for a
+    diverged run.
+    """
+    wanted = set(outputs or ("timeseries", "metrics"))
+    unknown = wanted - {"timeseries", "metrics"}
+    if unknown:
+        raise ValueError(f"outputs: unknown {sorted(unknown)}; valid: 'timeseries', 'metrics'")
+    names, units, data, metrics, resolved = _call(
+        _native.run, _scenario_text(scenario), _assignments(overrides), "timeseries" in wanted
+    )
+    arrays = {n: np.ascontiguousarray(data[:, i]) for i, n in enumerate(names)} if len(data) else {}
+    df = pd.DataFrame(arrays, columns=names)
+    unit_map = dict(zip(names, units))
+    df.attrs["units"] = unit_map
+    return Run(
+        timeseries=df,
+        arrays=arrays,
+        metrics=json.loads(metrics),
+        scenario=tomllib.loads(resolved),
+        units=unit_map,
+    )
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """A random sweep parameter; see :func:`uniform`, :func:`normal`, :func:`relative`."""
+
+    kind: str
+    args: tuple
+
+    def toml(self) -> str:
+        if self.kind == "uniform":
+            return f"uniform = [{_toml.value(float(self.args[0]))}, {_toml.value(float(self.args[1]))}]"
+        if self.kind == "normal":
+            return f"normal = {{ mean = {_toml.value(float(self.args[0]))}, sd = {_toml.value(float(self.args[1]))} }}"
+        return f"relative = {_toml.value(float(self.args[0]))}"
+
+
+def uniform(lo: float, hi: float) -> Distribution:
+    """Uniform in ``[lo, hi)``."""
+    return Distribution("uniform", (lo, hi))
+
+
+def normal(mean: float, sd: float) -> Distribution:
+    """Normal with this mean and standard deviation."""
+    return Distribution("normal", (mean, sd))
+
+
+def relative(fraction: float) -> Distribution:
+    """Uniform within ``±fraction`` of the scenario's value (0.2 is ±20 %)."""
+    return Distribution("relative", (fraction,))
+
+
+def _sweep_text(parameters: Mapping[str, Any], runs: Optional[int], seed: int) -> str:
+    lines = []
+    if runs is not None:
+        lines.append(f"runs = {int(runs)}")
+    lines.append(f"seed = {int(seed)}")
+    for key, spec in parameters.items():
+        lines.append("")
+        lines.append("[[parameter]]")
+        lines.append(f"key = {_toml.value(key)}")
+        if isinstance(spec, Distribution):
+            lines.append(spec.toml())
+        else:
+            lines.append(f"values = {_toml.value(list(spec))}")
+    return "\n".join(lines) + "\n"
+
+
+def _chunk(scenario: str, sets: list[str], sweep_text: str, start: int, stop: int) -> str:
+    """One Dask task: runs ``start..stop`` of the sweep on the worker's cores."""
+    from . import _native as native
+
+    return native.sweep_chunk(scenario, sets, sweep_text, start, stop, 0)
+
+
+def sweep(
+    scenario: ScenarioLike,
+    parameters: Mapping[str, Any],
+    runs: Optional[int] = None,
+    seed: int = 0,
+    client: Any = None,
+    overrides: Optional[Mapping[str, Any]] = None,
+    chunk_size: Optional[int] = None,
+    threads: int = 0,
+) -> pd.DataFrame:
+    """Runs a sweep and returns the rows of ``summary.csv`` as a DataFrame.
+
+    ``parameters`` maps key paths to a list (a grid axis) or a distribution
+    (:func:`uniform`, :func:`normal`, :func:`relative`); ``runs`` random draws per grid point
+    (omit for a pure grid); ``seed`` the master seed. Locally the Rust batch runs on every core
+    (or ``threads``) with the GIL released. With ``client`` (a ``dask.distributed.Client``) the
+    runs are split into chunks of ``chunk_size`` (default: eight per worker), one task each; the
+    result is identical to the local one (the same per-run seeds; rows in run order).
+    ``overrides`` apply to every run (as ``[set]`` in a sweep file).
+    """
+    text = _scenario_text(scenario)
+    sets = _assignments(overrides)
+    sweep_text = _sweep_text(parameters, runs, seed)
+    if client is None:
+        csv = _call(_native.sweep, text, sets, sweep_text, int(threads))
+    else:
+        total = _call(_native.sweep_count, text, sets, sweep_text)
+        workers = max(len(client.scheduler_info().get("workers", {})), 1)
+        size = chunk_size or max(1, -(-total // (8 * workers)))
+        bounds = [(a, min(a + size, total)) for a in range(0, total, size)]
+        futures = [client.submit(_chunk, text, sets, sweep_text, a, b, pure=False) for a, b in bounds]
+        chunks = client.gather(futures)
+        csv = _call(_native.sweep_assemble, text, sets, sweep_text, chunks)
+    return read_summary(io.StringIO(csv))
+
+
+def read_summary(source: Any) -> pd.DataFrame:
+    """A ``summary.csv`` (from :func:`sweep` or ``slidemode sweep``) as a DataFrame, numbers
+    parsed exactly, empty metric cells as NaN and an empty message as ``""``."""
+    exact = {"float_precision": "round_trip"} if int(pd.__version__.split(".")[0]) < 3 else {}
+    df = pd.read_csv(source, keep_default_na=False, na_values=[""], **exact)
+    df["message"] = pd.Series(
+        ["" if isinstance(m, float) and m != m else str(m) for m in df["message"]],
+        index=df.index,
+        dtype=object,
+    )
+    return df
+
+
+_METHODS = {"levant", "super_twisting", "backward_difference", "filtered_derivative"}
+
+
+def differentiate(
+    y: Any,
+    dt: float,
+    method: str = "levant",
+    order: Optional[int] = None,
+    lipschitz: Optional[float] = None,
+    discretization: Optional[str] = None,
+    **params: Any,
+) -> np.ndarray:
+    """Differentiates recorded samples ``y`` (step ``dt``) with one of slidemode's blocks.
+
+    Returns an ``(n, k)`` array: column ``i`` the estimate of the ``i``-th derivative at each
+    sample (``k = order + 1`` for ``levant``, 2 for ``super_twisting``; ``backward_difference``
+    and ``filtered_derivative`` give the rate only, as one column). ``discretization``
+    (``"explicit"``, ``"implicit"`` or ``"taylor"``) runs the block sampled at ``dt``; without
+    it the continuous block is integrated (RK4) on the held samples. Other parameters pass
+    through by name (``k1``, ``k2``, ``time_constant``, ``initial_state``, ...).
+    """
+    if method not in _METHODS:
+        raise ValueError(f"method {method!r}; valid: {', '.join(sorted(_METHODS))}")
+    spec: dict[str, Any] = {"kind": method}
+    if order is not None:
+        spec["order"] = int(order)
+    if lipschitz is not None:
+        spec["lipschitz"] = float(lipschitz)
+    names = {
+        "explicit": "explicit_euler",
+        "implicit": "implicit_euler",
+        "taylor": "taylor_augmented",
+    }
+    if method == "backward_difference":
+        spec["sample_time"] = float(dt)
+    elif discretization is not None:
+        spec["sample_time"] = float(dt)
+        spec["discretization"] = names.get(discretization, discretization)
+    spec.update(params)
+    samples = np.ascontiguousarray(np.asarray(y, dtype=np.float64).ravel())
+    try:
+        orders, estimates = _native.differentiate(samples, float(dt), _toml.dumps(spec))
+    except _native.ScenarioError as e:
+        path, message, _ = e.args
+        path = path.removeprefix("block.").removeprefix("block")
+        raise ScenarioError(path, message) from None
+    return np.asarray(estimates)
