@@ -14,6 +14,7 @@ z = slidemode.differentiate(y, dt=1e-3, method="levant", order=2, lipschitz=5.0)
 
 from __future__ import annotations
 
+from . import blocks
 from ._api import (
     DivergedError,
     Run,
@@ -28,6 +29,7 @@ from ._api import (
 )
 
 __all__ = [
+    "blocks",
     "DivergedError",
     "Run",
     "ScenarioError",

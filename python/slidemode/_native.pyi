@@ -1,3 +1,5 @@
+from __future__ import annotations
+
 """Type stubs of the Rust extension (see crates/slidemode-py)."""
 
 import numpy as np
@@ -18,3 +20,45 @@ def sweep_assemble(scenario: str, sets: list[str], sweep: str, chunks: list[str]
 def differentiate(
     y: npt.NDArray[np.float64], dt: float, spec: str
 ) -> tuple[list[int], npt.NDArray[np.float64]]: ...
+
+class Block:
+    @staticmethod
+    def twisting(r1: float, r2: float, sample_time: float) -> Block: ...
+    @staticmethod
+    def super_twisting(
+        k1: float,
+        k2: float,
+        sample_time: float,
+        error_gain: float = 1.0,
+        rate_gain: float = 0.0,
+        discretization: str = "explicit",
+        initial_integral: float = 0.0,
+    ) -> Block: ...
+    @staticmethod
+    def sliding_mode(
+        gain: float, surface_slope: float, sample_time: float, boundary_layer: str = "none", width: float | None = None
+    ) -> Block: ...
+    @staticmethod
+    def pid(kp: float, ki: float, kd: float, sample_time: float, output_limit: float | None = None) -> Block: ...
+    @staticmethod
+    def levant(
+        order: int,
+        lipschitz: float,
+        sample_time: float,
+        discretization: str = "explicit",
+        lambdas: list[float] | None = None,
+        initial_state: list[float] | None = None,
+    ) -> Block: ...
+    @staticmethod
+    def super_twisting_differentiator(
+        k1: float, k2: float, sample_time: float, discretization: str = "explicit", initial_state: tuple[float, float] = (0.0, 0.0)
+    ) -> Block: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def inputs(self) -> list[str]: ...
+    @property
+    def fields(self) -> list[str]: ...
+    def reset(self) -> None: ...
+    def step(self, *values: float) -> dict[str, float]: ...
+    def run(self, *arrays: npt.NDArray[np.float64]) -> dict[str, npt.NDArray[np.float64]]: ...

@@ -3,6 +3,8 @@
 //! simulator works, and raises `ScenarioError` (a `ValueError`: key path, message) for a refused
 //! input and `DivergedError` (time, step, state, message) for a diverged run.
 
+mod blocks;
+
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -238,6 +240,7 @@ fn differentiate<'py>(
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add("DivergedError", m.py().get_type::<DivergedError>())?;
+    m.add_class::<blocks::Block>()?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_count, m)?)?;

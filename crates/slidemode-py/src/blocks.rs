@@ -1,0 +1,370 @@
+//! Core blocks as Python objects: a law or a differentiator stepped sample by sample
+//! (`step`), or over whole arrays without the GIL (`run`), with its named internals.
+
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use slidemode_core::controllers::{
+    BoundaryLayer, Pid, PidParams, SlidingModeController, SlidingModeParams, SlidingSurface,
+    SuperTwistingController, SuperTwistingControllerParams, TrackingInput, Twisting,
+    TwistingParams,
+};
+use slidemode_core::diagnostics::Diagnostics;
+use slidemode_core::differentiators::{
+    LevantDifferentiator, LevantDifferentiatorParams, SuperTwistingDifferentiator,
+    SuperTwistingDifferentiatorParams,
+};
+use slidemode_core::discretization::Discretization;
+use slidemode_core::{DiscreteBlock, ParamError};
+
+use crate::ScenarioError;
+
+/// A block behind one interface: inputs in, its diagnostics out.
+trait Steppable: Send + Sync {
+    fn inputs(&self) -> &'static [&'static str];
+    fn fields(&self) -> Vec<&'static str>;
+    fn step(&mut self, input: &[f64], out: &mut [f64]);
+    fn reset(&mut self);
+}
+
+/// A law reading `(error, error_rate)`.
+struct Law<B>(B);
+impl<B> Steppable for Law<B>
+where
+    B: DiscreteBlock<f64, Input = TrackingInput<f64>> + Send + Sync,
+    B::Output: Diagnostics,
+{
+    fn inputs(&self) -> &'static [&'static str] {
+        &["error", "error_rate"]
+    }
+    fn fields(&self) -> Vec<&'static str> {
+        B::Output::FIELDS.iter().map(|f| f.name).collect()
+    }
+    fn step(&mut self, input: &[f64], out: &mut [f64]) {
+        let o = self.0.step(TrackingInput {
+            error: input[0],
+            error_rate: input[1],
+        });
+        o.write(out);
+    }
+    fn reset(&mut self) {
+        self.0.reset();
+    }
+}
+
+/// A differentiator reading one sample.
+struct Differentiator<B>(B);
+impl<B> Steppable for Differentiator<B>
+where
+    B: DiscreteBlock<f64, Input = f64> + Send + Sync,
+    B::Output: Diagnostics,
+{
+    fn inputs(&self) -> &'static [&'static str] {
+        &["signal"]
+    }
+    fn fields(&self) -> Vec<&'static str> {
+        B::Output::FIELDS.iter().map(|f| f.name).collect()
+    }
+    fn step(&mut self, input: &[f64], out: &mut [f64]) {
+        self.0.step(input[0]).write(out);
+    }
+    fn reset(&mut self) {
+        self.0.reset();
+    }
+}
+
+fn refused(e: ParamError) -> PyErr {
+    let text = format!("`{}`: {}", e.name(), e.describe());
+    ScenarioError::new_err((e.name().to_string(), e.describe().to_string(), text))
+}
+
+fn discretization(name: &str) -> PyResult<Discretization> {
+    match name {
+        "explicit" | "explicit_euler" => Ok(Discretization::ExplicitEuler),
+        "implicit" | "implicit_euler" => Ok(Discretization::ImplicitEuler),
+        "taylor" | "taylor_augmented" => Ok(Discretization::TaylorAugmented),
+        other => Err(ScenarioError::new_err((
+            "discretization".to_string(),
+            format!("unknown `{other}`; valid: explicit, implicit, taylor"),
+            format!("`discretization`: unknown `{other}`; valid: explicit, implicit, taylor"),
+        ))),
+    }
+}
+
+/// A core block stepped at its sample time.
+#[pyclass(module = "slidemode._native")]
+pub struct Block {
+    inner: Box<dyn Steppable>,
+    kind: &'static str,
+}
+
+impl Block {
+    fn new(kind: &'static str, inner: Box<dyn Steppable>) -> Self {
+        Block { inner, kind }
+    }
+}
+
+#[pymethods]
+impl Block {
+    /// The twisting law `u = −(r1 sign e + r2 sign ė)`.
+    #[staticmethod]
+    fn twisting(r1: f64, r2: f64, sample_time: f64) -> PyResult<Block> {
+        let b = Twisting::new(TwistingParams {
+            r1,
+            r2,
+            sample_time,
+        })
+        .map_err(refused)?;
+        Ok(Block::new("twisting", Box::new(Law(b))))
+    }
+
+    /// The super-twisting law on `σ = error_gain e + rate_gain ė`.
+    #[staticmethod]
+    #[pyo3(signature = (k1, k2, sample_time, error_gain=1.0, rate_gain=0.0, discretization="explicit", initial_integral=0.0))]
+    fn super_twisting(
+        k1: f64,
+        k2: f64,
+        sample_time: f64,
+        error_gain: f64,
+        rate_gain: f64,
+        discretization: &str,
+        initial_integral: f64,
+    ) -> PyResult<Block> {
+        let b = SuperTwistingController::new(SuperTwistingControllerParams {
+            k1,
+            k2,
+            surface: SlidingSurface {
+                error_gain,
+                rate_gain,
+            },
+            sample_time,
+            discretization: self::discretization(discretization)?,
+            initial_integral,
+        })
+        .map_err(refused)?;
+        Ok(Block::new("super_twisting", Box::new(Law(b))))
+    }
+
+    /// First-order SMC `u = −K sign(ė + c e)` (or a saturated/tanh boundary layer).
+    #[staticmethod]
+    #[pyo3(signature = (gain, surface_slope, sample_time, boundary_layer="none", width=None))]
+    fn sliding_mode(
+        gain: f64,
+        surface_slope: f64,
+        sample_time: f64,
+        boundary_layer: &str,
+        width: Option<f64>,
+    ) -> PyResult<Block> {
+        let layer = match (boundary_layer, width) {
+            ("none", _) => BoundaryLayer::None,
+            ("saturation", Some(width)) => BoundaryLayer::Saturation { width },
+            ("tanh", Some(width)) => BoundaryLayer::Tanh { width },
+            (other, w) => {
+                let m = format!(
+                    "`{other}` (width {w:?}); valid: \"none\", or \"saturation\"/\"tanh\" with a width"
+                );
+                return Err(ScenarioError::new_err((
+                    "boundary_layer".to_string(),
+                    m.clone(),
+                    m,
+                )));
+            }
+        };
+        let b = SlidingModeController::new(SlidingModeParams {
+            gain,
+            surface_slope,
+            boundary_layer: layer,
+            sample_time,
+        })
+        .map_err(refused)?;
+        Ok(Block::new("sliding_mode", Box::new(Law(b))))
+    }
+
+    /// Discrete PID on `(e, ė)`.
+    #[staticmethod]
+    #[pyo3(signature = (kp, ki, kd, sample_time, output_limit=None))]
+    fn pid(
+        kp: f64,
+        ki: f64,
+        kd: f64,
+        sample_time: f64,
+        output_limit: Option<f64>,
+    ) -> PyResult<Block> {
+        let b = Pid::new(PidParams {
+            kp,
+            ki,
+            kd,
+            output_limit,
+            sample_time,
+        })
+        .map_err(refused)?;
+        Ok(Block::new("pid", Box::new(Law(b))))
+    }
+
+    /// Levant's arbitrary-order differentiator (A2), sampled.
+    #[staticmethod]
+    #[pyo3(signature = (order, lipschitz, sample_time, discretization="explicit", lambdas=None, initial_state=None))]
+    fn levant(
+        order: usize,
+        lipschitz: f64,
+        sample_time: f64,
+        discretization: &str,
+        lambdas: Option<Vec<f64>>,
+        initial_state: Option<Vec<f64>>,
+    ) -> PyResult<Block> {
+        let fixed = |v: Option<Vec<f64>>, name: &str| -> PyResult<Option<[f64; 6]>> {
+            match v {
+                None => Ok(None),
+                Some(v) if v.len() == order + 1 => {
+                    let mut a = [0.0; 6];
+                    a[..v.len()].copy_from_slice(&v);
+                    Ok(Some(a))
+                }
+                Some(v) => {
+                    let m = format!("needs order + 1 = {} values, got {}", order + 1, v.len());
+                    Err(ScenarioError::new_err((
+                        name.to_string(),
+                        m.clone(),
+                        format!("`{name}`: {m}"),
+                    )))
+                }
+            }
+        };
+        if !(1..=5).contains(&order) {
+            let m = format!("must be 1 … 5, got {order}");
+            return Err(ScenarioError::new_err((
+                "order".to_string(),
+                m.clone(),
+                format!("`order`: {m}"),
+            )));
+        }
+        let b = LevantDifferentiator::new(LevantDifferentiatorParams {
+            order,
+            lipschitz,
+            lambdas: fixed(lambdas, "lambdas")?,
+            sample_time,
+            discretization: self::discretization(discretization)?,
+            initial_state: fixed(initial_state, "initial_state")?.unwrap_or([0.0; 6]),
+        })
+        .map_err(refused)?;
+        Ok(Block::new("levant", Box::new(Differentiator(b))))
+    }
+
+    /// The super-twisting differentiator (A1), sampled.
+    #[staticmethod]
+    #[pyo3(signature = (k1, k2, sample_time, discretization="explicit", initial_state=(0.0, 0.0)))]
+    fn super_twisting_differentiator(
+        k1: f64,
+        k2: f64,
+        sample_time: f64,
+        discretization: &str,
+        initial_state: (f64, f64),
+    ) -> PyResult<Block> {
+        let b = SuperTwistingDifferentiator::new(SuperTwistingDifferentiatorParams {
+            k1,
+            k2,
+            sample_time,
+            discretization: self::discretization(discretization)?,
+            initial_state: [initial_state.0, initial_state.1],
+        })
+        .map_err(refused)?;
+        Ok(Block::new(
+            "super_twisting_differentiator",
+            Box::new(Differentiator(b)),
+        ))
+    }
+
+    /// Which block.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.kind
+    }
+
+    /// The inputs `step` and `run` take, in order.
+    #[getter]
+    fn inputs(&self) -> Vec<&'static str> {
+        self.inner.inputs().to_vec()
+    }
+
+    /// The outputs, in order (the law's `u` and internals; a differentiator's `z_i`).
+    #[getter]
+    fn fields(&self) -> Vec<&'static str> {
+        self.inner.fields()
+    }
+
+    /// Back to the initial state.
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    /// One sample: the inputs in order; returns `{field: value}`.
+    #[pyo3(signature = (*values))]
+    fn step<'py>(&mut self, py: Python<'py>, values: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
+        let names = self.inner.inputs();
+        if values.len() != names.len() {
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "step takes {} ({}), got {} values",
+                names.len(),
+                names.join(", "),
+                values.len()
+            )));
+        }
+        let fields = self.inner.fields();
+        let mut out = vec![0.0; fields.len()];
+        self.inner.step(&values, &mut out);
+        let d = PyDict::new(py);
+        for (f, v) in fields.iter().zip(out) {
+            d.set_item(*f, v)?;
+        }
+        Ok(d)
+    }
+
+    /// Every sample of equally long input arrays (without the GIL); returns `{field: array}`.
+    #[pyo3(signature = (*arrays))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        arrays: Vec<PyReadonlyArray1<'py, f64>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let names = self.inner.inputs();
+        if arrays.len() != names.len() {
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "run takes {} arrays ({}), got {}",
+                names.len(),
+                names.join(", "),
+                arrays.len()
+            )));
+        }
+        let columns: Vec<Vec<f64>> = arrays
+            .iter()
+            .map(|a| a.as_array().iter().copied().collect())
+            .collect();
+        let n = columns[0].len();
+        if columns.iter().any(|c| c.len() != n) {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "the input arrays must have the same length",
+            ));
+        }
+        let fields = self.inner.fields();
+        let width = fields.len();
+        let inner = &mut self.inner;
+        let data: Vec<f64> = py.detach(|| {
+            let mut data = vec![0.0; n * width];
+            let mut input = vec![0.0; columns.len()];
+            for k in 0..n {
+                for (slot, c) in input.iter_mut().zip(&columns) {
+                    *slot = c[k];
+                }
+                inner.step(&input, &mut data[k * width..(k + 1) * width]);
+            }
+            data
+        });
+        let d = PyDict::new(py);
+        for (j, f) in fields.iter().enumerate() {
+            let column: Vec<f64> = (0..n).map(|k| data[k * width + j]).collect();
+            d.set_item(*f, PyArray1::from_vec(py, column))?;
+        }
+        Ok(d)
+    }
+}

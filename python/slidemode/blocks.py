@@ -1,0 +1,165 @@
+"""slidemode's core blocks on your own data and in your own loop.
+
+Each block steps at its sample time: ``step(*inputs)`` takes one sample and returns
+``{field: value}``; ``run(*arrays)`` steps through whole arrays (in Rust, without the GIL) and
+returns ``{field: ndarray}``. Laws read ``(error, error_rate)`` with ``error = y − r``;
+differentiators read the signal. ``fields`` names the outputs (``u`` and the law's internals;
+``z0 … zn`` of a differentiator), ``reset()`` restores the initial state. Invalid parameters
+raise :class:`slidemode.ScenarioError` naming the parameter.
+"""
+
+from __future__ import annotations
+
+from typing import Optional, Sequence
+
+import numpy as np
+
+from . import _native
+from ._api import ScenarioError
+
+
+class Block:
+    """A core block (see the module doc)."""
+
+    def __init__(self, native: "_native.Block"):
+        self._b = native
+
+    @property
+    def kind(self) -> str:
+        return self._b.kind
+
+    @property
+    def inputs(self) -> list[str]:
+        return self._b.inputs
+
+    @property
+    def fields(self) -> list[str]:
+        return self._b.fields
+
+    def reset(self) -> None:
+        self._b.reset()
+
+    def step(self, *values: float) -> dict[str, float]:
+        return self._b.step(*[float(v) for v in values])
+
+    def run(self, *arrays: Sequence[float]) -> dict[str, np.ndarray]:
+        return self._b.run(*[np.ascontiguousarray(np.asarray(a, dtype=np.float64)) for a in arrays])
+
+    def __repr__(self) -> str:
+        return f"<slidemode block {self.kind}: {', '.join(self.inputs)} -> {', '.join(self.fields)}>"
+
+
+def _make(factory, *args):
+    try:
+        return factory(*args)
+    except _native.ScenarioError as e:
+        path, message, text = e.args
+        raise ScenarioError(path, message, text) from None
+
+
+class Twisting(Block):
+    """``u = −(r1 sign e + r2 sign ė)``, r1 > r2 > 0."""
+
+    def __init__(self, r1: float, r2: float, sample_time: float):
+        super().__init__(_make(_native.Block.twisting, r1, r2, sample_time))
+
+
+class SuperTwisting(Block):
+    """``u = −k1 |σ|^½ sign σ + v``, ``v⁺ = v − h k2 sign σ`` (explicit; ``"implicit"``: the
+    chattering-free implicit Euler), on ``σ = error_gain e + rate_gain ė``."""
+
+    def __init__(
+        self,
+        k1: float,
+        k2: float,
+        sample_time: float,
+        error_gain: float = 1.0,
+        rate_gain: float = 0.0,
+        discretization: str = "explicit",
+        initial_integral: float = 0.0,
+    ):
+        super().__init__(
+            _make(
+                _native.Block.super_twisting,
+                k1,
+                k2,
+                sample_time,
+                error_gain,
+                rate_gain,
+                discretization,
+                initial_integral,
+            )
+        )
+
+
+class SlidingMode(Block):
+    """First-order SMC ``u = −K sign(ė + c e)``; ``boundary_layer`` ``"saturation"`` or
+    ``"tanh"`` with a ``width`` smooths the relay."""
+
+    def __init__(
+        self,
+        gain: float,
+        surface_slope: float,
+        sample_time: float,
+        boundary_layer: str = "none",
+        width: Optional[float] = None,
+    ):
+        super().__init__(
+            _make(_native.Block.sliding_mode, gain, surface_slope, sample_time, boundary_layer, width)
+        )
+
+
+class Pid(Block):
+    """Discrete PID on ``(e, ė)``: ``u = −(kp e + ki ∫e + kd ė)``, optionally limited."""
+
+    def __init__(self, kp: float, ki: float, kd: float, sample_time: float, output_limit: Optional[float] = None):
+        super().__init__(_make(_native.Block.pid, kp, ki, kd, sample_time, output_limit))
+
+
+class Levant(Block):
+    """Levant's arbitrary-order differentiator (A2, non-recursive form), orders 1 … 5;
+    ``discretization`` ``"explicit"`` or ``"taylor"`` (Livne & Levant 2014)."""
+
+    def __init__(
+        self,
+        order: int,
+        lipschitz: float,
+        sample_time: float,
+        discretization: str = "explicit",
+        lambdas: Optional[Sequence[float]] = None,
+        initial_state: Optional[Sequence[float]] = None,
+    ):
+        super().__init__(
+            _make(
+                _native.Block.levant,
+                int(order),
+                lipschitz,
+                sample_time,
+                discretization,
+                None if lambdas is None else [float(x) for x in lambdas],
+                None if initial_state is None else [float(x) for x in initial_state],
+            )
+        )
+
+
+class SuperTwistingDifferentiator(Block):
+    """The super-twisting differentiator (A1): ``"explicit"`` or ``"implicit"`` Euler."""
+
+    def __init__(
+        self,
+        k1: float,
+        k2: float,
+        sample_time: float,
+        discretization: str = "explicit",
+        initial_state: tuple[float, float] = (0.0, 0.0),
+    ):
+        super().__init__(
+            _make(
+                _native.Block.super_twisting_differentiator,
+                k1,
+                k2,
+                sample_time,
+                discretization,
+                (float(initial_state[0]), float(initial_state[1])),
+            )
+        )
