@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from . import blocks
 from ._api import (
+    CallablePlant,
     DivergedError,
     Run,
     ScenarioError,
@@ -30,6 +31,7 @@ from ._api import (
 
 __all__ = [
     "blocks",
+    "CallablePlant",
     "DivergedError",
     "Run",
     "ScenarioError",

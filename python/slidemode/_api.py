@@ -125,26 +125,74 @@ class Run:
         return fig
 
 
+@dataclass
+class CallablePlant:
+    """A plant from a Python callable: ``rhs(t, x, u) -> dx`` (``rhs(t, x, u, w)`` when it has
+    disturbance channels), with ``x``, ``u``, ``w`` lists of floats and ``dx`` a sequence of
+    ``len(states)`` floats. The slow path: one Python call per integrator stage (four per RK4
+    step), about a microsecond each on top of the model's own cost.
+
+    ``outputs`` are indices of measured states (``y_i = x[outputs[i]]``); ``input_matrix``
+    (outputs × inputs, row-major) is the nominal input gain that ``controller.input_gain =
+    { kind = "plant" }`` premultiplies by. The scenario's other tables (references, sensor,
+    derivative source, controller, actuator, disturbances) are used as they are.
+    """
+
+    rhs: Any
+    states: Sequence[str]
+    inputs: Sequence[str]
+    outputs: Sequence[int]
+    initial_state: Sequence[float]
+    disturbances: Sequence[str] = ()
+    state_units: Optional[Sequence[str]] = None
+    input_matrix: Optional[Sequence[float]] = None
+
+    def spec(self) -> dict[str, Any]:
+        """The scenario's ``[plant]`` table for this plant (``kind = "external"``)."""
+        table: dict[str, Any] = {
+            "kind": "external",
+            "states": list(self.states),
+            "inputs": list(self.inputs),
+            "outputs": [int(i) for i in self.outputs],
+            "disturbances": list(self.disturbances),
+            "initial_state": [float(v) for v in self.initial_state],
+        }
+        if self.state_units is not None:
+            table["state_units"] = list(self.state_units)
+        if self.input_matrix is not None:
+            table["input_matrix"] = [float(v) for v in np.asarray(self.input_matrix).ravel()]
+        return table
+
+
 def run(
     scenario: ScenarioLike,
     overrides: Optional[Mapping[str, Any]] = None,
     outputs: Optional[Sequence[str]] = None,
+    plant: Optional[CallablePlant] = None,
 ) -> Run:
     """Runs a scenario (a path, a TOML string or a dict) with key-path ``overrides``.
 
     ``overrides`` maps key paths to values, as ``slidemode run --set`` and sweeps name them:
     ``{"controller.law.kp[0]": 55.0}`` or ``{"controller.law.kp": [55.0]}``. ``outputs`` picks
     ``"timeseries"`` and/or ``"metrics"`` (default both; metrics only skips the record).
-    Raises :class:`ScenarioError` for a refused scenario and :class:`DivergedError` for a
-    diverged run.
+    ``plant`` (a :class:`CallablePlant`) replaces the scenario's ``[plant]`` table. Raises
+    :class:`ScenarioError` for a refused scenario and :class:`DivergedError` for a diverged
+    run; an exception raised by a callable plant is re-raised as it is.
     """
     wanted = set(outputs or ("timeseries", "metrics"))
     unknown = wanted - {"timeseries", "metrics"}
     if unknown:
         raise ValueError(f"outputs: unknown {sorted(unknown)}; valid: 'timeseries', 'metrics'")
-    names, units, data, metrics, resolved = _call(
-        _native.run, _scenario_text(scenario), _assignments(overrides), "timeseries" in wanted
-    )
+    text = _scenario_text(scenario)
+    series = "timeseries" in wanted
+    if plant is None:
+        names, units, data, metrics, resolved = _call(_native.run, text, _assignments(overrides), series)
+    else:
+        table = tomllib.loads(text)
+        table["plant"] = plant.spec()
+        names, units, data, metrics, resolved = _call(
+            _native.run_with_plant, _toml.dumps(table), _assignments(overrides), plant.rhs, series
+        )
     arrays = {n: np.ascontiguousarray(data[:, i]) for i, n in enumerate(names)} if len(data) else {}
     df = pd.DataFrame(arrays, columns=names)
     unit_map = dict(zip(names, units))

@@ -197,3 +197,41 @@ def test_run_plot_draws_outputs_and_inputs():
     matplotlib.use("Agg")
     fig = slidemode.run(ROOT / "scenarios/pendulum_pd.toml", overrides=SHORT).plot()
     assert len(fig.axes) == 2
+
+
+def pendulum_rhs(t, x, u, w):
+    """seed 000's pendulum (42), written as slidemode-plants writes it (same operation order)."""
+    mass, length, gravity, friction, inertia = 1.1, 1.0, 9.81, 0.18, 1.1
+    g = mass * gravity * length / (2.0 * inertia)
+    return [x[1], u[0] / inertia - g * math.sin(x[0]) - friction / inertia * x[1] + w[0]]
+
+
+def test_a_python_plant_runs_like_the_same_plant_in_rust():
+    path = ROOT / "scenarios/pendulum_pd.toml"
+    plant = slidemode.CallablePlant(
+        pendulum_rhs,
+        states=["theta", "omega"],
+        inputs=["torque"],
+        outputs=[0],
+        disturbances=["eta"],
+        initial_state=[-1.0, 3.0],
+        state_units=["rad", "rad/s"],
+        input_matrix=[1.1],
+    )
+    ours = slidemode.run(path, overrides=SHORT, plant=plant)
+    rust = slidemode.run(path, overrides=SHORT)
+    # The same arithmetic in the same order: the same trajectory, to round-off.
+    for c in ("state.theta", "state.omega", "input.torque"):
+        assert np.allclose(ours.timeseries[c], rust.timeseries[c], rtol=1e-12, atol=1e-12), c
+    close(ours.metrics["errors"], rust.metrics["errors"])
+    assert ours.scenario["plant"]["kind"] == "external"
+    # A callable that raises: its exception comes back as it is.
+    def broken(t, x, u, w):
+        raise ZeroDivisionError("inside the plant")
+    with pytest.raises(ZeroDivisionError):
+        slidemode.run(path, overrides=SHORT, plant=slidemode.CallablePlant(
+            broken, ["theta", "omega"], ["torque"], [0], [-1.0, 3.0], ["eta"], input_matrix=[1.1]))
+    # A scenario file alone cannot name an external plant.
+    text = path.read_text().replace('kind = "pendulum"', 'kind = "external"')
+    with pytest.raises(slidemode.ScenarioError):
+        slidemode.run(text)

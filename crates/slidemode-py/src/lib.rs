@@ -4,6 +4,7 @@
 //! input and `DivergedError` (time, step, state, message) for a diverged run.
 
 mod blocks;
+mod plant;
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::create_exception;
@@ -128,6 +129,91 @@ fn run<'py>(
     Ok((names, units, array, metrics, resolved))
 }
 
+/// Runs a `kind = "external"` scenario whose plant's right-hand side is the callable `rhs`.
+#[pyfunction]
+#[pyo3(signature = (scenario, sets, rhs, series=true))]
+#[allow(clippy::type_complexity)]
+fn run_with_plant<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    sets: Vec<String>,
+    rhs: Py<PyAny>,
+    series: bool,
+) -> PyResult<(Vec<String>, Vec<String>, Bound<'py, PyArray2<f64>>, String, String)> {
+    use slidemode_sim::scenario::{PlantSpec, ScenarioFile};
+    let t = table(scenario, &sets)?;
+    let resolved = toml::to_string(&t).map_err(|e| Failure::Other(e.to_string()))?;
+    let s = match ScenarioFile::from_table(t).map_err(Failure::from)? {
+        ScenarioFile::ClosedLoop(s) => s,
+        ScenarioFile::Differentiation(_) => {
+            return Err(Failure::Other("a plant needs a closed-loop scenario".into()).into())
+        }
+    };
+    let PlantSpec::External(spec) = &s.plant else {
+        return Err(Failure::Scenario(SimScenarioError::new(
+            "plant.kind",
+            "a callable plant needs `kind = \"external\"`",
+        ))
+        .into());
+    };
+    let pyplant = std::sync::Arc::new(
+        plant::PyPlant::new(rhs, spec)
+            .map_err(|m| Failure::Scenario(SimScenarioError::new("plant", m)))?,
+    );
+    let shared = SharedPlant(pyplant.clone());
+    let sim = slidemode_sim::build_with_plant(&s, Box::new(shared)).map_err(Failure::from)?;
+    let outcome = py.detach(move || {
+        if series {
+            sim.run(&mut |_, _| {}).map(|r| (r.series, r.metrics))
+        } else {
+            sim.run_metrics(&mut |_, _| {}).map(|m| (TimeSeries::new(Vec::new()), m))
+        }
+    });
+    if let Some(e) = pyplant.error.lock().ok().and_then(|mut g| g.take()) {
+        return Err(e);
+    }
+    let (ts, metrics) = outcome.map_err(Failure::Diverged)?;
+    let output = JobOutput::ClosedLoop(slidemode_sim::SimulationResult {
+        series: TimeSeries::new(Vec::new()),
+        metrics,
+    });
+    let metrics = output.metrics_json();
+    let (names, units, rows, data) = series_parts(ts);
+    let width = names.len().max(1);
+    let array = PyArray1::from_vec(py, data).reshape([rows, if rows == 0 { 0 } else { width }])?;
+    Ok((names, units, array, metrics, resolved))
+}
+
+/// The callable plant, shared with the caller (which reads its error after the run).
+struct SharedPlant(std::sync::Arc<plant::PyPlant>);
+
+impl slidemode_plants::Plant<f64> for SharedPlant {
+    fn states(&self) -> &'static [slidemode_plants::SignalInfo] {
+        self.0.states()
+    }
+    fn inputs(&self) -> &'static [slidemode_plants::SignalInfo] {
+        self.0.inputs()
+    }
+    fn outputs(&self) -> &'static [slidemode_plants::SignalInfo] {
+        self.0.outputs()
+    }
+    fn disturbances(&self) -> &'static [slidemode_plants::SignalInfo] {
+        self.0.disturbances()
+    }
+    fn rhs(&self, t: f64, x: &[f64], u: &[f64], w: &[f64], dx: &mut [f64]) {
+        self.0.rhs(t, x, u, w, dx)
+    }
+    fn output(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]) {
+        self.0.output(t, x, u, y)
+    }
+    fn output_rate(&self, t: f64, x: &[f64], u: &[f64], dy: &mut [f64]) {
+        self.0.output_rate(t, x, u, dy)
+    }
+    fn input_matrix(&self, y: &[f64], b: &mut [f64]) -> bool {
+        self.0.input_matrix(y, b)
+    }
+}
+
 fn sweep_of(scenario: &str, sets: &[String], sweep: &str) -> Result<Sweep, Failure> {
     let t = table(scenario, sets)?;
     Sweep::from_table(t, sweep).map_err(|(in_sweep, e)| {
@@ -242,6 +328,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DivergedError", m.py().get_type::<DivergedError>())?;
     m.add_class::<blocks::Block>()?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(run_with_plant, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_count, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_chunk, m)?)?;

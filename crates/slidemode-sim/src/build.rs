@@ -103,9 +103,55 @@ struct BuiltPlant {
     x0: Vec<f64>,
 }
 
-fn build_plant(spec: &PlantSpec) -> Result<BuiltPlant, ScenarioError> {
+/// A plant a program supplies for a `kind = "external"` scenario (see [`build_with_plant`]).
+pub type ExternalPlant = Box<dyn Plant<f64> + Send + Sync>;
+
+fn build_plant(
+    spec: &PlantSpec,
+    external: Option<ExternalPlant>,
+) -> Result<BuiltPlant, ScenarioError> {
     let s = "plant";
+    if let PlantSpec::External(e) = spec {
+        let Some(plant) = external else {
+            return Err(err(
+                "plant.kind",
+                "`external` plants are supplied by a program (Python: slidemode.run(..., \
+                 plant=slidemode.CallablePlant(...))); a scenario file cannot run one alone",
+            ));
+        };
+        let names = |v: &[slidemode_plants::SignalInfo]| v.iter().map(|s| s.name.to_string()).collect::<Vec<_>>();
+        if names(plant.states()) != e.states
+            || names(plant.inputs()) != e.inputs
+            || names(plant.disturbances()) != e.disturbances
+            || plant.outputs().len() != e.outputs.len()
+        {
+            return Err(err(
+                "plant",
+                "the supplied plant's signals differ from the scenario's `external` declaration",
+            ));
+        }
+        for (i, v) in e.initial_state.iter().enumerate() {
+            finite(&format!("plant.initial_state[{i}]"), *v)?;
+        }
+        if e.initial_state.len() != e.states.len() {
+            return Err(err(
+                "plant.initial_state",
+                format!("must have {} entries, got {}", e.states.len(), e.initial_state.len()),
+            ));
+        }
+        return Ok(BuiltPlant {
+            plant,
+            x0: e.initial_state.clone(),
+        });
+    }
+    if external.is_some() {
+        return Err(err(
+            "plant.kind",
+            "a plant was supplied, so the scenario's [plant] must be `kind = \"external\"`",
+        ));
+    }
     let (plant, x0): (Box<dyn Plant<f64> + Send + Sync>, &Vec<f64>) = match spec {
+        PlantSpec::External(_) => unreachable!("handled above"),
         PlantSpec::Pendulum {
             mass,
             length,
@@ -888,6 +934,16 @@ fn build_pre_feedback(
 
 /// Validates a scenario and wires its simulation.
 pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
+    build_inner(s, None)
+}
+
+/// As [`build`], with the plant of a `kind = "external"` scenario supplied by the caller; its
+/// signal names must match the declaration.
+pub fn build_with_plant(s: &Scenario, plant: ExternalPlant) -> Result<Simulation, ScenarioError> {
+    build_inner(s, Some(plant))
+}
+
+fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulation, ScenarioError> {
     let sim = &s.simulation;
     let dt = positive("simulation.dt", sim.dt)?;
     let steps = sim.steps(dt)?;
@@ -914,7 +970,7 @@ pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
         None => DEFAULT_DIVERGENCE_BOUND,
     };
 
-    let BuiltPlant { plant, x0 } = build_plant(&s.plant)?;
+    let BuiltPlant { plant, x0 } = build_plant(&s.plant, external)?;
     let (ny, nu, nw) = (
         plant.outputs().len(),
         plant.inputs().len(),

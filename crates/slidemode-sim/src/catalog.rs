@@ -24,6 +24,7 @@ pub const CATALOG: &[Entry] = &[
     e("plant.kind", "two_link_arm", "P2 planar two-link arm, seed 000 (49)-(51); torques [N m], disturbance p(t) [N m]"),
     e("plant.kind", "electropneumatic_actuator", "P4 electropneumatic bench, seeds 002/003: ISO 6358 valves, servo dynamics, stiction; voltage [V], force [N]"),
     e("plant.kind", "hydraulic_manipulator", "P5 2-DOF deep-sea hydraulic manipulator, seed 004: cylinders, flow law, servo valves, end stops; valve commands, torques [N m]"),
+    e("plant.kind", "external", "a plant whose equations a program supplies (Python: slidemode.CallablePlant); states, inputs, outputs (state indices), disturbances, initial_state"),
     e("plant.kind", "dc_motor_pendulum", "P3 DC motor-pendulum, seed 001 (1)-(4); input voltage [V], load Z/J [rad/s^2]"),
     e("controller.law.kind", "pid", "C1 PID u = -kp e - kd de - ki int(e), clamping anti-windup"),
     e("controller.law.kind", "sliding_mode", "C2 first-order SMC u = -K sign(de + c e), optional sat/tanh boundary layer"),

@@ -30,7 +30,7 @@ pub mod signal;
 pub mod simulation;
 pub mod sweep;
 
-pub use build::{build, DEFAULT_DIVERGENCE_BOUND};
+pub use build::{build, build_with_plant, ExternalPlant, DEFAULT_DIVERGENCE_BOUND};
 pub use error::{DivergenceError, DivergenceKind, ScenarioError};
 pub use job::{Job, JobOutput};
 pub use scenario::{Scenario, ScenarioFile};

@@ -144,6 +144,30 @@ impl AssumptionsSpec {
     }
 }
 
+/// `kind = "external"`: the signals of a plant whose equations a program supplies.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExternalPlantSpec {
+    /// State names.
+    pub states: Vec<String>,
+    /// Their units (default `-`).
+    #[serde(default)]
+    pub state_units: Option<Vec<String>>,
+    /// Input names (units `-`).
+    pub inputs: Vec<String>,
+    /// The measured outputs, as indices of states (`y_i = x[outputs[i]]`).
+    pub outputs: Vec<usize>,
+    /// Disturbance channel names (default none).
+    #[serde(default)]
+    pub disturbances: Vec<String>,
+    /// The nominal input matrix (outputs × inputs, row-major), for `controller.input_gain =
+    /// { kind = "plant" }`; absent: the plant has none.
+    #[serde(default)]
+    pub input_matrix: Option<Vec<f64>>,
+    /// `x(0)`.
+    pub initial_state: Vec<f64>,
+}
+
 /// `[simulation]`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -249,6 +273,9 @@ pub enum PlantSpec {
     },
     /// P4, seeds 002 §3 / 003 §3.1: the electropneumatic bench (simulation model).
     ElectropneumaticActuator(ElectropneumaticSpec),
+    /// A plant supplied by a program (e.g. a Python callable, `slidemode.CallablePlant`),
+    /// declared here by its signals; a scenario file alone cannot run it.
+    External(ExternalPlantSpec),
     /// P5, seed 004 (1), (4)–(10): the 2-DOF deep-sea hydraulic manipulator.
     HydraulicManipulator(HydraulicManipulatorSpec),
     /// P3, seed 001 (1)–(4).

@@ -1,0 +1,165 @@
+//! A plant whose right-hand side is a Python callable (the slow path: one Python call per
+//! integrator stage), for `slidemode.run(..., plant=slidemode.CallablePlant(...))`.
+
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
+
+use pyo3::prelude::*;
+use slidemode_plants::{Plant, SignalInfo};
+use slidemode_sim::scenario::ExternalPlantSpec;
+
+/// Signal tables live for the program (the `Plant` trait hands out `'static` slices); equal
+/// tables are shared, so repeated runs do not grow memory.
+fn intern(names: &[String], units: &[String]) -> &'static [SignalInfo] {
+    static TABLES: OnceLock<Mutex<HashMap<Vec<(String, String)>, &'static [SignalInfo]>>> =
+        OnceLock::new();
+    let key: Vec<(String, String)> = names
+        .iter()
+        .zip(units.iter().map(String::as_str).chain(std::iter::repeat("-")))
+        .map(|(n, u)| (n.clone(), u.to_string()))
+        .collect();
+    let mut tables = TABLES.get_or_init(Default::default).lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(t) = tables.get(&key) {
+        return t;
+    }
+    let table: &'static [SignalInfo] = Box::leak(
+        key.iter()
+            .map(|(n, u)| SignalInfo {
+                name: Box::leak(n.clone().into_boxed_str()),
+                unit: Box::leak(u.clone().into_boxed_str()),
+            })
+            .collect::<Vec<_>>()
+            .into_boxed_slice(),
+    );
+    tables.insert(key, table);
+    table
+}
+
+pub struct PyPlant {
+    rhs: Py<PyAny>,
+    states: &'static [SignalInfo],
+    inputs: &'static [SignalInfo],
+    outputs: &'static [SignalInfo],
+    disturbances: &'static [SignalInfo],
+    output_index: Vec<usize>,
+    input_matrix: Option<Vec<f64>>,
+    /// The first exception the callable raised (the run then diverges on NaN; the caller
+    /// re-raises this instead).
+    pub error: Mutex<Option<PyErr>>,
+}
+
+impl PyPlant {
+    pub fn new(rhs: Py<PyAny>, spec: &ExternalPlantSpec) -> Result<PyPlant, String> {
+        let units = spec.state_units.clone().unwrap_or_default();
+        if !units.is_empty() && units.len() != spec.states.len() {
+            return Err(format!(
+                "state_units: {} units for {} states",
+                units.len(),
+                spec.states.len()
+            ));
+        }
+        if let Some(b) = &spec.input_matrix {
+            if b.len() != spec.outputs.len() * spec.inputs.len() || b.iter().any(|v| !v.is_finite()) {
+                return Err(format!(
+                    "input_matrix: needs {} finite values (outputs × inputs), got {}",
+                    spec.outputs.len() * spec.inputs.len(),
+                    b.len()
+                ));
+            }
+        }
+        if let Some(i) = spec.outputs.iter().find(|i| **i >= spec.states.len()) {
+            return Err(format!(
+                "outputs: state index {i} out of range (0..{})",
+                spec.states.len()
+            ));
+        }
+        let output_names: Vec<String> = spec.outputs.iter().map(|i| spec.states[*i].clone()).collect();
+        let output_units: Vec<String> = spec
+            .outputs
+            .iter()
+            .map(|i| units.get(*i).cloned().unwrap_or_else(|| "-".into()))
+            .collect();
+        Ok(PyPlant {
+            rhs,
+            states: intern(&spec.states, &units),
+            inputs: intern(&spec.inputs, &[]),
+            outputs: intern(&output_names, &output_units),
+            disturbances: intern(&spec.disturbances, &[]),
+            output_index: spec.outputs.clone(),
+            input_matrix: spec.input_matrix.clone(),
+            error: Mutex::new(None),
+        })
+    }
+
+    fn call(&self, t: f64, x: &[f64], u: &[f64], w: &[f64], dx: &mut [f64]) {
+        let result = Python::attach(|py| -> PyResult<Vec<f64>> {
+            let out = if self.disturbances.is_empty() {
+                self.rhs.call1(py, (t, x.to_vec(), u.to_vec()))?
+            } else {
+                self.rhs.call1(py, (t, x.to_vec(), u.to_vec(), w.to_vec()))?
+            };
+            out.extract(py)
+        });
+        match result {
+            Ok(v) if v.len() == dx.len() => dx.copy_from_slice(&v),
+            Ok(v) => {
+                self.fail(pyo3::exceptions::PyValueError::new_err(format!(
+                    "the plant's rhs returned {} values for {} states",
+                    v.len(),
+                    dx.len()
+                )));
+                dx.fill(f64::NAN);
+            }
+            Err(e) => {
+                self.fail(e);
+                dx.fill(f64::NAN);
+            }
+        }
+    }
+
+    fn fail(&self, e: PyErr) {
+        if let Ok(mut slot) = self.error.lock() {
+            slot.get_or_insert(e);
+        }
+    }
+}
+
+impl Plant<f64> for PyPlant {
+    fn states(&self) -> &'static [SignalInfo] {
+        self.states
+    }
+    fn inputs(&self) -> &'static [SignalInfo] {
+        self.inputs
+    }
+    fn outputs(&self) -> &'static [SignalInfo] {
+        self.outputs
+    }
+    fn disturbances(&self) -> &'static [SignalInfo] {
+        self.disturbances
+    }
+    fn rhs(&self, t: f64, x: &[f64], u: &[f64], w: &[f64], dx: &mut [f64]) {
+        self.call(t, x, u, w, dx);
+    }
+    fn output(&self, _t: f64, x: &[f64], _u: &[f64], y: &mut [f64]) {
+        for (y, i) in y.iter_mut().zip(&self.output_index) {
+            *y = x[*i];
+        }
+    }
+    fn input_matrix(&self, _y: &[f64], b: &mut [f64]) -> bool {
+        match &self.input_matrix {
+            Some(m) => {
+                b.copy_from_slice(m);
+                true
+            }
+            None => false,
+        }
+    }
+    fn output_rate(&self, t: f64, x: &[f64], u: &[f64], dy: &mut [f64]) {
+        let mut dx = vec![0.0; x.len()];
+        let w = vec![0.0; self.disturbances.len()];
+        self.call(t, x, u, &w, &mut dx);
+        for (d, i) in dy.iter_mut().zip(&self.output_index) {
+            *d = dx[*i];
+        }
+    }
+}
