@@ -5,6 +5,7 @@
 
 mod blocks;
 mod plant;
+mod session;
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::create_exception;
@@ -139,7 +140,13 @@ fn run_with_plant<'py>(
     sets: Vec<String>,
     rhs: Py<PyAny>,
     series: bool,
-) -> PyResult<(Vec<String>, Vec<String>, Bound<'py, PyArray2<f64>>, String, String)> {
+) -> PyResult<(
+    Vec<String>,
+    Vec<String>,
+    Bound<'py, PyArray2<f64>>,
+    String,
+    String,
+)> {
     use slidemode_sim::scenario::{PlantSpec, ScenarioFile};
     let t = table(scenario, &sets)?;
     let resolved = toml::to_string(&t).map_err(|e| Failure::Other(e.to_string()))?;
@@ -166,7 +173,8 @@ fn run_with_plant<'py>(
         if series {
             sim.run(&mut |_, _| {}).map(|r| (r.series, r.metrics))
         } else {
-            sim.run_metrics(&mut |_, _| {}).map(|m| (TimeSeries::new(Vec::new()), m))
+            sim.run_metrics(&mut |_, _| {})
+                .map(|m| (TimeSeries::new(Vec::new()), m))
         }
     });
     if let Some(e) = pyplant.error.lock().ok().and_then(|mut g| g.take()) {
@@ -322,11 +330,54 @@ fn differentiate<'py>(
     Ok((orders, array))
 }
 
+/// The shipped scenarios the Gymnasium environments start from (embedded: a wheel carries no
+/// repository files).
+const BUILTIN: [(&str, &str); 3] = [
+    (
+        "pendulum_pd",
+        include_str!("../../../scenarios/pendulum_pd.toml"),
+    ),
+    (
+        "dc_motor_pendulum_pd",
+        include_str!("../../../scenarios/dc_motor_pendulum_pd.toml"),
+    ),
+    (
+        "electropneumatic_pd",
+        include_str!("../../../scenarios/electropneumatic_pd.toml"),
+    ),
+];
+
+/// A shipped scenario's text by name.
+#[pyfunction]
+fn builtin_scenario(name: &str) -> PyResult<&'static str> {
+    BUILTIN
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+        .ok_or_else(|| {
+            let valid: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+            PyValueError::new_err(format!(
+                "no built-in scenario `{name}`; valid: {}",
+                valid.join(", ")
+            ))
+        })
+}
+
+/// The scenario text with `key=VALUE` overrides applied (checked by the parser, not built).
+#[pyfunction]
+fn resolve(scenario: &str, sets: Vec<String>) -> PyResult<String> {
+    let t = table(scenario, &sets)?;
+    Ok(toml::to_string(&t).map_err(|e| Failure::Other(e.to_string()))?)
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add("DivergedError", m.py().get_type::<DivergedError>())?;
     m.add_class::<blocks::Block>()?;
+    m.add_class::<session::Session>()?;
+    m.add_function(wrap_pyfunction!(builtin_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(resolve, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(run_with_plant, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;

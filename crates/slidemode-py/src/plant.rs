@@ -10,15 +10,24 @@ use slidemode_sim::scenario::ExternalPlantSpec;
 
 /// Signal tables live for the program (the `Plant` trait hands out `'static` slices); equal
 /// tables are shared, so repeated runs do not grow memory.
+type Tables = HashMap<Vec<(String, String)>, &'static [SignalInfo]>;
+
 fn intern(names: &[String], units: &[String]) -> &'static [SignalInfo] {
-    static TABLES: OnceLock<Mutex<HashMap<Vec<(String, String)>, &'static [SignalInfo]>>> =
-        OnceLock::new();
+    static TABLES: OnceLock<Mutex<Tables>> = OnceLock::new();
     let key: Vec<(String, String)> = names
         .iter()
-        .zip(units.iter().map(String::as_str).chain(std::iter::repeat("-")))
+        .zip(
+            units
+                .iter()
+                .map(String::as_str)
+                .chain(std::iter::repeat("-")),
+        )
         .map(|(n, u)| (n.clone(), u.to_string()))
         .collect();
-    let mut tables = TABLES.get_or_init(Default::default).lock().unwrap_or_else(|e| e.into_inner());
+    let mut tables = TABLES
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
     if let Some(t) = tables.get(&key) {
         return t;
     }
@@ -59,7 +68,8 @@ impl PyPlant {
             ));
         }
         if let Some(b) = &spec.input_matrix {
-            if b.len() != spec.outputs.len() * spec.inputs.len() || b.iter().any(|v| !v.is_finite()) {
+            if b.len() != spec.outputs.len() * spec.inputs.len() || b.iter().any(|v| !v.is_finite())
+            {
                 return Err(format!(
                     "input_matrix: needs {} finite values (outputs × inputs), got {}",
                     spec.outputs.len() * spec.inputs.len(),
@@ -73,7 +83,11 @@ impl PyPlant {
                 spec.states.len()
             ));
         }
-        let output_names: Vec<String> = spec.outputs.iter().map(|i| spec.states[*i].clone()).collect();
+        let output_names: Vec<String> = spec
+            .outputs
+            .iter()
+            .map(|i| spec.states[*i].clone())
+            .collect();
         let output_units: Vec<String> = spec
             .outputs
             .iter()
@@ -96,7 +110,8 @@ impl PyPlant {
             let out = if self.disturbances.is_empty() {
                 self.rhs.call1(py, (t, x.to_vec(), u.to_vec()))?
             } else {
-                self.rhs.call1(py, (t, x.to_vec(), u.to_vec(), w.to_vec()))?
+                self.rhs
+                    .call1(py, (t, x.to_vec(), u.to_vec(), w.to_vec()))?
             };
             out.extract(py)
         });

@@ -119,7 +119,9 @@ fn build_plant(
                  plant=slidemode.CallablePlant(...))); a scenario file cannot run one alone",
             ));
         };
-        let names = |v: &[slidemode_plants::SignalInfo]| v.iter().map(|s| s.name.to_string()).collect::<Vec<_>>();
+        let names = |v: &[slidemode_plants::SignalInfo]| {
+            v.iter().map(|s| s.name.to_string()).collect::<Vec<_>>()
+        };
         if names(plant.states()) != e.states
             || names(plant.inputs()) != e.inputs
             || names(plant.disturbances()) != e.disturbances
@@ -136,7 +138,11 @@ fn build_plant(
         if e.initial_state.len() != e.states.len() {
             return Err(err(
                 "plant.initial_state",
-                format!("must have {} entries, got {}", e.states.len(), e.initial_state.len()),
+                format!(
+                    "must have {} entries, got {}",
+                    e.states.len(),
+                    e.initial_state.len()
+                ),
             ));
         }
         return Ok(BuiltPlant {
@@ -930,6 +936,14 @@ fn build_pre_feedback(
         measured_acceleration: 0.0,
         last: [0.0; 4],
     })
+}
+
+/// The plant of a scenario and its initial state, alone (for [`crate::session`]).
+pub(crate) fn build_plant_for_session(
+    spec: &PlantSpec,
+) -> Result<(ExternalPlant, Vec<f64>), ScenarioError> {
+    let BuiltPlant { plant, x0 } = build_plant(spec, None)?;
+    Ok((plant, x0))
 }
 
 /// Validates a scenario and wires its simulation.

@@ -26,6 +26,7 @@ pub mod recorder;
 pub mod rng;
 pub mod scenario;
 mod sensor;
+pub mod session;
 pub mod signal;
 pub mod simulation;
 pub mod sweep;

@@ -1,0 +1,113 @@
+"""Gymnasium environments on slidemode's plants (``pip install gymnasium``).
+
+The agent is the controller: the action is the plant input, held over one control period
+(zero-order hold); the scenario's plant, references and disturbances are integrated by
+slidemode's integrator at the scenario's ``dt`` (references must be plain signals, not the
+third-order filter, which is a state of the loop). The observation is the outputs, the tracking
+errors ``e = y − r`` and their rates (from the plant's output rate). The reward of a period is
+``−(error_weight · ∫ e² dt + input_weight · u² · T)``, summed over channels; a divergence ends
+the episode (``terminated``) with ``−divergence_penalty`` added; reaching the scenario's
+``simulation.duration`` truncates it. ``reset(options={"initial_state": [...]})`` starts from
+another state; ``initial_state_spread`` draws one uniformly within ± that much of each state's
+scenario value (relative), from the environment's seeded generator.
+
+Registered ids: ``slidemode/Pendulum-v0`` (seed 000's pendulum, torque ±50 N m),
+``slidemode/DcMotorPendulum-v0`` (seed 001's DC motor–pendulum tracking sin(t/2), ±12 V), and
+``slidemode/Electropneumatic-v0`` (seeds 002/003's actuator, valve voltage ±10 V).
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any, Mapping, Optional
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from . import _native
+from ._api import ScenarioLike, _assignments, _call, _scenario_text
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+
+class SlidemodeEnv(gymnasium.Env):
+    """A scenario's plant as a Gymnasium environment (see the module doc)."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(
+        self,
+        scenario: Optional[ScenarioLike] = None,
+        builtin: Optional[str] = None,
+        control_period: float = 1e-3,
+        action_bound: Optional[float] = None,
+        error_weight: float = 1.0,
+        input_weight: float = 0.0,
+        divergence_penalty: float = 1e3,
+        initial_state_spread: float = 0.0,
+        overrides: Optional[Mapping[str, Any]] = None,
+    ):
+        if (scenario is None) == (builtin is None):
+            raise ValueError("give exactly one of scenario and builtin")
+        text = _native.builtin_scenario(builtin) if builtin else _scenario_text(scenario)
+        text = _call(_native.resolve, text, _assignments(overrides))
+        self._session = _call(_native.Session, text, float(control_period))
+        self._x0 = np.asarray(tomllib.loads(text)["plant"]["initial_state"], dtype=np.float64)
+        inputs, outputs, self.output_units = self._session.signals
+        self.input_names, self.output_names = list(inputs), list(outputs)
+        bound = action_bound if action_bound is not None else self._session.saturation
+        if bound is None:
+            raise ValueError("the scenario has no actuator saturation: give action_bound")
+        self.control_period = float(control_period)
+        self.error_weight, self.input_weight = float(error_weight), float(input_weight)
+        self.divergence_penalty = float(divergence_penalty)
+        self.initial_state_spread = float(initial_state_spread)
+        self.action_space = spaces.Box(-bound, bound, shape=(len(inputs),), dtype=np.float64)
+        ny = len(outputs)
+        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(3 * ny,), dtype=np.float64)
+
+    def _observation(self, s: dict) -> np.ndarray:
+        obs = np.concatenate([s["outputs"], s["errors"], s["error_rates"]]).astype(np.float64)
+        # A diverged state may be non-finite; the observation stays a point of the space.
+        return np.nan_to_num(obs, nan=0.0, posinf=1e300, neginf=-1e300)
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        super().reset(seed=seed)
+        x0 = None
+        if options and "initial_state" in options:
+            x0 = [float(v) for v in options["initial_state"]]
+        elif self.initial_state_spread > 0.0:
+            spread = self.initial_state_spread
+            x0 = list(self._x0 * (1.0 + self.np_random.uniform(-spread, spread, self._x0.shape)))
+        s = _call(self._session.reset, x0)
+        return self._observation(s), {"time": s["time"]}
+
+    def step(self, action):
+        u = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), self.action_space.low, self.action_space.high)
+        s = _call(self._session.step, [float(v) for v in u])
+        applied = np.asarray(s["input"])
+        reward = -(
+            self.error_weight * float(np.sum(s["error_energy"]))
+            + self.input_weight * float(np.sum(applied**2)) * self.control_period
+        )
+        terminated = bool(s["diverged"])
+        if terminated:
+            reward -= self.divergence_penalty
+        truncated = bool(s["done"]) and not terminated
+        info = {"time": s["time"], "references": s["references"], "input": applied}
+        return self._observation(s), float(reward), terminated, truncated, info
+
+
+_REGISTERED = {
+    "slidemode/Pendulum-v0": {"builtin": "pendulum_pd", "action_bound": 50.0},
+    "slidemode/DcMotorPendulum-v0": {"builtin": "dc_motor_pendulum_pd", "action_bound": 12.0},
+    "slidemode/Electropneumatic-v0": {"builtin": "electropneumatic_pd", "action_bound": 10.0},
+}
+
+for _id, _kwargs in _REGISTERED.items():
+    if _id not in gymnasium.registry:
+        gymnasium.register(id=_id, entry_point="slidemode.gym:SlidemodeEnv", kwargs=_kwargs)
