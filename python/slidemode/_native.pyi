@@ -53,6 +53,16 @@ class Block:
     def super_twisting_differentiator(
         k1: float, k2: float, sample_time: float, discretization: str = "explicit", initial_state: tuple[float, float] = (0.0, 0.0)
     ) -> Block: ...
+    @staticmethod
+    def super_twisting_observer(
+        a1: float, a2: float, damping: float, input_gain: float, sample_time: float, initial_state: tuple[float, float] = (0.0, 0.0)
+    ) -> Block: ...
+    @staticmethod
+    def extended_state_observer(bandwidth: float, sample_time: float, initial_state: tuple[float, float] = (0.0, 0.0)) -> Block: ...
+    @staticmethod
+    def practical_finite_time_observer(
+        kf1: float, kf2: float, r: float, omega1: float, omega2: float, sample_time: float, initial_state: tuple[float, float] = (0.0, 0.0)
+    ) -> Block: ...
     @property
     def kind(self) -> str: ...
     @property

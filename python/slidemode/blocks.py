@@ -163,3 +163,73 @@ class SuperTwistingDifferentiator(Block):
                 (float(initial_state[0]), float(initial_state[1])),
             )
         )
+
+
+class SuperTwistingObserver(Block):
+    """B1: estimates ``x2`` of ``x1'' = f_n + w`` from the measured ``x1`` and the input ``u``,
+    with the nominal model ``f_n = −damping x̂2 + input_gain u`` (explicit Euler).
+    ``step(measured, input)``; fields ``x1_hat``, ``x2_hat`` and internals."""
+
+    def __init__(
+        self,
+        a1: float,
+        a2: float,
+        damping: float,
+        input_gain: float,
+        sample_time: float,
+        initial_state: tuple[float, float] = (0.0, 0.0),
+    ):
+        super().__init__(
+            _make(
+                _native.Block.super_twisting_observer,
+                a1,
+                a2,
+                damping,
+                input_gain,
+                sample_time,
+                (float(initial_state[0]), float(initial_state[1])),
+            )
+        )
+
+
+class ExtendedStateObserver(Block):
+    """B2: the linear ESO of bandwidth ``ω0`` for ``x' = known + d``; ``step(measured, known)``
+    estimates ``x`` and the lumped disturbance ``d`` (explicit Euler)."""
+
+    def __init__(self, bandwidth: float, sample_time: float, initial_state: tuple[float, float] = (0.0, 0.0)):
+        super().__init__(
+            _make(
+                _native.Block.extended_state_observer,
+                bandwidth,
+                sample_time,
+                (float(initial_state[0]), float(initial_state[1])),
+            )
+        )
+
+
+class PracticalFiniteTimeObserver(Block):
+    """B3: the practical finite-time observer (seed 004) for ``x' = known + d``;
+    ``step(measured, known)`` (explicit Euler)."""
+
+    def __init__(
+        self,
+        kf1: float,
+        kf2: float,
+        r: float,
+        omega1: float,
+        omega2: float,
+        sample_time: float,
+        initial_state: tuple[float, float] = (0.0, 0.0),
+    ):
+        super().__init__(
+            _make(
+                _native.Block.practical_finite_time_observer,
+                kf1,
+                kf2,
+                r,
+                omega1,
+                omega2,
+                sample_time,
+                (float(initial_state[0]), float(initial_state[1])),
+            )
+        )

@@ -11,6 +11,9 @@ the episode (``terminated``) with ``−divergence_penalty`` added; reaching the 
 another state; ``initial_state_spread`` draws one uniformly within ± that much of each state's
 scenario value (relative), from the environment's seeded generator.
 
+:class:`GainTuningEnv` is the other form: the action is a law's gains and one step runs the
+whole scenario (``slidemode/PendulumPdTuning-v0`` tunes seed 000's PD gains).
+
 Registered ids: ``slidemode/Pendulum-v0`` (seed 000's pendulum, torque ±50 N m),
 ``slidemode/DcMotorPendulum-v0`` (seed 001's DC motor–pendulum tracking sin(t/2), ±12 V), and
 ``slidemode/Electropneumatic-v0`` (seeds 002/003's actuator, valve voltage ±10 V).
@@ -102,6 +105,69 @@ class SlidemodeEnv(gymnasium.Env):
         return self._observation(s), float(reward), terminated, truncated, info
 
 
+class GainTuningEnv(gymnasium.Env):
+    """Tuning a law as an environment: the action is the law's gains, one step runs the whole
+    scenario with them (a one-step episode) and the reward scores the run.
+
+    ``gains`` maps key paths to ``(lo, hi)`` bounds, e.g. ``{"controller.law.kp[0]": (10, 300)}``;
+    the action is their values in that order. ``reward(metrics) -> float`` scores the run's
+    ``metrics.json`` dict (default: ``−(Σ ise + input_weight · Σ energy)``); a run that diverges
+    or that the simulator refuses scores ``failure_reward``. The observation is a constant
+    (``[0.0]``): the problem is a bandit, the form a gradient-free or RL tuner takes.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(
+        self,
+        gains: Mapping[str, tuple],
+        scenario: Optional[ScenarioLike] = None,
+        builtin: Optional[str] = None,
+        reward: Optional[Any] = None,
+        input_weight: float = 0.0,
+        failure_reward: float = -1e6,
+        overrides: Optional[Mapping[str, Any]] = None,
+    ):
+        from ._api import DivergedError, ScenarioError, run
+
+        if (scenario is None) == (builtin is None):
+            raise ValueError("give exactly one of scenario and builtin")
+        if not gains:
+            raise ValueError("gains: name at least one key path with its (lo, hi) bounds")
+        self._text = _native.builtin_scenario(builtin) if builtin else _scenario_text(scenario)
+        self._overrides = dict(overrides or {})
+        self._keys = list(gains)
+        lo = np.array([float(gains[k][0]) for k in self._keys])
+        hi = np.array([float(gains[k][1]) for k in self._keys])
+        if not np.all(lo < hi):
+            raise ValueError("gains: every bound needs lo < hi")
+        self.action_space = spaces.Box(lo, hi, dtype=np.float64)
+        self.observation_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float64)
+        self.input_weight = float(input_weight)
+        self.failure_reward = float(failure_reward)
+        self._reward = reward or self._default_reward
+        self._run, self._errors = run, (DivergedError, ScenarioError)
+
+    def _default_reward(self, metrics: dict) -> float:
+        ise = sum(e["ise"] for e in metrics["errors"].values())
+        energy = sum(u["energy"] for u in metrics["inputs"].values())
+        return -(ise + self.input_weight * energy)
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        super().reset(seed=seed)
+        return np.zeros(1), {}
+
+    def step(self, action):
+        values = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), self.action_space.low, self.action_space.high)
+        overrides = {**self._overrides, **{k: float(v) for k, v in zip(self._keys, values)}}
+        try:
+            result = self._run(self._text, overrides=overrides, outputs=["metrics"])
+            reward, info = float(self._reward(result.metrics)), {"metrics": result.metrics}
+        except self._errors as e:
+            reward, info = self.failure_reward, {"failure": str(e)}
+        return np.zeros(1), reward, True, False, info
+
+
 _REGISTERED = {
     "slidemode/Pendulum-v0": {"builtin": "pendulum_pd", "action_bound": 50.0},
     "slidemode/DcMotorPendulum-v0": {"builtin": "dc_motor_pendulum_pd", "action_bound": 12.0},
@@ -111,3 +177,14 @@ _REGISTERED = {
 for _id, _kwargs in _REGISTERED.items():
     if _id not in gymnasium.registry:
         gymnasium.register(id=_id, entry_point="slidemode.gym:SlidemodeEnv", kwargs=_kwargs)
+
+if "slidemode/PendulumPdTuning-v0" not in gymnasium.registry:
+    gymnasium.register(
+        id="slidemode/PendulumPdTuning-v0",
+        entry_point="slidemode.gym:GainTuningEnv",
+        kwargs={
+            "builtin": "pendulum_pd",
+            "gains": {"controller.law.kp[0]": (10.0, 400.0), "controller.law.kd[0]": (5.0, 200.0)},
+            "overrides": {"simulation.duration": 2.0, "metrics.final_window": 1.0},
+        },
+    )

@@ -143,3 +143,42 @@ def test_levant_order_1_matches_opensmc_and_order_2_converges_in_both():
     exact = np.cos(t[late]) + 0.5
     assert np.abs(ours2["z1"][late] - exact).max() < 1e-2
     assert np.abs(z2[late, 1] - exact).max() < 1e-2
+
+
+def test_observers_estimate_velocity_and_disturbance():
+    from slidemode.blocks import ExtendedStateObserver, PracticalFiniteTimeObserver, SuperTwistingObserver
+
+    h = 1e-4
+    n = 40000
+    # x1'' = −0.1 x1' + 5.4 u + w, u = sin t, w = 0.8: B1 recovers x2 from x1.
+    x1, x2 = 0.0, 0.0
+    positions, velocities, inputs = [], [], []
+    for k in range(n):
+        u = np.sin(k * h)
+        positions.append(x1)
+        velocities.append(x2)
+        inputs.append(u)
+        x1, x2 = x1 + h * x2, x2 + h * (-0.1 * x2 + 5.4 * u + 0.8)
+    b1 = SuperTwistingObserver(a1=3.7, a2=41.6, damping=0.1, input_gain=5.4, sample_time=h).run(positions, inputs)
+    assert abs(b1[b1_velocity_field(b1)][-1] - velocities[-1]) < 1e-2
+    # x' = known + d with d = 0.5: the ESO's disturbance estimate converges to it.
+    x = 0.0
+    measured, known = [], []
+    for k in range(n):
+        kn = -x + np.cos(k * h)
+        measured.append(x)
+        known.append(kn)
+        x = x + h * (kn + 0.5)
+    eso = ExtendedStateObserver(bandwidth=50.0, sample_time=h).run(measured, known)
+    d_field = [f for f in eso if "disturbance" in f][0]
+    assert abs(eso[d_field][-1] - 0.5) < 1e-3
+    pfto = PracticalFiniteTimeObserver(kf1=30.0, kf2=200.0, r=3.0, omega1=0.5, omega2=0.5, sample_time=h)
+    out = pfto.run(measured, known)
+    assert all(np.isfinite(v).all() for v in out.values())
+
+
+def b1_velocity_field(out):
+    """The field of B1's velocity estimate."""
+    names = [f for f in out if f.startswith("x2") or "velocity" in f]
+    assert names, list(out)
+    return names[0]

@@ -59,3 +59,22 @@ def test_bad_settings_are_refused():
     b, _ = env.reset(seed=5)
     c, _ = env.reset(seed=6)
     assert np.array_equal(a, b) and not np.array_equal(a, c)
+
+
+def test_gain_tuning_env_scores_whole_runs():
+    env = gymnasium.make("slidemode/PendulumPdTuning-v0")
+    check_env(env.unwrapped, skip_render_check=True)
+    env.reset(seed=0)
+    _, nominal, terminated, _, info = env.step([110.0, 85.0])
+    assert terminated and "metrics" in info
+    assert nominal == -info["metrics"]["errors"]["theta"]["ise"]
+    # Over 2 s, a heavily overdamped choice tracks worse; a stiffer one better.
+    env.reset()
+    assert env.step([10.0, 200.0])[1] < nominal < env.step([400.0, 50.0])[1]
+    # Refused gains (kd out of its range for this law is fine; a negative kp is refused) score
+    # the failure reward instead of raising.
+    tuning = slidemode.gym.GainTuningEnv(gains={"plant.mass": (-1.0, -0.5)}, builtin="pendulum_pd",
+                                         overrides={"simulation.duration": 0.5, "metrics.final_window": 0.2})
+    tuning.reset()
+    _, r, _, _, info = tuning.step([-0.7])
+    assert r == -1e6 and "plant.mass" in info["failure"]

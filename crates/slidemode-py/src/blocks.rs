@@ -16,6 +16,11 @@ use slidemode_core::differentiators::{
     SuperTwistingDifferentiatorParams,
 };
 use slidemode_core::discretization::Discretization;
+use slidemode_core::observers::{
+    DisturbanceObserverInput, ExtendedStateObserver, ExtendedStateObserverParams, ObserverInput,
+    PracticalFiniteTimeObserver, PracticalFiniteTimeObserverParams, SuperTwistingObserver,
+    SuperTwistingObserverParams, ViscousModel,
+};
 use slidemode_core::{DiscreteBlock, ParamError};
 
 use crate::ScenarioError;
@@ -68,6 +73,64 @@ where
     }
     fn step(&mut self, input: &[f64], out: &mut [f64]) {
         self.0.step(input[0]).write(out);
+    }
+    fn reset(&mut self) {
+        self.0.reset();
+    }
+}
+
+/// B1, reading `(measured position, input)` (time is the sample count times `h`).
+struct Observer<B> {
+    block: B,
+    h: f64,
+    k: u64,
+}
+impl<B> Steppable for Observer<B>
+where
+    B: DiscreteBlock<f64, Input = ObserverInput<f64>> + Send + Sync,
+    B::Output: Diagnostics,
+{
+    fn inputs(&self) -> &'static [&'static str] {
+        &["measured", "input"]
+    }
+    fn fields(&self) -> Vec<&'static str> {
+        B::Output::FIELDS.iter().map(|f| f.name).collect()
+    }
+    fn step(&mut self, input: &[f64], out: &mut [f64]) {
+        let o = self.block.step(ObserverInput {
+            time: self.k as f64 * self.h,
+            measured: input[0],
+            input: input[1],
+        });
+        self.k += 1;
+        o.write(out);
+    }
+    fn reset(&mut self) {
+        self.block.reset();
+        self.k = 0;
+    }
+}
+
+/// B2 and B3, reading `(measured state, known part of its derivative)`.
+struct DisturbanceObserver<B>(B);
+impl<B> Steppable for DisturbanceObserver<B>
+where
+    B: DiscreteBlock<f64, Input = DisturbanceObserverInput<f64>> + Send + Sync,
+    B::Output: Diagnostics,
+{
+    fn inputs(&self) -> &'static [&'static str] {
+        &["measured", "known"]
+    }
+    fn fields(&self) -> Vec<&'static str> {
+        B::Output::FIELDS.iter().map(|f| f.name).collect()
+    }
+    fn step(&mut self, input: &[f64], out: &mut [f64]) {
+        self.0
+            .step(DisturbanceObserverInput {
+                measured: input[0],
+                known: input[1],
+            })
+            .write(out);
     }
     fn reset(&mut self) {
         self.0.reset();
@@ -272,6 +335,91 @@ impl Block {
         Ok(Block::new(
             "super_twisting_differentiator",
             Box::new(Differentiator(b)),
+        ))
+    }
+
+    /// The super-twisting observer (B1) with the viscous nominal model
+    /// `f_n = −damping x̂2 + input_gain u`, explicit Euler.
+    #[staticmethod]
+    #[pyo3(signature = (a1, a2, damping, input_gain, sample_time, initial_state=(0.0, 0.0)))]
+    fn super_twisting_observer(
+        a1: f64,
+        a2: f64,
+        damping: f64,
+        input_gain: f64,
+        sample_time: f64,
+        initial_state: (f64, f64),
+    ) -> PyResult<Block> {
+        let b = SuperTwistingObserver::new(
+            SuperTwistingObserverParams {
+                a1,
+                a2,
+                sample_time,
+                discretization: Discretization::ExplicitEuler,
+                initial_state: [initial_state.0, initial_state.1],
+            },
+            ViscousModel {
+                damping,
+                input_gain,
+            },
+        )
+        .map_err(refused)?;
+        Ok(Block::new(
+            "super_twisting_observer",
+            Box::new(Observer {
+                block: b,
+                h: sample_time,
+                k: 0,
+            }),
+        ))
+    }
+
+    /// The linear extended-state observer (B2) of bandwidth `ω0`, explicit Euler.
+    #[staticmethod]
+    #[pyo3(signature = (bandwidth, sample_time, initial_state=(0.0, 0.0)))]
+    fn extended_state_observer(
+        bandwidth: f64,
+        sample_time: f64,
+        initial_state: (f64, f64),
+    ) -> PyResult<Block> {
+        let b = ExtendedStateObserver::new(ExtendedStateObserverParams {
+            bandwidth,
+            sample_time,
+            initial_state: [initial_state.0, initial_state.1],
+        })
+        .map_err(refused)?;
+        Ok(Block::new(
+            "extended_state_observer",
+            Box::new(DisturbanceObserver(b)),
+        ))
+    }
+
+    /// The practical finite-time observer (B3), explicit Euler.
+    #[staticmethod]
+    #[pyo3(signature = (kf1, kf2, r, omega1, omega2, sample_time, initial_state=(0.0, 0.0)))]
+    #[allow(clippy::too_many_arguments)]
+    fn practical_finite_time_observer(
+        kf1: f64,
+        kf2: f64,
+        r: f64,
+        omega1: f64,
+        omega2: f64,
+        sample_time: f64,
+        initial_state: (f64, f64),
+    ) -> PyResult<Block> {
+        let b = PracticalFiniteTimeObserver::new(PracticalFiniteTimeObserverParams {
+            kf1,
+            kf2,
+            r,
+            omega1,
+            omega2,
+            sample_time,
+            initial_state: [initial_state.0, initial_state.1],
+        })
+        .map_err(refused)?;
+        Ok(Block::new(
+            "practical_finite_time_observer",
+            Box::new(DisturbanceObserver(b)),
         ))
     }
 
