@@ -322,9 +322,10 @@ def differentiate(
 ) -> np.ndarray:
     """Differentiates recorded samples ``y`` (step ``dt``) with one of slidemode's blocks.
 
-    Returns an ``(n, k)`` array: column ``i`` the estimate of the ``i``-th derivative at each
-    sample (``k = order + 1`` for ``levant``, 2 for ``super_twisting``; ``backward_difference``
-    and ``filtered_derivative`` give the rate only, as one column). ``discretization``
+    Returns an ``(n, order + 1)`` array: column ``i`` the estimate of the ``i``-th derivative at
+    each sample (``order`` is 1 for ``super_twisting``, ``backward_difference`` and
+    ``filtered_derivative``; the last two estimate the rate only, so their column 0 is the
+    sample itself). ``discretization``
     (``"explicit"``, ``"implicit"`` or ``"taylor"``) runs the block sampled at ``dt``; without
     it the continuous block is integrated (RK4) on the held samples. Other parameters pass
     through by name (``k1``, ``k2``, ``time_constant``, ``initial_state``, ...).
@@ -354,4 +355,7 @@ def differentiate(
         path, message, _ = e.args
         path = path.removeprefix("block.").removeprefix("block")
         raise ScenarioError(path, message) from None
-    return np.asarray(estimates)
+    estimates = np.asarray(estimates)
+    if orders and orders[0] != 0:
+        estimates = np.column_stack([samples, estimates])
+    return estimates

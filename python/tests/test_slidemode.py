@@ -183,8 +183,9 @@ def test_differentiators_on_a_noisy_array():
     z = slidemode.differentiate(np.sin(t), dt, method="super_twisting", lipschitz=2.0)
     assert z.shape == (t.size, 2) and np.abs(z[after, 1] - np.cos(t[after])).max() < 1e-2
     z = slidemode.differentiate(np.sin(t), dt, method="backward_difference")
-    # A backward difference lags by dt/2: its error is about dt/2 · |f''|.
-    assert np.abs(z[after, -1] - np.cos(t[after])).max() < 0.6 * dt
+    # A backward difference lags by dt/2: its error is about dt/2 · |f''|; column 0 is f.
+    assert z.shape == (t.size, 2) and np.array_equal(z[:, 0], np.sin(t))
+    assert np.abs(z[after, 1] - np.cos(t[after])).max() < 0.6 * dt
     with pytest.raises(slidemode.ScenarioError) as e:
         slidemode.differentiate(y, dt, method="levant", order=2)
     assert "lipschitz" in e.value.message
