@@ -1,5 +1,20 @@
 //! `slidemode`: parsing and I/O only; the work is done by slidemode-sim and slidemode-plot.
 
+/// `println!` that ends the program quietly when stdout is a closed pipe
+/// (`slidemode list | head`), instead of panicking.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            eprintln!("error: cannot write to stdout: {e}");
+            std::process::exit(1);
+        }
+    }};
+}
+
 mod output;
 mod progress;
 mod sweep;
@@ -24,7 +39,7 @@ struct Cli {
 enum Command {
     /// Run a scenario; write timeseries.csv, metrics.json and plots (PNG and SVG) into DIR.
     Run {
-        /// The scenario file (TOML).
+        /// The scenario file (TOML; `-` reads stdin).
         file: PathBuf,
         /// Output folder, written whole or not at all (an existing one needs --force).
         #[arg(long, value_name = "DIR")]
@@ -51,7 +66,7 @@ enum Command {
     },
     /// Check a scenario without running it.
     Validate {
-        /// The scenario file (TOML).
+        /// The scenario file (TOML; `-` reads stdin).
         file: PathBuf,
         /// Override a value, as for `run`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -60,11 +75,14 @@ enum Command {
     /// Evaluate every gain condition that applies to the scenario's blocks, against the bounds
     /// in its \[assumptions\] table.
     Check {
-        /// The scenario file (TOML).
+        /// The scenario file (TOML; `-` reads stdin).
         file: PathBuf,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
+        /// Exit with status 4 when a condition is violated.
+        #[arg(long)]
+        strict: bool,
     },
     /// Reproduce a paper: run its scenarios, evaluate its claims, write report.md, claims.json,
     /// figures and one folder per run into DIR.
@@ -134,10 +152,12 @@ enum OutputKind {
 /// Rows kept in memory for the figures of a streamed run (beyond that, every other one).
 const PLOT_ROWS: usize = 100_000;
 
-/// Exit codes: 2 for a refused scenario, 3 for a diverged run, 1 for I/O.
+/// Exit codes: 2 for a refused scenario, 3 for a diverged run, 4 for a violated condition
+/// under `check --strict`, 1 for I/O.
 pub(crate) enum Failure {
     Scenario(String),
     Diverged(String),
+    Violated(String),
     Io(String),
 }
 
@@ -148,8 +168,7 @@ fn read_job(file: &Path) -> Result<(String, Job), Failure> {
 /// Reads a scenario and applies `--set` overrides; the text returned is the scenario as run
 /// (the file's own bytes when nothing is overridden).
 fn read_job_with(file: &Path, set: &[String]) -> Result<(String, Job), Failure> {
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| Failure::Io(format!("cannot read {}: {e}", file.display())))?;
+    let text = read_input(file)?;
     if set.is_empty() {
         let job = Job::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
         return Ok((text, job));
@@ -174,6 +193,18 @@ fn read_job_with(file: &Path, set: &[String]) -> Result<(String, Job), Failure> 
         file.display()
     );
     Ok((text, job))
+}
+
+/// A file's text; `-` reads standard input.
+pub(crate) fn read_input(file: &Path) -> Result<String, Failure> {
+    if file == Path::new("-") {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
+            .map_err(|e| Failure::Io(format!("cannot read the scenario from stdin: {e}")))?;
+        return Ok(text);
+    }
+    std::fs::read_to_string(file)
+        .map_err(|e| Failure::Io(format!("cannot read {}: {e}", file.display())))
 }
 
 /// Applies `--set key.path=VALUE` overrides in order.
@@ -369,7 +400,7 @@ fn study(
 ) -> Result<(), Failure> {
     if list {
         for s in slidemode_studies::STUDIES {
-            println!("{:<14} {}", s.name, s.title);
+            say!("{:<14} {}", s.name, s.title);
         }
         return Ok(());
     }
@@ -397,7 +428,7 @@ fn study(
     }
     staging.commit().map_err(Failure::Io)?;
     for c in &claims {
-        println!("{:<14} {}", c.verdict.as_str(), c.id);
+        say!("{:<14} {}", c.verdict.as_str(), c.id);
     }
     eprintln!(
         "wrote {} files to {} (report.md, claims.json)",
@@ -412,7 +443,7 @@ fn validate(file: &Path, set: &[String]) -> Result<(), Failure> {
     let (rows, columns) = job.record_size();
     // About 20 bytes a CSV number (shortest round-trip digits and a comma).
     let bytes = rows as f64 * columns as f64 * 20.0;
-    println!(
+    say!(
         "{}: valid ({} steps; timeseries.csv: {rows} rows × {columns} columns, about {})",
         file.display(),
         job.steps(),
@@ -440,7 +471,7 @@ fn print_table(rows: &[CheckRow]) {
         rows.iter().map(|r| r.id.len()).max().unwrap_or(9).max(9),
         13,
     ];
-    println!(
+    say!(
         "{:<w0$}  {:<w1$}  {:<w2$}  {:>14}  {:>14}  {:>14}  inequality",
         "block",
         "condition",
@@ -453,7 +484,7 @@ fn print_table(rows: &[CheckRow]) {
         w2 = widths[2]
     );
     for r in rows {
-        println!(
+        say!(
             "{:<w0$}  {:<w1$}  {:<w2$}  {:>14}  {:>14}  {:>14}  {}{}",
             r.block,
             r.id,
@@ -473,20 +504,33 @@ fn print_table(rows: &[CheckRow]) {
         );
     }
     if rows.is_empty() {
-        println!("(no gain condition applies to these blocks)");
+        say!("(no gain condition applies to these blocks)");
     }
 }
 
-fn check_file(file: &Path, json: bool) -> Result<(), Failure> {
+fn check_file(file: &Path, json: bool, strict: bool) -> Result<(), Failure> {
     let (text, _job) = read_job(file)?;
     let parsed = ScenarioFile::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
     let rows = check(&parsed);
     if json {
         let out = serde_json::to_string_pretty(&rows)
             .map_err(|e| Failure::Io(format!("cannot encode: {e}")))?;
-        println!("{out}");
+        say!("{out}");
     } else {
         print_table(&rows);
+    }
+    let violated: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.verdict == "violated")
+        .map(|r| r.id.as_str())
+        .collect();
+    if strict && !violated.is_empty() {
+        return Err(Failure::Violated(format!(
+            "{}: {} condition(s) violated: {}",
+            file.display(),
+            violated.len(),
+            violated.join(", ")
+        )));
     }
     Ok(())
 }
@@ -495,10 +539,10 @@ fn list() {
     let mut key = "";
     for e in CATALOG {
         if e.key != key {
-            println!("{}:", e.key);
+            say!("{}:", e.key);
             key = e.key;
         }
-        println!("  {:<22} {}", e.kind, e.summary);
+        say!("  {:<22} {}", e.kind, e.summary);
     }
 }
 
@@ -514,7 +558,7 @@ fn main() -> ExitCode {
             force,
         } => run(&file, &out, quiet, &outputs, &set, force),
         Command::Validate { file, set } => validate(&file, &set),
-        Command::Check { file, json } => check_file(&file, json),
+        Command::Check { file, json, strict } => check_file(&file, json, strict),
         Command::Study {
             name,
             out,
@@ -556,6 +600,10 @@ fn main() -> ExitCode {
         Err(Failure::Diverged(m)) => {
             eprintln!("error: {m}");
             ExitCode::from(3)
+        }
+        Err(Failure::Violated(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(4)
         }
         Err(Failure::Io(m)) => {
             eprintln!("error: {m}");

@@ -28,8 +28,7 @@ pub struct Args<'a> {
 }
 
 fn read(path: &Path) -> Result<String, Failure> {
-    std::fs::read_to_string(path)
-        .map_err(|e| Failure::Io(format!("cannot read {}: {e}", path.display())))
+    crate::read_input(path)
 }
 
 /// Progress across the workers, and the per-run folders of `--keep-runs`.

@@ -500,3 +500,88 @@ fn study_scenario_folders_must_hold_exactly_the_studys_files() {
     assert!(!dir.join("out").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_closed_stdout_pipe_ends_quietly_and_stdin_is_a_scenario() {
+    use std::io::{Read, Write};
+    use std::process::{Command, Stdio};
+    for args in [
+        vec!["list"],
+        vec![
+            "check",
+            "--json",
+            "scenarios/dc_motor_pendulum_observer_pd.toml",
+        ],
+        vec!["study", "--list"],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_slidemode"))
+            .args(&args)
+            .current_dir(root())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Read one byte, then close the pipe, as `| head -c 1` does.
+        let mut stdout = child.stdout.take().unwrap();
+        let mut byte = [0u8; 1];
+        stdout.read_exact(&mut byte).unwrap();
+        drop(stdout);
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert!(
+            out.status.code().is_some_and(|c| c == 0),
+            "{args:?}: {:?}",
+            out.status
+        );
+    }
+    let mut child = Command::new(env!("CARGO_BIN_EXE_slidemode"))
+        .args(["validate", "-"])
+        .current_dir(root())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let text = std::fs::read(root().join("scenarios/pendulum_pd.toml")).unwrap();
+    child.stdin.take().unwrap().write_all(&text).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("-: valid (200000 steps"));
+}
+
+#[test]
+fn check_strict_exits_4_on_a_violated_condition() {
+    // Every condition of the pendulum's twisting loop holds.
+    let holds = root().join("scenarios/pendulum_twisting.toml");
+    let o = slidemode(&["check", "--strict", holds.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("holds"));
+    // Seed 001's observer gains violate the DFL2005 root-gain condition (a study finding).
+    let file = root().join("scenarios/dc_motor_pendulum_observer_pd.toml");
+    let o = slidemode(&["check", "--strict", file.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(4));
+    let dir = tmp("strict");
+    std::fs::create_dir_all(&dir).unwrap();
+    let violated = dir.join("violated.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let text: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("disturbance_bound") {
+                "disturbance_bound = 1000.0".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&violated, text).unwrap();
+    let o = slidemode(&["check", "--strict", violated.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(4));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("dfl2005_sign_gain"));
+    assert!(violated.exists());
+    // Without --strict the table is the answer and the exit is 0.
+    let o = slidemode(&["check", violated.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0));
+    let _ = std::fs::remove_dir_all(&dir);
+}
