@@ -4,19 +4,23 @@
 #![warn(missing_docs)]
 
 pub mod dc_motor_pendulum;
+pub mod double_integrator;
 pub mod electropneumatic;
 pub mod hydraulic_manipulator;
 pub mod pendulum;
 pub mod plant;
+pub mod state_space;
 pub mod two_link_arm;
 
 pub use dc_motor_pendulum::{DcMotorPendulum, DcMotorPendulumParams};
+pub use double_integrator::{DoubleIntegrator, DoubleIntegratorParams, IntegratorOutput};
 pub use electropneumatic::{
     ElectropneumaticActuator, FrictionParams, PneumaticControlModel, PneumaticParams,
 };
 pub use hydraulic_manipulator::{HydraulicManipulator, HydraulicManipulatorParams, Linkage};
 pub use pendulum::{Pendulum, PendulumParams};
 pub use plant::{Plant, SignalInfo};
+pub use state_space::{StateSpace, StateSpaceParams};
 pub use two_link_arm::{TwoLinkArm, TwoLinkArmParams};
 
 #[cfg(test)]

@@ -17,8 +17,9 @@ use slidemode_core::discretization::Discretization;
 use slidemode_core::observers::{SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel};
 use slidemode_core::ParamError;
 use slidemode_plants::{
-    DcMotorPendulum, DcMotorPendulumParams, ElectropneumaticActuator, HydraulicManipulator,
-    Pendulum, PendulumParams, Plant, PneumaticControlModel, PneumaticParams, TwoLinkArm,
+    DcMotorPendulum, DcMotorPendulumParams, DoubleIntegrator, DoubleIntegratorParams,
+    ElectropneumaticActuator, HydraulicManipulator, IntegratorOutput, Pendulum, PendulumParams,
+    Plant, PneumaticControlModel, PneumaticParams, StateSpace, StateSpaceParams, TwoLinkArm,
     TwoLinkArmParams,
 };
 
@@ -158,6 +159,34 @@ fn build_plant(
     }
     let (plant, x0): (Box<dyn Plant<f64> + Send + Sync>, &Vec<f64>) = match spec {
         PlantSpec::External(_) => unreachable!("handled above"),
+        PlantSpec::DoubleIntegrator {
+            order,
+            output,
+            initial_state,
+        } => (
+            Box::new(
+                DoubleIntegrator::new(DoubleIntegratorParams {
+                    order: *order,
+                    output: match output {
+                        None | Some(ChainOutput::Position) => IntegratorOutput::Position,
+                        Some(ChainOutput::Full) => IntegratorOutput::Full,
+                    },
+                })
+                .map_err(param(s))?,
+            ),
+            initial_state,
+        ),
+        PlantSpec::StateSpace {
+            a,
+            b,
+            e,
+            c,
+            d,
+            initial_state,
+        } => (
+            Box::new(build_state_space(a, b, e.as_deref(), c, d.as_deref())?),
+            initial_state,
+        ),
         PlantSpec::Pendulum {
             mass,
             length,
@@ -938,6 +967,72 @@ fn build_pre_feedback(
     })
 }
 
+/// A matrix given as rows, flattened row-major after checking its shape: `rows` rows (when
+/// known) of `cols` entries each (when known); returns `(entries, rows, cols)`.
+fn matrix(
+    key: &str,
+    rows_of: &[Vec<f64>],
+    rows: Option<usize>,
+    cols: Option<usize>,
+    shape: &str,
+) -> Result<(Vec<f64>, usize, usize), ScenarioError> {
+    let path = format!("plant.{key}");
+    if rows_of.is_empty() {
+        return Err(err(&path, format!("needs at least one row ({shape})")));
+    }
+    if let Some(r) = rows.filter(|r| *r != rows_of.len()) {
+        return Err(err(
+            &path,
+            format!("has {} rows; {shape} needs {r}", rows_of.len()),
+        ));
+    }
+    let width = cols.unwrap_or(rows_of[0].len());
+    let mut flat = Vec::with_capacity(rows_of.len() * width);
+    for (i, row) in rows_of.iter().enumerate() {
+        if row.len() != width {
+            return Err(err(
+                format!("{path}[{i}]"),
+                format!("has {} entries; {shape} needs {width} per row", row.len()),
+            ));
+        }
+        for (j, v) in row.iter().enumerate() {
+            finite(&format!("{path}[{i}][{j}]"), *v)?;
+        }
+        flat.extend_from_slice(row);
+    }
+    Ok((flat, rows_of.len(), width))
+}
+
+fn build_state_space(
+    a: &[Vec<f64>],
+    b: &[Vec<f64>],
+    e: Option<&[Vec<f64>]>,
+    c: &[Vec<f64>],
+    d: Option<&[Vec<f64>]>,
+) -> Result<StateSpace<f64>, ScenarioError> {
+    let (a, n, _) = matrix("a", a, None, Some(a.len()), "A (n × n)")?;
+    let (b, _, m) = matrix("b", b, Some(n), None, "B (n × m)")?;
+    let e = e
+        .map(|e| matrix("e", e, Some(n), None, "E (n × q)"))
+        .transpose()?;
+    let (c, p, _) = matrix("c", c, None, Some(n), "C (p × n)")?;
+    let d = d
+        .map(|d| matrix("d", d, Some(p), Some(m), "D (p × m)"))
+        .transpose()?;
+    StateSpace::new(StateSpaceParams {
+        a: &a,
+        b: &b,
+        e: e.as_ref().map(|(v, _, _)| v.as_slice()),
+        c: &c,
+        d: d.as_ref().map(|(v, _, _)| v.as_slice()),
+        states: n,
+        inputs: m,
+        outputs: p,
+        disturbances: e.as_ref().map_or(m, |(_, _, q)| *q),
+    })
+    .map_err(param("plant"))
+}
+
 /// The plant of a scenario and its initial state, alone (for [`crate::session`]).
 pub(crate) fn build_plant_for_session(
     spec: &PlantSpec,
@@ -985,6 +1080,16 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
     };
 
     let BuiltPlant { plant, x0 } = build_plant(&s.plant, external)?;
+    if let PlantSpec::StateSpace { d: Some(d), .. } = &s.plant {
+        let feedthrough = d.iter().flatten().any(|v| *v != 0.0);
+        if feedthrough && matches!(s.derivative, DerivativeSpec::Measured {}) {
+            return Err(err(
+                "derivative.kind",
+                "`measured` reads the plant's output rate, which a feedthrough D ≠ 0 leaves \
+                 undefined (it needs u'); use a differentiator (backward_difference, levant, ...)",
+            ));
+        }
+    }
     let (ny, nu, nw) = (
         plant.outputs().len(),
         plant.inputs().len(),

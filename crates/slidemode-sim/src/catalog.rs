@@ -24,6 +24,8 @@ pub const CATALOG: &[Entry] = &[
     e("plant.kind", "two_link_arm", "P2 planar two-link arm, seed 000 (49)-(51); torques [N m], disturbance p(t) [N m]"),
     e("plant.kind", "electropneumatic_actuator", "P4 electropneumatic bench, seeds 002/003: ISO 6358 valves, servo dynamics, stiction; voltage [V], force [N]"),
     e("plant.kind", "hydraulic_manipulator", "P5 2-DOF deep-sea hydraulic manipulator, seed 004: cylinders, flow law, servo valves, end stops; valve commands, torques [N m]"),
+    e("plant.kind", "double_integrator", "P6 chain of n integrators (plants-m2), x_n' = u + d; order 1-8 (default 2), output position or full"),
+    e("plant.kind", "state_space", "P7 linear plant x' = Ax + Bu + Ed, y = Cx + Du from matrices (rows); up to 12 states, 6 inputs/outputs/disturbances"),
     e("plant.kind", "external", "a plant whose equations a program supplies (Python: slidemode.CallablePlant); states, inputs, outputs (state indices), disturbances, initial_state"),
     e("plant.kind", "dc_motor_pendulum", "P3 DC motor-pendulum, seed 001 (1)-(4); input voltage [V], load Z/J [rad/s^2]"),
     e("controller.law.kind", "pid", "C1 PID u = -kp e - kd de - ki int(e), clamping anti-windup"),

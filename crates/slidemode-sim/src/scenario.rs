@@ -144,6 +144,20 @@ impl AssumptionsSpec {
     }
 }
 
+fn default_chain_order() -> usize {
+    2
+}
+
+/// What a chain of integrators measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChainOutput {
+    /// `y = x1`.
+    Position,
+    /// `y = x`.
+    Full,
+}
+
 /// `kind = "external"`: the signals of a plant whose equations a program supplies.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -273,6 +287,34 @@ pub enum PlantSpec {
     },
     /// P4, seeds 002 §3 / 003 §3.1: the electropneumatic bench (simulation model).
     ElectropneumaticActuator(ElectropneumaticSpec),
+    /// P6 (plants-m2.md): the n-th order chain of integrators, `x_n' = u + d`.
+    DoubleIntegrator {
+        /// `n`, 1 … 8 (default 2).
+        #[serde(default = "default_chain_order")]
+        order: usize,
+        /// `position` (`y = x1`, default) or `full` (`y = x`).
+        #[serde(default)]
+        output: Option<ChainOutput>,
+        /// `x(0)`, n entries.
+        initial_state: Vec<f64>,
+    },
+    /// P7: `ẋ = A x + B u + E d`, `y = C x + D u`; matrices as arrays of rows.
+    StateSpace {
+        /// `A`, n × n.
+        a: Vec<Vec<f64>>,
+        /// `B`, n × m.
+        b: Vec<Vec<f64>>,
+        /// `E`, n × q (default `B`: matched).
+        #[serde(default)]
+        e: Option<Vec<Vec<f64>>>,
+        /// `C`, p × n.
+        c: Vec<Vec<f64>>,
+        /// `D`, p × m (default zero).
+        #[serde(default)]
+        d: Option<Vec<Vec<f64>>>,
+        /// `x(0)`, n entries.
+        initial_state: Vec<f64>,
+    },
     /// A plant supplied by a program (e.g. a Python callable, `slidemode.CallablePlant`),
     /// declared here by its signals; a scenario file alone cannot run it.
     External(ExternalPlantSpec),
