@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod cart_pole;
 pub mod dc_motor_pendulum;
 pub mod double_integrator;
 pub mod electropneumatic;
@@ -12,6 +13,7 @@ pub mod plant;
 pub mod state_space;
 pub mod two_link_arm;
 
+pub use cart_pole::{CartFriction, CartPole, CartPoleOutput, CartPoleParams};
 pub use dc_motor_pendulum::{DcMotorPendulum, DcMotorPendulumParams};
 pub use double_integrator::{DoubleIntegrator, DoubleIntegratorParams, IntegratorOutput};
 pub use electropneumatic::{

@@ -17,10 +17,10 @@ use slidemode_core::discretization::Discretization;
 use slidemode_core::observers::{SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel};
 use slidemode_core::ParamError;
 use slidemode_plants::{
-    DcMotorPendulum, DcMotorPendulumParams, DoubleIntegrator, DoubleIntegratorParams,
-    ElectropneumaticActuator, HydraulicManipulator, IntegratorOutput, Pendulum, PendulumParams,
-    Plant, PneumaticControlModel, PneumaticParams, StateSpace, StateSpaceParams, TwoLinkArm,
-    TwoLinkArmParams,
+    CartFriction, CartPole, CartPoleOutput, CartPoleParams, DcMotorPendulum, DcMotorPendulumParams,
+    DoubleIntegrator, DoubleIntegratorParams, ElectropneumaticActuator, HydraulicManipulator,
+    IntegratorOutput, Pendulum, PendulumParams, Plant, PneumaticControlModel, PneumaticParams,
+    StateSpace, StateSpaceParams, TwoLinkArm, TwoLinkArmParams,
 };
 
 use crate::actuator::{Actuator, Dynamics};
@@ -170,6 +170,45 @@ fn build_plant(
                     output: match output {
                         None | Some(ChainOutput::Position) => IntegratorOutput::Position,
                         Some(ChainOutput::Full) => IntegratorOutput::Full,
+                    },
+                })
+                .map_err(param(s))?,
+            ),
+            initial_state,
+        ),
+        PlantSpec::CartPole {
+            cart_mass,
+            pole_mass,
+            half_length,
+            pole_inertia,
+            gravity,
+            cart_friction,
+            hinge_friction,
+            output,
+            initial_state,
+        } => (
+            Box::new(
+                CartPole::new(CartPoleParams {
+                    cart_mass: *cart_mass,
+                    pole_mass: *pole_mass,
+                    half_length: *half_length,
+                    pole_inertia: pole_inertia
+                        .unwrap_or(pole_mass * half_length * half_length / 3.0),
+                    gravity: *gravity,
+                    cart_friction: match cart_friction {
+                        None => CartFriction::None,
+                        Some(CartFrictionSpec::Viscous { coefficient }) => {
+                            CartFriction::Viscous(*coefficient)
+                        }
+                        Some(CartFrictionSpec::CoulombBsa { coefficient }) => {
+                            CartFriction::CoulombBsa(*coefficient)
+                        }
+                    },
+                    hinge_friction: *hinge_friction,
+                    output: match output {
+                        None | Some(CartPoleOutputSpec::Both) => CartPoleOutput::Both,
+                        Some(CartPoleOutputSpec::Angle) => CartPoleOutput::Angle,
+                        Some(CartPoleOutputSpec::Position) => CartPoleOutput::Position,
                     },
                 })
                 .map_err(param(s))?,

@@ -147,6 +147,46 @@ impl AssumptionsSpec {
 fn default_chain_order() -> usize {
     2
 }
+fn default_cart_mass() -> f64 {
+    1.0
+}
+fn default_pole_mass() -> f64 {
+    0.1
+}
+fn default_half_length() -> f64 {
+    0.5
+}
+fn default_cart_pole_gravity() -> f64 {
+    9.8
+}
+
+/// `plant.cart_friction`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum CartFrictionSpec {
+    /// `b_c ẋ`.
+    Viscous {
+        /// `b_c` [N s/m].
+        coefficient: f64,
+    },
+    /// BSA83's `μ_c sgn(ẋ)`, regularized with `tanh(ẋ/1e-3)`.
+    CoulombBsa {
+        /// `μ_c` \[N\].
+        coefficient: f64,
+    },
+}
+
+/// What the cart–pole measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CartPoleOutputSpec {
+    /// `y = (x_c, θ)`.
+    Both,
+    /// `y = θ`.
+    Angle,
+    /// `y = x_c`.
+    Position,
+}
 
 /// What a chain of integrators measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -296,6 +336,35 @@ pub enum PlantSpec {
         #[serde(default)]
         output: Option<ChainOutput>,
         /// `x(0)`, n entries.
+        initial_state: Vec<f64>,
+    },
+    /// P8 (plants-m2.md): the inverted pendulum on a cart, Gymnasium's defaults.
+    CartPole {
+        /// `m_c` \[kg\] (default 1.0).
+        #[serde(default = "default_cart_mass")]
+        cart_mass: f64,
+        /// `m_p` \[kg\] (default 0.1).
+        #[serde(default = "default_pole_mass")]
+        pole_mass: f64,
+        /// `l` \[m\], pivot to the pole's centre of mass (default 0.5).
+        #[serde(default = "default_half_length")]
+        half_length: f64,
+        /// `J_p` [kg m^2] about the centre of mass (default the uniform rod `m_p l²/3`).
+        #[serde(default)]
+        pole_inertia: Option<f64>,
+        /// `g` [m/s^2] (default 9.8).
+        #[serde(default = "default_cart_pole_gravity")]
+        gravity: f64,
+        /// Cart friction (default none).
+        #[serde(default)]
+        cart_friction: Option<CartFrictionSpec>,
+        /// `μ_p` [N m s] (default 0).
+        #[serde(default)]
+        hinge_friction: f64,
+        /// `both` (`y = (x_c, θ)`, default), `angle` or `position`.
+        #[serde(default)]
+        output: Option<CartPoleOutputSpec>,
+        /// `(x_c, ẋ_c, θ, θ̇)` at t = 0.
         initial_state: Vec<f64>,
     },
     /// P7: `ẋ = A x + B u + E d`, `y = C x + D u`; matrices as arrays of rows.
