@@ -4,6 +4,7 @@
 #![warn(missing_docs)]
 
 pub mod cart_pole;
+pub mod crane;
 pub mod dc_motor_pendulum;
 pub mod double_integrator;
 pub mod electropneumatic;
@@ -14,6 +15,7 @@ pub mod state_space;
 pub mod two_link_arm;
 
 pub use cart_pole::{CartFriction, CartPole, CartPoleOutput, CartPoleParams};
+pub use crane::{Crane, CraneOutput, CraneParams};
 pub use dc_motor_pendulum::{DcMotorPendulum, DcMotorPendulumParams};
 pub use double_integrator::{DoubleIntegrator, DoubleIntegratorParams, IntegratorOutput};
 pub use electropneumatic::{

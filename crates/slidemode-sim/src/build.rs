@@ -17,10 +17,11 @@ use slidemode_core::discretization::Discretization;
 use slidemode_core::observers::{SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel};
 use slidemode_core::ParamError;
 use slidemode_plants::{
-    CartFriction, CartPole, CartPoleOutput, CartPoleParams, DcMotorPendulum, DcMotorPendulumParams,
-    DoubleIntegrator, DoubleIntegratorParams, ElectropneumaticActuator, HydraulicManipulator,
-    IntegratorOutput, Pendulum, PendulumParams, Plant, PneumaticControlModel, PneumaticParams,
-    StateSpace, StateSpaceParams, TwoLinkArm, TwoLinkArmParams,
+    CartFriction, CartPole, CartPoleOutput, CartPoleParams, Crane, CraneOutput, CraneParams,
+    DcMotorPendulum, DcMotorPendulumParams, DoubleIntegrator, DoubleIntegratorParams,
+    ElectropneumaticActuator, HydraulicManipulator, IntegratorOutput, Pendulum, PendulumParams,
+    Plant, PneumaticControlModel, PneumaticParams, StateSpace, StateSpaceParams, TwoLinkArm,
+    TwoLinkArmParams,
 };
 
 use crate::actuator::{Actuator, Dynamics};
@@ -209,6 +210,36 @@ fn build_plant(
                         None | Some(CartPoleOutputSpec::Both) => CartPoleOutput::Both,
                         Some(CartPoleOutputSpec::Angle) => CartPoleOutput::Angle,
                         Some(CartPoleOutputSpec::Position) => CartPoleOutput::Position,
+                    },
+                })
+                .map_err(param(s))?,
+            ),
+            initial_state,
+        ),
+        PlantSpec::Crane {
+            trolley_mass,
+            payload_mass,
+            rope_length,
+            gravity,
+            friction_level,
+            friction_smoothing,
+            friction_quadratic,
+            output,
+            initial_state,
+        } => (
+            Box::new(
+                Crane::new(CraneParams {
+                    trolley_mass: *trolley_mass,
+                    payload_mass: *payload_mass,
+                    rope_length: *rope_length,
+                    gravity: *gravity,
+                    friction_level: *friction_level,
+                    friction_smoothing: *friction_smoothing,
+                    friction_quadratic: *friction_quadratic,
+                    output: match output {
+                        None | Some(CraneOutputSpec::Both) => CraneOutput::Both,
+                        Some(CraneOutputSpec::Position) => CraneOutput::Position,
+                        Some(CraneOutputSpec::Angle) => CraneOutput::Angle,
                     },
                 })
                 .map_err(param(s))?,

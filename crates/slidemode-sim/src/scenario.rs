@@ -159,6 +159,30 @@ fn default_half_length() -> f64 {
 fn default_cart_pole_gravity() -> f64 {
     9.8
 }
+fn default_trolley_mass() -> f64 {
+    7.0
+}
+fn default_payload_mass() -> f64 {
+    1.025
+}
+fn default_rope_length() -> f64 {
+    0.75
+}
+fn default_friction_smoothing() -> f64 {
+    0.01
+}
+
+/// What the crane measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CraneOutputSpec {
+    /// `y = (x, θ)`.
+    Both,
+    /// `y = x`.
+    Position,
+    /// `y = θ`.
+    Angle,
+}
 
 /// `plant.cart_friction`.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -365,6 +389,35 @@ pub enum PlantSpec {
         #[serde(default)]
         output: Option<CartPoleOutputSpec>,
         /// `(x_c, ẋ_c, θ, θ̇)` at t = 0.
+        initial_state: Vec<f64>,
+    },
+    /// P9 (plants-m2.md): the single-pendulum overhead crane, fixed rope.
+    Crane {
+        /// `M` \[kg\] (default 7.0).
+        #[serde(default = "default_trolley_mass")]
+        trolley_mass: f64,
+        /// `m` \[kg\] (default 1.025).
+        #[serde(default = "default_payload_mass")]
+        payload_mass: f64,
+        /// `l` \[m\] (default 0.75).
+        #[serde(default = "default_rope_length")]
+        rope_length: f64,
+        /// `g` [m/s^2] (default 9.8).
+        #[serde(default = "default_cart_pole_gravity")]
+        gravity: f64,
+        /// `f_r0` \[N\] of `F_r = f_r0 tanh(ẋ/ε) − k_r |ẋ| ẋ` (default 0: no friction).
+        #[serde(default)]
+        friction_level: f64,
+        /// `ε` \[m/s\] (default 0.01).
+        #[serde(default = "default_friction_smoothing")]
+        friction_smoothing: f64,
+        /// `k_r` [N s^2/m^2] (default 0).
+        #[serde(default)]
+        friction_quadratic: f64,
+        /// `both` (`y = (x, θ)`, default), `position` or `angle`.
+        #[serde(default)]
+        output: Option<CraneOutputSpec>,
+        /// `(x, ẋ, θ, θ̇)` at t = 0.
         initial_state: Vec<f64>,
     },
     /// P7: `ẋ = A x + B u + E d`, `y = C x + D u`; matrices as arrays of rows.
