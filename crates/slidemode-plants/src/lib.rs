@@ -12,6 +12,7 @@ pub mod hydraulic_manipulator;
 pub mod pendulum;
 pub mod plant;
 pub mod state_space;
+pub mod surface_vessel;
 pub mod two_link_arm;
 
 pub use cart_pole::{CartFriction, CartPole, CartPoleOutput, CartPoleParams};
@@ -25,6 +26,7 @@ pub use hydraulic_manipulator::{HydraulicManipulator, HydraulicManipulatorParams
 pub use pendulum::{Pendulum, PendulumParams};
 pub use plant::{Plant, SignalInfo};
 pub use state_space::{StateSpace, StateSpaceParams};
+pub use surface_vessel::{SurfaceVessel, VesselParams};
 pub use two_link_arm::{TwoLinkArm, TwoLinkArmParams};
 
 #[cfg(test)]

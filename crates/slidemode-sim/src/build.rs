@@ -20,8 +20,8 @@ use slidemode_plants::{
     CartFriction, CartPole, CartPoleOutput, CartPoleParams, Crane, CraneOutput, CraneParams,
     DcMotorPendulum, DcMotorPendulumParams, DoubleIntegrator, DoubleIntegratorParams,
     ElectropneumaticActuator, HydraulicManipulator, IntegratorOutput, Pendulum, PendulumParams,
-    Plant, PneumaticControlModel, PneumaticParams, StateSpace, StateSpaceParams, TwoLinkArm,
-    TwoLinkArmParams,
+    Plant, PneumaticControlModel, PneumaticParams, StateSpace, StateSpaceParams, SurfaceVessel,
+    TwoLinkArm, TwoLinkArmParams, VesselParams,
 };
 
 use crate::actuator::{Actuator, Dynamics};
@@ -245,6 +245,37 @@ fn build_plant(
                 .map_err(param(s))?,
             ),
             initial_state,
+        ),
+        PlantSpec::SurfaceVessel(v) => (
+            Box::new(
+                SurfaceVessel::new(VesselParams {
+                    mass: v.mass,
+                    yaw_inertia: v.yaw_inertia,
+                    cg_x: v.cg_x,
+                    x_udot: v.x_udot,
+                    y_vdot: v.y_vdot,
+                    y_rdot: v.y_rdot,
+                    n_vdot: v.n_vdot,
+                    n_rdot: v.n_rdot,
+                    x_u: v.x_u,
+                    x_uu: v.x_uu,
+                    x_uuu: v.x_uuu,
+                    y_v: v.y_v,
+                    y_vv: v.y_vv,
+                    y_rv: v.y_rv,
+                    y_r: v.y_r,
+                    y_vr: v.y_vr,
+                    y_rr: v.y_rr,
+                    n_v: v.n_v,
+                    n_vv: v.n_vv,
+                    n_rv: v.n_rv,
+                    n_r: v.n_r,
+                    n_vr: v.n_vr,
+                    n_rr: v.n_rr,
+                })
+                .map_err(param(s))?,
+            ),
+            &v.initial_state,
         ),
         PlantSpec::StateSpace {
             a,
