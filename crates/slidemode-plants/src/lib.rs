@@ -11,6 +11,7 @@ pub mod electropneumatic;
 pub mod hydraulic_manipulator;
 pub mod pendulum;
 pub mod plant;
+pub mod pmsm;
 pub mod state_space;
 pub mod surface_vessel;
 pub mod two_link_arm;
@@ -25,6 +26,7 @@ pub use electropneumatic::{
 pub use hydraulic_manipulator::{HydraulicManipulator, HydraulicManipulatorParams, Linkage};
 pub use pendulum::{Pendulum, PendulumParams};
 pub use plant::{Plant, SignalInfo};
+pub use pmsm::{Pmsm, PmsmOutput, PmsmParams};
 pub use state_space::{StateSpace, StateSpaceParams};
 pub use surface_vessel::{SurfaceVessel, VesselParams};
 pub use two_link_arm::{TwoLinkArm, TwoLinkArmParams};

@@ -20,8 +20,8 @@ use slidemode_plants::{
     CartFriction, CartPole, CartPoleOutput, CartPoleParams, Crane, CraneOutput, CraneParams,
     DcMotorPendulum, DcMotorPendulumParams, DoubleIntegrator, DoubleIntegratorParams,
     ElectropneumaticActuator, HydraulicManipulator, IntegratorOutput, Pendulum, PendulumParams,
-    Plant, PneumaticControlModel, PneumaticParams, StateSpace, StateSpaceParams, SurfaceVessel,
-    TwoLinkArm, TwoLinkArmParams, VesselParams,
+    Plant, Pmsm, PmsmOutput, PmsmParams, PneumaticControlModel, PneumaticParams, StateSpace,
+    StateSpaceParams, SurfaceVessel, TwoLinkArm, TwoLinkArmParams, VesselParams,
 };
 
 use crate::actuator::{Actuator, Dynamics};
@@ -245,6 +245,26 @@ fn build_plant(
                 .map_err(param(s))?,
             ),
             initial_state,
+        ),
+        PlantSpec::Pmsm(m) => (
+            Box::new(
+                Pmsm::new(PmsmParams {
+                    pole_pairs: m.pole_pairs,
+                    resistance: m.resistance,
+                    inductance_d: m.inductance_d,
+                    inductance_q: m.inductance_q,
+                    flux: m.flux,
+                    inertia: m.inertia,
+                    friction: m.friction,
+                    with_angle: m.with_angle,
+                    output: match m.output {
+                        PmsmOutputSpec::CurrentsAndSpeed => PmsmOutput::CurrentsAndSpeed,
+                        PmsmOutputSpec::DCurrentAndSpeed => PmsmOutput::DCurrentAndSpeed,
+                    },
+                })
+                .map_err(param(s))?,
+            ),
+            &m.initial_state,
         ),
         PlantSpec::SurfaceVessel(v) => (
             Box::new(

@@ -222,6 +222,62 @@ pub enum ChainOutput {
     Full,
 }
 
+/// `kind = "pmsm"`: every parameter defaults to the BLY171D motor of `plants-m2.md`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PmsmSpec {
+    /// `p`.
+    pub pole_pairs: f64,
+    /// `R_s` \[Ω\].
+    pub resistance: f64,
+    /// `L_d` \[H\].
+    pub inductance_d: f64,
+    /// `L_q` \[H\].
+    pub inductance_q: f64,
+    /// `ψ_f` \[Wb\].
+    pub flux: f64,
+    /// `J` [kg m^2].
+    pub inertia: f64,
+    /// `B` [N m s].
+    pub friction: f64,
+    /// Adds the rotor angle `θ_m` as a fourth state.
+    pub with_angle: bool,
+    /// `currents_and_speed` (`y = (i_d, i_q, ω_m)`, default) or `d_current_and_speed`
+    /// (`y = (i_d, ω_m)`, one output per voltage for per-channel laws).
+    pub output: PmsmOutputSpec,
+    /// `(i_d, i_q, ω_m[, θ_m])` at t = 0 (default at rest).
+    pub initial_state: Vec<f64>,
+}
+
+/// What the drive measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum PmsmOutputSpec {
+    /// `y = (i_d, i_q, ω_m)`.
+    #[default]
+    CurrentsAndSpeed,
+    /// `y = (i_d, ω_m)`.
+    DCurrentAndSpeed,
+}
+
+impl Default for PmsmSpec {
+    fn default() -> Self {
+        let p = slidemode_plants::PmsmParams::<f64>::bly171d();
+        PmsmSpec {
+            pole_pairs: p.pole_pairs,
+            resistance: p.resistance,
+            inductance_d: p.inductance_d,
+            inductance_q: p.inductance_q,
+            flux: p.flux,
+            inertia: p.inertia,
+            friction: p.friction,
+            with_angle: false,
+            output: PmsmOutputSpec::CurrentsAndSpeed,
+            initial_state: vec![0.0; 3],
+        }
+    }
+}
+
 /// `kind = "surface_vessel"`: every coefficient defaults to CyberShip II (Fossen's SNAME
 /// names: `x_udot` is `X_u̇`, `y_rv` multiplies `|r| v`, `y_vr` multiplies `|v| r`, ...).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -507,6 +563,8 @@ pub enum PlantSpec {
         /// `(x, ẋ, θ, θ̇)` at t = 0.
         initial_state: Vec<f64>,
     },
+    /// P12 (plants-m2.md): the surface PMSM in the dq frame, the BLY171D motor by default.
+    Pmsm(PmsmSpec),
     /// P13 (plants-m2.md): the 3-DOF surface vessel (Fossen), CyberShip II by default.
     SurfaceVessel(SurfaceVesselSpec),
     /// P7: `ẋ = A x + B u + E d`, `y = C x + D u`; matrices as arrays of rows.
