@@ -7,6 +7,7 @@ pub mod cart_pole;
 pub mod crane;
 pub mod dc_motor_pendulum;
 pub mod double_integrator;
+pub mod double_pendulum_crane;
 pub mod electropneumatic;
 pub mod hydraulic_manipulator;
 pub mod pendulum;
@@ -20,6 +21,9 @@ pub use cart_pole::{CartFriction, CartPole, CartPoleOutput, CartPoleParams};
 pub use crane::{Crane, CraneOutput, CraneParams};
 pub use dc_motor_pendulum::{DcMotorPendulum, DcMotorPendulumParams};
 pub use double_integrator::{DoubleIntegrator, DoubleIntegratorParams, IntegratorOutput};
+pub use double_pendulum_crane::{
+    DoublePendulumCrane, DoublePendulumCraneOutput, DoublePendulumCraneParams,
+};
 pub use electropneumatic::{
     ElectropneumaticActuator, FrictionParams, PneumaticControlModel, PneumaticParams,
 };

@@ -19,6 +19,7 @@ use slidemode_core::ParamError;
 use slidemode_plants::{
     CartFriction, CartPole, CartPoleOutput, CartPoleParams, Crane, CraneOutput, CraneParams,
     DcMotorPendulum, DcMotorPendulumParams, DoubleIntegrator, DoubleIntegratorParams,
+    DoublePendulumCrane, DoublePendulumCraneOutput, DoublePendulumCraneParams,
     ElectropneumaticActuator, HydraulicManipulator, IntegratorOutput, Pendulum, PendulumParams,
     Plant, Pmsm, PmsmOutput, PmsmParams, PneumaticControlModel, PneumaticParams, StateSpace,
     StateSpaceParams, SurfaceVessel, TwoLinkArm, TwoLinkArmParams, VesselParams,
@@ -245,6 +246,29 @@ fn build_plant(
                 .map_err(param(s))?,
             ),
             initial_state,
+        ),
+        PlantSpec::DoublePendulumCrane(c) => (
+            Box::new(
+                DoublePendulumCrane::new(DoublePendulumCraneParams {
+                    trolley_mass: c.trolley_mass,
+                    hook_mass: c.hook_mass,
+                    payload_mass: c.payload_mass,
+                    hook_rope: c.hook_rope,
+                    payload_rope: c.payload_rope,
+                    gravity: c.gravity,
+                    friction_level: c.friction_level,
+                    hook_damping: c.hook_damping,
+                    payload_damping: c.payload_damping,
+                    output: match c.output {
+                        DoublePendulumCraneOutputSpec::All => DoublePendulumCraneOutput::All,
+                        DoublePendulumCraneOutputSpec::Position => {
+                            DoublePendulumCraneOutput::Position
+                        }
+                    },
+                })
+                .map_err(param(s))?,
+            ),
+            &c.initial_state,
         ),
         PlantSpec::Pmsm(m) => (
             Box::new(

@@ -222,6 +222,64 @@ pub enum ChainOutput {
     Full,
 }
 
+/// `kind = "double_pendulum_crane"`: the substitute lab-scale defaults of `plants-m2.md`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DoublePendulumCraneSpec {
+    /// `M` \[kg\].
+    pub trolley_mass: f64,
+    /// `m1` \[kg\].
+    pub hook_mass: f64,
+    /// `m2` \[kg\].
+    pub payload_mass: f64,
+    /// `l1` \[m\].
+    pub hook_rope: f64,
+    /// `l2` \[m\].
+    pub payload_rope: f64,
+    /// `g` [m/s^2].
+    pub gravity: f64,
+    /// `f_r0` \[N\] of `F_r = f_r0 tanh(ẋ/0.01)`.
+    pub friction_level: f64,
+    /// `d1` [N m s].
+    pub hook_damping: f64,
+    /// `d2` [N m s].
+    pub payload_damping: f64,
+    /// `all` (`y = (x, θ1, θ2)`, default) or `position`.
+    pub output: DoublePendulumCraneOutputSpec,
+    /// `(x, ẋ, θ1, θ̇1, θ2, θ̇2)` at t = 0 (default at rest).
+    pub initial_state: Vec<f64>,
+}
+
+/// What the double-pendulum crane measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DoublePendulumCraneOutputSpec {
+    /// `y = (x, θ1, θ2)`.
+    #[default]
+    All,
+    /// `y = x`.
+    Position,
+}
+
+impl Default for DoublePendulumCraneSpec {
+    fn default() -> Self {
+        let p = slidemode_plants::DoublePendulumCraneParams::<f64>::lab();
+        DoublePendulumCraneSpec {
+            trolley_mass: p.trolley_mass,
+            hook_mass: p.hook_mass,
+            payload_mass: p.payload_mass,
+            hook_rope: p.hook_rope,
+            payload_rope: p.payload_rope,
+            gravity: p.gravity,
+            friction_level: p.friction_level,
+            hook_damping: p.hook_damping,
+            payload_damping: p.payload_damping,
+            output: DoublePendulumCraneOutputSpec::All,
+            initial_state: vec![0.0; 6],
+        }
+    }
+}
+
 /// `kind = "pmsm"`: every parameter defaults to the BLY171D motor of `plants-m2.md`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -563,6 +621,8 @@ pub enum PlantSpec {
         /// `(x, ẋ, θ, θ̇)` at t = 0.
         initial_state: Vec<f64>,
     },
+    /// P10 (plants-m2.md): the overhead crane with a hook and a payload.
+    DoublePendulumCrane(DoublePendulumCraneSpec),
     /// P12 (plants-m2.md): the surface PMSM in the dq frame, the BLY171D motor by default.
     Pmsm(PmsmSpec),
     /// P13 (plants-m2.md): the 3-DOF surface vessel (Fossen), CyberShip II by default.
