@@ -13,6 +13,7 @@ pub mod hydraulic_manipulator;
 pub mod pendulum;
 pub mod plant;
 pub mod pmsm;
+pub mod quadrotor;
 pub mod state_space;
 pub mod surface_vessel;
 pub mod two_link_arm;
@@ -31,6 +32,7 @@ pub use hydraulic_manipulator::{HydraulicManipulator, HydraulicManipulatorParams
 pub use pendulum::{Pendulum, PendulumParams};
 pub use plant::{Plant, SignalInfo};
 pub use pmsm::{Pmsm, PmsmOutput, PmsmParams};
+pub use quadrotor::{QuadInput, QuadOutput, Quadrotor, QuadrotorParams};
 pub use state_space::{StateSpace, StateSpaceParams};
 pub use surface_vessel::{SurfaceVessel, VesselParams};
 pub use two_link_arm::{TwoLinkArm, TwoLinkArmParams};

@@ -21,8 +21,9 @@ use slidemode_plants::{
     DcMotorPendulum, DcMotorPendulumParams, DoubleIntegrator, DoubleIntegratorParams,
     DoublePendulumCrane, DoublePendulumCraneOutput, DoublePendulumCraneParams,
     ElectropneumaticActuator, HydraulicManipulator, IntegratorOutput, Pendulum, PendulumParams,
-    Plant, Pmsm, PmsmOutput, PmsmParams, PneumaticControlModel, PneumaticParams, StateSpace,
-    StateSpaceParams, SurfaceVessel, TwoLinkArm, TwoLinkArmParams, VesselParams,
+    Plant, Pmsm, PmsmOutput, PmsmParams, PneumaticControlModel, PneumaticParams, QuadInput,
+    QuadOutput, Quadrotor, QuadrotorParams, StateSpace, StateSpaceParams, SurfaceVessel,
+    TwoLinkArm, TwoLinkArmParams, VesselParams,
 };
 
 use crate::actuator::{Actuator, Dynamics};
@@ -269,6 +270,30 @@ fn build_plant(
                 .map_err(param(s))?,
             ),
             &c.initial_state,
+        ),
+        PlantSpec::Quadrotor(q) => (
+            Box::new(
+                Quadrotor::new(QuadrotorParams {
+                    mass: q.mass,
+                    arm: q.arm,
+                    inertia_xx: q.inertia_xx,
+                    inertia_yy: q.inertia_yy,
+                    inertia_zz: q.inertia_zz,
+                    torque_ratio: q.torque_ratio,
+                    thrust_limit: q.thrust_limit,
+                    gravity: q.gravity,
+                    input: match q.input {
+                        QuadInputSpec::Wrench => QuadInput::Wrench,
+                        QuadInputSpec::Thrusts => QuadInput::Thrusts,
+                    },
+                    output: match q.output {
+                        QuadOutputSpec::AltitudeAttitude => QuadOutput::AltitudeAttitude,
+                        QuadOutputSpec::Pose => QuadOutput::Pose,
+                    },
+                })
+                .map_err(param(s))?,
+            ),
+            &q.initial_state,
         ),
         PlantSpec::Pmsm(m) => (
             Box::new(

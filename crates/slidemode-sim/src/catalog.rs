@@ -28,6 +28,7 @@ pub const CATALOG: &[Entry] = &[
     e("plant.kind", "cart_pole", "P8 inverted pendulum on a cart (plants-m2), Gymnasium's CartPole defaults; force [N], disturbances cart force (matched) and pole torque (unmatched); output both, angle or position"),
     e("plant.kind", "crane", "P9 single-pendulum overhead crane (plants-m2), fixed rope; force [N], disturbances trolley force (matched) and payload force (unmatched); output both, position or angle"),
     e("plant.kind", "double_pendulum_crane", "P10 overhead crane with hook and payload (plants-m2), M(q) q'' = Q; force [N], disturbances trolley force (matched) and payload force (unmatched); output all or position"),
+    e("plant.kind", "quadrotor", "P11 quadrotor (plants-m2), '+' rotors, Z-Y-X Euler angles, z up; input wrench or thrusts, output altitude_attitude or pose; input matrix diag(m/(c phi c theta), Ixx, Iyy, Izz)"),
     e("plant.kind", "pmsm", "P12 surface PMSM in the dq frame (plants-m2), BLY171D by default; voltages v_d, v_q [V], load torque [N m]; output currents_and_speed or d_current_and_speed"),
     e("plant.kind", "surface_vessel", "P13 3-DOF surface vessel (Fossen), CyberShip II coefficients by default; body-frame forces [N, N, N m], outputs north, east, heading; input matrix M R(psi)^T"),
     e("plant.kind", "state_space", "P7 linear plant x' = Ax + Bu + Ed, y = Cx + Du from matrices (rows); up to 12 states, 6 inputs/outputs/disturbances"),

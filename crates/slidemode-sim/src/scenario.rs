@@ -280,6 +280,75 @@ impl Default for DoublePendulumCraneSpec {
     }
 }
 
+/// `kind = "quadrotor"`: every parameter defaults to `plants-m2.md`'s (Luukkonen 2011).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct QuadrotorSpec {
+    /// `m` \[kg\].
+    pub mass: f64,
+    /// `l` \[m\].
+    pub arm: f64,
+    /// `Ixx` [kg m^2].
+    pub inertia_xx: f64,
+    /// `Iyy` [kg m^2].
+    pub inertia_yy: f64,
+    /// `Izz` [kg m^2].
+    pub inertia_zz: f64,
+    /// `c_τ = k_m/k_f` \[m\].
+    pub torque_ratio: f64,
+    /// Per-rotor thrust limit `f_max` \[N\] (default none).
+    pub thrust_limit: Option<f64>,
+    /// `g` [m/s^2].
+    pub gravity: f64,
+    /// `wrench` (`(T, τx, τy, τz)`, default) or `thrusts` (`f1 … f4`).
+    pub input: QuadInputSpec,
+    /// `altitude_attitude` (`(z, φ, θ, ψ)`, default) or `pose` (`(x, y, z, φ, θ, ψ)`).
+    pub output: QuadOutputSpec,
+    /// The 12 states at t = 0 (default at rest at the origin).
+    pub initial_state: Vec<f64>,
+}
+
+/// The quadrotor's inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum QuadInputSpec {
+    /// `(T, τx, τy, τz)`.
+    #[default]
+    Wrench,
+    /// `f1 … f4`.
+    Thrusts,
+}
+
+/// The quadrotor's outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum QuadOutputSpec {
+    /// `(z, φ, θ, ψ)`.
+    #[default]
+    AltitudeAttitude,
+    /// `(x, y, z, φ, θ, ψ)`.
+    Pose,
+}
+
+impl Default for QuadrotorSpec {
+    fn default() -> Self {
+        let p = slidemode_plants::QuadrotorParams::<f64>::luukkonen();
+        QuadrotorSpec {
+            mass: p.mass,
+            arm: p.arm,
+            inertia_xx: p.inertia_xx,
+            inertia_yy: p.inertia_yy,
+            inertia_zz: p.inertia_zz,
+            torque_ratio: p.torque_ratio,
+            thrust_limit: None,
+            gravity: p.gravity,
+            input: QuadInputSpec::Wrench,
+            output: QuadOutputSpec::AltitudeAttitude,
+            initial_state: vec![0.0; 12],
+        }
+    }
+}
+
 /// `kind = "pmsm"`: every parameter defaults to the BLY171D motor of `plants-m2.md`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -623,6 +692,8 @@ pub enum PlantSpec {
     },
     /// P10 (plants-m2.md): the overhead crane with a hook and a payload.
     DoublePendulumCrane(DoublePendulumCraneSpec),
+    /// P11 (plants-m2.md): the quadrotor, Luukkonen's parameters by default.
+    Quadrotor(QuadrotorSpec),
     /// P12 (plants-m2.md): the surface PMSM in the dq frame, the BLY171D motor by default.
     Pmsm(PmsmSpec),
     /// P13 (plants-m2.md): the 3-DOF surface vessel (Fossen), CyberShip II by default.
