@@ -133,7 +133,11 @@ enum Command {
         set: Vec<String>,
     },
     /// List every plant, controller, derivative source, signal and option a scenario can name.
-    List,
+    List {
+        /// Print the catalog as JSON (`[{key, kind, summary}]`).
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// The files `run` can write.
@@ -535,7 +539,16 @@ fn check_file(file: &Path, json: bool, strict: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-fn list() {
+fn list(json: bool) {
+    if json {
+        let entries: Vec<serde_json::Value> = CATALOG
+            .iter()
+            .map(|e| serde_json::json!({"key": e.key, "kind": e.kind, "summary": e.summary}))
+            .collect();
+        let text = serde_json::to_string_pretty(&entries).unwrap_or_default();
+        say!("{text}");
+        return;
+    }
     let mut key = "";
     for e in CATALOG {
         if e.key != key {
@@ -586,8 +599,8 @@ fn main() -> ExitCode {
             set: &set,
             force,
         }),
-        Command::List => {
-            list();
+        Command::List { json } => {
+            list(json);
             Ok(())
         }
     };

@@ -585,3 +585,33 @@ fn check_strict_exits_4_on_a_violated_condition() {
     assert_eq!(o.status.code(), Some(0));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn list_json_names_every_kind_with_its_key() {
+    let o = slidemode(&["list", "--json"]);
+    assert!(o.status.success());
+    let entries: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let entries = entries.as_array().unwrap();
+    let plants: Vec<&str> = entries
+        .iter()
+        .filter(|e| e["key"] == "plant.kind")
+        .map(|e| e["kind"].as_str().unwrap())
+        .collect();
+    for plant in [
+        "pendulum",
+        "double_integrator",
+        "state_space",
+        "cart_pole",
+        "crane",
+        "double_pendulum_crane",
+        "quadrotor",
+        "pmsm",
+        "surface_vessel",
+        "external",
+    ] {
+        assert!(plants.contains(&plant), "{plant} missing from {plants:?}");
+    }
+    assert!(entries
+        .iter()
+        .all(|e| !e["summary"].as_str().unwrap().is_empty()));
+}
