@@ -200,35 +200,15 @@ impl<T: Real> Plant<T> for Crane<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::integrate_held;
 
     fn crane() -> Crane<f64> {
         Crane::new(CraneParams::lab()).unwrap()
     }
 
     fn rk4(p: &Crane<f64>, x0: [f64; 4], force: f64, duration: f64, h: f64) -> [f64; 4] {
-        let f = |x: &[f64; 4]| {
-            let mut dx = [0.0; 4];
-            p.rhs(0.0, x, &[force], &[0.0, 0.0], &mut dx);
-            dx
-        };
-        let add = |x: &[f64; 4], k: &[f64; 4], a: f64| {
-            let mut y = *x;
-            for i in 0..4 {
-                y[i] += a * k[i];
-            }
-            y
-        };
-        let mut x = x0;
-        for _ in 0..(duration / h).round() as usize {
-            let k1 = f(&x);
-            let k2 = f(&add(&x, &k1, 0.5 * h));
-            let k3 = f(&add(&x, &k2, 0.5 * h));
-            let k4 = f(&add(&x, &k3, h));
-            for i in 0..4 {
-                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
-        x
+        let end = integrate_held(p, &x0, &[force], &[0.0, 0.0], duration, h);
+        end.try_into().unwrap()
     }
 
     #[test]

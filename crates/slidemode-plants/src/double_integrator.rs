@@ -146,30 +146,11 @@ impl<T: Real> Plant<T> for DoubleIntegrator {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::integrate_held;
 
     fn rk4(p: &DoubleIntegrator, x: &mut [f64], w: f64, h: f64, steps: usize) {
-        let n = x.len();
-        let f = |x: &[f64], dx: &mut [f64]| p.rhs(0.0, x, &[w], &[0.0], dx);
-        for _ in 0..steps {
-            let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
-                ([0.0; 8], [0.0; 8], [0.0; 8], [0.0; 8], [0.0; 8]);
-            f(x, &mut k1[..n]);
-            for i in 0..n {
-                tmp[i] = x[i] + 0.5 * h * k1[i];
-            }
-            f(&tmp[..n], &mut k2[..n]);
-            for i in 0..n {
-                tmp[i] = x[i] + 0.5 * h * k2[i];
-            }
-            f(&tmp[..n], &mut k3[..n]);
-            for i in 0..n {
-                tmp[i] = x[i] + h * k3[i];
-            }
-            f(&tmp[..n], &mut k4[..n]);
-            for i in 0..n {
-                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
+        let end = integrate_held(p, x, &[w], &[0.0], h * steps as f64, h);
+        x.copy_from_slice(&end);
     }
 
     fn chain(order: usize) -> DoubleIntegrator {

@@ -52,9 +52,23 @@ mod test_support {
         duration: f64,
         dt: f64,
     ) -> std::vec::Vec<f64> {
-        let n = x0.len();
         let u = vec![0.0; plant.inputs().len()];
         let w = vec![0.0; plant.disturbances().len()];
+        integrate_held(plant, x0, &u, &w, duration, dt)
+    }
+
+    /// Integrates `x' = f(t, x, u, w)` with `u` and `w` held, from `x0` over `[0, duration]`
+    /// with classic RK4.
+    pub fn integrate_held<P: Plant<f64>>(
+        plant: &P,
+        x0: &[f64],
+        u: &[f64],
+        w: &[f64],
+        duration: f64,
+        dt: f64,
+    ) -> std::vec::Vec<f64> {
+        let n = x0.len();
+        let (u, w) = (u.to_vec(), w.to_vec());
         let mut x = x0.to_vec();
         let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
             vec![0.0; n],

@@ -197,27 +197,12 @@ impl<T: Real> Plant<T> for Pmsm<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::integrate_held;
 
     fn rk4(p: &Pmsm<f64>, x0: [f64; 3], v: [f64; 2], duration: f64, h: f64) -> [f64; 3] {
-        let f = |x: &[f64; 3]| {
-            let mut dx = [0.0; 3];
-            p.rhs(0.0, x, &v, &[0.0], &mut dx);
-            dx
-        };
-        let add = |x: &[f64; 3], k: &[f64; 3], a: f64| {
-            [x[0] + a * k[0], x[1] + a * k[1], x[2] + a * k[2]]
-        };
-        let mut x = x0;
-        for _ in 0..(duration / h).round() as usize {
-            let k1 = f(&x);
-            let k2 = f(&add(&x, &k1, 0.5 * h));
-            let k3 = f(&add(&x, &k2, 0.5 * h));
-            let k4 = f(&add(&x, &k3, h));
-            for i in 0..3 {
-                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
-        x
+        integrate_held(p, &x0, &v, &[0.0], duration, h)
+            .try_into()
+            .unwrap()
     }
 
     fn motor() -> Pmsm<f64> {

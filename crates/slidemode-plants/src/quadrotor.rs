@@ -320,35 +320,16 @@ impl<T: Real> Plant<T> for Quadrotor<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::integrate_held;
 
     fn quad() -> Quadrotor<f64> {
         Quadrotor::new(QuadrotorParams::luukkonen()).unwrap()
     }
 
     fn rk4(p: &Quadrotor<f64>, x0: [f64; 12], u: [f64; 4], duration: f64, h: f64) -> [f64; 12] {
-        let f = |x: &[f64; 12]| {
-            let mut dx = [0.0; 12];
-            p.rhs(0.0, x, &u, &[0.0; 6], &mut dx);
-            dx
-        };
-        let add = |x: &[f64; 12], k: &[f64; 12], a: f64| {
-            let mut y = *x;
-            for i in 0..12 {
-                y[i] += a * k[i];
-            }
-            y
-        };
-        let mut x = x0;
-        for _ in 0..(duration / h).round() as usize {
-            let k1 = f(&x);
-            let k2 = f(&add(&x, &k1, 0.5 * h));
-            let k3 = f(&add(&x, &k2, 0.5 * h));
-            let k4 = f(&add(&x, &k3, h));
-            for i in 0..12 {
-                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
-        x
+        integrate_held(p, &x0, &u, &[0.0; 6], duration, h)
+            .try_into()
+            .unwrap()
     }
 
     #[test]

@@ -222,6 +222,7 @@ impl<T: Real> Plant<T> for StateSpace<T> {
 mod tests {
     use super::*;
     use crate::double_integrator::{DoubleIntegrator, DoubleIntegratorParams, IntegratorOutput};
+    use crate::test_support::integrate_held;
 
     fn oscillator(e: Option<&[f64]>, d: Option<&[f64]>) -> StateSpace<f64> {
         StateSpace::new(StateSpaceParams {
@@ -239,17 +240,10 @@ mod tests {
     }
 
     fn rk4(p: &StateSpace<f64>, x: &mut [f64; 2], u: f64, h: f64, steps: usize) {
-        let f = |x: &[f64], dx: &mut [f64]| p.rhs(0.0, x, &[u], &[0.0], dx);
-        for _ in 0..steps {
-            let (mut k1, mut k2, mut k3, mut k4) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
-            f(x, &mut k1);
-            f(&[x[0] + 0.5 * h * k1[0], x[1] + 0.5 * h * k1[1]], &mut k2);
-            f(&[x[0] + 0.5 * h * k2[0], x[1] + 0.5 * h * k2[1]], &mut k3);
-            f(&[x[0] + h * k3[0], x[1] + h * k3[1]], &mut k4);
-            for i in 0..2 {
-                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
+        let w = [0.0; MAX_CHANNELS];
+        let q = Plant::<f64>::disturbances(p).len();
+        let end = integrate_held(p, x, &[u], &w[..q], h * steps as f64, h);
+        x.copy_from_slice(&end);
     }
 
     #[test]
