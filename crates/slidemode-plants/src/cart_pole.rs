@@ -19,8 +19,8 @@
 //! | `l` | `half_length` | \[m\] | 0.5 | Gymnasium `length` (pivot to centre of mass) |
 //! | `J_p` | `pole_inertia` | [kg m^2] | `m_p l²/3` (uniform rod) | Barto, Sutton & Anderson 1983 |
 //! | `g` | `gravity` | [m/s^2] | 9.8 | Gymnasium |
-//! | `b_c` / `μ_c` | `cart_friction` | [N s/m] / \[N\] | none | BSA83's Coulomb form (regularized `tanh(ẋ/ε)`, `ε = 1e-3` m/s **[S]**) or viscous |
-//! | `μ_p` | `hinge_friction` | [N m s] | 0 | BSA83 |
+//! | `b_c` / `μ_c` | `cart_friction` | [N s/m] / \[N\] | none | BSA83's Coulomb form (regularized `tanh(ẋ/ε)`, `ε = 1e-3` m/s **\[S\]**) or viscous |
+//! | `μ_p` | `hinge_friction` | \[N m s\] | 0 | BSA83 |
 //!
 //! References: A. G. Barto, R. S. Sutton, C. W. Anderson, "Neuronlike adaptive elements that
 //! can solve difficult learning control problems", IEEE Trans. SMC 13(5), 1983,
@@ -71,7 +71,7 @@ pub struct CartPoleParams<T: Real> {
     pub gravity: T,
     /// Cart friction.
     pub cart_friction: CartFriction<T>,
-    /// `μ_p` [N m s], ≥ 0.
+    /// `μ_p` \[N m s\], ≥ 0.
     pub hinge_friction: T,
     /// The measured outputs.
     pub output: CartPoleOutput,
@@ -146,7 +146,7 @@ impl<T: Real> CartPole<T> {
         p.pole_inertia + p.pole_mass * p.half_length * p.half_length
     }
 
-    /// `E = ½ M ẋ² + m_p l c ẋ θ̇ + ½ I θ̇² + m_p g l c` [J].
+    /// `E = ½ M ẋ² + m_p l c ẋ θ̇ + ½ I θ̇² + m_p g l c` \[J\].
     pub fn energy(&self, x: &[T]) -> T {
         let p = &self.params;
         let half = T::lit(0.5);

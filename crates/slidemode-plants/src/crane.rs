@@ -14,16 +14,16 @@
 //!
 //! | symbol | field | unit | default | source |
 //! |---|---|---|---|---|
-//! | `M` | `trolley_mass` | \[kg\] | 7.0 | Sun & Fang 2012 lab crane **[unverified]** |
-//! | `m` | `payload_mass` | \[kg\] | 1.025 | idem **[unverified]** |
-//! | `l` | `rope_length` | \[m\] | 0.75 | idem **[unverified]** |
+//! | `M` | `trolley_mass` | \[kg\] | 7.0 | Sun & Fang 2012 lab crane **\[unverified\]** |
+//! | `m` | `payload_mass` | \[kg\] | 1.025 | idem **\[unverified\]** |
+//! | `l` | `rope_length` | \[m\] | 0.75 | idem **\[unverified\]** |
 //! | `g` | `gravity` | [m/s^2] | 9.8 | idem |
 //! | `f_r0` | `friction_level` | \[N\] | 0 | off by default |
 //! | `ε` | `friction_smoothing` | \[m/s\] | 0.01 | |
 //! | `k_r` | `friction_quadratic` | [N s^2/m^2] | 0 | off by default |
 //!
 //! The parameter values are lab-scale substitutes unless checked against the source
-//! (`plants-m2.md` marks them unverified; they are treated as **[S]** here). References:
+//! (`plants-m2.md` marks them unverified; they are treated as **\[S\]** here). References:
 //! Y. Fang, W. E. Dixon, D. M. Dawson, E. Zergeroglu, "Nonlinear coupling control laws for an
 //! underactuated overhead crane system", IEEE/ASME Trans. Mechatronics 8(3), 2003,
 //! doi:10.1109/TMECH.2003.816822; N. Sun, Y. Fang, "New energy analytical results for the
@@ -126,7 +126,7 @@ impl<T: Real> Crane<T> {
         &self.params
     }
 
-    /// `E = ½(M + m)ẋ² + m l c ẋ θ̇ + ½ m l² θ̇² − m g l c` [J].
+    /// `E = ½(M + m)ẋ² + m l c ẋ θ̇ + ½ m l² θ̇² − m g l c` \[J\].
     pub fn energy(&self, x: &[T]) -> T {
         let p = &self.params;
         let half = T::lit(0.5);

@@ -17,11 +17,11 @@
 //!
 //! | symbol | field | unit | default | source |
 //! |---|---|---|---|---|
-//! | `M` | `trolley_mass` | \[kg\] | 6.5 | **[S]** lab scale (`plants-m2.md`) |
-//! | `m1` | `hook_mass` | \[kg\] | 1.0 | **[S]** |
-//! | `m2` | `payload_mass` | \[kg\] | 0.5 | **[S]** |
-//! | `l1` | `hook_rope` | \[m\] | 0.6 | **[S]** |
-//! | `l2` | `payload_rope` | \[m\] | 0.3 | **[S]** (hook to the payload's centre of mass) |
+//! | `M` | `trolley_mass` | \[kg\] | 6.5 | **\[S\]** lab scale (`plants-m2.md`) |
+//! | `m1` | `hook_mass` | \[kg\] | 1.0 | **\[S\]** |
+//! | `m2` | `payload_mass` | \[kg\] | 0.5 | **\[S\]** |
+//! | `l1` | `hook_rope` | \[m\] | 0.6 | **\[S\]** |
+//! | `l2` | `payload_rope` | \[m\] | 0.3 | **\[S\]** (hook to the payload's centre of mass) |
 //! | `g` | `gravity` | [m/s^2] | 9.8 | Sun et al. 2018 |
 //!
 //! References: N. Sun, Y. Wu, Y. Fang, H. Chen, "Nonlinear antiswing control for crane systems
@@ -61,9 +61,9 @@ pub struct DoublePendulumCraneParams<T: Real> {
     pub gravity: T,
     /// `f_r0` \[N\], ≥ 0.
     pub friction_level: T,
-    /// `d1` [N m s], ≥ 0.
+    /// `d1` \[N m s\], ≥ 0.
     pub hook_damping: T,
-    /// `d2` [N m s], ≥ 0.
+    /// `d2` \[N m s\], ≥ 0.
     pub payload_damping: T,
     /// The measured outputs.
     pub output: DoublePendulumCraneOutput,
@@ -173,7 +173,7 @@ impl<T: Real> DoublePendulumCrane<T> {
         [mt, a, b, a, m12 * l1 * l1, c, b, c, m2 * l2 * l2]
     }
 
-    /// `E = ½ q̇ᵀ M(q) q̇ − m12 g l1 c1 − m2 g l2 c2` [J].
+    /// `E = ½ q̇ᵀ M(q) q̇ − m12 g l1 c1 − m2 g l2 c2` \[J\].
     pub fn energy(&self, x: &[T]) -> T {
         let p = &self.p;
         let m = self.mass_matrix(x[2], x[4]);

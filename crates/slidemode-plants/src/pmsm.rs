@@ -18,7 +18,7 @@
 //! | `L_d`, `L_q` | `inductance_d`, `inductance_q` | \[H\] | 1.0e-3 | idem |
 //! | `ψ_f` | `flux` | \[Wb\] | 0.0052 | idem |
 //! | `J` | `inertia` | [kg m^2] | 2.4019e-6 | idem |
-//! | `B` | `friction` | [N m s] | 1.1604e-5 | idem |
+//! | `B` | `friction` | \[N m s\] | 1.1604e-5 | idem |
 //!
 //! References: R. Krishnan, *Permanent Magnet Synchronous and Brushless DC Motor Drives*, CRC
 //! Press 2010, doi:10.1201/9781420014235. Reference solution: with `R_s = B = 0` and no voltage
@@ -53,7 +53,7 @@ pub struct PmsmParams<T: Real> {
     pub flux: T,
     /// `J` [kg m^2], > 0.
     pub inertia: T,
-    /// `B` [N m s], ≥ 0.
+    /// `B` \[N m s\], ≥ 0.
     pub friction: T,
     /// Adds the rotor angle `θ_m` as a fourth state.
     pub with_angle: bool,
@@ -123,7 +123,7 @@ impl<T: Real> Pmsm<T> {
         &self.params
     }
 
-    /// `(3/2)(½ L_d i_d² + ½ L_q i_q²) + ½ J ω_m²` [J].
+    /// `(3/2)(½ L_d i_d² + ½ L_q i_q²) + ½ J ω_m²` \[J\].
     pub fn energy(&self, x: &[T]) -> T {
         let p = &self.params;
         let half = T::lit(0.5);
@@ -131,7 +131,7 @@ impl<T: Real> Pmsm<T> {
             + half * p.inertia * x[2] * x[2]
     }
 
-    /// The electromagnetic torque `T_e` [N m].
+    /// The electromagnetic torque `T_e` \[N m\].
     pub fn torque(&self, i_d: T, i_q: T) -> T {
         let p = &self.params;
         T::lit(1.5) * p.pole_pairs * (p.flux * i_q + (p.inductance_d - p.inductance_q) * i_d * i_q)

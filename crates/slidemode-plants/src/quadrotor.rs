@@ -16,11 +16,11 @@
 //!
 //! | symbol | field | unit | default | source |
 //! |---|---|---|---|---|
-//! | `m` | `mass` | \[kg\] | 0.468 | Luukkonen 2011 **[unverified]** |
+//! | `m` | `mass` | \[kg\] | 0.468 | Luukkonen 2011 **\[unverified\]** |
 //! | `l` | `arm` | \[m\] | 0.225 | idem |
 //! | `Ixx = Iyy`, `Izz` | `inertia_xx`, `inertia_yy`, `inertia_zz` | [kg m^2] | 4.856e-3, 8.801e-3 | idem |
 //! | `c_τ` | `torque_ratio` | \[m\] | `k_m/k_f = 1.14e-7/2.98e-6` | idem |
-//! | `f_max` | `thrust_limit` | \[N\] | none | **[S]** 4.0 suggested |
+//! | `f_max` | `thrust_limit` | \[N\] | none | **\[S\]** 4.0 suggested |
 //! | `g` | `gravity` | [m/s^2] | 9.81 | |
 //!
 //! References: R. Mahony, V. Kumar, P. Corke, "Multirotor aerial vehicles: modeling,
@@ -196,7 +196,7 @@ impl<T: Real> Quadrotor<T> {
         ]
     }
 
-    /// `½ ωᵀ J ω` [J].
+    /// `½ ωᵀ J ω` \[J\].
     pub fn rotational_energy(&self, x: &[T]) -> T {
         let p = &self.p;
         T::lit(0.5)
@@ -205,7 +205,7 @@ impl<T: Real> Quadrotor<T> {
                 + p.inertia_zz * x[11] * x[11])
     }
 
-    /// `½ m |v|² + m g z` [J].
+    /// `½ m |v|² + m g z` \[J\].
     pub fn translational_energy(&self, x: &[T]) -> T {
         let p = &self.p;
         T::lit(0.5) * p.mass * (x[3] * x[3] + x[4] * x[4] + x[5] * x[5]) + p.mass * p.gravity * x[2]

@@ -18,7 +18,7 @@
 //! (`Y_ṙ = N_v̇`), which the constructor requires.
 //!
 //! Parameters: [`VesselParams::cybership2`], the CyberShip II values of Skjetne, Smogeli &
-//! Fossen (2004) as `plants-m2.md` lists them (**[unverified]** against the paper's table:
+//! Fossen (2004) as `plants-m2.md` lists them (**\[unverified\]** against the paper's table:
 //! identical in three public implementations). References: T. I. Fossen, *Handbook of Marine
 //! Craft Hydrodynamics and Motion Control*, Wiley 2011, doi:10.1002/9781119994138; R. Skjetne,
 //! Ø. N. Smogeli, T. I. Fossen, "Modeling, identification, and adaptive maneuvering of
@@ -201,7 +201,7 @@ impl<T: Real> SurfaceVessel<T> {
         self.m
     }
 
-    /// `½ νᵀ M ν` [J] of the state `(η, ν)`.
+    /// `½ νᵀ M ν` \[J\] of the state `(η, ν)`.
     pub fn energy(&self, x: &[T]) -> T {
         let nu = [x[3], x[4], x[5]];
         let mut e = T::zero();
