@@ -24,9 +24,15 @@ from __future__ import annotations
 import sys
 from typing import Any, Mapping, Optional
 
-import gymnasium
 import numpy as np
-from gymnasium import spaces
+
+try:
+    import gymnasium
+    from gymnasium import spaces
+except ImportError as e:  # pragma: no cover - exercised without the extra
+    raise ImportError(
+        "slidemode.gym needs gymnasium: pip install gymnasium (or the extra: pip install '.[gym]')"
+    ) from e
 
 from . import _native
 from ._api import ScenarioLike, _assignments, _call, _scenario_text
