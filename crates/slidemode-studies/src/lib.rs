@@ -3,6 +3,8 @@
 #![warn(missing_docs)]
 
 mod aguilar2012;
+mod benchmark;
+mod benchmark_scenarios;
 mod chen2024;
 pub mod claims;
 pub mod measure;

@@ -40,6 +40,7 @@ pub const STUDIES: &[&StudyDef] = &[
     &crate::shtessel2012::STUDY,
     &crate::taleb2013::STUDY,
     &crate::chen2024::STUDY,
+    &crate::benchmark::STUDY,
 ];
 
 /// The study called `name`.
