@@ -175,8 +175,8 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
     claims
 }
 
-/// One figure per mode: log10 of the total variation and of the RMS error for each law (x),
-/// one line per plant.
+/// One figure per mode: a panel per metric (log10), each law along x, one line per plant
+/// (a missing value, e.g. a band never reached, leaves a gap).
 fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
     MODES
         .iter()
@@ -209,7 +209,20 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                     })
                     .collect()
             };
-            let rms = |m: &slidemode_sim::Metrics| m.errors.values().map(|e| e.rms).sum::<f64>();
+            let sum = |f: fn(&slidemode_sim::metrics::ErrorMetrics) -> f64| {
+                move |m: &slidemode_sim::Metrics| m.errors.values().map(f).sum::<f64>()
+            };
+            let worst_settling = |m: &slidemode_sim::Metrics| {
+                m.errors
+                    .values()
+                    .map(|e| e.settling_time.unwrap_or(f64::NAN))
+                    .fold(0.0, f64::max)
+            };
+            let worst_overshoot = |m: &slidemode_sim::Metrics| {
+                m.errors.values().map(|e| e.overshoot).fold(0.0, f64::max)
+            };
+            let energy =
+                |m: &slidemode_sim::Metrics| m.inputs.values().map(|u| u.energy).sum::<f64>();
             let short = |l: &str| match l {
                 "pd" => "PD",
                 "relay" => "relay",
@@ -218,6 +231,21 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                 "super_twisting" => "STA",
                 _ => "STA-impl",
             };
+            let panels = vec![
+                ("log10 RMS error", series(&sum(|e| e.rms))),
+                ("log10 IAE", series(&sum(|e| e.iae))),
+                ("log10 ITAE", series(&sum(|e| e.itae))),
+                ("log10 settling [s]", series(&worst_settling)),
+                ("log10 overshoot", series(&worst_overshoot)),
+                ("log10 energy", series(&energy)),
+                ("log10 total variation [u/s]", series(&total_variation)),
+            ]
+            .into_iter()
+            .map(|(y_label, series)| Panel {
+                y_label: y_label.into(),
+                series,
+            })
+            .collect::<Vec<_>>();
             let figure = Figure {
                 title: format!("benchmark, {mode}: every plant under every law"),
                 x_label: format!(
@@ -228,18 +256,9 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                         .collect::<Vec<_>>()
                         .join(", ")
                 ),
-                panels: vec![
-                    Panel {
-                        y_label: "log10 total variation [u/s]".into(),
-                        series: series(&total_variation),
-                    },
-                    Panel {
-                        y_label: "log10 RMS error".into(),
-                        series: series(&rms),
-                    },
-                ],
+                height: 110 + 200 * panels.len() as u32,
+                panels,
                 width: 1100,
-                height: 620,
             };
             (format!("ranking_{mode}"), figure)
         })
