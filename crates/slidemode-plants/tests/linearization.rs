@@ -1,4 +1,4 @@
-//! Every benchmark plant against its linearization: the Jacobians at an equilibrium (central
+//! Every benchmark plant at an equilibrium and against its linearization: the Jacobians there (central
 //! differences) built into a `StateSpace` plant follow the nonlinear plant from a small
 //! perturbation, to second order in its size (plants-m2 "reference-solution tests").
 
@@ -87,6 +87,13 @@ fn follows(
     duration: f64,
 ) {
     let (n, m) = (x0.len(), u0.len());
+    // (x0, u0) is an equilibrium.
+    let mut dx = vec![1.0; n];
+    p.rhs(0.0, x0, u0, &vec![0.0; p.disturbances().len()], &mut dx);
+    assert!(
+        dx.iter().all(|v| v.abs() < 1e-12),
+        "{name}: not an equilibrium: {dx:?}"
+    );
     let (a, b) = jacobians(p, x0, u0);
     let lin = StateSpace::new(StateSpaceParams {
         a: &a,
