@@ -349,12 +349,7 @@ def differentiate(
         spec["discretization"] = names.get(discretization, discretization)
     spec.update(params)
     samples = np.ascontiguousarray(np.asarray(y, dtype=np.float64).ravel())
-    try:
-        orders, estimates = _native.differentiate(samples, float(dt), _toml.dumps(spec))
-    except _native.ScenarioError as e:
-        path, message, _ = e.args
-        path = path.removeprefix("block.").removeprefix("block")
-        raise ScenarioError(path, message) from None
+    orders, estimates = _call(_native.differentiate, samples, float(dt), _toml.dumps(spec))
     estimates = np.asarray(estimates)
     if orders and orders[0] != 0:
         estimates = np.column_stack([samples, estimates])

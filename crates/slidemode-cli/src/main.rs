@@ -177,6 +177,18 @@ fn read_job_with(file: &Path, set: &[String]) -> Result<(String, Job), Failure> 
         let job = Job::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
         return Ok((text, job));
     }
+    let (table, resolved) = scenario_with_set(file, &text, set)?;
+    let job = Job::from_table(table).map_err(|e| scenario_failure(file, e))?;
+    Ok((resolved, job))
+}
+
+/// A scenario's table with `--set` overrides applied, and its text as run: the file's own
+/// bytes without overrides, else the resolved table under a header listing them.
+pub(crate) fn scenario_with_set(
+    file: &Path,
+    text: &str,
+    set: &[String],
+) -> Result<(toml::Table, String), Failure> {
     let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
         Failure::Scenario(format!(
             "{}: invalid scenario: TOML syntax error: {}",
@@ -184,8 +196,10 @@ fn read_job_with(file: &Path, set: &[String]) -> Result<(String, Job), Failure> 
             e.to_string().trim_end()
         ))
     })?;
+    if set.is_empty() {
+        return Ok((table, text.to_string()));
+    }
     apply_set(&mut table, set)?;
-    let job = Job::from_table(table.clone()).map_err(|e| scenario_failure(file, e))?;
     let resolved = toml::to_string(&table)
         .map_err(|e| Failure::Io(format!("cannot encode the scenario: {e}")))?;
     let overridden = set
@@ -196,7 +210,7 @@ fn read_job_with(file: &Path, set: &[String]) -> Result<(String, Job), Failure> 
         "# {} with overrides:\n{overridden}{resolved}",
         file.display()
     );
-    Ok((text, job))
+    Ok((table, text))
 }
 
 /// A file's text; `-` reads standard input.
@@ -213,13 +227,8 @@ pub(crate) fn read_input(file: &Path) -> Result<String, Failure> {
 
 /// Applies `--set key.path=VALUE` overrides in order.
 pub(crate) fn apply_set(table: &mut toml::Table, set: &[String]) -> Result<(), Failure> {
-    for assignment in set {
-        let (key, value) = slidemode_sim::overrides::parse_assignment(assignment)
-            .map_err(|m| Failure::Scenario(format!("--set {assignment}: {m}")))?;
-        key.set(table, value)
-            .map_err(|m| Failure::Scenario(format!("--set {assignment}: {m}")))?;
-    }
-    Ok(())
+    slidemode_sim::overrides::apply_assignments(table, set)
+        .map_err(|e| Failure::Scenario(format!("--set: {e}")))
 }
 
 fn scenario_failure(file: &Path, e: ScenarioError) -> Failure {
@@ -372,15 +381,7 @@ fn run_into_folder(
     }
     if wants(OutputKind::Plots) {
         for (stem, fig) in slidemode_plot::figures(&result, name) {
-            let png = fig
-                .to_png()
-                .map_err(|e| Failure::Io(format!("cannot encode {stem}.png: {e}")))?;
-            staging
-                .write(&format!("{stem}.png"), &png)
-                .map_err(Failure::Io)?;
-            staging
-                .write(&format!("{stem}.svg"), fig.to_svg().as_bytes())
-                .map_err(Failure::Io)?;
+            staging.figure(&stem, fig.to_png(), &fig.to_svg())?;
         }
     }
     let count = staging.len();

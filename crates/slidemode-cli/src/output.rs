@@ -220,6 +220,20 @@ impl Staging {
         write_file(&path, bytes)
     }
 
+    /// Writes a figure as `STEM.png` (its encoding, or the encoder's error) and `STEM.svg`.
+    pub fn figure(
+        &mut self,
+        stem: &str,
+        png: Result<Vec<u8>, String>,
+        svg: &str,
+    ) -> Result<(), Failure> {
+        let png = png.map_err(|e| Failure::Io(format!("cannot encode {stem}.png: {e}")))?;
+        self.write(&format!("{stem}.png"), &png)
+            .map_err(Failure::Io)?;
+        self.write(&format!("{stem}.svg"), svg.as_bytes())
+            .map_err(Failure::Io)
+    }
+
     /// A CSV time series written row by row as a run records it.
     pub fn csv(&mut self, name: &str, columns: &[Column]) -> Result<CsvSink, String> {
         let path = self.path(name)?;

@@ -107,10 +107,7 @@ impl KeptRun {
             csv.finish()?;
         }
         if let Some(m) = &outcome.metrics {
-            let mut json = serde_json::to_string_pretty(m)
-                .map_err(|e| format!("cannot encode metrics: {e}"))?;
-            json.push('\n');
-            write_file(&self.dir.join("metrics.json"), json.as_bytes())?;
+            write_file(&self.dir.join("metrics.json"), m.json().as_bytes())?;
         }
         Ok(())
     }
@@ -136,14 +133,8 @@ impl RunRecorder for KeptRun {
 pub fn sweep(args: Args) -> Result<(), Failure> {
     let scenario_text = read(args.scenario)?;
     let sweep_text = read(args.sweep)?;
-    let mut base: toml::Table = scenario_text.parse().map_err(|e: toml::de::Error| {
-        Failure::Scenario(format!(
-            "{}: invalid scenario: TOML syntax error: {}",
-            args.scenario.display(),
-            e.to_string().trim_end()
-        ))
-    })?;
-    crate::apply_set(&mut base, args.set)?;
+    // scenario.toml records the base as run: with --set, the resolved table.
+    let (base, scenario_text) = crate::scenario_with_set(args.scenario, &scenario_text, args.set)?;
     let sweep = Sweep::from_table(base, &sweep_text).map_err(|(in_sweep, e)| {
         if in_sweep {
             Failure::Scenario(format!("{}: invalid sweep: {e}", args.sweep.display()))
@@ -199,15 +190,7 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
         .write("scenario.toml", scenario_text.as_bytes())
         .map_err(Failure::Io)?;
     for (stem, plot) in slidemode_plot::sweep::sweep_figures(&result) {
-        let png = plot
-            .to_png()
-            .map_err(|e| Failure::Io(format!("cannot encode {stem}.png: {e}")))?;
-        staging
-            .write(&format!("{stem}.png"), &png)
-            .map_err(Failure::Io)?;
-        staging
-            .write(&format!("{stem}.svg"), plot.to_svg().as_bytes())
-            .map_err(Failure::Io)?;
+        staging.figure(&stem, plot.to_png(), &plot.to_svg())?;
     }
     let count = staging.len();
     staging.commit().map_err(Failure::Io)?;

@@ -7,26 +7,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use common::{root, slidemode, tmp};
-
-fn run(out: &Path, extra: &[&str]) -> std::process::Output {
-    let file = root().join("scenarios/pendulum_pd.toml");
-    let mut args = vec![
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--outputs",
-        "metrics,scenario",
-        "--set",
-        "simulation.duration=0.5",
-        "--set",
-        "metrics.final_window=0.2",
-    ];
-    args.extend_from_slice(extra);
-    slidemode(&args)
-}
+use common::{root, run_short_pendulum as run, slidemode, tmp};
 
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)

@@ -5,7 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{root, slidemode, tmp};
+use common::{root, run_short_pendulum, slidemode, tmp};
 
 fn files(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
@@ -163,19 +163,7 @@ fn bad_sweeps_are_refused_with_the_key_and_leave_no_files() {
 fn set_overrides_a_run_and_records_it() {
     let dir = tmp("set");
     let file = root().join("scenarios/pendulum_pd.toml");
-    let o = slidemode(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        dir.to_str().unwrap(),
-        "--quiet",
-        "--outputs",
-        "metrics,scenario",
-        "--set",
-        "simulation.duration=0.5",
-        "--set",
-        "metrics.final_window=0.2",
-    ]);
+    let o = run_short_pendulum(&dir, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let metrics: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.join("metrics.json")).unwrap()).unwrap();

@@ -33,50 +33,75 @@ trait Steppable: Send + Sync {
     fn reset(&mut self);
 }
 
-/// A law reading `(error, error_rate)`.
-struct Law<B>(B);
-impl<B> Steppable for Law<B>
+/// A block whose input is built from the sample's values by `input` (named by `inputs`).
+struct Adapter<B: DiscreteBlock<f64>> {
+    block: B,
+    inputs: &'static [&'static str],
+    input: fn(&[f64]) -> B::Input,
+}
+
+impl<B> Steppable for Adapter<B>
 where
-    B: DiscreteBlock<f64, Input = TrackingInput<f64>> + Send + Sync,
+    B: DiscreteBlock<f64> + Send + Sync,
     B::Output: Diagnostics,
 {
     fn inputs(&self) -> &'static [&'static str] {
-        &["error", "error_rate"]
+        self.inputs
     }
     fn fields(&self) -> Vec<&'static str> {
         B::Output::FIELDS.iter().map(|f| f.name).collect()
     }
     fn step(&mut self, input: &[f64], out: &mut [f64]) {
-        let o = self.0.step(TrackingInput {
-            error: input[0],
-            error_rate: input[1],
-        });
-        o.write(out);
+        self.block.step((self.input)(input)).write(out);
     }
     fn reset(&mut self) {
-        self.0.reset();
+        self.block.reset();
     }
 }
 
-/// A differentiator reading one sample.
-struct Differentiator<B>(B);
-impl<B> Steppable for Differentiator<B>
+/// A law reading `(error, error_rate)`.
+fn law<B>(block: B) -> Box<dyn Steppable>
 where
-    B: DiscreteBlock<f64, Input = f64> + Send + Sync,
+    B: DiscreteBlock<f64, Input = TrackingInput<f64>> + Send + Sync + 'static,
     B::Output: Diagnostics,
 {
-    fn inputs(&self) -> &'static [&'static str] {
-        &["signal"]
-    }
-    fn fields(&self) -> Vec<&'static str> {
-        B::Output::FIELDS.iter().map(|f| f.name).collect()
-    }
-    fn step(&mut self, input: &[f64], out: &mut [f64]) {
-        self.0.step(input[0]).write(out);
-    }
-    fn reset(&mut self) {
-        self.0.reset();
-    }
+    Box::new(Adapter {
+        block,
+        inputs: &["error", "error_rate"],
+        input: |v| TrackingInput {
+            error: v[0],
+            error_rate: v[1],
+        },
+    })
+}
+
+/// A differentiator reading one sample.
+fn differentiator<B>(block: B) -> Box<dyn Steppable>
+where
+    B: DiscreteBlock<f64, Input = f64> + Send + Sync + 'static,
+    B::Output: Diagnostics,
+{
+    Box::new(Adapter {
+        block,
+        inputs: &["signal"],
+        input: |v| v[0],
+    })
+}
+
+/// B2 and B3, reading `(measured state, known part of its derivative)`.
+fn disturbance_observer<B>(block: B) -> Box<dyn Steppable>
+where
+    B: DiscreteBlock<f64, Input = DisturbanceObserverInput<f64>> + Send + Sync + 'static,
+    B::Output: Diagnostics,
+{
+    Box::new(Adapter {
+        block,
+        inputs: &["measured", "known"],
+        input: |v| DisturbanceObserverInput {
+            measured: v[0],
+            known: v[1],
+        },
+    })
 }
 
 /// B1, reading `(measured position, input)` (time is the sample count times `h`).
@@ -108,32 +133,6 @@ where
     fn reset(&mut self) {
         self.block.reset();
         self.k = 0;
-    }
-}
-
-/// B2 and B3, reading `(measured state, known part of its derivative)`.
-struct DisturbanceObserver<B>(B);
-impl<B> Steppable for DisturbanceObserver<B>
-where
-    B: DiscreteBlock<f64, Input = DisturbanceObserverInput<f64>> + Send + Sync,
-    B::Output: Diagnostics,
-{
-    fn inputs(&self) -> &'static [&'static str] {
-        &["measured", "known"]
-    }
-    fn fields(&self) -> Vec<&'static str> {
-        B::Output::FIELDS.iter().map(|f| f.name).collect()
-    }
-    fn step(&mut self, input: &[f64], out: &mut [f64]) {
-        self.0
-            .step(DisturbanceObserverInput {
-                measured: input[0],
-                known: input[1],
-            })
-            .write(out);
-    }
-    fn reset(&mut self) {
-        self.0.reset();
     }
 }
 
@@ -179,7 +178,7 @@ impl Block {
             sample_time,
         })
         .map_err(refused)?;
-        Ok(Block::new("twisting", Box::new(Law(b))))
+        Ok(Block::new("twisting", law(b)))
     }
 
     /// The super-twisting law on `σ = error_gain e + rate_gain ė`.
@@ -206,7 +205,7 @@ impl Block {
             initial_integral,
         })
         .map_err(refused)?;
-        Ok(Block::new("super_twisting", Box::new(Law(b))))
+        Ok(Block::new("super_twisting", law(b)))
     }
 
     /// First-order SMC `u = −K sign(ė + c e)` (or a saturated/tanh boundary layer).
@@ -241,7 +240,7 @@ impl Block {
             sample_time,
         })
         .map_err(refused)?;
-        Ok(Block::new("sliding_mode", Box::new(Law(b))))
+        Ok(Block::new("sliding_mode", law(b)))
     }
 
     /// Discrete PID on `(e, ė)`.
@@ -262,7 +261,7 @@ impl Block {
             sample_time,
         })
         .map_err(refused)?;
-        Ok(Block::new("pid", Box::new(Law(b))))
+        Ok(Block::new("pid", law(b)))
     }
 
     /// Levant's arbitrary-order differentiator (A2), sampled.
@@ -311,7 +310,7 @@ impl Block {
             initial_state: fixed(initial_state, "initial_state")?.unwrap_or([0.0; 6]),
         })
         .map_err(refused)?;
-        Ok(Block::new("levant", Box::new(Differentiator(b))))
+        Ok(Block::new("levant", differentiator(b)))
     }
 
     /// The super-twisting differentiator (A1), sampled.
@@ -334,7 +333,7 @@ impl Block {
         .map_err(refused)?;
         Ok(Block::new(
             "super_twisting_differentiator",
-            Box::new(Differentiator(b)),
+            differentiator(b),
         ))
     }
 
@@ -390,7 +389,7 @@ impl Block {
         .map_err(refused)?;
         Ok(Block::new(
             "extended_state_observer",
-            Box::new(DisturbanceObserver(b)),
+            disturbance_observer(b),
         ))
     }
 
@@ -419,7 +418,7 @@ impl Block {
         .map_err(refused)?;
         Ok(Block::new(
             "practical_finite_time_observer",
-            Box::new(DisturbanceObserver(b)),
+            disturbance_observer(b),
         ))
     }
 

@@ -13,10 +13,10 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 use slidemode_sim::batch::{BatchOptions, NoHook};
-use slidemode_sim::overrides::parse_assignment;
+use slidemode_sim::overrides::apply_assignments;
 use slidemode_sim::recorder::TimeSeries;
 use slidemode_sim::sweep::{outcomes_from_json, outcomes_to_json, Sweep};
-use slidemode_sim::{DivergenceError, Job, JobOutput, ScenarioError as SimScenarioError};
+use slidemode_sim::{DivergenceError, Job, ScenarioError as SimScenarioError};
 
 create_exception!(
     _native,
@@ -68,85 +68,88 @@ fn table(scenario: &str, sets: &[String]) -> Result<toml::Table, Failure> {
             format!("TOML syntax error: {}", e.to_string().trim_end()),
         )
     })?;
-    for s in sets {
-        let (key, value) = parse_assignment(s).map_err(|m| SimScenarioError::new("", m))?;
-        key.set(&mut t, value)
-            .map_err(|m| SimScenarioError::new(key.as_str(), m))?;
-    }
+    apply_assignments(&mut t, sets)?;
     Ok(t)
 }
 
-type RunParts = (Vec<String>, Vec<String>, usize, Vec<f64>, String, String);
-
-fn series_parts(ts: TimeSeries) -> (Vec<String>, Vec<String>, usize, Vec<f64>) {
-    let names = ts.columns.iter().map(|c| c.name.clone()).collect();
-    let units = ts.columns.iter().map(|c| c.unit.clone()).collect();
-    let rows = ts.rows();
-    (names, units, rows, ts.data)
-}
-
-/// Runs a scenario: `(columns, units, data (rows × columns), metrics.json, resolved TOML)`.
-#[pyfunction]
-#[pyo3(signature = (scenario, sets, series=true))]
-#[allow(clippy::type_complexity)]
-fn run<'py>(
-    py: Python<'py>,
-    scenario: &str,
-    sets: Vec<String>,
-    series: bool,
-) -> PyResult<(
+/// What `run` returns to Python: `(columns, units, data (rows × columns), metrics.json,
+/// resolved TOML)`.
+type RunResult<'py> = (
     Vec<String>,
     Vec<String>,
     Bound<'py, PyArray2<f64>>,
     String,
     String,
-)> {
+);
+
+/// A finished run for Python: the record as one array, the metrics as their JSON text.
+fn run_result<'py>(
+    py: Python<'py>,
+    ts: TimeSeries,
+    metrics: String,
+    resolved: String,
+) -> PyResult<RunResult<'py>> {
+    let names: Vec<String> = ts.columns.iter().map(|c| c.name.clone()).collect();
+    let units = ts.columns.iter().map(|c| c.unit.clone()).collect();
+    let rows = ts.rows();
+    let width = if rows == 0 { 0 } else { names.len() };
+    let array = PyArray1::from_vec(py, ts.data).reshape([rows, width])?;
+    Ok((names, units, array, metrics, resolved))
+}
+
+/// A closed loop's run: the record (empty when `series` is false) and the metrics.
+fn run_loop(
+    sim: slidemode_sim::Simulation,
+    series: bool,
+) -> Result<(TimeSeries, slidemode_sim::Metrics), Failure> {
+    let result = if series {
+        sim.run(&mut |_, _| {}).map(|r| (r.series, r.metrics))
+    } else {
+        sim.run_metrics(&mut |_, _| {})
+            .map(|m| (TimeSeries::new(Vec::new()), m))
+    };
+    result.map_err(Failure::Diverged)
+}
+
+/// Runs a scenario: `(columns, units, data (rows × columns), metrics.json, resolved TOML)`.
+#[pyfunction]
+#[pyo3(signature = (scenario, sets, series=true))]
+fn run<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    sets: Vec<String>,
+    series: bool,
+) -> PyResult<RunResult<'py>> {
     let scenario = scenario.to_string();
-    let parts: Result<RunParts, Failure> = py.detach(move || {
+    let parts: Result<(TimeSeries, String, String), Failure> = py.detach(move || {
         let t = table(&scenario, &sets)?;
         let resolved = toml::to_string(&t).map_err(|e| Failure::Other(e.to_string()))?;
-        let job = Job::from_table(t)?;
-        let output = match job {
-            Job::ClosedLoop(sim) if !series => {
-                let metrics = sim.run_metrics(&mut |_, _| {}).map_err(Failure::Diverged)?;
-                JobOutput::ClosedLoop(slidemode_sim::SimulationResult {
-                    series: TimeSeries::new(Vec::new()),
-                    metrics,
-                })
+        match Job::from_table(t)? {
+            Job::ClosedLoop(sim) => {
+                let (ts, metrics) = run_loop(*sim, series)?;
+                Ok((ts, metrics.json(), resolved))
             }
-            job => job.run(&mut |_, _| {}).map_err(Failure::Diverged)?,
-        };
-        let metrics = output.metrics_json();
-        let ts = match output {
-            JobOutput::ClosedLoop(r) => r.series,
-            JobOutput::Differentiation(r) => r.series,
-        };
-        let (names, units, rows, data) = series_parts(ts);
-        Ok((names, units, rows, data, metrics, resolved))
+            job => {
+                let output = job.run(&mut |_, _| {}).map_err(Failure::Diverged)?;
+                let metrics = output.metrics_json();
+                Ok((output.series().clone(), metrics, resolved))
+            }
+        }
     });
-    let (names, units, rows, data, metrics, resolved) = parts?;
-    let width = names.len().max(1);
-    let array = PyArray1::from_vec(py, data).reshape([rows, if rows == 0 { 0 } else { width }])?;
-    Ok((names, units, array, metrics, resolved))
+    let (ts, metrics, resolved) = parts?;
+    run_result(py, ts, metrics, resolved)
 }
 
 /// Runs a `kind = "external"` scenario whose plant's right-hand side is the callable `rhs`.
 #[pyfunction]
 #[pyo3(signature = (scenario, sets, rhs, series=true))]
-#[allow(clippy::type_complexity)]
 fn run_with_plant<'py>(
     py: Python<'py>,
     scenario: &str,
     sets: Vec<String>,
     rhs: Py<PyAny>,
     series: bool,
-) -> PyResult<(
-    Vec<String>,
-    Vec<String>,
-    Bound<'py, PyArray2<f64>>,
-    String,
-    String,
-)> {
+) -> PyResult<RunResult<'py>> {
     use slidemode_sim::scenario::{PlantSpec, ScenarioFile};
     let t = table(scenario, &sets)?;
     let resolved = toml::to_string(&t).map_err(|e| Failure::Other(e.to_string()))?;
@@ -163,63 +166,16 @@ fn run_with_plant<'py>(
         ))
         .into());
     };
-    let pyplant = std::sync::Arc::new(
-        plant::PyPlant::new(rhs, spec)
-            .map_err(|m| Failure::Scenario(SimScenarioError::new("plant", m)))?,
-    );
-    let shared = SharedPlant(pyplant.clone());
-    let sim = slidemode_sim::build_with_plant(&s, Box::new(shared)).map_err(Failure::from)?;
-    let outcome = py.detach(move || {
-        if series {
-            sim.run(&mut |_, _| {}).map(|r| (r.series, r.metrics))
-        } else {
-            sim.run_metrics(&mut |_, _| {})
-                .map(|m| (TimeSeries::new(Vec::new()), m))
-        }
-    });
-    if let Some(e) = pyplant.error.lock().ok().and_then(|mut g| g.take()) {
+    let pyplant = plant::PyPlant::new(rhs, spec)
+        .map_err(|m| Failure::Scenario(SimScenarioError::new("plant", m)))?;
+    let error = pyplant.error.clone();
+    let sim = slidemode_sim::build_with_plant(&s, Box::new(pyplant)).map_err(Failure::from)?;
+    let outcome = py.detach(move || run_loop(sim, series));
+    if let Some(e) = error.lock().ok().and_then(|mut g| g.take()) {
         return Err(e);
     }
-    let (ts, metrics) = outcome.map_err(Failure::Diverged)?;
-    let output = JobOutput::ClosedLoop(slidemode_sim::SimulationResult {
-        series: TimeSeries::new(Vec::new()),
-        metrics,
-    });
-    let metrics = output.metrics_json();
-    let (names, units, rows, data) = series_parts(ts);
-    let width = names.len().max(1);
-    let array = PyArray1::from_vec(py, data).reshape([rows, if rows == 0 { 0 } else { width }])?;
-    Ok((names, units, array, metrics, resolved))
-}
-
-/// The callable plant, shared with the caller (which reads its error after the run).
-struct SharedPlant(std::sync::Arc<plant::PyPlant>);
-
-impl slidemode_plants::Plant<f64> for SharedPlant {
-    fn states(&self) -> &'static [slidemode_plants::SignalInfo] {
-        self.0.states()
-    }
-    fn inputs(&self) -> &'static [slidemode_plants::SignalInfo] {
-        self.0.inputs()
-    }
-    fn outputs(&self) -> &'static [slidemode_plants::SignalInfo] {
-        self.0.outputs()
-    }
-    fn disturbances(&self) -> &'static [slidemode_plants::SignalInfo] {
-        self.0.disturbances()
-    }
-    fn rhs(&self, t: f64, x: &[f64], u: &[f64], w: &[f64], dx: &mut [f64]) {
-        self.0.rhs(t, x, u, w, dx)
-    }
-    fn output(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]) {
-        self.0.output(t, x, u, y)
-    }
-    fn output_rate(&self, t: f64, x: &[f64], u: &[f64], dy: &mut [f64]) {
-        self.0.output_rate(t, x, u, dy)
-    }
-    fn input_matrix(&self, y: &[f64], b: &mut [f64]) -> bool {
-        self.0.input_matrix(y, b)
-    }
+    let (ts, metrics) = outcome?;
+    run_result(py, ts, metrics.json(), resolved)
 }
 
 fn sweep_of(scenario: &str, sets: &[String], sweep: &str) -> Result<Sweep, Failure> {

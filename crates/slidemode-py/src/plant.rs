@@ -2,7 +2,7 @@
 //! integrator stage), for `slidemode.run(..., plant=slidemode.CallablePlant(...))`.
 
 use std::collections::HashMap;
-use std::sync::{Mutex, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 
 use pyo3::prelude::*;
 use slidemode_plants::{Plant, SignalInfo};
@@ -52,9 +52,9 @@ pub struct PyPlant {
     disturbances: &'static [SignalInfo],
     output_index: Vec<usize>,
     input_matrix: Option<Vec<f64>>,
-    /// The first exception the callable raised (the run then diverges on NaN; the caller
-    /// re-raises this instead).
-    pub error: Mutex<Option<PyErr>>,
+    /// The first exception the callable raised (the run then diverges on NaN; the caller keeps
+    /// a clone of this slot and re-raises it instead).
+    pub error: Arc<Mutex<Option<PyErr>>>,
 }
 
 impl PyPlant {
@@ -101,7 +101,7 @@ impl PyPlant {
             disturbances: intern(&spec.disturbances, &[]),
             output_index: spec.outputs.clone(),
             input_matrix: spec.input_matrix.clone(),
-            error: Mutex::new(None),
+            error: Arc::new(Mutex::new(None)),
         })
     }
 

@@ -182,7 +182,7 @@ impl Batch {
         }
         for (path, value) in &variant.overrides {
             path.set(&mut table, value.clone())
-                .map_err(|m| ScenarioError::new(path.as_str(), m))?;
+                .map_err(|m| path.error(m))?;
         }
         Ok(table)
     }

@@ -1203,6 +1203,39 @@ fn build_state_space(
     .map_err(param("plant"))
 }
 
+/// One signal per plant disturbance channel: the scenario's `[[disturbance]]` tables, checked,
+/// or zero for every channel when there are none.
+pub(crate) fn disturbance_signals(
+    s: &Scenario,
+    plant: &dyn Plant<f64>,
+) -> Result<Vec<SignalSpec>, ScenarioError> {
+    let nw = plant.disturbances().len();
+    if !s.disturbance.is_empty() && s.disturbance.len() != nw {
+        let names: Vec<String> = plant
+            .disturbances()
+            .iter()
+            .map(|d| format!("{} [{}]", d.name, d.unit))
+            .collect();
+        return Err(err(
+            "disturbance",
+            format!(
+                "the plant has {nw} disturbance channel(s) ({}); give one [[disturbance]] each, \
+                 or none for zero, got {}",
+                names.join(", "),
+                s.disturbance.len()
+            ),
+        ));
+    }
+    for (i, d) in s.disturbance.iter().enumerate() {
+        d.validate(&format!("disturbance[{i}]"), false)?;
+    }
+    Ok(if s.disturbance.is_empty() {
+        vec![SignalSpec::Constant { value: 0.0 }; nw]
+    } else {
+        s.disturbance.clone()
+    })
+}
+
 /// The plant of a scenario and its initial state, alone (for [`crate::session`]).
 pub(crate) fn build_plant_for_session(
     spec: &PlantSpec,
@@ -1260,11 +1293,7 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
             ));
         }
     }
-    let (ny, nu, nw) = (
-        plant.outputs().len(),
-        plant.inputs().len(),
-        plant.disturbances().len(),
-    );
+    let (ny, nu) = (plant.outputs().len(), plant.inputs().len());
     let output_names: Vec<&str> = plant.outputs().iter().map(|o| o.name).collect();
 
     if s.reference.len() != ny {
@@ -1299,30 +1328,7 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
             other => ReferenceChannel::Signal(other.clone()),
         });
     }
-    if !s.disturbance.is_empty() && s.disturbance.len() != nw {
-        let names: Vec<String> = plant
-            .disturbances()
-            .iter()
-            .map(|d| format!("{} [{}]", d.name, d.unit))
-            .collect();
-        return Err(err(
-            "disturbance",
-            format!(
-                "the plant has {nw} disturbance channel(s) ({}); give one [[disturbance]] each, \
-                 or none for zero, got {}",
-                names.join(", "),
-                s.disturbance.len()
-            ),
-        ));
-    }
-    for (i, d) in s.disturbance.iter().enumerate() {
-        d.validate(&format!("disturbance[{i}]"), false)?;
-    }
-    let disturbances = if s.disturbance.is_empty() {
-        vec![SignalSpec::Constant { value: 0.0 }; nw]
-    } else {
-        s.disturbance.clone()
-    };
+    let disturbances = disturbance_signals(s, plant.as_ref())?;
 
     let sensor = build_sensor(&s.sensor, s.seed, ny, dt)?;
 

@@ -450,7 +450,7 @@ impl DifferentiationStudy {
     }
 }
 
-/// `{ block = { kind = .., .. } }`, for [`differentiate_samples`] (errors name `block.<key>`).
+/// `{ block = { kind = .., .. } }`, for [`differentiate_samples`].
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct OneDifferentiator {
@@ -475,25 +475,33 @@ pub fn differentiate_samples(
             format!("must be finite, got {}", y[k]),
         ));
     }
+    // The spec is read as the value of a key `block`; its errors name the spec's own keys.
+    let unprefixed = |mut e: ScenarioError| {
+        e.path = e
+            .path
+            .trim_start_matches("block")
+            .trim_start_matches('.')
+            .to_string();
+        e
+    };
     let mut table = toml::Table::new();
     table.insert("block".into(), toml::Value::Table(spec.clone()));
-    let one: OneDifferentiator = crate::scenario::deserialize_table(table)?;
-    let (mut block, mode) =
-        match build_derivative_block(&one.block, "block", dt)? {
-            Some(b) => b,
-            None => return Err(ScenarioError::new(
-                "block.kind",
-                "`measured` needs a plant; valid here: backward_difference, filtered_derivative, \
-                 super_twisting, levant",
-            )),
-        };
+    let one: OneDifferentiator = crate::scenario::deserialize_table(table).map_err(unprefixed)?;
+    let refused = |what: &str| {
+        ScenarioError::new(
+            "kind",
+            format!(
+                "`{what}` needs a plant; valid here: backward_difference, filtered_derivative, \
+                 super_twisting, levant"
+            ),
+        )
+    };
     if let DerivativeSpec::SuperTwistingObserver { .. } = one.block {
-        return Err(ScenarioError::new(
-            "block.kind",
-            "`super_twisting_observer` needs a plant input; valid here: backward_difference, \
-             filtered_derivative, super_twisting, levant",
-        ));
+        return Err(refused("super_twisting_observer"));
     }
+    let (mut block, mode) = build_derivative_block(&one.block, "block", dt)
+        .map_err(unprefixed)?
+        .ok_or_else(|| refused("measured"))?;
     let estimates = block.estimates();
     let orders: Vec<usize> = estimates.iter().map(|(o, _)| *o).collect();
     let mut diag = vec![0.0; block.fields().len()];

@@ -83,13 +83,14 @@ impl JobOutput {
 
     /// `metrics.json`, pretty-printed, with a final newline.
     pub fn metrics_json(&self) -> String {
-        let json = match self {
-            JobOutput::ClosedLoop(r) => serde_json::to_string_pretty(&r.metrics),
-            JobOutput::Differentiation(r) => serde_json::to_string_pretty(&r.metrics),
-        };
-        // Metrics are plain numbers, strings and maps: encoding cannot fail.
-        let mut json = json.expect("metrics serialize");
-        json.push('\n');
-        json
+        match self {
+            JobOutput::ClosedLoop(r) => r.metrics.json(),
+            JobOutput::Differentiation(r) => {
+                // Plain numbers, strings and maps: encoding cannot fail.
+                let mut json = serde_json::to_string_pretty(&r.metrics).expect("metrics serialize");
+                json.push('\n');
+                json
+            }
+        }
     }
 }

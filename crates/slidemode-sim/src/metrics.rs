@@ -83,6 +83,45 @@ pub struct ControlMetrics {
     pub high_frequency_power_share: Option<f64>,
 }
 
+impl ErrorMetrics {
+    /// Every metric with its `metrics.json` name, in its order (`None`: not reached).
+    pub fn cells(&self) -> [(&'static str, Option<f64>); 13] {
+        [
+            ("ame", Some(self.ame)),
+            ("mean", Some(self.mean)),
+            ("mse", Some(self.mse)),
+            ("sd", Some(self.sd)),
+            ("rms", Some(self.rms)),
+            ("iae", Some(self.iae)),
+            ("ise", Some(self.ise)),
+            ("itae", Some(self.itae)),
+            ("time_to_band", self.time_to_band),
+            ("settling_time", self.settling_time),
+            ("steady_state_mean_abs", Some(self.steady_state_mean_abs)),
+            ("steady_state_max_abs", Some(self.steady_state_max_abs)),
+            ("overshoot", Some(self.overshoot)),
+        ]
+    }
+}
+
+impl ControlMetrics {
+    /// Every metric with its `metrics.json` name, in its order (`None`: not computed).
+    pub fn cells(&self) -> [(&'static str, Option<f64>); 4] {
+        [
+            ("energy", Some(self.energy)),
+            ("peak", Some(self.peak)),
+            (
+                "total_variation_per_second",
+                Some(self.total_variation_per_second),
+            ),
+            (
+                "high_frequency_power_share",
+                self.high_frequency_power_share,
+            ),
+        ]
+    }
+}
+
 /// Online accumulation of one channel's error metrics: O(1) memory whatever the duration.
 ///
 /// Every metric but the variance is the same sum, in the same order, as a pass over the stored

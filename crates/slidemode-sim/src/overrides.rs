@@ -80,6 +80,16 @@ impl KeyPath {
         &self.text
     }
 
+    /// A [`get`](Self::get) or [`set`](Self::set) failure as a scenario error at this path (the
+    /// message's own "`path`: " prefix dropped, since the error names the path).
+    pub fn error(&self, message: String) -> crate::ScenarioError {
+        let prefix = format!("`{}`: ", self.text);
+        let message = message
+            .strip_prefix(&prefix)
+            .map_or(message.clone(), str::to_string);
+        crate::ScenarioError::new(self.text.as_str(), message)
+    }
+
     /// The prefix of the path up to and including step `n` (for messages).
     fn prefix(&self, n: usize) -> String {
         let mut out = String::new();
@@ -263,6 +273,19 @@ pub fn parse_value(text: &str) -> Result<toml::Value, String> {
         .get("v")
         .cloned()
         .ok_or_else(|| format!("`{text}` is not a single TOML value"))
+}
+
+/// Parses and applies `key.path=VALUE` assignments (`slidemode run --set`), in order; the
+/// error carries the key path (empty when the assignment itself is malformed).
+pub fn apply_assignments(
+    table: &mut toml::Table,
+    assignments: &[String],
+) -> Result<(), crate::ScenarioError> {
+    for a in assignments {
+        let (key, value) = parse_assignment(a).map_err(|m| crate::ScenarioError::new("", m))?;
+        key.set(table, value).map_err(|m| key.error(m))?;
+    }
+    Ok(())
 }
 
 /// Applies every `(path, value)` to `table`, in order.

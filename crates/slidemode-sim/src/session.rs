@@ -6,7 +6,7 @@
 
 use slidemode_plants::Plant;
 
-use crate::build::{build_plant_for_session, positive, steps_of};
+use crate::build::{build_plant_for_session, disturbance_signals, positive, steps_of};
 use crate::error::ScenarioError;
 use crate::integrator::{Integrator, OdeSystem};
 use crate::scenario::{Scenario, ScenarioFile};
@@ -99,24 +99,7 @@ impl PlantSession {
         for (i, r) in s.reference.iter().enumerate() {
             r.validate(&format!("reference[{i}]"), false)?;
         }
-        let nw = plant.disturbances().len();
-        if !s.disturbance.is_empty() && s.disturbance.len() != nw {
-            return Err(ScenarioError::new(
-                "disturbance",
-                format!(
-                    "needs {nw} [[disturbance]] tables or none, got {}",
-                    s.disturbance.len()
-                ),
-            ));
-        }
-        for (i, d) in s.disturbance.iter().enumerate() {
-            d.validate(&format!("disturbance[{i}]"), false)?;
-        }
-        let disturbances = if s.disturbance.is_empty() {
-            vec![SignalSpec::Constant { value: 0.0 }; nw]
-        } else {
-            s.disturbance.clone()
-        };
+        let disturbances = disturbance_signals(s, plant.as_ref())?;
         let nu = plant.inputs().len();
         Ok(PlantSession {
             integrator: Integrator::new(s.simulation.integrator, x0.len()),

@@ -49,6 +49,34 @@ pub struct Metrics {
     pub plant_projections: u64,
 }
 
+impl Metrics {
+    /// `metrics.json`: pretty-printed, with a final newline.
+    pub fn json(&self) -> String {
+        // Plain numbers, strings and maps: encoding cannot fail.
+        let mut json = serde_json::to_string_pretty(self).expect("metrics serialize");
+        json.push('\n');
+        json
+    }
+
+    /// Every metric flattened to `output.<channel>.<metric>` / `input.<channel>.<metric>`, in a
+    /// fixed order (channel name, then the metric's place in `metrics.json`): the columns of a
+    /// sweep's summary.
+    pub fn cells(&self) -> Vec<(String, Option<f64>)> {
+        let mut out = Vec::new();
+        for (name, e) in &self.errors {
+            for (metric, v) in e.cells() {
+                out.push((format!("output.{name}.{metric}"), v));
+            }
+        }
+        for (name, u) in &self.inputs {
+            for (metric, v) in u.cells() {
+                out.push((format!("input.{name}.{metric}"), v));
+            }
+        }
+        out
+    }
+}
+
 /// A ready-to-run simulation.
 pub struct Simulation {
     pub(crate) name: String,
@@ -381,7 +409,8 @@ impl Simulation {
         let metrics = self.finish(&errors, &inputs, self.steps, plant_projections);
         // Finite samples can still sum past f64's range (a reference of 1e308): a metric that
         // overflows is reported, never written as null.
-        let overflow = crate::sweep::metric_cells(&metrics)
+        let overflow = metrics
+            .cells()
             .into_iter()
             .find(|(_, v)| v.is_some_and(|v| !v.is_finite()));
         if let Some((name, value)) = overflow {

@@ -32,7 +32,6 @@ use serde::Deserialize;
 
 use crate::batch::{Batch, BatchOptions, RunHook, RunOutcome, RunStatus, Variant};
 use crate::error::ScenarioError;
-use crate::metrics::{ControlMetrics, ErrorMetrics};
 use crate::overrides::KeyPath;
 use crate::rng::Rng;
 use crate::scenario::{key_path, ScenarioFile};
@@ -471,53 +470,58 @@ impl SweepSpec {
 
     /// Every run, in run order.
     pub fn points(&self) -> Vec<SweepPoint> {
+        self.points_in(0..self.run_count())
+    }
+
+    /// The runs `range` (a pure function of each run's index: a chunk computes only its own).
+    pub fn points_in(&self, range: std::ops::Range<usize>) -> Vec<SweepPoint> {
         let axes = self.grid_axes();
+        range.map(|run| self.point(run, &axes)).collect()
+    }
+
+    fn point(&self, run: usize, axes: &[(usize, usize)]) -> SweepPoint {
         let draws = self.draws();
-        (0..self.run_count())
-            .map(|run| {
-                let (mut g, draw) = (run / draws, run % draws);
-                let mut grid = vec![0; axes.len()];
-                for (slot, (_, len)) in grid.iter_mut().zip(&axes).rev() {
-                    *slot = g % len;
-                    g /= len;
+        let (mut g, draw) = (run / draws, run % draws);
+        let mut grid = vec![0; axes.len()];
+        for (slot, (_, len)) in grid.iter_mut().zip(axes).rev() {
+            *slot = g % len;
+            g /= len;
+        }
+        let stream = if self.common_draws { draw } else { run } as u64;
+        let mut rng = Rng::new(self.seed, 2 * stream);
+        let seed = self
+            .runs
+            .map(|_| Rng::new(self.seed, 2 * stream + 1).next_u64() >> 1);
+        let mut axis = 0;
+        let values: Vec<toml::Value> = self
+            .parameters
+            .iter()
+            .map(|p| match &p.distribution {
+                Distribution::Values(v) => {
+                    axis += 1;
+                    v[grid[axis - 1]].clone()
                 }
-                let stream = if self.common_draws { draw } else { run } as u64;
-                let mut rng = Rng::new(self.seed, 2 * stream);
-                let seed = self
-                    .runs
-                    .map(|_| Rng::new(self.seed, 2 * stream + 1).next_u64() >> 1);
-                let mut axis = 0;
-                let values: Vec<toml::Value> = self
-                    .parameters
-                    .iter()
-                    .map(|p| match &p.distribution {
-                        Distribution::Values(v) => {
-                            axis += 1;
-                            v[grid[axis - 1]].clone()
-                        }
-                        d => toml::Value::Float(d.draw(&mut rng)),
-                    })
-                    .collect();
-                let overrides = self
-                    .fixed
-                    .iter()
-                    .cloned()
-                    .chain(
-                        self.parameters
-                            .iter()
-                            .zip(&values)
-                            .map(|(p, v)| (p.key.clone(), v.clone())),
-                    )
-                    .collect();
-                SweepPoint {
-                    run,
-                    grid,
-                    draw,
-                    values,
-                    variant: Variant { seed, overrides },
-                }
+                d => toml::Value::Float(d.draw(&mut rng)),
             })
-            .collect()
+            .collect();
+        let overrides = self
+            .fixed
+            .iter()
+            .cloned()
+            .chain(
+                self.parameters
+                    .iter()
+                    .zip(&values)
+                    .map(|(p, v)| (p.key.clone(), v.clone())),
+            )
+            .collect();
+        SweepPoint {
+            run,
+            grid,
+            draw,
+            values,
+            variant: Variant { seed, overrides },
+        }
     }
 
     /// The file, as `summary.json` restates it.
@@ -588,10 +592,11 @@ impl Sweep {
                 range.start, range.end
             ));
         }
-        let points = self.spec.points();
-        let variants: Vec<Variant> = points[range.clone()]
-            .iter()
-            .map(|p| p.variant.clone())
+        let variants: Vec<Variant> = self
+            .spec
+            .points_in(range.clone())
+            .into_iter()
+            .map(|p| p.variant)
             .collect();
         self.batch.run_from(range.start, &variants, options, hook)
     }
@@ -669,53 +674,6 @@ pub fn outcomes_from_json(text: &str) -> Result<Vec<RunOutcome>, String> {
             record: None,
         })
         .collect())
-}
-
-/// The metrics of one run, flattened to `output.<name>.<metric>` / `input.<name>.<metric>`
-/// columns, in a fixed order (channel name, then the metric's place in `metrics.json`).
-pub fn metric_cells(m: &Metrics) -> Vec<(String, Option<f64>)> {
-    let mut out = Vec::new();
-    for (name, e) in &m.errors {
-        for (metric, v) in error_cells(e) {
-            out.push((format!("output.{name}.{metric}"), v));
-        }
-    }
-    for (name, u) in &m.inputs {
-        for (metric, v) in control_cells(u) {
-            out.push((format!("input.{name}.{metric}"), v));
-        }
-    }
-    out
-}
-
-fn error_cells(e: &ErrorMetrics) -> [(&'static str, Option<f64>); 13] {
-    [
-        ("ame", Some(e.ame)),
-        ("mean", Some(e.mean)),
-        ("mse", Some(e.mse)),
-        ("sd", Some(e.sd)),
-        ("rms", Some(e.rms)),
-        ("iae", Some(e.iae)),
-        ("ise", Some(e.ise)),
-        ("itae", Some(e.itae)),
-        ("time_to_band", e.time_to_band),
-        ("settling_time", e.settling_time),
-        ("steady_state_mean_abs", Some(e.steady_state_mean_abs)),
-        ("steady_state_max_abs", Some(e.steady_state_max_abs)),
-        ("overshoot", Some(e.overshoot)),
-    ]
-}
-
-fn control_cells(u: &ControlMetrics) -> [(&'static str, Option<f64>); 4] {
-    [
-        ("energy", Some(u.energy)),
-        ("peak", Some(u.peak)),
-        (
-            "total_variation_per_second",
-            Some(u.total_variation_per_second),
-        ),
-        ("high_frequency_power_share", u.high_frequency_power_share),
-    ]
 }
 
 /// A float in shortest round-trip form (`14`, `0.0001`, `1e-12`).
@@ -805,7 +763,7 @@ impl SweepResult {
     pub fn metric_columns(&self) -> Vec<String> {
         let mut seen = Vec::new();
         for m in self.outcomes.iter().filter_map(|o| o.metrics.as_ref()) {
-            for (name, _) in metric_cells(m) {
+            for (name, _) in m.cells() {
                 if !seen.contains(&name) {
                     seen.push(name);
                 }
@@ -820,7 +778,7 @@ impl SweepResult {
             .iter()
             .map(|o| {
                 o.metrics.as_ref().and_then(|m| {
-                    metric_cells(m)
+                    m.cells()
                         .into_iter()
                         .find(|(n, _)| n == column)
                         .and_then(|(_, v)| v.filter(|v| v.is_finite()))
@@ -869,7 +827,7 @@ impl SweepResult {
             let cells: BTreeMap<String, Option<f64>> = o
                 .metrics
                 .as_ref()
-                .map(metric_cells)
+                .map(Metrics::cells)
                 .unwrap_or_default()
                 .into_iter()
                 .collect();
@@ -913,7 +871,7 @@ impl SweepResult {
                 let metrics: Map<String, Value> = o
                     .metrics
                     .as_ref()
-                    .map(metric_cells)
+                    .map(Metrics::cells)
                     .unwrap_or_default()
                     .into_iter()
                     .map(|(k, v)| {
@@ -957,6 +915,7 @@ impl SweepResult {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::metrics::{ControlMetrics, ErrorMetrics};
 
     #[test]
     fn quantiles_interpolate() {
@@ -1001,15 +960,12 @@ mod tests {
         let keys = |v: serde_json::Value| -> Vec<String> {
             v.as_object().unwrap().keys().cloned().collect()
         };
-        let mut a: Vec<String> = error_cells(&e).iter().map(|(k, _)| k.to_string()).collect();
+        let mut a: Vec<String> = e.cells().iter().map(|(k, _)| k.to_string()).collect();
         let mut b = keys(serde_json::to_value(&e).unwrap());
         a.sort();
         b.sort();
         assert_eq!(a, b);
-        let mut a: Vec<String> = control_cells(&u)
-            .iter()
-            .map(|(k, _)| k.to_string())
-            .collect();
+        let mut a: Vec<String> = u.cells().iter().map(|(k, _)| k.to_string()).collect();
         let mut b = keys(serde_json::to_value(&u).unwrap());
         a.sort();
         b.sort();

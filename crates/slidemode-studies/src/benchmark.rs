@@ -106,6 +106,12 @@ fn per_plant(
                 serde_json::Value::Null,
                 |(x, y)| json!({ a: num(Some(x)), b: num(Some(y)), "ratio": num(Some(x / y)) }),
             );
+            // The note explains a failure; a claim that holds needs none.
+            let note = if verdict == Verdict::DoesNotHold {
+                note
+            } else {
+                ""
+            };
             let details = match values {
                 Some((x, y)) => format!("{plant}, {mode}: {a} {x:.4e}, {b} {y:.4e}{note}"),
                 None => format!("{plant}, {mode}: a run did not finish"),
