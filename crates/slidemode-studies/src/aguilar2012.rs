@@ -46,6 +46,7 @@ pub const STUDY: StudyDef = StudyDef {
     name: "aguilar2012",
     title: "Output feedback trajectory stabilization of the uncertain DC servomechanism (Aguilar-Ibañez, Garrido-Moctezuma, Davila 2012)",
     citation: "C. Aguilar-Ibañez, R. Garrido-Moctezuma, J. Davila, ISA Transactions 51 (2012) 801–807, doi:10.1016/j.isatra.2012.06.015",
+    source: "the paper",
     introduction: "A DC motor–pendulum tracks a reference with a PD law plus a smooth uncertainty estimator ŵ (15), (24), \
 the velocity coming from a super-twisting observer (12). §4.1 is a simulation (RK4, 1e-4 s); §4.2 a laboratory experiment, \
 replicated here with an encoder quantizer, 1 ms sampled-data control and the paper's filtered reference.",

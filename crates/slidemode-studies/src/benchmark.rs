@@ -35,6 +35,7 @@ pub const STUDY: StudyDef = StudyDef {
     name: "benchmark",
     title: "Benchmark: six laws on six plants, continuous and sampled",
     citation: "slidemode's own benchmark of its laws on the plants of `plants.md` (P1-P3) and `plants-m2.md` (P6, P11, P13)",
+    source: "the benchmark",
     introduction: "Every law acts on accelerations: the controller premultiplies by the plant's input matrix (J for the \
 pendulum, M(q) for the arm, J/ku for the DC motor-pendulum, 1 for the double integrator, M R(psi)^T for the vessel, \
 diag(m/(c phi c theta), Ixx, Iyy, Izz) for the quadrotor), so one set of gains serves every plant: a PD \
@@ -238,22 +239,30 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                 _ => "STA-impl",
             };
             let panels = vec![
-                ("log10 RMS error", series(&sum(|e| e.rms))),
-                ("log10 IAE", series(&sum(|e| e.iae))),
-                ("log10 ITAE", series(&sum(|e| e.itae))),
-                ("log10 settling [s]", series(&worst_settling)),
-                ("log10 overshoot", series(&worst_overshoot)),
-                ("log10 energy", series(&energy)),
-                ("log10 total variation [u/s]", series(&total_variation)),
+                ("RMS error", series(&sum(|e| e.rms))),
+                ("IAE", series(&sum(|e| e.iae))),
+                ("ITAE", series(&sum(|e| e.itae))),
+                ("settle [s]", series(&worst_settling)),
+                ("overshoot", series(&worst_overshoot)),
+                ("energy", series(&energy)),
+                ("TV [u/s]", series(&total_variation)),
             ]
             .into_iter()
-            .map(|(y_label, series)| Panel {
-                y_label: y_label.into(),
-                series,
+            .enumerate()
+            .map(|(i, (y_label, mut series))| {
+                // One legend, on the first panel: every panel has the same plants in the same
+                // colours, and a legend per panel would hide the same laws seven times.
+                if i > 0 {
+                    series.iter_mut().for_each(|s| s.label.clear());
+                }
+                Panel {
+                    y_label: y_label.into(),
+                    series,
+                }
             })
             .collect::<Vec<_>>();
             let figure = Figure {
-                title: format!("benchmark, {mode}: every plant under every law"),
+                title: format!("benchmark, {mode}: log10 of each metric"),
                 x_label: format!(
                     "law: {}",
                     laws.iter()

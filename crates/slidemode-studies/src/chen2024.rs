@@ -71,6 +71,7 @@ pub const STUDY: StudyDef = StudyDef {
     name: "chen2024",
     title: "PFTO-based adaptive backstepping super-twisting control of a deep-sea hydraulic manipulator (Chen et al. 2024)",
     citation: "Chen et al., \"Practical Finite-Time Observer-Based Adaptive Backstepping Super-Twisting Sliding Mode Control for Deep-Sea Hydraulic Manipulator\", IEEE, 2024–25 (seed 004)",
+    source: "the paper",
     introduction: "The 2-DOF deep-sea hydraulic manipulator P5 (rotary joint about the vertical, pitch joint; one valve-controlled \
 cylinder per joint; second-order servo valves; Coulomb and viscous friction, quadratic drag and 2 sin(0.5t) N m of external torque) \
 tracks q1d = 0.35 sin(ωt), q2d = −0.35 sin(ωt) with ω = 0.6 rad/s (Case 1) and 1.25 rad/s (Case 2), sampled at 5 ms, under four \

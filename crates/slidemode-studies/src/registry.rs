@@ -13,6 +13,9 @@ pub struct StudyDef {
     pub title: &'static str,
     /// Full reference.
     pub citation: &'static str,
+    /// What the claims are checked against, as the report names it: "the paper", or "the
+    /// benchmark" for a study of slidemode's own design.
+    pub source: &'static str,
     /// What the paper does and what is reproduced.
     pub introduction: &'static str,
     /// Markdown list of substitutes and readings, with why.

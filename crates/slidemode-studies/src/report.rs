@@ -91,17 +91,18 @@ fn report(
     let _ = writeln!(md, "{}\n", def.citation);
     let _ = writeln!(md, "{}\n", def.introduction);
     if let Some(d) = options.fast_duration {
-        let _ = writeln!(md, "> **Fast variant**: every run was cut to {d} s and its metric windows clipped; the values below are not the paper's horizon.\n");
+        let _ = writeln!(md, "> **Fast variant**: every run was cut to {d} s and its metric windows clipped; the values below are not {}'s horizon.\n", def.source);
     }
     let count = |v: Verdict| claims.iter().filter(|c| c.verdict == v).count();
     let _ = writeln!(
         md,
         "**{} claims**: {} hold, {} do not hold, {} not testable. Every value below was computed by this run; \
-         claims whose id starts with `beyond_` go beyond the paper.\n",
+         claims whose id starts with `beyond_` go beyond {}.\n",
         claims.len(),
         count(Verdict::Holds),
         count(Verdict::DoesNotHold),
-        count(Verdict::NotTestable)
+        count(Verdict::NotTestable),
+        def.source
     );
     let _ = writeln!(md, "## Claims\n\n| id | claim | source | metric | value | verdict |\n|---|---|---|---|---|---|");
     for c in claims {

@@ -90,6 +90,7 @@ pub const STUDY: StudyDef = StudyDef {
     name: "salgado2014",
     title: "Super-twisting sliding mode differentiation for improving PD controllers (Salgado, Chairez, Camacho, Yañez 2014)",
     citation: "I. Salgado, I. Chairez, O. Camacho, C. Yañez, ISA Transactions 53 (2014), doi:10.1016/j.isatra.2014.04.003",
+    source: "the paper",
     introduction: "PD controllers whose derivative comes from the super-twisting differentiator (PDSTA), with a sign term \
 (SPDSTA), against a PD with a backward difference and a twisting controller (TWT), on a pendulum (§4.1) and a two-link \
 arm (§4.2), with gain certificates from a Lyapunov (22) and a Riccati (23) equation.",

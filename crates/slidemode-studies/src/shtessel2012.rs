@@ -41,6 +41,7 @@ pub const STUDY: StudyDef = StudyDef {
     name: "shtessel2012",
     title: "Adaptive-gain super-twisting control of an electropneumatic actuator (Shtessel, Taleb, Plestan 2012, §4)",
     citation: "Y. Shtessel, M. Taleb, F. Plestan, Automatica 48 (2012) 759–769, doi:10.1016/j.automatica.2012.02.024",
+    source: "the paper",
     introduction: "The electropneumatic actuator P4 (simulation model: ISO 6358 valve flows, second-order servodistributor, \
 stiction and Stribeck friction, ±10 V command) tracks a reference with the adaptive-gain super-twisting law C5 applied to \
 σ = ë + 2ξωn ė + ωn² e (59), ξ = 0.7, ωn = 50 rad/s, through the pre-feedback u = b0⁻¹(−a0 + ν) (61) computed from the \

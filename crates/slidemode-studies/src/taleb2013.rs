@@ -40,6 +40,7 @@ pub const STUDY: StudyDef = StudyDef {
     name: "taleb2013",
     title: "Adaptive twisting control of an electropneumatic actuator (Taleb, Levant, Plestan 2013)",
     citation: "M. Taleb, A. Levant, F. Plestan, Control Engineering Practice 21 (2013) 727–736, doi:10.1016/j.conengprac.2013.01.005",
+    source: "the paper",
     introduction: "The electropneumatic actuator P4 (simulation model: ISO 6358 valve flows, second-order servodistributor, \
 stiction and Stribeck friction, ±10 V command) tracks filtered square waves and a sinusoid with the adaptive twisting law C6 \
 on s = ė + r e (22), r = 30 1/s, through the pre-feedback u = F_nom⁻¹(−C_nom + w) (26) of the control model; detector (6), \
