@@ -613,14 +613,79 @@ fn build_metrics(
     })
 }
 
-/// One derivative block from its spec at `path` (e.g. `derivative`, `differentiator[2]`), and
-/// whether it runs continuously or sampled; `None` for the ideal `measured` source.
+/// A derivative block as a scenario configures it.
+#[derive(Debug, Clone)]
+pub(crate) struct BuiltDerivative {
+    pub block: DerivativeBlock,
+    /// Continuous or sampled.
+    pub mode: Mode,
+    /// `start = "first_sample"`: the loop sets the signal's estimate to the first sample at
+    /// `t = 0` ([`DerivativeBlock::start_on_sample`]).
+    pub first_sample: bool,
+}
+
+/// The start of channel `channel` of `channels`: `(initial state of `len` entries, whether it
+/// is set from the first sample)`. `start` and `initial_state` exclude each other.
+fn derivative_start(
+    path: &str,
+    start: Option<DerivativeStart>,
+    initial_state: Option<&InitialStateSpec>,
+    len: usize,
+    names: &str,
+    (channel, channels): (usize, usize),
+) -> Result<(Vec<f64>, bool), ScenarioError> {
+    let check = |key: String, v: &[f64]| -> Result<Vec<f64>, ScenarioError> {
+        if v.len() != len {
+            return Err(err(
+                key,
+                format!("must have {len} entries ({names}), got {}", v.len()),
+            ));
+        }
+        v.iter()
+            .enumerate()
+            .map(|(i, z)| finite(&format!("{key}[{i}]"), *z))
+            .collect()
+    };
+    match (start, initial_state) {
+        (Some(_), Some(_)) => Err(err(
+            format!("{path}.start"),
+            "give `start` or `initial_state`, not both: `initial_state` is an explicit start",
+        )),
+        (None | Some(DerivativeStart::FirstSample), None) => Ok((vec![0.0; len], true)),
+        (Some(DerivativeStart::Zero), None) => Ok((vec![0.0; len], false)),
+        (None, Some(InitialStateSpec::Every(v))) => {
+            Ok((check(format!("{path}.initial_state"), v)?, false))
+        }
+        (None, Some(InitialStateSpec::PerChannel(lists))) => {
+            if lists.len() != channels {
+                return Err(err(
+                    format!("{path}.initial_state"),
+                    format!(
+                        "one list per channel: {channels} expected (one per plant output), got {}; \
+                         or one list of {len} numbers for every channel",
+                        lists.len()
+                    ),
+                ));
+            }
+            for (i, v) in lists.iter().enumerate() {
+                check(format!("{path}.initial_state[{i}]"), v)?;
+            }
+            Ok((lists[channel].clone(), false))
+        }
+    }
+}
+
+/// One derivative block from its spec at `path` (e.g. `derivative`, `differentiator[2]`) for
+/// channel `channel` of `channels`, and whether it runs continuously or sampled; `None` for the
+/// ideal `measured` source.
 pub(crate) fn build_derivative_block(
     spec: &DerivativeSpec,
     path: &str,
     dt: f64,
-) -> Result<Option<(DerivativeBlock, Mode)>, ScenarioError> {
+    channel: (usize, usize),
+) -> Result<Option<BuiltDerivative>, ScenarioError> {
     let at = |key: &str| format!("{path}.{key}");
+    let mut first_sample = false;
     let in_section = |e: ParamError| ScenarioError::from_param(path, e);
     // Continuous blocks get dt as their (unused) nominal sample time.
     let timing = |sample_time: Option<f64>| -> Result<(Mode, f64), ScenarioError> {
@@ -663,8 +728,17 @@ pub(crate) fn build_derivative_block(
         DerivativeSpec::FilteredDerivative {
             time_constant,
             sample_time,
+            start,
         } => {
             let (mode, ts) = timing(*sample_time)?;
+            if sample_time.is_some() && start.is_some() {
+                return Err(err(
+                    at("start"),
+                    "applies to the continuous form only: the sampled (Tustin) form primes itself \
+                     on the first sample (d_0 = 0)",
+                ));
+            }
+            first_sample = *start != Some(DerivativeStart::Zero) && sample_time.is_none();
             (
                 DerivativeBlock::Filtered(
                     FilteredDerivative::new(*time_constant, ts, 0.0).map_err(in_section)?,
@@ -679,14 +753,15 @@ pub(crate) fn build_derivative_block(
             estimate,
             sample_time,
             discretization: d,
+            start,
             initial_state,
         } => {
             let (mode, ts) = timing(*sample_time)?;
             let disc = discretization(*sample_time, *d, "explicit_euler, implicit_euler")?;
-            let initial_state = initial_state.unwrap_or([0.0, 0.0]);
-            for (i, v) in initial_state.iter().enumerate() {
-                finite(&format!("{path}.initial_state[{i}]"), *v)?;
-            }
+            let (x0, first) =
+                derivative_start(path, *start, initial_state.as_ref(), 2, "z0, z1", channel)?;
+            first_sample = first;
+            let initial_state = [x0[0], x0[1]];
             let block =
                 match (k1, k2, lipschitz) {
                     (Some(k1), Some(k2), None) => {
@@ -716,26 +791,24 @@ pub(crate) fn build_derivative_block(
             lipschitz,
             sample_time,
             discretization: d,
+            start,
             initial_state,
         } => {
             let (mode, ts) = timing(*sample_time)?;
             let disc = discretization(*sample_time, *d, "explicit_euler, taylor_augmented")?;
             let mut x0 = [0.0; 6];
-            if let Some(v) = initial_state {
-                if v.len() != order + 1 {
-                    return Err(err(
-                        at("initial_state"),
-                        format!(
-                            "must have order + 1 = {} entries (z0 … z{order}), got {}",
-                            order + 1,
-                            v.len()
-                        ),
-                    ));
-                }
-                for (i, z) in v.iter().enumerate().take(6) {
-                    x0[i] = finite(&format!("{path}.initial_state[{i}]"), *z)?;
-                }
-            }
+            // An order outside 1..=5 is refused by the block below; size the start within it.
+            let len = (*order).clamp(1, 5) + 1;
+            let (given, first) = derivative_start(
+                path,
+                *start,
+                initial_state.as_ref(),
+                len,
+                &format!("order + 1: z0 … z{}", len - 1),
+                channel,
+            )?;
+            first_sample = first;
+            x0[..len].copy_from_slice(&given);
             let block = LevantDifferentiator::new(LevantDifferentiatorParams {
                 order: *order,
                 lipschitz: *lipschitz,
@@ -753,6 +826,7 @@ pub(crate) fn build_derivative_block(
             damping,
             input_gain,
             sample_time,
+            start,
             initial_state,
         } => {
             let (mode, ts) = timing(*sample_time)?;
@@ -760,13 +834,22 @@ pub(crate) fn build_derivative_block(
                 damping: nonneg(&at("damping"), *damping)?,
                 input_gain: finite(&at("input_gain"), *input_gain)?,
             };
+            let (x0, first) = derivative_start(
+                path,
+                *start,
+                initial_state.as_ref(),
+                2,
+                "x1-hat, x2-hat",
+                channel,
+            )?;
+            first_sample = first;
             let block = SuperTwistingObserver::new(
                 SuperTwistingObserverParams {
                     a1: *a1,
                     a2: *a2,
                     sample_time: ts,
                     discretization: Discretization::ExplicitEuler,
-                    initial_state: initial_state.unwrap_or([0.0, 0.0]),
+                    initial_state: [x0[0], x0[1]],
                 },
                 model,
             )
@@ -779,16 +862,26 @@ pub(crate) fn build_derivative_block(
             input_gain,
             estimate_limit,
             sample_time,
+            start,
             initial_state,
         } => {
             let (mode, ts) = timing(*sample_time)?;
+            let (x0, first) = derivative_start(
+                path,
+                *start,
+                initial_state.as_ref(),
+                2,
+                "x1-hat, x2-hat",
+                channel,
+            )?;
+            first_sample = first;
             let block = HighGainObserver::new(HighGainObserverParams {
                 epsilon: *epsilon,
                 alpha: alpha.unwrap_or([2.0, 1.0]),
                 input_gain: input_gain.unwrap_or(0.0),
                 estimate_limit: estimate_limit.unwrap_or(f64::INFINITY),
                 sample_time: ts,
-                initial_state: initial_state.unwrap_or([0.0, 0.0]),
+                initial_state: [x0[0], x0[1]],
             })
             .map_err(in_section)?;
             (DerivativeBlock::HighGain(block), mode)
@@ -816,7 +909,12 @@ pub(crate) fn build_derivative_block(
             (DerivativeBlock::Disturbance(block), mode)
         }
     };
-    Ok(Some(block))
+    let (block, mode) = block;
+    Ok(Some(BuiltDerivative {
+        block,
+        mode,
+        first_sample,
+    }))
 }
 
 fn build_pre_feedback(
@@ -1099,14 +1197,13 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
         DerivativeSpec::Measured {} => DerivativeSource::Measured,
         spec => {
             let mut blocks = Vec::with_capacity(ny);
-            let mut mode = Mode::Continuous;
-            for _ in 0..ny {
-                let (block, m) = build_derivative_block(spec, "derivative", dt)?
-                    .expect("`measured` is handled above");
-                blocks.push(block);
-                mode = m;
+            for i in 0..ny {
+                blocks.push(
+                    build_derivative_block(spec, "derivative", dt, (i, ny))?
+                        .expect("`measured` is handled above"),
+                );
             }
-            DerivativeSource::blocks(blocks, mode)
+            DerivativeSource::blocks(blocks)
         }
     };
 

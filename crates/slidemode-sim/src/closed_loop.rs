@@ -145,6 +145,8 @@ pub(crate) struct ClosedLoop {
     /// `sig` holds the evaluation at the last sampled `(t, x)`: the first integrator stage, which
     /// evaluates at that same point, reuses it.
     fresh: bool,
+    /// `start` took the sensor's sample of step 0 (see [`ClosedLoop::start`]).
+    sensor_sampled: bool,
 }
 
 impl ClosedLoop {
@@ -183,6 +185,7 @@ impl ClosedLoop {
             time_terms: [empty.clone(), empty],
             oldest: 0,
             fresh: false,
+            sensor_sampled: false,
             plant,
             references,
             disturbances,
@@ -322,6 +325,13 @@ impl ClosedLoop {
     /// take it now, derivative sources first.
     pub fn start(&mut self, t: f64, x: &mut [f64]) {
         if self.derivative.starts_from_sample() {
+            // The first sample is the measurement at step 0: the sensor takes it now (its noise
+            // and hold included) and `sample(0)` does not take it again.
+            if self.sensor.is_instant(0) {
+                self.evaluate(t, x);
+                self.sensor.sample(0, &self.sig.y);
+                self.sensor_sampled = true;
+            }
             self.evaluate(t, x);
             let sig = &self.sig;
             let range = self.layout.derivative.clone();
@@ -338,9 +348,15 @@ impl ClosedLoop {
         }
     }
 
+    /// Whether a sensor, derivative source or controller samples at step `k` (where the
+    /// signals downstream may jump).
+    pub fn is_instant(&self, k: u64) -> bool {
+        self.sensor.is_instant(k) || self.derivative.is_instant(k) || self.controller.is_instant(k)
+    }
+
     /// Updates every discrete part whose instant is step `k`, in pipeline order.
     pub fn sample(&mut self, k: u64, t: f64, x: &[f64]) {
-        if self.sensor.is_instant(k) {
+        if self.sensor.is_instant(k) && !std::mem::take(&mut self.sensor_sampled) {
             self.evaluate(t, x);
             self.sensor.sample(k, &self.sig.y);
         }

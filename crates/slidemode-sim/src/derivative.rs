@@ -175,7 +175,8 @@ impl DerivativeBlock {
         matches!(self, DerivativeBlock::Disturbance(_)).then_some(0)
     }
 
-    /// Whether the continuous state starts from the first sample (the disturbance observer).
+    /// Whether the continuous state always starts from the first sample (the disturbance
+    /// observer, whose `d̂(0) = 0` is defined through its first input).
     pub fn starts_from_sample(&self) -> bool {
         matches!(self, DerivativeBlock::Disturbance(_))
     }
@@ -184,6 +185,45 @@ impl DerivativeBlock {
     pub fn start(&self, i: &DerivativeInput, x: &mut [f64]) {
         if let DerivativeBlock::Disturbance(b) = self {
             b.initial_state_from(&rate_input(i), x);
+        }
+    }
+
+    /// `start = "first_sample"`, at `t = 0`: the estimate of the signal itself (`z0`, `x̂1`, the
+    /// filter's state) takes the first sample `f(0)`; the derivative estimates keep their 0.
+    /// Continuous blocks write `x`, sampled ones their held state (before their first step).
+    pub fn start_on_sample(&mut self, mode: Mode, signal: f64, x: &mut [f64]) {
+        if mode == Mode::Continuous {
+            if !x.is_empty() && !matches!(self, DerivativeBlock::Disturbance(_)) {
+                x[0] = signal;
+            }
+            return;
+        }
+        match self {
+            DerivativeBlock::SuperTwisting { block, .. } => {
+                let mut st = block.state();
+                st.z0 = signal;
+                block.set_state(st);
+            }
+            DerivativeBlock::Levant(b) => {
+                let mut st = b.state();
+                st.z[0] = signal;
+                b.set_state(st);
+            }
+            DerivativeBlock::Observer(b) => {
+                let mut st = b.state();
+                st.x1_hat = signal;
+                b.set_state(st);
+            }
+            DerivativeBlock::HighGain(b) => {
+                let mut st = b.state();
+                st[0] = signal;
+                b.set_state(st);
+            }
+            // The backward difference and the Tustin filter prime themselves on the first
+            // sample; the disturbance observer's sampled form starts from its d-hat(0) = 0.
+            DerivativeBlock::Backward(_)
+            | DerivativeBlock::Filtered(_)
+            | DerivativeBlock::Disturbance(_) => {}
         }
     }
 
@@ -236,24 +276,30 @@ fn write_prefix<D: Diagnostics>(out: &D, diag: &mut [f64]) {
 pub(crate) enum DerivativeSource {
     /// `ė = ẏ − ṙ` from the plant state: an ideal velocity sensor (an idealization).
     Measured,
-    /// One block per channel; `held` holds each channel's diagnostics (`width` each).
+    /// One block per channel; `held` holds each channel's diagnostics (`width` each);
+    /// `first_sample[i]`: channel i starts on its first sample.
     Blocks {
         blocks: Vec<DerivativeBlock>,
         mode: Mode,
         held: Vec<f64>,
         width: usize,
+        first_sample: Vec<bool>,
     },
 }
 
 impl DerivativeSource {
-    pub fn blocks(blocks: Vec<DerivativeBlock>, mode: Mode) -> Self {
-        let width = blocks[0].fields().len();
-        let held = vec![0.0; width * blocks.len()];
+    /// One block per channel (all of one kind and mode).
+    pub fn blocks(built: Vec<crate::build::BuiltDerivative>) -> Self {
+        let width = built[0].block.fields().len();
+        let held = vec![0.0; width * built.len()];
+        let mode = built[0].mode;
+        let first_sample = built.iter().map(|b| b.first_sample).collect();
         DerivativeSource::Blocks {
-            blocks,
+            blocks: built.into_iter().map(|b| b.block).collect(),
             mode,
             held,
             width,
+            first_sample,
         }
     }
 
@@ -319,27 +365,58 @@ impl DerivativeSource {
         }
     }
 
-    /// Whether a continuous block's state starts from the first sample.
+    /// Whether a block's state starts from the first sample (`start = "first_sample"`, or a
+    /// continuous disturbance observer).
     pub fn starts_from_sample(&self) -> bool {
-        matches!(self, DerivativeSource::Blocks { blocks, mode: Mode::Continuous, .. } if blocks.iter().any(DerivativeBlock::starts_from_sample))
+        match self {
+            DerivativeSource::Measured => false,
+            DerivativeSource::Blocks {
+                blocks,
+                mode,
+                first_sample,
+                ..
+            } => {
+                first_sample.iter().any(|f| *f)
+                    || (*mode == Mode::Continuous
+                        && blocks.iter().any(DerivativeBlock::starts_from_sample))
+            }
+        }
     }
 
-    /// Continuous mode, at `t = 0`: the blocks' states from the first sample.
+    /// At `t = 0`: the blocks' states from the first sample, channel by channel (`x`: the
+    /// continuous states of the source).
     #[allow(clippy::too_many_arguments)]
-    pub fn start(&self, t: f64, x: &mut [f64], e: &[f64], y_m: &[f64], u: &[f64], y_rate: &[f64]) {
+    pub fn start(
+        &mut self,
+        t: f64,
+        x: &mut [f64],
+        e: &[f64],
+        y_m: &[f64],
+        u: &[f64],
+        y_rate: &[f64],
+    ) {
         if let DerivativeSource::Blocks {
             blocks,
-            mode: Mode::Continuous,
+            mode,
+            first_sample,
             ..
         } = self
         {
             let mut off = 0;
-            for (i, b) in blocks.iter().enumerate() {
-                let n = b.state_dim();
-                b.start(
-                    &Self::input(b, t, i, e, y_m, u, y_rate),
-                    &mut x[off..off + n],
-                );
+            for (i, b) in blocks.iter_mut().enumerate() {
+                let input = Self::input(b, t, i, e, y_m, u, y_rate);
+                let n = if *mode == Mode::Continuous {
+                    b.state_dim()
+                } else {
+                    0
+                };
+                let xi = &mut x[off..off + n];
+                if *mode == Mode::Continuous {
+                    b.start(&input, xi);
+                }
+                if first_sample[i] {
+                    b.start_on_sample(*mode, input.signal, xi);
+                }
                 off += n;
             }
         }
@@ -414,6 +491,7 @@ impl DerivativeSource {
                 mode,
                 held,
                 width,
+                ..
             } => {
                 let mut off = 0;
                 for (i, b) in blocks.iter().enumerate() {

@@ -3,6 +3,16 @@
 
 use crate::catalog::KeyDoc;
 
+const START: KeyDoc = KeyDoc::optional(
+    "start",
+    "string",
+    "-",
+    "\"first_sample\"",
+    "first_sample | zero (not with initial_state)",
+    "first_sample: the signal's estimate starts at the first sample, derivatives at 0, per channel; zero: every state at 0",
+    "\"first_sample\"",
+);
+
 const SAMPLE_TIME: KeyDoc = KeyDoc::optional(
     "sample_time",
     "number",
@@ -22,6 +32,7 @@ pub const DERIVATIVE_KEYS: &[(&str, &[KeyDoc])] = &[
     ("filtered_derivative", &[
         KeyDoc::required("time_constant", "number", "s", "> 0", "tau of s/(tau s + 1) (A4); Tustin when sampled", "0.01"),
         SAMPLE_TIME,
+        KeyDoc::optional("start", "string", "-", "\"first_sample\"", "first_sample | zero (continuous form only)", "first_sample: the filter state at rest on the first sample (no start-up kick); zero: at 0", "\"zero\""),
     ]),
     ("super_twisting", &[
         KeyDoc::optional("k1", "number", "sqrt(signal unit)/s", "from lipschitz", "> 0, with k2", "k1 of z0' = z1 - k1 sig(z0 - f)^1/2 (A1, Levant 1998)", "10.0"),
@@ -30,14 +41,16 @@ pub const DERIVATIVE_KEYS: &[(&str, &[KeyDoc])] = &[
         KeyDoc::optional("estimate", "string", "-", "\"z1\"", "z1 | z0_rate", "which output is the rate: Levant's z1, or seed 000's d = z0'", "\"z1\""),
         SAMPLE_TIME,
         KeyDoc::optional("discretization", "string", "-", "required with sample_time", "explicit_euler | implicit_euler", "the sampled form; implicit_euler is the closed form without numerical chattering", "\"implicit_euler\""),
-        KeyDoc::optional("initial_state", "[number; 2]", "signal unit, signal unit/s", "[0.0, 0.0]", "finite", "(z0, z1) at t = 0", "[0.0, 0.0]"),
+        START,
+        KeyDoc::optional("initial_state", "[number; 2] or one per channel", "signal unit, signal unit/s", "from start", "finite (not with start)", "(z0, z1) at t = 0: one pair for every channel, or a list of pairs, one per channel", "[0.0, 0.0]"),
     ]),
     ("levant", &[
         KeyDoc::required("order", "integer", "-", "1..=5", "n, the highest derivative estimated (A2); z1 is the rate, z2 the second derivative", "2"),
         KeyDoc::required("lipschitz", "number", "signal unit/s^(n+1)", "> 0", "L >= |f^(n+1)|, scaling Levant's published lambdas", "10.0"),
         SAMPLE_TIME,
         KeyDoc::optional("discretization", "string", "-", "required with sample_time", "explicit_euler | taylor_augmented", "the sampled form; taylor_augmented (Livne-Levant 2014) keeps the continuous accuracy", "\"taylor_augmented\""),
-        KeyDoc::optional("initial_state", "list", "signal unit, /s, ...", "zeros", "n + 1 finite entries", "z_0 .. z_n at t = 0", "[0.0, 0.0, 0.0]"),
+        START,
+        KeyDoc::optional("initial_state", "list or one per channel", "signal unit, /s, ...", "from start", "n + 1 finite entries (not with start)", "z_0 .. z_n at t = 0: one list for every channel, or a list of lists, one per channel", "[0.0, 0.0, 0.0]"),
     ]),
     ("super_twisting_observer", &[
         KeyDoc::required("a1", "number", "-", "> 0 (slidemode check: DFL 2005 gain rule)", "a1 of the root term (B1, seed 001 (12))", "41.6"),
@@ -45,7 +58,8 @@ pub const DERIVATIVE_KEYS: &[(&str, &[KeyDoc])] = &[
         KeyDoc::required("damping", "number", "1/s", ">= 0", "f0 of the nominal model x2' = -f0 x2 + b u", "0.16"),
         KeyDoc::required("input_gain", "number", "output unit/s^2 per input unit", "finite", "b of the nominal model", "1.0"),
         KeyDoc::optional("sample_time", "number", "s", "continuous", "> 0", "the observer's period (explicit Euler)", "1e-3"),
-        KeyDoc::optional("initial_state", "[number; 2]", "output unit, output unit/s", "[0.0, 0.0]", "finite", "(x1-hat, x2-hat) at t = 0", "[0.0, 0.0]"),
+        START,
+        KeyDoc::optional("initial_state", "[number; 2] or one per channel", "output unit, output unit/s", "from start", "finite (not with start)", "(x1-hat, x2-hat) at t = 0: one pair for every channel, or a list of pairs, one per channel", "[0.0, 0.0]"),
     ]),
     ("disturbance_observer", &[
         KeyDoc::required("bandwidth", "number", "1/s", "> 0", "l: |d - d-hat| <= sup|d'|/l after the start (O1, Chen et al. 2000)", "50.0"),
@@ -59,6 +73,7 @@ pub const DERIVATIVE_KEYS: &[(&str, &[KeyDoc])] = &[
         KeyDoc::optional("input_gain", "number", "output unit/s^2 per input unit", "0.0 (no model)", "finite", "b of the model x2' = b u", "1.0"),
         KeyDoc::optional("estimate_limit", "number", "output unit/s", "none", "> 0", "M of the saturated rate the controller reads (the peaking remedy)", "10.0"),
         KeyDoc::optional("sample_time", "number", "s", "continuous", "> 0", "the observer's period (Tustin)", "1e-3"),
-        KeyDoc::optional("initial_state", "[number; 2]", "output unit, output unit/s", "[0.0, 0.0]", "finite", "(x1-hat, x2-hat) at t = 0", "[0.0, 0.0]"),
+        START,
+        KeyDoc::optional("initial_state", "[number; 2] or one per channel", "output unit, output unit/s", "from start", "finite (not with start)", "(x1-hat, x2-hat) at t = 0: one pair for every channel, or a list of pairs, one per channel", "[0.0, 0.0]"),
     ]),
 ];

@@ -76,6 +76,8 @@ struct Entry {
     offset: usize,
     /// Its diagnostics (held when sampled).
     diag: Vec<f64>,
+    /// `start = "first_sample"` (set at step 0).
+    first_sample: bool,
 }
 
 /// The continuous part: every continuous differentiator on the measured signal.
@@ -163,8 +165,9 @@ impl DifferentiationStudy {
                 | DerivativeSpec::SuperTwisting { sample_time, .. }
                 | DerivativeSpec::Levant { sample_time, .. } => *sample_time,
             };
-            let (block, mode) =
-                build_derivative_block(&d.spec, &path, dt)?.expect("measured refused above");
+            let built = build_derivative_block(&d.spec, &path, dt, (0, 1))?
+                .expect("measured refused above");
+            let (block, mode) = (built.block, built.mode);
             let width = block.fields().len();
             let n = if mode == Mode::Continuous {
                 block.state_dim()
@@ -178,6 +181,7 @@ impl DifferentiationStudy {
                 sample_time,
                 offset,
                 diag: vec![0.0; width],
+                first_sample: built.first_sample,
             });
             offset += n;
         }
@@ -311,6 +315,15 @@ impl DifferentiationStudy {
                 rate: 0.0,
             };
             for e in &mut self.entries {
+                if k == 0 && e.first_sample {
+                    let n = if e.mode == Mode::Continuous {
+                        e.block.state_dim()
+                    } else {
+                        0
+                    };
+                    e.block
+                        .start_on_sample(e.mode, y[0], &mut x[e.offset..e.offset + n]);
+                }
                 match e.mode {
                     Mode::Sampled { period_steps } if k % period_steps == 0 => {
                         e.block.step(&input, &mut e.diag)
@@ -510,9 +523,10 @@ pub fn differentiate_samples(
         DerivativeSpec::DisturbanceObserver { .. } => return Err(refused("disturbance_observer")),
         _ => {}
     }
-    let (mut block, mode) = build_derivative_block(&one.block, "block", dt)
+    let built = build_derivative_block(&one.block, "block", dt, (0, 1))
         .map_err(unprefixed)?
         .ok_or_else(|| refused("measured"))?;
+    let (mut block, mode) = (built.block, built.mode);
     let estimates = block.estimates();
     let orders: Vec<usize> = estimates.iter().map(|(o, _)| *o).collect();
     let mut diag = vec![0.0; block.fields().len()];
@@ -524,6 +538,9 @@ pub fn differentiate_samples(
     let mut x = vec![0.0; n];
     if n > 0 {
         block.initial_state(&mut x);
+    }
+    if let (true, Some(first)) = (built.first_sample, y.first()) {
+        block.start_on_sample(mode, *first, &mut x);
     }
     let mut integrator = Integrator::new(crate::scenario::IntegratorKind::Rk4, n);
     let mut out = Vec::with_capacity(y.len() * orders.len());

@@ -63,6 +63,22 @@ impl Job {
         }
     }
 
+    /// Runs it, keeping also `time` and the named columns at every integration step (closed
+    /// loops; a differentiation study has no such record: `None`).
+    pub fn run_full_resolution(
+        self,
+        columns: &[&str],
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<(JobOutput, Option<TimeSeries>), DivergenceError> {
+        Ok(match self {
+            Job::ClosedLoop(s) => {
+                let (result, full) = s.run_full_resolution(columns, progress)?;
+                (JobOutput::ClosedLoop(result), Some(full))
+            }
+            Job::Differentiation(s) => (JobOutput::Differentiation(s.run(progress)?), None),
+        })
+    }
+
     /// Runs it.
     pub fn run(self, progress: &mut dyn FnMut(u64, u64)) -> Result<JobOutput, DivergenceError> {
         Ok(match self {

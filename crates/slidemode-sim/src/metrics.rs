@@ -2,7 +2,13 @@
 //!
 //! Samples are taken at every integration step `t_k = k·dt` inside the window (not the
 //! decimated record) and accumulated online: memory does not grow with the duration. Integrals
-//! use the trapezoidal rule.
+//! use the trapezoidal rule on one-sided limits: over a step `[t_k, t_k+1]` the rule reads
+//! `v(t_k⁺)`, the value after that instant's discrete updates, and `v(t_k+1⁻)`, the value just
+//! before the next ones (the loop evaluates it at steps where a sensor, derivative source or
+//! controller samples). For a zero-order-held signal the two are equal and the rule is the
+//! exact left sum; for a continuous one it is the ordinary trapezoid; for a mix (a PD on a
+//! held derivative estimate) it is exact on the held part. (A rate limiter's updates, at every
+//! step and of size at most `rate·dt`, count as continuous.)
 //!
 //! | metric | definition |
 //! |---|---|
@@ -15,7 +21,7 @@
 //! | `time_to_band` | first `t` with `|e| < band` (null: never) |
 //! | `settling_time` | first `t` after which `|e| < band` holds to the end (null: not settled) |
 //! | `steady_state_mean_abs`, `steady_state_max_abs` | mean and max `|e|` over the final window |
-//! | `overshoot` | `max(0, max_t(−sign(e(t0)) e(t)))`: how far e crosses past zero |
+//! | `overshoot` | from the step the reference asks at the window start, `Δ = r(t0) − y_m(t0) = −e(t0)`: `max(0, max_t sign(Δ)(y_m(t) − r(t)))`, how far the output crosses past the reference (python-control's `step_info` reading, in output units); 0 when there is no step, i.e. `|Δ| ≤ band` (`Δ = 0` without a band), so a start a hair off the reference does not count its ripple as overshoot. For a tracking (non-step) reference it is how far the output crosses past the moving reference after closing the initial gap |
 //! | `energy` | `∫ u² dt` |
 //! | `peak` | `max |u|` |
 //! | `total_variation_per_second` | `Σ |u_{k+1} − u_k| / window length` (chattering index) |
@@ -65,7 +71,8 @@ pub struct ErrorMetrics {
     pub steady_state_mean_abs: f64,
     /// Max `|e|` over the final window.
     pub steady_state_max_abs: f64,
-    /// Crossing past zero, in output units.
+    /// Crossing past the reference after closing the initial step, in output units (0 without
+    /// a step).
     pub overshoot: f64,
 }
 
@@ -181,9 +188,24 @@ impl ErrorAccumulator {
     /// Adds the sample `e` at time `t` (times increasing).
     #[inline]
     pub fn push(&mut self, t: f64, e: f64) {
+        self.push_held(t, e, e);
+    }
+
+    /// Adds the sample at `t` of a signal that may jump there (a sample instant of a held
+    /// part): `before` is its left limit `e(t⁻)`, `e` its value `e(t⁺)` after the update. The
+    /// integrals over the last step end on `before`; every pointwise metric reads `e`.
+    #[inline]
+    pub fn push_held(&mut self, t: f64, before: f64, e: f64) {
         let a = e.abs();
         if self.n == 0 {
-            self.initial_sign = slidemode_core::functions::sign(e);
+            // The step the reference asks at the window start is Δ = r − y_m = −e: none when
+            // the output starts inside the band (or exactly on the reference without one).
+            let no_step = self.band.map_or(e == 0.0, |b| a <= b);
+            self.initial_sign = if no_step {
+                0.0
+            } else {
+                slidemode_core::functions::sign(e)
+            };
         }
         self.n += 1;
         self.sum += e;
@@ -194,9 +216,10 @@ impl ErrorAccumulator {
         self.ame = self.ame.max(a);
         if let Some((t0, e0)) = self.previous {
             let dt = t - t0;
-            self.iae += 0.5 * (a + e0.abs()) * dt;
-            self.ise += 0.5 * (e * e + e0 * e0) * dt;
-            self.itae += 0.5 * (t * a + t0 * e0.abs()) * dt;
+            let b = before.abs();
+            self.iae += 0.5 * (b + e0.abs()) * dt;
+            self.ise += 0.5 * (before * before + e0 * e0) * dt;
+            self.itae += 0.5 * (t * b + t0 * e0.abs()) * dt;
         }
         self.previous = Some((t, e));
         if let Some(band) = self.band {
@@ -270,8 +293,16 @@ impl ControlAccumulator {
     /// Adds the sample `u` at time `t`.
     #[inline]
     pub fn push(&mut self, t: f64, u: f64) {
+        self.push_held(t, u, u);
+    }
+
+    /// Adds the sample at `t` of an input that may jump there: `before = u(t⁻)`, `u = u(t⁺)`
+    /// (see [`ErrorAccumulator::push_held`]). The energy over the last step ends on `before`;
+    /// the total variation counts the increments between consecutive `u(t⁺)`.
+    #[inline]
+    pub fn push_held(&mut self, t: f64, before: f64, u: f64) {
         if let Some((t0, u0)) = self.previous {
-            self.energy += 0.5 * (u * u + u0 * u0) * (t - t0);
+            self.energy += 0.5 * (before * before + u0 * u0) * (t - t0);
             self.variation += (u - u0).abs();
         } else {
             self.first_time = Some(t);
@@ -403,5 +434,75 @@ mod tests {
         assert_relative_eq!(m.overshoot, 0.3);
         assert_eq!(m.time_to_band, Some(2.0));
         assert_eq!(m.settling_time, None);
+    }
+
+    #[test]
+    fn overshoot_needs_a_step() {
+        // The same one-sided ripple after a start 1e-12 either side of the reference: no step
+        // (inside the band), so no overshoot on either side (it was 0 on one, 0.4 on the other).
+        let t = [0.0, 1.0, 2.0, 3.0];
+        let s = MetricsSettings {
+            window: [0.0, 3.0],
+            ..settings(Some(0.01))
+        };
+        for start in [1e-12, -1e-12] {
+            let e = [start, 0.4, 0.1, 0.3];
+            assert_eq!(error_metrics(&t, &e, &s).overshoot, 0.0);
+        }
+        // A real step (e0 = -2: the reference is 2 above the output) crossed by 0.4.
+        let e = [-2.0, 0.4, 0.1, 0.3];
+        assert_relative_eq!(error_metrics(&t, &e, &s).overshoot, 0.4);
+        // Without a band only an exact start on the reference is "no step".
+        let exact = MetricsSettings { band: None, ..s };
+        assert_eq!(
+            error_metrics(&t, &[0.0, 0.4, 0.1, 0.3], &exact).overshoot,
+            0.0
+        );
+        assert_relative_eq!(
+            error_metrics(&t, &[-1e-12, 0.4, 0.1, 0.3], &exact).overshoot,
+            0.4
+        );
+    }
+
+    #[test]
+    fn held_signal_integrals_are_exact() {
+        // u held over 1 ms holds, sampled every 0.1 ms: u(t) = k on [k ms, (k+1) ms).
+        let dt = 1e-4;
+        let settings = MetricsSettings {
+            window: [0.0, 0.01],
+            ..settings(None)
+        };
+        let (mut held, mut trapezoid) = (
+            ControlAccumulator::new(&settings, dt),
+            ControlAccumulator::new(&settings, dt),
+        );
+        let value = |k: usize| (k / 10) as f64;
+        for k in 0..=100 {
+            let t = k as f64 * dt;
+            let before = if k % 10 == 0 && k > 0 {
+                value(k - 1)
+            } else {
+                value(k)
+            };
+            held.push_held(t, before, value(k));
+            trapezoid.push(t, value(k));
+        }
+        // Exact: Σ_k k² · 1 ms over the ten holds = 285e-3.
+        let exact: f64 = (0..10).map(|k| (k * k) as f64 * 1e-3).sum();
+        assert_relative_eq!(held.finish().energy, exact, max_relative = 1e-12);
+        // The plain trapezoid counts half of every jump into the hold before it.
+        assert!((trapezoid.finish().energy - exact).abs() > 1e-3);
+        // The error integrals follow the same rule.
+        let mut e = ErrorAccumulator::new(&settings);
+        for k in 0..=100 {
+            let t = k as f64 * dt;
+            let before = if k % 10 == 0 && k > 0 {
+                value(k - 1)
+            } else {
+                value(k)
+            };
+            e.push_held(t, before, value(k));
+        }
+        assert_relative_eq!(e.finish().ise, exact, max_relative = 1e-12);
     }
 }

@@ -29,6 +29,56 @@ pub struct TimeSeries {
 pub trait RowSink {
     /// One row, in the order of the simulation's columns (time first).
     fn row(&mut self, row: &[f64]);
+    /// Whether the sink also wants the row of every integration step ([`Self::step_row`]).
+    fn every_step(&self) -> bool {
+        false
+    }
+    /// The row of every step (after that step's discrete updates), when [`Self::every_step`].
+    fn step_row(&mut self, row: &[f64]) {
+        let _ = row;
+    }
+}
+
+/// The decimated record, and a full-resolution copy of some columns: every integration step,
+/// for measurements that must not miss what happens between recorded rows (an extremum, an
+/// integral of a held signal).
+#[derive(Debug, Clone)]
+pub struct FullResolution {
+    /// The decimated record.
+    pub record: TimeSeries,
+    /// `time` and the selected columns at every step.
+    pub full: TimeSeries,
+    indices: Vec<usize>,
+}
+
+impl FullResolution {
+    /// Keeps `time` and every column of `wanted` that `columns` has, at every step.
+    pub fn new(columns: Vec<Column>, wanted: &[&str]) -> Self {
+        let mut indices = vec![0];
+        for (j, c) in columns.iter().enumerate().skip(1) {
+            if wanted.contains(&c.name.as_str()) {
+                indices.push(j);
+            }
+        }
+        let full = TimeSeries::new(indices.iter().map(|j| columns[*j].clone()).collect());
+        FullResolution {
+            record: TimeSeries::new(columns),
+            full,
+            indices,
+        }
+    }
+}
+
+impl RowSink for FullResolution {
+    fn row(&mut self, row: &[f64]) {
+        self.record.row(row);
+    }
+    fn every_step(&self) -> bool {
+        true
+    }
+    fn step_row(&mut self, row: &[f64]) {
+        self.full.data.extend(self.indices.iter().map(|j| row[*j]));
+    }
 }
 
 /// Drops every row (metrics-only runs).

@@ -987,6 +987,9 @@ pub enum DerivativeSpec {
         /// \[s\]; absent: continuous.
         #[serde(default)]
         sample_time: Option<f64>,
+        /// Continuous form: the filter state at rest on the first sample (default) or at zero.
+        #[serde(default)]
+        start: Option<DerivativeStart>,
     },
     /// A1 super-twisting differentiator: gains `k1, k2`, or `lipschitz` for Levant's rule.
     SuperTwisting {
@@ -1008,9 +1011,12 @@ pub enum DerivativeSpec {
         /// Needed with `sample_time`: `explicit_euler` or `implicit_euler`.
         #[serde(default)]
         discretization: Option<DiscretizationSpec>,
-        /// `(z0, z1)` at t = 0; default zero.
+        /// How the state starts (default: on the first sample).
         #[serde(default)]
-        initial_state: Option<[f64; 2]>,
+        start: Option<DerivativeStart>,
+        /// `(z0, z1)` at t = 0, for every channel or one list per channel (instead of `start`).
+        #[serde(default)]
+        initial_state: Option<InitialStateSpec>,
     },
     /// A2 arbitrary-order Levant differentiator; its `z1` is the rate.
     Levant {
@@ -1024,9 +1030,12 @@ pub enum DerivativeSpec {
         /// Needed with `sample_time`: `explicit_euler` or `taylor_augmented`.
         #[serde(default)]
         discretization: Option<DiscretizationSpec>,
-        /// `z_0 … z_n` at t = 0; default zero.
+        /// How the state starts (default: on the first sample).
         #[serde(default)]
-        initial_state: Option<Vec<f64>>,
+        start: Option<DerivativeStart>,
+        /// `z_0 … z_n` at t = 0, for every channel or one list per channel (instead of `start`).
+        #[serde(default)]
+        initial_state: Option<InitialStateSpec>,
     },
     /// B1 super-twisting observer with the nominal model `f_n = −damping x̂2 + input_gain u`.
     SuperTwistingObserver {
@@ -1041,9 +1050,12 @@ pub enum DerivativeSpec {
         /// \[s\]; absent: continuous. Sampled: explicit Euler.
         #[serde(default)]
         sample_time: Option<f64>,
-        /// `(x̂1, x̂2)` at t = 0; default zero (seed 001: the origin).
+        /// How the state starts (default: on the first sample; seed 001 §4.1: `zero`, the origin).
         #[serde(default)]
-        initial_state: Option<[f64; 2]>,
+        start: Option<DerivativeStart>,
+        /// `(x̂1, x̂2)` at t = 0, for every channel or one list per channel (instead of `start`).
+        #[serde(default)]
+        initial_state: Option<InitialStateSpec>,
     },
     /// O1 nonlinear disturbance observer (Chen et al. 2000) on the plant's output rate, model
     /// `ẍ = −damping ẋ + input_gain u`; `ė` is the rate it reads (an ideal velocity sensor).
@@ -1075,10 +1087,37 @@ pub enum DerivativeSpec {
         /// \[s\]; absent: continuous. Sampled: Tustin.
         #[serde(default)]
         sample_time: Option<f64>,
-        /// `(x̂1, x̂2)` at t = 0; default zero.
+        /// How the state starts (default: on the first sample).
         #[serde(default)]
-        initial_state: Option<[f64; 2]>,
+        start: Option<DerivativeStart>,
+        /// `(x̂1, x̂2)` at t = 0, for every channel or one list per channel (instead of `start`).
+        #[serde(default)]
+        initial_state: Option<InitialStateSpec>,
     },
+}
+
+/// How a differentiator's or an observer's state starts at `t = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DerivativeStart {
+    /// The usual practice: the estimate of the signal itself (`z0`, `x̂1`, a filter's state)
+    /// starts at the signal's first sample, the derivative estimates at 0, channel by channel.
+    FirstSample,
+    /// Every state at 0 (seed 000's `z0(0) = 0`; seed 001's observer "at the origin").
+    Zero,
+}
+
+/// `initial_state` of a derivative source: one list for every channel, or one per channel.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a list of numbers (the start of every channel) or a list of such lists (one per channel)"
+)]
+pub enum InitialStateSpec {
+    /// The same start on every channel.
+    Every(Vec<f64>),
+    /// One start per channel, in the plant's output order.
+    PerChannel(Vec<Vec<f64>>),
 }
 
 /// Which A1 output is the derivative estimate.

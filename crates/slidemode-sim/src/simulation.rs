@@ -339,6 +339,24 @@ impl Simulation {
         Ok(SimulationResult { series, metrics })
     }
 
+    /// Runs from the initial state, keeping the decimated record and, at every step, `time`
+    /// and the columns named in `columns` (see [`FullResolution`](crate::recorder::FullResolution)).
+    pub fn run_full_resolution(
+        self,
+        columns: &[&str],
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<(SimulationResult, TimeSeries), DivergenceError> {
+        let mut sink = crate::recorder::FullResolution::new(self.columns(), columns);
+        let metrics = self.run_into(&mut sink, progress)?;
+        Ok((
+            SimulationResult {
+                series: sink.record,
+                metrics,
+            },
+            sink.full,
+        ))
+    }
+
     /// Runs from the initial state, handing each recorded row (every `decimation`-th step and
     /// the last) to `sink` as it is computed; `progress(k, steps)` is called now and then.
     /// Memory does not grow with the duration: metrics accumulate online.
@@ -365,8 +383,12 @@ impl Simulation {
             acc.reserve(window_samples);
         }
         let mut x = self.x0.clone();
+        // Left limits e(t⁻), u(t⁻) at sample instants, for the integrals (see `metrics`).
+        let mut e_before = vec![0.0; errors.len()];
+        let mut u_before = vec![0.0; inputs.len()];
         let mut row = Vec::new(); // sized by the first record, reused after
         let report_every = (self.steps / 200).max(1);
+        let every_step = sink.every_step();
         let mut plant_projections = 0u64;
         // The metrics so far, for a run that stops early (a diverged run still reports them).
         macro_rules! diverged {
@@ -386,20 +408,43 @@ impl Simulation {
             if k == 0 {
                 self.lp.start(t, &mut x);
             }
+            let in_window = t >= w0 - half && t <= w1 + half;
+            let jumps = k > 0 && in_window && self.lp.is_instant(k);
+            if jumps {
+                self.lp.evaluate(t, &x);
+                e_before.copy_from_slice(&self.lp.sig.e);
+                u_before.copy_from_slice(&self.lp.sig.u_a);
+            }
             self.lp.sample(k, t, &x);
             if !self.signals_finite() {
                 diverged!(self.signal_divergence(k, t, &x), k);
             }
-            if k % self.decimation == 0 || k == self.steps {
+            let recorded = k % self.decimation == 0 || k == self.steps;
+            if recorded || every_step {
                 self.record_row(t, &x, &mut row);
-                sink.row(&row);
-            }
-            if t >= w0 - half && t <= w1 + half {
-                for (acc, e) in errors.iter_mut().zip(&self.lp.sig.e) {
-                    acc.push(t, *e);
+                if every_step {
+                    sink.step_row(&row);
                 }
-                for (acc, u) in inputs.iter_mut().zip(&self.lp.sig.u_a) {
-                    acc.push(t, *u);
+                if recorded {
+                    sink.row(&row);
+                }
+            }
+            if in_window {
+                let sig = &self.lp.sig;
+                if jumps {
+                    for ((acc, e), b) in errors.iter_mut().zip(&sig.e).zip(&e_before) {
+                        acc.push_held(t, *b, *e);
+                    }
+                    for ((acc, u), b) in inputs.iter_mut().zip(&sig.u_a).zip(&u_before) {
+                        acc.push_held(t, *b, *u);
+                    }
+                } else {
+                    for (acc, e) in errors.iter_mut().zip(&sig.e) {
+                        acc.push(t, *e);
+                    }
+                    for (acc, u) in inputs.iter_mut().zip(&sig.u_a) {
+                        acc.push(t, *u);
+                    }
                 }
             }
             if k % report_every == 0 {

@@ -245,13 +245,23 @@ fn high_gain_observer_feeds_the_loop_and_its_saturation_tames_the_peaking() {
         );
     }
     // Wrong start x̂(0) = (0, 0) against θ(0) = −1: the raw estimate peaks at ~1/ε; the
-    // controller's copy stays within M = 5.
-    let r = run_pendulum("kind = \"high_gain_observer\"\nepsilon = 0.005\nestimate_limit = 5.0");
+    // controller's copy stays within M = 5. (The default start, x̂1(0) = y(0), does not peak.)
+    let r = run_pendulum(
+        "kind = \"high_gain_observer\"\nepsilon = 0.005\nestimate_limit = 5.0\nstart = \"zero\"",
+    );
     let raw = r.series.column("derivative.theta.raw_rate").unwrap();
     let rate = r.series.column("derivative.theta.rate").unwrap();
     let peak = raw.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     assert!(peak > 50.0, "peaking {peak}");
     assert!(rate.iter().all(|v| v.abs() <= 5.0));
+    let first =
+        run_pendulum("kind = \"high_gain_observer\"\nepsilon = 0.005\nestimate_limit = 5.0");
+    let raw = first.series.column("derivative.theta.raw_rate").unwrap();
+    let calm = raw.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(
+        calm < 0.2 * peak,
+        "first-sample start {calm} vs zero start {peak}"
+    );
     // A bad parameter is named with its key path.
     let bad = Job::from_toml(&pendulum_with(
         "kind = \"high_gain_observer\"\nepsilon = 0.0",

@@ -173,3 +173,82 @@ fn misuse_is_refused_with_the_key_path() {
     let err = refused(&loop_text.replacen("\ndamping = 0.1", "\ndamping = -0.1", 1));
     assert_eq!(err.path, "derivative.damping", "{err}");
 }
+
+fn arm_pdsta() -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../scenarios/studies/salgado2014/arm_pdsta_clean.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+    .replace("duration = 20.0", "duration = 0.01")
+    .replace("final_window = 5.0", "final_window = 0.005")
+}
+
+/// `(z0(0), e(0))` of every joint of the arm's run.
+fn starts(text: &str) -> Vec<(f64, f64)> {
+    let out = run(text);
+    let ts = out.series();
+    ["q1", "q2"]
+        .iter()
+        .map(|q| {
+            let z0 = ts.column(&format!("derivative.{q}.z0")).unwrap()[0];
+            let e = ts.column(&format!("error.{q}")).unwrap()[0];
+            (z0, e)
+        })
+        .collect()
+}
+
+#[test]
+fn differentiators_start_on_each_channels_first_sample() {
+    let text = arm_pdsta();
+    assert!(text.contains("kind = \"super_twisting\""));
+    // Default: z0(0) = e_i(0) on each joint, which start from different errors.
+    let s = starts(&text);
+    assert!((s[0].1 - s[1].1).abs() > 0.1, "{s:?}");
+    for (z0, e) in &s {
+        assert_eq!(z0, e);
+    }
+    // `start = "zero"`: seed 000's z0(0) = 0.
+    let zero = text.replace(
+        "estimate = \"z0_rate\"",
+        "estimate = \"z0_rate\"\nstart = \"zero\"",
+    );
+    for (z0, _) in starts(&zero) {
+        assert_eq!(z0, 0.0);
+    }
+    // One start per channel.
+    let given = text.replace(
+        "estimate = \"z0_rate\"",
+        "estimate = \"z0_rate\"\ninitial_state = [[0.25, 0.0], [-0.5, 1.0]]",
+    );
+    let s = starts(&given);
+    assert_eq!((s[0].0, s[1].0), (0.25, -0.5));
+    // One start for every channel.
+    let every = text.replace(
+        "estimate = \"z0_rate\"",
+        "estimate = \"z0_rate\"\ninitial_state = [0.125, 0.0]",
+    );
+    for (z0, _) in starts(&every) {
+        assert_eq!(z0, 0.125);
+    }
+}
+
+#[test]
+fn derivative_starts_are_validated_with_their_key_paths() {
+    let text = arm_pdsta();
+    let with = |extra: &str| {
+        text.replace(
+            "estimate = \"z0_rate\"",
+            &format!("estimate = \"z0_rate\"\n{extra}"),
+        )
+    };
+    let e = refused(&with("start = \"zero\"\ninitial_state = [0.0, 0.0]"));
+    assert_eq!(e.path, "derivative.start", "{e}");
+    let e = refused(&with("initial_state = [[0.0, 0.0]]"));
+    assert_eq!(e.path, "derivative.initial_state", "{e}");
+    assert!(e.message.contains("2 expected"), "{e}");
+    let e = refused(&with("initial_state = [[0.0, 0.0], [1.0]]"));
+    assert_eq!(e.path, "derivative.initial_state[1]", "{e}");
+    let e = refused(&with("start = \"first\""));
+    assert!(e.to_string().contains("first_sample"), "{e}");
+}

@@ -8,7 +8,7 @@ use slidemode_plot::{Figure, Panel, Series};
 
 use crate::claims::{Claim, Verdict};
 use crate::measure::{
-    convergence_time, max_abs_after, max_abs_difference_after, num, series, settling_time,
+    convergence_time, full, max_abs_after, max_abs_difference_after, num, series, settling_time,
 };
 use crate::plots::{figure, line, panel};
 use crate::registry::StudyDef;
@@ -62,6 +62,8 @@ unstable (h·KM = 6 > 2), so the replica uses implicit Euler on ŵ (unconditiona
     scenarios: SCENARIOS,
     evaluate,
     figures,
+    full_resolution: &["error.theta", "controller.theta.sliding_variable", "derivative.theta.x2_hat", "state.omega", "output.theta", "reference.theta"],
+    conventions: &[],
     tables: crate::registry::no_tables,
 };
 
@@ -81,11 +83,13 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
         details: format!(
             "the run `{run}` did not finish (see its divergence message in the report)"
         ),
+        conventions: Vec::new(),
+        extends: None,
     };
 
     // §4.1: both sign readings.
     for (run, reading) in [("sim_printed", "printed"), ("sim_lemma1", "lemma1")] {
-        let Some(ts) = series(runs, run) else {
+        let Some(ts) = full(runs, run) else {
             claims.push(missing(&format!("sim_{reading}"), "§4.1 runs", "§4.1", run));
             continue;
         };
@@ -122,7 +126,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
             ),
         ));
     }
-    if let Some(ts) = series(runs, "sim_printed") {
+    if let Some(ts) = full(runs, "sim_printed") {
         let t = convergence_time(ts, "derivative.theta.x2_hat", "state.omega", 1e-2);
         let late = max_abs_difference_after(ts, "derivative.theta.x2_hat", "state.omega", ss_sim);
         claims.push(claim(
@@ -159,10 +163,15 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
         "bound_25",
         "the bound (25) gives |s| < 8e-3, hence |x1 − xr| ≤ 2.3e-3 rad",
         "(25), §4.1",
-        "the root m of p(x) = ki|x| + b r tanh(L|x|) − r − L b r²/KM, and m/l; holds if m < 8e-3",
+        "the root m of p(x) = ki|x| + b r tanh(L|x|) − r − L b r²/KM, and the error bound m/l it implies; holds if m < 8e-3 and m/l ≤ 2.3e-3 rad (both parts)",
         json!({ "m": num(m), "m_over_l": num(m.map(|m| m / l)), "l": l, "ki": ki }),
-        Verdict::judge(m, |m| *m < 8e-3),
-        format!("l = {l:.4} from (21) (the paper prints 2.81); m/l is the steady-state error bound implied by s = ė + l e"),
+        Verdict::judge(m, |m| *m < 8e-3 && m / l <= 2.3e-3),
+        format!(
+            "l = {l:.4} from (21) (the paper prints 2.81); m/l is the steady-state error bound implied by s = ė + l e. \
+             First part (m < 8e-3): {}; second part (m/l ≤ 2.3e-3 rad): {}",
+            m.map_or("no root".into(), |m| format!("{} (m = {m:.4e})", if m < 8e-3 { "holds" } else { "fails" })),
+            m.map_or("no root".into(), |m| format!("{} (m/l = {:.4e} rad)", if m / l <= 2.3e-3 { "holds" } else { "fails" }, m / l)),
+        ),
     ));
     let cond = pd_estimator_conditions(kp, kd, f0, b, r, l_slope, km);
     claims.push(claim(
@@ -176,7 +185,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     ));
 
     // §4.2 laboratory replica.
-    match (series(runs, "lab_estimator"), series(runs, "lab_pd")) {
+    match (full(runs, "lab_estimator"), full(runs, "lab_pd")) {
         (Some(est), Some(pd)) => {
             let s_max = max_abs_after(est, "controller.theta.sliding_variable", ss_lab);
             claims.push(claim(
@@ -235,8 +244,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     }
 
     // Beyond the paper.
-    if let (Some(cont), Some(samp)) = (series(runs, "sim_printed"), series(runs, "sim_sampled_1ms"))
-    {
+    if let (Some(cont), Some(samp)) = (full(runs, "sim_printed"), full(runs, "sim_sampled_1ms")) {
         let (a, b) = (
             max_abs_after(cont, "error.theta", ss_sim),
             max_abs_after(samp, "error.theta", ss_sim),
@@ -249,7 +257,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
             json!({ "continuous": num(a), "sampled_1ms": num(b) }),
             Verdict::judge(b, |v| *v <= 2.3e-3),
             "runs sim_printed and sim_sampled_1ms".into(),
-        ));
+        ).extending("sim_error_below_2.3e-3_printed"));
     }
     if let Some(r) = crate::measure::run(runs, "lab_estimator_explicit") {
         let (value, diverged) = match &r.outcome {

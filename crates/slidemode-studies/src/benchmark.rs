@@ -58,6 +58,8 @@ overshoot are the worst channel's; all over the whole run, at every step.",
     scenarios: crate::benchmark_scenarios::SCENARIOS,
     evaluate,
     figures,
+    full_resolution: &[],
+    conventions: &[],
     tables,
 };
 

@@ -121,6 +121,8 @@ implicit readings that are of that size are not resolved by a single run.",
     scenarios: SCENARIOS,
     evaluate,
     figures,
+    full_resolution: &[],
+    conventions: &[],
     tables,
 };
 

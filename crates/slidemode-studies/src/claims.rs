@@ -61,6 +61,14 @@ pub struct Claim {
     pub verdict: Verdict,
     /// Run names, substitutes, and anything a reader needs to judge the row.
     pub details: String,
+    /// The verdict under each of the study's conventions' alternatives (absent when the study
+    /// has none; see [`crate::conventions`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub conventions: Vec<crate::conventions::ConventionOutcome>,
+    /// For a `beyond_` row: the id of the paper's claim it extends (the report says when the
+    /// row holds while that claim does not).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extends: Option<String>,
 }
 
 impl Claim {
@@ -82,6 +90,68 @@ impl Claim {
             value,
             verdict,
             details,
+            conventions: Vec::new(),
+            extends: None,
         }
+    }
+
+    /// The same row, marked as extending the paper's claim `id`.
+    pub fn extending(mut self, id: &str) -> Self {
+        self.extends = Some(id.to_string());
+        self
+    }
+}
+
+/// For every row that extends another: when it holds while the claim it extends does not,
+/// its details say so (a "beyond" result that rests on a failed premise).
+pub fn note_failed_premises(claims: &mut [Claim]) {
+    let verdicts: Vec<(String, Verdict)> =
+        claims.iter().map(|c| (c.id.clone(), c.verdict)).collect();
+    for c in claims.iter_mut() {
+        let Some(base) = &c.extends else { continue };
+        let premise = verdicts.iter().find(|(id, _)| id == base).map(|(_, v)| *v);
+        if c.verdict == Verdict::Holds && premise != Some(Verdict::Holds) {
+            c.details.push_str(&format!(
+                "; note: this row holds while the claim it extends, `{base}`, {}",
+                premise.map_or("is missing".to_string(), |v| format!(
+                    "has verdict {}",
+                    v.as_str()
+                ))
+            ));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(id: &str, verdict: Verdict) -> Claim {
+        Claim::new(
+            id,
+            "c",
+            "s",
+            "m",
+            serde_json::json!(1.0),
+            verdict,
+            "d".into(),
+        )
+    }
+
+    #[test]
+    fn a_beyond_row_on_a_failed_premise_says_so() {
+        let mut claims = vec![
+            row("base", Verdict::DoesNotHold),
+            row("beyond_x", Verdict::Holds).extending("base"),
+            row("beyond_y", Verdict::DoesNotHold).extending("base"),
+            row("good", Verdict::Holds),
+            row("beyond_z", Verdict::Holds).extending("good"),
+        ];
+        note_failed_premises(&mut claims);
+        assert!(claims[1]
+            .details
+            .contains("`base`, has verdict does_not_hold"));
+        assert_eq!(claims[2].details, "d");
+        assert_eq!(claims[4].details, "d");
     }
 }

@@ -7,6 +7,7 @@ mod benchmark;
 mod benchmark_scenarios;
 mod chen2024;
 pub mod claims;
+pub mod conventions;
 pub mod html;
 pub mod measure;
 pub mod outputs;

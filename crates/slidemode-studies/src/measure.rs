@@ -19,6 +19,30 @@ pub fn series<'a>(runs: &'a [Run], name: &str) -> Option<&'a TimeSeries> {
         .map(JobOutput::series)
 }
 
+/// The run's full-resolution record (every integration step, the study's
+/// `full_resolution` columns), or its decimated record when it has none: for extrema and
+/// integrals behind claims.
+pub fn full<'a>(runs: &'a [Run], name: &str) -> Option<&'a TimeSeries> {
+    let r = run(runs, name)?;
+    r.full
+        .as_ref()
+        .or_else(|| r.outcome.as_ref().ok().map(JobOutput::series))
+}
+
+/// `∫ v² dt` over `t ≥ from` as a left sum over the samples: exact for a zero-order-held
+/// signal sampled at every integration step (each hold starts at a step), first order for a
+/// continuous one. For the full-resolution record ([`full`]).
+pub fn held_energy_after(ts: &TimeSeries, name: &str, from: f64) -> Option<f64> {
+    let (t, v) = column(ts, name)?;
+    let mut e = 0.0;
+    for i in 1..t.len() {
+        if t[i - 1] >= from {
+            e += v[i - 1] * v[i - 1] * (t[i] - t[i - 1]);
+        }
+    }
+    Some(e)
+}
+
 /// `(time, values)` of a column.
 pub fn column(ts: &TimeSeries, name: &str) -> Option<(Vec<f64>, Vec<f64>)> {
     Some((ts.column("time")?, ts.column(name)?))

@@ -26,6 +26,11 @@ pub struct StudyDef {
     pub evaluate: fn(&[Run], &Options) -> Vec<Claim>,
     /// The report's figures.
     pub figures: fn(&[Run]) -> Vec<(String, Figure)>,
+    /// Columns the claims measure at full resolution (every integration step; see
+    /// [`crate::measure::full`]): extrema and integrals that the decimated record would miss.
+    pub full_resolution: &'static [&'static str],
+    /// Choices the paper does not state, run both ways (see [`crate::conventions`]).
+    pub conventions: &'static [crate::conventions::Convention],
     /// Extra report sections computed from the runs (Markdown; e.g. a paper's tables), placed
     /// after the claims.
     pub tables: fn(&[Run]) -> String,

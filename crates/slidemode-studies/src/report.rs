@@ -4,6 +4,7 @@ use std::fmt::Write;
 use std::path::Path;
 
 use crate::claims::{Claim, Verdict};
+use crate::conventions::{evaluate_conventions, verdict_depends_on, AlternativeRuns};
 use crate::outputs::run_files;
 use crate::registry::StudyDef;
 use crate::runner::{read_folder, run_all, Options, Run};
@@ -48,9 +49,26 @@ pub fn run_study(
             .map(|(n, t)| (n.to_string(), t.to_string()))
             .collect(),
     };
-    let runs = run_all(&scenarios, options)?;
-    let claims = (def.evaluate)(&runs, options);
+    let mut runs = run_all(&scenarios, options, def.full_resolution)?;
+    let mut claims = (def.evaluate)(&runs, options);
+    let alternatives = evaluate_conventions(def.conventions, &mut runs, &mut claims, options, def)?;
+    crate::claims::note_failed_premises(&mut claims);
     let mut files: Files = Vec::new();
+    for alt in &alternatives {
+        for run in &alt.runs {
+            let folder = format!("conventions/{}/{}", alt.convention.id, run.name);
+            files.push((
+                format!("{folder}/scenario.toml"),
+                run.text.clone().into_bytes(),
+            ));
+            if let Ok(out) = &run.outcome {
+                files.push((
+                    format!("{folder}/metrics.json"),
+                    out.metrics_json().into_bytes(),
+                ));
+            }
+        }
+    }
     for run in &runs {
         if let Ok(out) = &run.outcome {
             for (name, bytes) in run_files(&run.text, out, &run.name)? {
@@ -72,7 +90,7 @@ pub fn run_study(
     let mut json = serde_json::to_string_pretty(&claims).map_err(|e| e.to_string())?;
     json.push('\n');
     files.push(("claims.json".into(), json.into_bytes()));
-    let md = report(def, options, &runs, &claims, &figure_names);
+    let md = report(def, options, &runs, &claims, &figure_names, &alternatives);
     let page = crate::html::render(
         &format!("Study {}: {}", def.name, def.title),
         &md,
@@ -93,6 +111,7 @@ fn report(
     runs: &[Run],
     claims: &[Claim],
     figures: &[String],
+    alternatives: &[AlternativeRuns],
 ) -> String {
     let mut md = String::new();
     let _ = writeln!(md, "# Study `{}`: {}\n", def.name, def.title);
@@ -112,11 +131,32 @@ fn report(
         count(Verdict::NotTestable),
         def.source
     );
-    let _ = writeln!(md, "## Claims\n\n| id | claim | source | metric | value | verdict |\n|---|---|---|---|---|---|");
+    let with_conventions = !alternatives.is_empty();
+    if with_conventions {
+        let _ = writeln!(md, "## Claims\n\n| id | claim | source | metric | value | verdict | verdict rests on |\n|---|---|---|---|---|---|---|");
+    } else {
+        let _ = writeln!(md, "## Claims\n\n| id | claim | source | metric | value | verdict |\n|---|---|---|---|---|---|");
+    }
     for c in claims {
+        let depends = if with_conventions {
+            let d = verdict_depends_on(c);
+            let text = if d.is_empty() {
+                "no convention below".to_string()
+            } else {
+                c.conventions
+                    .iter()
+                    .filter(|o| o.changes_verdict)
+                    .map(|o| format!("`{}` (alternative: {})", o.convention, o.verdict.as_str()))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            };
+            format!(" {} |", cell(&text))
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             md,
-            "| `{}` | {} | {} | {} | {} | **{}** |",
+            "| `{}` | {} | {} | {} | {} | **{}** |{depends}",
             c.id,
             cell(&c.claim),
             cell(&c.source),
@@ -129,6 +169,43 @@ fn report(
         md,
         "\nDetails of each row are in `claims.json` (`details`).\n"
     );
+    if with_conventions {
+        let _ = writeln!(
+            md,
+            "## Conventions\n\nChoices {} does not state. Each was run both ways: the affected scenarios again \
+             with the alternative (their files are in `conventions/ID/`), every claim evaluated again; \
+             `claims.json` gives each claim's verdict and value under each alternative.\n",
+            def.source
+        );
+        let _ = writeln!(md, "| convention | used | alternative | runs | verdicts that change |\n|---|---|---|---|---|");
+        for alt in alternatives {
+            let c = &alt.convention;
+            let changed: Vec<String> = claims
+                .iter()
+                .filter(|cl| {
+                    cl.conventions
+                        .iter()
+                        .any(|o| o.convention == c.id && o.changes_verdict)
+                })
+                .map(|cl| format!("`{}`", cl.id))
+                .collect();
+            let _ = writeln!(
+                md,
+                "| `{}`: {} | {} | {} | {} | {} |",
+                c.id,
+                cell(c.name),
+                cell(c.used),
+                cell(c.alternative),
+                alt.runs.len(),
+                if changed.is_empty() {
+                    "none".to_string()
+                } else {
+                    changed.join(", ")
+                }
+            );
+        }
+        let _ = writeln!(md);
+    }
     let beyond: Vec<&Claim> = claims
         .iter()
         .filter(|c| c.id.starts_with("beyond_"))

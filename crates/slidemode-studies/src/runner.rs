@@ -13,6 +13,9 @@ pub struct Run {
     pub text: String,
     /// The result.
     pub outcome: Result<JobOutput, DivergenceError>,
+    /// `time` and the study's full-resolution columns at every integration step (closed loops
+    /// that finished), for extrema and integrals the decimated record would miss.
+    pub full: Option<slidemode_sim::recorder::TimeSeries>,
 }
 
 /// How to run.
@@ -114,7 +117,12 @@ fn shorten(text: &str, duration: f64) -> Result<Job, ScenarioError> {
 }
 
 /// Runs every scenario; a refused scenario is an error (naming the file), a divergence a result.
-pub fn run_all(scenarios: &[(String, String)], options: &Options) -> Result<Vec<Run>, String> {
+/// `full_columns` are kept at every integration step ([`Run::full`]).
+pub fn run_all(
+    scenarios: &[(String, String)],
+    options: &Options,
+    full_columns: &[&str],
+) -> Result<Vec<Run>, String> {
     scenarios
         .iter()
         .map(|(name, text)| {
@@ -123,10 +131,19 @@ pub fn run_all(scenarios: &[(String, String)], options: &Options) -> Result<Vec<
                 None => Job::from_toml(text),
             }
             .map_err(|e| format!("{name}.toml: invalid scenario: {e}"))?;
+            let (outcome, full) = if full_columns.is_empty() {
+                (job.run(&mut |_, _| {}), None)
+            } else {
+                match job.run_full_resolution(full_columns, &mut |_, _| {}) {
+                    Ok((out, full)) => (Ok(out), full),
+                    Err(e) => (Err(e), None),
+                }
+            };
             Ok(Run {
                 name: name.clone(),
                 text: text.clone(),
-                outcome: job.run(&mut |_, _| {}),
+                outcome,
+                full,
             })
         })
         .collect()

@@ -9,7 +9,7 @@ use slidemode_core::analysis::riccati::{riccati_solutions, RiccatiForm};
 use slidemode_plot::{Figure, Panel, Series};
 
 use crate::claims::{Claim, Verdict};
-use crate::measure::{column, energy_after, metrics, num, series};
+use crate::measure::{column, full, held_energy_after, metrics, num, series};
 use crate::plots::figure;
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
@@ -97,7 +97,9 @@ arm (§4.2), with gain certificates from a Lyapunov (22) and a Riccati (23) equa
     substitutes: "- Pendulum: J = M L² = 1.1 (not given). The set point: x* = π/2 (text) and x* = π (Fig. 2 caption); both are run.\n\
 - Arm: q(0) = (0.5, −0.5), p(t) = 0; the STA gains for §4.2 are not given: k1 = 1.5·√L, k2 = 1.1·L with L = 100 rad/s² \
 (Levant's rule for a bound on the error's second derivative during tracking); noise is uniform ±1e-3 rad held at 1 kHz.\n\
-- The differentiator acts on the error and starts at zero; `d = z0'` (the paper's (13)), integrated with the plant.\n\
+- The differentiator acts on the error and starts at its first sample (z0(0) = e(0), z1(0) = 0, per joint), the usual \
+practice; the paper does not state its start, so z0(0) = 0 is run too (convention `differentiator_start`). `d = z0'` (the \
+paper's (13)), integrated with the plant.\n\
 - The numeric laws of (43) and (52) are premultiplied by J or M(q) through the plant's nominal input matrix.\n\
 - Thresholds: \"reach the reference\" = max |e| over the last 5 s below 0.05 rad; \"zero error\" = below 1e-3 rad; \
 reaching time = settling into |e| < 0.02 rad (pendulum) / 0.05 rad (arm); \"about four times\" = a ratio in [2, 8]; \
@@ -106,8 +108,22 @@ last 5 s above 0.05 rad on a joint.",
     scenarios: SCENARIOS,
     evaluate,
     figures,
+    full_resolution: &["input.torque"],
+    conventions: &[crate::conventions::Convention {
+        id: "differentiator_start",
+        name: "the super-twisting differentiator's start",
+        used: "z0(0) = e(0), z1(0) = 0 (first sample, per channel)",
+        alternative: "z0(0) = z1(0) = 0",
+        overrides: &[("derivative.start", "\"zero\"")],
+        applies: uses_differentiator,
+    }],
     tables: crate::registry::no_tables,
 };
+
+/// The runs whose derivative comes from the super-twisting differentiator (PDSTA, SPDSTA).
+fn uses_differentiator(name: &str) -> bool {
+    name.contains("pdsta")
+}
 
 fn m2(v: [f64; 4]) -> Matrix {
     Matrix::from_rows(2, 2, &v).expect("2 x 2")
@@ -154,54 +170,66 @@ fn certificates(claims: &mut Vec<Claim>) {
     let r2 = m2([2.0, 0.0, 0.0, 2.0]);
     let q2 = m2([4.6828, 0.0, 0.0, 4.6828]);
     let printed2 = [2.8655, -0.0023, -0.0023, 0.0497];
+    // Every plausible reading of (23), enumerated: the transposition convention (A as printed,
+    // or Aᵀ: AP + PAᵀ), the sign of the quadratic term (+PRP as printed, or the standard
+    // −PRP), and the shift of A by 0, α (as printed) or 2α (a decay rate α in V̇ ≤ −2αV).
+    let alpha = 1.0;
     let mut tried = Vec::new();
-    let mut reproduced = Vec::new();
-    let readings: [(&str, Matrix, RiccatiForm); 4] = [
-        (
-            "printed (23): P(A+αI) + (A+αI)ᵀP + PRP + Q = 0, α = 1",
-            a2,
-            RiccatiForm::Salgado2014 { alpha: 1.0 },
-        ),
-        (
-            "(23) with Aᵀ in place of A",
-            a2.transpose(),
-            RiccatiForm::Salgado2014 { alpha: 1.0 },
-        ),
-        ("standard AᵀP + PA − PRP + Q = 0", a2, RiccatiForm::Standard),
-        (
-            "standard with A + αI, α = 1",
-            m2([1.0, 1.0, -60.0, -48.0]),
-            RiccatiForm::Standard,
-        ),
-    ];
+    let mut reproduced: Vec<String> = Vec::new();
     let mut printed_form_solutions = 0;
-    for (k, (label, a, form)) in readings.iter().enumerate() {
-        let mut sols = Vec::new();
-        let report = riccati_solutions(a, &r2, &q2, *form, |s| sols.push((s.p, s.stabilizing)));
-        if k == 0 {
-            printed_form_solutions = report.map_or(0, |r| r.solutions);
-        }
-        for (p, _) in &sols {
-            if close_to(p, printed2, 2e-2) {
-                reproduced.push(*label);
+    let printed_reading = "A, +PRP, shift α";
+    for (transpose, a) in [(false, a2), (true, a2.transpose())] {
+        for plus in [true, false] {
+            for (shift_label, shift) in [("0", 0.0), ("α", alpha), ("2α", 2.0 * alpha)] {
+                let label = format!(
+                    "{}, {}PRP, shift {shift_label}",
+                    if transpose { "Aᵀ" } else { "A" },
+                    if plus { "+" } else { "−" }
+                );
+                let equation = format!(
+                    "{0} + {1} {2} PRP + Q = 0",
+                    if transpose { "P(A+sI)ᵀ" } else { "P(A+sI)" },
+                    if transpose { "(A+sI)P" } else { "(A+sI)ᵀP" },
+                    if plus { "+" } else { "−" }
+                )
+                .replace('s', &format!("{shift}"));
+                let (form, matrix) = if plus {
+                    (RiccatiForm::Salgado2014 { alpha: shift }, a)
+                } else {
+                    let mut shifted = a;
+                    shifted[(0, 0)] += shift;
+                    shifted[(1, 1)] += shift;
+                    (RiccatiForm::Standard, shifted)
+                };
+                let mut sols = Vec::new();
+                let report =
+                    riccati_solutions(&matrix, &r2, &q2, form, |s| sols.push((s.p, s.stabilizing)));
+                if label == printed_reading {
+                    printed_form_solutions = report.map_or(0, |r| r.solutions);
+                }
+                if sols.iter().any(|(p, _)| close_to(p, printed2, 2e-2)) {
+                    reproduced.push(label.clone());
+                }
+                tried.push(json!({
+                    "reading": label,
+                    "equation": equation,
+                    "real_symmetric_solutions": sols.iter().map(|(p, s)| json!({ "p": matrix_json(p), "stabilizing": s })).collect::<Vec<_>>(),
+                    "imaginary_axis_eigenvalues": report.map_or(Value::Null, |r| json!(r.imaginary_axis_eigenvalues)),
+                }));
             }
         }
-        tried.push(json!({
-            "reading": label,
-            "real_symmetric_solutions": sols.iter().map(|(p, s)| json!({ "p": matrix_json(p), "stabilizing": s })).collect::<Vec<_>>(),
-            "imaginary_axis_eigenvalues": report.map_or(Value::Null, |r| json!(r.imaginary_axis_eigenvalues)),
-        }));
     }
+    let count = tried.len();
     claims.push(Claim::new(
         "cert_p2_printed_equation",
         "the Riccati equation (23) with A2, R2 = 2I, Q2 = 4.6828 I, α = 1 (47) yields the printed P2 (48)",
         "(23), (47)-(48)",
-        "every real symmetric solution of the printed equation and of three other readings, compared with (48) (relative 2e-2)",
+        "every real symmetric solution of each of the 12 readings (A or Aᵀ; +PRP or −PRP; A shifted by 0, α or 2α), compared with (48) (relative 2e-2); holds if the printed reading (A, +PRP, α) reproduces it",
         json!({ "printed": [[printed2[0], printed2[1]], [printed2[2], printed2[3]]], "readings": tried }),
-        Verdict::from(reproduced.first() == Some(&readings[0].0)),
+        Verdict::from(reproduced.iter().any(|r| r == printed_reading)),
         format!(
-            "the printed equation has {printed_form_solutions} real symmetric solution(s); readings that reproduce (48): {}",
-            if reproduced.is_empty() { "none of the four tried".to_string() } else { reproduced.join("; ") }
+            "the printed equation has {printed_form_solutions} real symmetric solution(s); readings of the {count} tried that reproduce (48): {}",
+            if reproduced.is_empty() { "none".to_string() } else { reproduced.join("; ") }
         ),
     ));
 }
@@ -265,8 +293,8 @@ fn pendulum(runs: &[Run], claims: &mut Vec<Claim>, final_from: f64) {
             reading.into(),
         ));
         let sse = |law: &str| {
-            series(runs, &format!("pendulum_{law}_{suffix}"))
-                .and_then(|ts| energy_after(ts, "input.torque", final_from))
+            full(runs, &format!("pendulum_{law}_{suffix}"))
+                .and_then(|ts| held_energy_after(ts, "input.torque", final_from))
         };
         let (e_pd, e_pdsta) = (sse("pd"), sse("pdsta"));
         let (o_pd, o_pdsta) = (
@@ -280,7 +308,7 @@ fn pendulum(runs: &[Run], claims: &mut Vec<Claim>, final_from: f64) {
             "overshoot (crossing past the reference) and ∫u² over the final window; holds if overshoot PDSTA > PD and energy PDSTA < PD",
             json!({ "overshoot_pd": o_pd, "overshoot_pdsta": o_pdsta, "steady_energy_pd": num(e_pd), "steady_energy_pdsta": num(e_pdsta) }),
             Verdict::judge(e_pd.zip(e_pdsta), |(a, b)| o_pdsta > o_pd && b < a),
-            format!("{reading}; steady-state energy from the 2 ms record"),
+            format!("{reading}; steady-state energy at every integration step, a left sum (exact for the held part of u)"),
         ));
         claims.push(Claim::new(
             &tag("spdsta_rejects_and_faster"),
@@ -339,14 +367,26 @@ fn arm(runs: &[Run], claims: &mut Vec<Claim>) {
             Verdict::from(energy(twt) > energy(pdsta)),
             "noise-free runs".into(),
         ));
+        // Fig. 10 compares the error norms of PDSTA, PD and TWT; "reduced" is read as a material
+        // reduction: at most half of each other law's.
+        let (z_pdsta, z_pd, z_twt) = (joints_max(pdsta), joints_max(pd), joints_max(twt));
+        let noisy = |law: &str| m(&format!("arm_{law}_noise")).map(joints_max);
         claims.push(Claim::new(
             "arm_pdsta_shrinks_zone",
-            "PDSTA shrinks the zone of convergence (compared with PD)",
-            "§4.2",
-            "max |e| over the final window, worst joint; holds if PDSTA < PD",
-            json!({ "pdsta": joints_max(pdsta), "pd": joints_max(pd) }),
-            Verdict::from(joints_max(pdsta) < joints_max(pd)),
-            "noise-free runs".into(),
+            "the zone of convergence is reduced with PDSTA (against the laws of Fig. 10: PD and TWT)",
+            "§4.2, Fig. 10",
+            "max |e| over the final window, worst joint (the zone's size); holds if PDSTA ≤ 0.5 × PD and ≤ 0.5 × TWT (a material reduction: at least a factor 2)",
+            json!({
+                "pdsta": z_pdsta, "pd": z_pd, "twt": z_twt,
+                "ratio_to_pd": z_pdsta / z_pd, "ratio_to_twt": z_pdsta / z_twt,
+                "noisy": { "pdsta": num(noisy("pdsta")), "pd": num(noisy("pd")), "twt": num(noisy("twt")) },
+            }),
+            Verdict::from(z_pdsta <= 0.5 * z_pd && z_pdsta <= 0.5 * z_twt),
+            format!(
+                "noise-free runs (the noisy runs' values for reference); PDSTA/PD = {:.3}, PDSTA/TWT = {:.3}",
+                z_pdsta / z_pd,
+                z_pdsta / z_twt
+            ),
         ));
         let settle = spdsta
             .errors
@@ -387,7 +427,7 @@ fn beyond(runs: &[Run], claims: &mut Vec<Claim>) {
             json!({ "continuous": a, "sampled_implicit": b, "tv_per_s_continuous": ea, "tv_per_s_sampled": eb }),
             Verdict::from(b <= 2.0 * a),
             "runs pendulum_pdsta_half_pi and pendulum_pdsta_sampled_implicit".into(),
-        ));
+        ).extending("pendulum_pdsta_twt_reach_half_pi"));
     }
 }
 

@@ -4,7 +4,7 @@
 use serde_json::json;
 
 use crate::claims::{Claim, Verdict};
-use crate::measure::{column, max_abs_after, mean_after, metrics, num, series};
+use crate::measure::{column, full, max_abs_after, mean_after, metrics, num, series};
 use crate::plots::{figure, line, panel};
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
@@ -72,6 +72,8 @@ limits how fast α and β = 2εα can follow).",
     scenarios: SCENARIOS,
     evaluate,
     figures,
+    full_resolution: &["error.position", "controller.position.alpha"],
+    conventions: &[],
     tables: crate::registry::no_tables,
 };
 
@@ -132,7 +134,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
         .map_or(1.0, |d| (1.0_f64).min(0.25 * d));
     let claim = Claim::new;
     let e_max =
-        |run: &str, after: f64| series(runs, run).and_then(|ts| max_abs_after(ts, ERROR, after));
+        |run: &str, after: f64| full(runs, run).and_then(|ts| max_abs_after(ts, ERROR, after));
     let peak = |run: &str| {
         metrics(runs, run)
             .and_then(|m| m.inputs.get("voltage"))
@@ -185,7 +187,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     let load_from = options
         .fast_duration
         .map_or(LOAD_START, |d| LOAD_START.min(0.75 * d));
-    let mean_alpha = |run: &str| series(runs, run).and_then(|ts| mean_after(ts, ALPHA, load_from));
+    let mean_alpha = |run: &str| full(runs, run).and_then(|ts| mean_after(ts, ALPHA, load_from));
     let (a1000, a500) = (mean_alpha("astw_1000N"), mean_alpha("astw_500N"));
     claims.push(claim(
         "alpha_lower_at_500N",

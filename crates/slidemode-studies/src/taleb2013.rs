@@ -5,7 +5,7 @@ use serde_json::json;
 use slidemode_sim::recorder::TimeSeries;
 
 use crate::claims::{Claim, Verdict};
-use crate::measure::{column, max_abs_after, mean_after, metrics, num, series};
+use crate::measure::{column, full, max_abs_after, mean_after, metrics, num, series};
 use crate::plots::{figure, line, panel};
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
@@ -71,6 +71,8 @@ drive K there decides the adaptive runs, and a stronger valve than the substitut
     scenarios: SCENARIOS,
     evaluate,
     figures,
+    full_resolution: &["error.position", "controller.position.gain"],
+    conventions: &[],
     tables: crate::registry::no_tables,
 };
 
@@ -109,7 +111,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     let mut claims = Vec::new();
     let from = options.fast_duration.map_or(1.0, |d| 1.0_f64.min(0.25 * d));
     let claim = Claim::new;
-    let e_max = |run: &str| series(runs, run).and_then(|ts| max_abs_after(ts, ERROR, from));
+    let e_max = |run: &str| full(runs, run).and_then(|ts| max_abs_after(ts, ERROR, from));
     let e_rms = |run: &str| {
         metrics(runs, run)
             .and_then(|m| m.errors.get("position"))
@@ -120,8 +122,8 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     let tv = |run: &str| input(run).map(|c| c.total_variation_per_second);
 
     let (k_loaded, k_free) = (
-        series(runs, "adaptive_square_3cm").and_then(|ts| mean_after(ts, GAIN, from)),
-        series(runs, "adaptive_square_3cm_unloaded").and_then(|ts| mean_after(ts, GAIN, from)),
+        full(runs, "adaptive_square_3cm").and_then(|ts| mean_after(ts, GAIN, from)),
+        full(runs, "adaptive_square_3cm_unloaded").and_then(|ts| mean_after(ts, GAIN, from)),
     );
     claims.push(claim(
         "gain_adapts_to_perturbation",

@@ -79,3 +79,55 @@ fn every_study_writes_a_complete_claims_file() {
             .any(|(n, _)| n.starts_with("figures/") && n.ends_with(".png")));
     }
 }
+
+#[test]
+fn conventions_both_parts_and_premises_are_reported() {
+    let options = Options {
+        fast_duration: Some(4.0),
+    };
+    let def = slidemode_studies::find("salgado2014").unwrap();
+    let (files, claims) = run_study(def, &options, None).unwrap();
+    // The differentiator's start is run both ways: every claim carries its verdict under z0(0) = 0.
+    for c in &claims {
+        assert_eq!(c.conventions.len(), 1, "{}", c.id);
+        assert_eq!(c.conventions[0].convention, "differentiator_start");
+    }
+    assert!(files
+        .iter()
+        .any(|(n, _)| n.starts_with("conventions/differentiator_start/pendulum_pdsta_pi/")));
+    let report = files.iter().find(|(n, _)| n == "report.md").unwrap();
+    let report = String::from_utf8(report.1.clone()).unwrap();
+    assert!(report.contains("## Conventions"));
+    assert!(report.contains("| verdict rests on |"));
+    // Every reading of (23) is enumerated; the printed P2 comes from one of them.
+    let p2 = claims
+        .iter()
+        .find(|c| c.id == "cert_p2_printed_equation")
+        .unwrap();
+    assert_eq!(p2.value["readings"].as_array().unwrap().len(), 12);
+    assert!(p2.details.contains("A, −PRP, shift 2α"), "{}", p2.details);
+    // The zone claim compares with both laws of Fig. 10.
+    let zone = claims
+        .iter()
+        .find(|c| c.id == "arm_pdsta_shrinks_zone")
+        .unwrap();
+    assert!(zone.value.get("twt").is_some() && zone.value.get("pd").is_some());
+
+    // seed 001's (25): both parts are judged and named.
+    let def = slidemode_studies::find("aguilar2012").unwrap();
+    let (_, claims) = run_study(def, &options, None).unwrap();
+    let b = claims.iter().find(|c| c.id == "bound_25").unwrap();
+    assert!(
+        b.details.contains("First part") && b.details.contains("second part"),
+        "{}",
+        b.details
+    );
+    let beyond = claims
+        .iter()
+        .find(|c| c.id == "beyond_sampled_1ms_keeps_2.3e-3")
+        .unwrap();
+    assert_eq!(
+        beyond.extends.as_deref(),
+        Some("sim_error_below_2.3e-3_printed")
+    );
+}
