@@ -140,6 +140,7 @@ fn hydraulic_backstepping() -> bool {
             differentiator_discretization: Discretization::ImplicitEuler,
             sliding_discretization: Discretization::ImplicitEuler,
             input_limit: Some(1.0),
+            degenerate_gain: Default::default(),
         },
     ) else {
         return false;

@@ -36,10 +36,17 @@
 //! State of the simulation model: `(p_P, p_N, v, y, x_v, x_v')` with `x_v` the valve's equivalent
 //! command \[V\]; input u \[V\]; disturbance: the external force F \[N\] opposing the motion; output y.
 //! The piston stops inelastically at the end stops ±half_stroke. Pressures are kept within
-//! `[p_e, p_s]` by [`Plant::project`] (a chamber compressed beyond the
-//! supply vents through the valve in reality; the projection reports it instead of producing
-//! unphysical values), and the flows use clamped pressures so no square root of a negative
-//! number is ever taken.
+//! `[p_e, p_s]` by [`Plant::project`] after every integration step (a chamber compressed beyond
+//! the supply vents through the valve in reality; the projection reports it instead of producing
+//! unphysical values).
+//!
+//! **A modelling choice the papers do not fix: the pressures inside an RK4 stage.** A stage's
+//! state can leave `[p_e, p_s]` before the projection acts. The flows always read the pressures
+//! clamped to that range (so no square root of a negative number is taken);
+//! [`StagePressures`] names what the pressure rates and the piston force `S (p_P − p_N)` read:
+//! the clamped pressures too ([`StagePressures::Clamped`], the default and the historical
+//! behaviour) or the stage's raw pressures ([`StagePressures::Raw`]). Scenarios:
+//! `plant.stage_pressures = "clamped" | "raw"`; the pneumatic studies run both.
 
 use slidemode_core::error::{ensure_in_range, ensure_non_negative, ensure_positive, ParamError};
 use slidemode_core::functions::sign;
@@ -258,6 +265,18 @@ pub struct ElectropneumaticActuator<T: Real> {
     friction: FrictionParams<T>,
     valve_frequency: T,
     valve_damping: T,
+    stage_pressures: StagePressures,
+}
+
+/// Which pressures the pressure rates and the piston force read inside an integration stage
+/// (the flows always read them clamped to `[p_e, p_s]`); see the module doc.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StagePressures {
+    /// Clamped to `[p_e, p_s]`, as the flows read them (the default).
+    #[default]
+    Clamped,
+    /// The stage's raw pressures.
+    Raw,
 }
 
 const STATES: &[SignalInfo] = &[
@@ -289,7 +308,14 @@ impl<T: Real> ElectropneumaticActuator<T> {
             friction,
             valve_frequency,
             valve_damping,
+            stage_pressures: StagePressures::Clamped,
         })
+    }
+
+    /// The same plant with the given stage-pressure choice (see [`StagePressures`]).
+    pub fn with_stage_pressures(mut self, choice: StagePressures) -> Self {
+        self.stage_pressures = choice;
+        self
     }
 
     /// The bench of seeds 002/003 with the substitutes of `spec/plants.md`.
@@ -324,8 +350,12 @@ impl<T: Real> Plant<T> for ElectropneumaticActuator<T> {
         let command = u[0].max(-range).min(range);
         let opening = xv.max(-range).min(range);
         let clamp = |v: T| v.max(p.exhaust_pressure).min(p.supply_pressure);
-        let (pp, pn) = (clamp(pp), clamp(pn));
-        let q = (p.chamber_flow(opening, pp), p.chamber_flow(-opening, pn));
+        let (cp, cn) = (clamp(pp), clamp(pn));
+        let q = (p.chamber_flow(opening, cp), p.chamber_flow(-opening, cn));
+        let (pp, pn) = match self.stage_pressures {
+            StagePressures::Clamped => (cp, cn),
+            StagePressures::Raw => (pp, pn),
+        };
         let (dpp, dpn) = p.pressure_rates(q, (pp, pn), v, y);
         let force = p.area * (pp - pn) - p.viscous_friction * v - w[0];
         dx[0] = dpp;

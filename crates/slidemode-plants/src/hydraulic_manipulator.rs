@@ -405,7 +405,9 @@ impl<T: Real> HydraulicManipulator<T> {
         (p.chamber_volume + ay, p.chamber_volume - ay)
     }
 
-    /// `(g1, g2)` of (7) for the spool direction `x_v` (pressures clamped to `[Pr, Ps]`).
+    /// `(g1, g2)` of (7) for the spool direction `x_v`: square roots of the raw pressure
+    /// differences, each floored at 0 (the pressures themselves are not clamped, as the module
+    /// doc says; a chamber below `Pr` therefore draws a root larger than `sqrt(Ps − Pr)`).
     fn flow_roots(&self, xv: T, p1: T, p2: T) -> (T, T) {
         let p = &self.params;
         let (ps, pr) = (p.supply_pressure, p.return_pressure);

@@ -27,6 +27,7 @@ pub use double_pendulum_crane::{
 };
 pub use electropneumatic::{
     ElectropneumaticActuator, FrictionParams, PneumaticControlModel, PneumaticParams,
+    StagePressures,
 };
 pub use hydraulic_manipulator::{HydraulicManipulator, HydraulicManipulatorParams, Linkage};
 pub use pendulum::{Pendulum, PendulumParams};

@@ -408,7 +408,13 @@ fn build_plant(
                     p.valve_frequency,
                     p.valve_damping,
                 )
-                .map_err(param(s))?,
+                .map_err(param(s))?
+                .with_stage_pressures(match p.stage_pressures {
+                    None | Some(StagePressuresSpec::Clamped) => {
+                        slidemode_plants::StagePressures::Clamped
+                    }
+                    Some(StagePressuresSpec::Raw) => slidemode_plants::StagePressures::Raw,
+                }),
             ),
             &p.initial_state,
         ),

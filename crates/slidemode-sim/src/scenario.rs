@@ -781,8 +781,23 @@ pub struct ElectropneumaticSpec {
     pub valve_frequency: f64,
     /// Servodistributor `ζ`.
     pub valve_damping: f64,
+    /// What the pressure rates and the piston force read inside an integration stage:
+    /// `clamped` (default) or `raw` pressures (the flows always read them clamped).
+    #[serde(default)]
+    pub stage_pressures: Option<StagePressuresSpec>,
     /// `(p_P, p_N, v, y, x_v, x_v')` at t = 0.
     pub initial_state: Vec<f64>,
+}
+
+/// `plant.stage_pressures` of the electropneumatic actuator (see
+/// [`slidemode_plants::StagePressures`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StagePressuresSpec {
+    /// Clamped to `[p_e, p_s]` (default).
+    Clamped,
+    /// The stage's raw pressures.
+    Raw,
 }
 
 impl ElectropneumaticSpec {

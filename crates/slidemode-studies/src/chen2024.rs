@@ -122,7 +122,14 @@ implicit readings that are of that size are not resolved by a single run.",
     evaluate,
     figures,
     full_resolution: &[],
-    conventions: &[],
+    conventions: &[crate::conventions::Convention {
+        id: "degenerate_gain",
+        name: "C9's command where its gain θ̂3 φ5 vanishes (both chambers at their bounds in the demanded direction)",
+        used: "u = 0",
+        alternative: "the printed law's limit, u = ±input_limit in the demanded direction",
+        overrides: &[("controller.law.degenerate_gain", "\"limit\"")],
+        applies: |name| name.starts_with("case") && !name.contains("pid"),
+    }],
     tables,
 };
 

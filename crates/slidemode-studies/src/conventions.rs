@@ -119,3 +119,37 @@ pub fn verdict_depends_on(claim: &Claim) -> Vec<&str> {
         .map(|o| o.convention.as_str())
         .collect()
 }
+
+/// Every number in a JSON value, in document order.
+fn numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
+    match v {
+        serde_json::Value::Number(n) => out.extend(n.as_f64()),
+        serde_json::Value::Array(a) => a.iter().for_each(|x| numbers(x, out)),
+        serde_json::Value::Object(o) => o.values().for_each(|x| numbers(x, out)),
+        _ => {}
+    }
+}
+
+/// The largest relative change of a claim's numbers under the convention's alternative:
+/// `(claim id, relative change)` (`None`: no claim's numbers moved or none compare).
+pub fn largest_change<'a>(claims: &'a [Claim], convention: &str) -> Option<(&'a str, f64)> {
+    let mut best: Option<(&str, f64)> = None;
+    for c in claims {
+        let Some(o) = c.conventions.iter().find(|o| o.convention == convention) else {
+            continue;
+        };
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        numbers(&c.value, &mut a);
+        numbers(&o.value, &mut b);
+        if a.len() != b.len() {
+            continue;
+        }
+        for (x, y) in a.iter().zip(&b) {
+            let r = (y - x).abs() / x.abs().max(y.abs()).max(1e-300);
+            if r > 0.0 && r.is_finite() && best.map_or(true, |(_, m)| r > m) {
+                best = Some((c.id.as_str(), r));
+            }
+        }
+    }
+    best
+}

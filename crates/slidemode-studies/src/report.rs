@@ -177,7 +177,7 @@ fn report(
              `claims.json` gives each claim's verdict and value under each alternative.\n",
             def.source
         );
-        let _ = writeln!(md, "| convention | used | alternative | runs | verdicts that change |\n|---|---|---|---|---|");
+        let _ = writeln!(md, "| convention | used | alternative | runs | verdicts that change | largest change of a claim's number |\n|---|---|---|---|---|---|");
         for alt in alternatives {
             let c = &alt.convention;
             let changed: Vec<String> = claims
@@ -189,9 +189,13 @@ fn report(
                 })
                 .map(|cl| format!("`{}`", cl.id))
                 .collect();
+            let change = crate::conventions::largest_change(claims, c.id)
+                .map_or("none".to_string(), |(id, r)| {
+                    format!("{:.3} % (`{id}`)", 100.0 * r)
+                });
             let _ = writeln!(
                 md,
-                "| `{}`: {} | {} | {} | {} | {} |",
+                "| `{}`: {} | {} | {} | {} | {} | {change} |",
                 c.id,
                 cell(c.name),
                 cell(c.used),

@@ -72,7 +72,14 @@ drive K there decides the adaptive runs, and a stronger valve than the substitut
     evaluate,
     figures,
     full_resolution: &["error.position", "controller.position.gain"],
-    conventions: &[],
+    conventions: &[crate::conventions::Convention {
+        id: "stage_pressures",
+        name: "the pressures the pressure rates and the piston force read inside an RK4 stage",
+        used: "clamped to [p_e, p_s], as the flows read them",
+        alternative: "the stage's raw pressures (the flows still clamped)",
+        overrides: &[("plant.stage_pressures", "\"raw\"")],
+        applies: |_| true,
+    }],
     tables: crate::registry::no_tables,
 };
 

@@ -30,8 +30,13 @@
 //! * `α2c'`, the computable part of `α2'` (24), is the **backward difference of α2** over one
 //!   sample (zero at the first sample) — the substitute the spec allows; it also carries the
 //!   parts (24) calls uncomputable, one sample late.
-//! * `φ5` depends on the valve's direction; as `θ̂3 φ5 > 0`, `sign u = sign(u_a + u_s + u_aux)`
-//!   selects it before `u` is known. `u` is clipped to `input_limit` (the valve's range), and the
+//! * `φ5` depends on the valve's direction; as `θ̂3 φ5 ≥ 0` (θ̂3 > 0 by the projection, φ5 ≥ 0
+//!   by (7)), `sign u = sign(u_a + u_s + u_aux)` selects it before `u` is known.
+//! * **A choice the paper does not make**: `θ̂3 φ5 = 0` when both chambers sit at their pressure
+//!   bounds in the demanded direction (the valve cannot move fluid that way). The printed law
+//!   divides by zero there; [`DegenerateGain`] names the reading: `u = 0` (default,
+//!   [`DegenerateGain::Zero`]) or the printed law's limit, the full valve command
+//!   `sign(u_a + u_s + u_aux) · input_limit` ([`DegenerateGain::Limit`], which needs a limit). `u` is clipped to `input_limit` (the valve's range), and the
 //!   clipped value drives the observers and the adaptation (what the valve really receives).
 //! * The observers run on the same samples: B3/B2 on `x2` read `v` (seed 004 Remark 2) with the
 //!   known part `M⁻¹(θ̂1 x3 − C v − H v − G)`; on `x3` they read the measured pressure force with
@@ -254,6 +259,19 @@ pub struct BacksteppingParams<T: Real, const N: usize> {
     pub sliding_discretization: Discretization,
     /// Symmetric limit of `u` (the valve's range); `None`: unlimited.
     pub input_limit: Option<T>,
+    /// `u` where `θ̂3 φ5 = 0` (see the module doc).
+    pub degenerate_gain: DegenerateGain,
+}
+
+/// What the law commands where its gain `θ̂3 φ5` vanishes (the printed law is undefined there).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DegenerateGain {
+    /// `u = 0` (the default).
+    #[default]
+    Zero,
+    /// The printed law's limit: `u = sign(u_a + u_s + u_aux) · input_limit` (needs
+    /// `input_limit`).
+    Limit,
 }
 
 /// What the law reads at a sample.
@@ -521,6 +539,13 @@ impl<T: Real, M: HydraulicModel<T, N>, const N: usize> BacksteppingSuperTwisting
         if let Some(l) = params.input_limit {
             ensure_positive("input_limit", l)?;
         }
+        if params.degenerate_gain == DegenerateGain::Limit && params.input_limit.is_none() {
+            return Err(ParamError::Unsupported {
+                name: "degenerate_gain",
+                value: "limit",
+                valid: "zero (the limit of the printed law is the valve's range: give input_limit)",
+            });
+        }
         for j in &params.joints {
             ensure_positive("k1", j.k1)?;
             ensure_positive("a1", j.a1)?;
@@ -710,7 +735,10 @@ impl<T: Real, M: HydraulicModel<T, N>, const N: usize> DiscreteBlock<T>
             u[i] = if gain > T::zero() {
                 numerator[i] / gain
             } else {
-                T::zero()
+                match (self.params.degenerate_gain, self.params.input_limit) {
+                    (DegenerateGain::Limit, Some(l)) => sign(numerator[i]) * l,
+                    _ => T::zero(),
+                }
             };
             if let Some(l) = self.params.input_limit {
                 u[i] = clamp_symmetric(u[i], l);
@@ -830,6 +858,7 @@ mod tests {
             differentiator_discretization: Discretization::ImplicitEuler,
             sliding_discretization: Discretization::ExplicitEuler,
             input_limit: None,
+            degenerate_gain: DegenerateGain::Zero,
         }
     }
 

@@ -5,6 +5,7 @@
 
 use slidemode_core::controllers::backstepping_super_twisting::{
     BacksteppingInput, BacksteppingJointParams, BacksteppingOutput, BacksteppingParams,
+    DegenerateGain,
     BacksteppingSuperTwisting as CoreLaw, Compensation, HydraulicModel, PftoGains,
 };
 use slidemode_core::diagnostics::{Diagnostics, Field};
@@ -95,6 +96,19 @@ pub struct BacksteppingSuperTwisting {
     /// Symmetric limit of u (the valve's range); absent: none.
     #[serde(default)]
     pub input_limit: Option<f64>,
+    /// u where the gain θ̂3 φ5 vanishes: `zero` (default) or `limit` (±input_limit).
+    #[serde(default)]
+    pub degenerate_gain: Option<DegenerateGainSpec>,
+}
+
+/// `degenerate_gain`: see [`DegenerateGain`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DegenerateGainSpec {
+    /// u = 0.
+    Zero,
+    /// The printed law's limit, ±input_limit in the demanded direction.
+    Limit,
 }
 
 /// C9's disturbance compensation.
@@ -218,6 +232,7 @@ impl LawKind for BacksteppingSuperTwisting {
         KeyDoc::optional("eso_bandwidth1", "list", "rad/s", "needed with compensation = eso", "> 0", "ESO bandwidth on x2, per joint", "[100.0, 100.0]"),
         KeyDoc::optional("eso_bandwidth2", "list", "rad/s", "needed with compensation = eso", "> 0", "ESO bandwidth on x3, per joint", "[100.0, 100.0]"),
         KeyDoc::optional("input_limit", "number", "valve command", "none", "> 0", "symmetric limit of u (the valve's range)", "10.0"),
+        KeyDoc::optional("degenerate_gain", "string", "-", "\"zero\"", "zero | limit (limit needs input_limit)", "u where theta3-hat phi5 = 0 (both chambers at their bounds in the demanded direction; the printed law divides by 0): 0, or the printed law's limit +-input_limit", "\"zero\""),
     ];
 
     const TEMPLATE_SETUP: &'static str = HYDRAULIC_SETUP;
@@ -348,6 +363,7 @@ fn build(
         eso_bandwidth1,
         eso_bandwidth2,
         input_limit,
+        degenerate_gain,
     } = law;
     let PlantSpec::HydraulicManipulator(plant) = plant else {
         return Err(ScenarioError::new(
@@ -433,6 +449,12 @@ fn build(
                 format!("must be a finite positive number, got {l}"),
             ));
         }
+    }
+    if *degenerate_gain == Some(DegenerateGainSpec::Limit) && input_limit.is_none() {
+        return Err(ScenarioError::new(
+            format!("{base}.degenerate_gain"),
+            "`limit` commands the printed law's limit, the full valve range: give input_limit",
+        ));
     }
     // The observer keys belong to one compensation each: refuse the others' keys.
     let pfto_keys = [
@@ -541,6 +563,10 @@ fn build(
             differentiator_discretization: Discretization::from(*differentiator_discretization),
             sliding_discretization: Discretization::from(*sliding_discretization),
             input_limit: *input_limit,
+            degenerate_gain: match degenerate_gain {
+                None | Some(DegenerateGainSpec::Zero) => DegenerateGain::Zero,
+                Some(DegenerateGainSpec::Limit) => DegenerateGain::Limit,
+            },
         },
     )
     .map_err(|e| ScenarioError::from_param(base, e))?;
