@@ -50,14 +50,26 @@ class Block:
         discretization: str = "explicit",
         lambdas: list[float] | None = None,
         initial_state: list[float] | None = None,
+        start: str | None = None,
     ) -> Block: ...
     @staticmethod
     def super_twisting_differentiator(
-        k1: float, k2: float, sample_time: float, discretization: str = "explicit", initial_state: tuple[float, float] = (0.0, 0.0)
+        k1: float,
+        k2: float,
+        sample_time: float,
+        discretization: str = "explicit",
+        initial_state: tuple[float, float] | None = None,
+        start: str | None = None,
     ) -> Block: ...
     @staticmethod
     def super_twisting_observer(
-        a1: float, a2: float, damping: float, input_gain: float, sample_time: float, initial_state: tuple[float, float] = (0.0, 0.0)
+        a1: float,
+        a2: float,
+        damping: float,
+        input_gain: float,
+        sample_time: float,
+        initial_state: tuple[float, float] | None = None,
+        start: str | None = None,
     ) -> Block: ...
     @staticmethod
     def extended_state_observer(bandwidth: float, sample_time: float, initial_state: tuple[float, float] = (0.0, 0.0)) -> Block: ...

@@ -130,9 +130,15 @@ class Pid(Block):
         super().__init__(_make(_native.Block.pid, kp, ki, kd, sample_time, output_limit))
 
 
+def _pair(v: Optional[Sequence[float]]) -> Optional[tuple[float, float]]:
+    return None if v is None else (float(v[0]), float(v[1]))
+
+
 class Levant(Block):
     """Levant's arbitrary-order differentiator (A2, non-recursive form), orders 1 … 5;
-    ``discretization`` ``"explicit"`` or ``"taylor"`` (Livne & Levant 2014)."""
+    ``discretization`` ``"explicit"`` or ``"taylor"`` (Livne & Levant 2014).
+    ``start``: ``"first_sample"`` (default without ``initial_state``: ``z0`` takes the first
+    sample, the derivatives 0) or ``"zero"``."""
 
     def __init__(
         self,
@@ -142,6 +148,7 @@ class Levant(Block):
         discretization: str = "explicit",
         lambdas: Optional[Sequence[float]] = None,
         initial_state: Optional[Sequence[float]] = None,
+        start: Optional[str] = None,
     ):
         super().__init__(
             _make(
@@ -152,12 +159,15 @@ class Levant(Block):
                 discretization,
                 None if lambdas is None else [float(x) for x in lambdas],
                 None if initial_state is None else [float(x) for x in initial_state],
+                start,
             )
         )
 
 
 class SuperTwistingDifferentiator(Block):
-    """The super-twisting differentiator (A1): ``"explicit"`` or ``"implicit"`` Euler."""
+    """The super-twisting differentiator (A1): ``"explicit"`` or ``"implicit"`` Euler.
+    ``start``: ``"first_sample"`` (default without ``initial_state``: ``z0`` takes the first
+    sample, ``z1`` 0) or ``"zero"``."""
 
     def __init__(
         self,
@@ -165,7 +175,8 @@ class SuperTwistingDifferentiator(Block):
         k2: float,
         sample_time: float,
         discretization: str = "explicit",
-        initial_state: tuple[float, float] = (0.0, 0.0),
+        initial_state: Optional[tuple[float, float]] = None,
+        start: Optional[str] = None,
     ):
         super().__init__(
             _make(
@@ -174,7 +185,8 @@ class SuperTwistingDifferentiator(Block):
                 k2,
                 sample_time,
                 discretization,
-                (float(initial_state[0]), float(initial_state[1])),
+                _pair(initial_state),
+                start,
             )
         )
 
@@ -182,7 +194,9 @@ class SuperTwistingDifferentiator(Block):
 class SuperTwistingObserver(Block):
     """B1: estimates ``x2`` of ``x1'' = f_n + w`` from the measured ``x1`` and the input ``u``,
     with the nominal model ``f_n = −damping x̂2 + input_gain u`` (explicit Euler).
-    ``step(measured, input)``; fields ``x1_hat``, ``x2_hat`` and internals."""
+    ``step(measured, input)``; fields ``x1_hat``, ``x2_hat`` and internals. ``start``:
+    ``"first_sample"`` (default without ``initial_state``: ``x̂1`` takes the first measurement)
+    or ``"zero"``."""
 
     def __init__(
         self,
@@ -191,7 +205,8 @@ class SuperTwistingObserver(Block):
         damping: float,
         input_gain: float,
         sample_time: float,
-        initial_state: tuple[float, float] = (0.0, 0.0),
+        initial_state: Optional[tuple[float, float]] = None,
+        start: Optional[str] = None,
     ):
         super().__init__(
             _make(
@@ -201,7 +216,8 @@ class SuperTwistingObserver(Block):
                 damping,
                 input_gain,
                 sample_time,
-                (float(initial_state[0]), float(initial_state[1])),
+                _pair(initial_state),
+                start,
             )
         )
 

@@ -216,3 +216,27 @@ def test_any_law_by_name_on_your_own_data():
     with pytest.raises(slidemode.ScenarioError) as err:
         Law("no_such_law", 1e-3)
     assert err.value.path == "kind"
+
+
+def test_differentiators_start_on_their_first_sample():
+    from slidemode.blocks import SuperTwistingObserver
+
+    f = 2.0 + np.sin(np.arange(0.0, 1.0, H))
+    first = Levant(order=1, lipschitz=2.0, sample_time=H).run(f)
+    zero = Levant(order=1, lipschitz=2.0, sample_time=H, start="zero").run(f)
+    # The explicit scheme returns the state before each sample: z0(0) is the start.
+    assert first["z0"][0] == f[0] and zero["z0"][0] == 0.0
+    # No start-up kick: the rate estimate stays near the true rate (cos 0 = 1) from the start.
+    assert np.abs(first["z1"][:2000] - 1.0).max() < np.abs(zero["z1"][:2000] - 1.0).max()
+    sta = SuperTwistingDifferentiator(2.1, 2.2, H).run(f)
+    assert sta["z0"][0] == f[0]
+    given = SuperTwistingDifferentiator(2.1, 2.2, H, initial_state=(0.5, 0.0)).run(f)
+    assert given["z0"][0] == 0.5
+    b1 = SuperTwistingObserver(a1=3.7, a2=41.6, damping=0.1, input_gain=5.4, sample_time=H).run(f, np.zeros_like(f))
+    assert b1["x1_hat"][0] == f[0]
+    with pytest.raises(slidemode.ScenarioError) as err:
+        Levant(order=1, lipschitz=2.0, sample_time=H, start="zero", initial_state=[0.0, 0.0])
+    assert err.value.path == "start"
+    with pytest.raises(slidemode.ScenarioError) as err:
+        SuperTwistingDifferentiator(2.1, 2.2, H, start="first")
+    assert "first_sample" in str(err.value)

@@ -19,7 +19,7 @@ use slidemode_core::discretization::Discretization;
 use slidemode_core::observers::{
     DisturbanceObserverInput, ExtendedStateObserver, ExtendedStateObserverParams, ObserverInput,
     PracticalFiniteTimeObserver, PracticalFiniteTimeObserverParams, SuperTwistingObserver,
-    SuperTwistingObserverParams, ViscousModel,
+    SuperTwistingObserverParams, SuperTwistingObserverState, ViscousModel,
 };
 use slidemode_core::{DiscreteBlock, ParamError};
 
@@ -38,6 +38,10 @@ struct Adapter<B: DiscreteBlock<f64>> {
     block: B,
     inputs: &'static [&'static str],
     input: fn(&[f64]) -> B::Input,
+    /// `start = "first_sample"`: sets the signal's estimate to the first sample before the
+    /// first step (and again after a reset).
+    prime: Option<fn(&mut B, f64)>,
+    primed: bool,
 }
 
 impl<B> Steppable for Adapter<B>
@@ -52,10 +56,35 @@ where
         B::Output::FIELDS.iter().map(|f| f.name).collect()
     }
     fn step(&mut self, input: &[f64], out: &mut [f64]) {
+        if let (Some(prime), false) = (self.prime, self.primed) {
+            prime(&mut self.block, input[0]);
+        }
+        self.primed = true;
         self.block.step((self.input)(input)).write(out);
     }
     fn reset(&mut self) {
         self.block.reset();
+        self.primed = false;
+    }
+}
+
+/// Whether a differentiator or observer starts on its first sample: `start` is
+/// `"first_sample"` (the default without `initial_state`) or `"zero"`; an explicit
+/// `initial_state` excludes `start`.
+fn first_sample(start: Option<&str>, given: bool) -> PyResult<bool> {
+    let refuse = |m: String| {
+        ScenarioError::new_err(("start".to_string(), m.clone(), format!("`start`: {m}")))
+    };
+    match (start, given) {
+        (Some(_), true) => Err(refuse(
+            "give start or initial_state, not both: initial_state is an explicit start".into(),
+        )),
+        (None, true) => Ok(false),
+        (None | Some("first_sample"), false) => Ok(true),
+        (Some("zero"), false) => Ok(false),
+        (Some(other), false) => Err(refuse(format!(
+            "`{other}` is not a start; valid: \"first_sample\" (the estimate of the signal starts at its first sample, derivatives at 0) or \"zero\""
+        ))),
     }
 }
 
@@ -101,11 +130,13 @@ where
             error: v[0],
             error_rate: v[1],
         },
+        prime: None,
+        primed: false,
     })
 }
 
-/// A differentiator reading one sample.
-fn differentiator<B>(block: B) -> Box<dyn Steppable>
+/// A differentiator that may start on its first sample (`prime` sets its `z0`).
+fn differentiator<B>(block: B, prime: Option<fn(&mut B, f64)>) -> Box<dyn Steppable>
 where
     B: DiscreteBlock<f64, Input = f64> + Send + Sync + 'static,
     B::Output: Diagnostics,
@@ -114,6 +145,8 @@ where
         block,
         inputs: &["signal"],
         input: |v| v[0],
+        prime,
+        primed: false,
     })
 }
 
@@ -130,6 +163,8 @@ where
             measured: v[0],
             known: v[1],
         },
+        prime: None,
+        primed: false,
     })
 }
 
@@ -138,10 +173,14 @@ struct Observer<B> {
     block: B,
     h: f64,
     k: u64,
+    /// `start = "first_sample"`: `x̂1` takes the first measurement before the first step.
+    first_sample: bool,
 }
 impl<B> Steppable for Observer<B>
 where
-    B: DiscreteBlock<f64, Input = ObserverInput<f64>> + Send + Sync,
+    B: DiscreteBlock<f64, Input = ObserverInput<f64>, State = SuperTwistingObserverState<f64>>
+        + Send
+        + Sync,
     B::Output: Diagnostics,
 {
     fn inputs(&self) -> &'static [&'static str] {
@@ -151,6 +190,11 @@ where
         B::Output::FIELDS.iter().map(|f| f.name).collect()
     }
     fn step(&mut self, input: &[f64], out: &mut [f64]) {
+        if self.k == 0 && self.first_sample {
+            let mut st = self.block.state();
+            st.x1_hat = input[0];
+            self.block.set_state(st);
+        }
         let o = self.block.step(ObserverInput {
             time: self.k as f64 * self.h,
             measured: input[0],
@@ -317,7 +361,7 @@ impl Block {
 
     /// Levant's arbitrary-order differentiator (A2), sampled.
     #[staticmethod]
-    #[pyo3(signature = (order, lipschitz, sample_time, discretization="explicit", lambdas=None, initial_state=None))]
+    #[pyo3(signature = (order, lipschitz, sample_time, discretization="explicit", lambdas=None, initial_state=None, start=None))]
     fn levant(
         order: usize,
         lipschitz: f64,
@@ -325,7 +369,9 @@ impl Block {
         discretization: &str,
         lambdas: Option<Vec<f64>>,
         initial_state: Option<Vec<f64>>,
+        start: Option<&str>,
     ) -> PyResult<Block> {
+        let first = first_sample(start, initial_state.is_some())?;
         let fixed = |v: Option<Vec<f64>>, name: &str| -> PyResult<Option<[f64; 6]>> {
             match v {
                 None => Ok(None),
@@ -361,19 +407,30 @@ impl Block {
             initial_state: fixed(initial_state, "initial_state")?.unwrap_or([0.0; 6]),
         })
         .map_err(refused)?;
-        Ok(Block::new("levant", differentiator(b)))
+        let prime: fn(&mut LevantDifferentiator<f64>, f64) = |b, f| {
+            let mut st = b.state();
+            st.z[0] = f;
+            b.set_state(st);
+        };
+        Ok(Block::new(
+            "levant",
+            differentiator(b, first.then_some(prime)),
+        ))
     }
 
     /// The super-twisting differentiator (A1), sampled.
     #[staticmethod]
-    #[pyo3(signature = (k1, k2, sample_time, discretization="explicit", initial_state=(0.0, 0.0)))]
+    #[pyo3(signature = (k1, k2, sample_time, discretization="explicit", initial_state=None, start=None))]
     fn super_twisting_differentiator(
         k1: f64,
         k2: f64,
         sample_time: f64,
         discretization: &str,
-        initial_state: (f64, f64),
+        initial_state: Option<(f64, f64)>,
+        start: Option<&str>,
     ) -> PyResult<Block> {
+        let first = first_sample(start, initial_state.is_some())?;
+        let initial_state = initial_state.unwrap_or((0.0, 0.0));
         let b = SuperTwistingDifferentiator::new(SuperTwistingDifferentiatorParams {
             k1,
             k2,
@@ -382,24 +439,33 @@ impl Block {
             initial_state: [initial_state.0, initial_state.1],
         })
         .map_err(refused)?;
+        let prime: fn(&mut SuperTwistingDifferentiator<f64>, f64) = |b, f| {
+            let mut st = b.state();
+            st.z0 = f;
+            b.set_state(st);
+        };
         Ok(Block::new(
             "super_twisting_differentiator",
-            differentiator(b),
+            differentiator(b, first.then_some(prime)),
         ))
     }
 
     /// The super-twisting observer (B1) with the viscous nominal model
     /// `f_n = −damping x̂2 + input_gain u`, explicit Euler.
     #[staticmethod]
-    #[pyo3(signature = (a1, a2, damping, input_gain, sample_time, initial_state=(0.0, 0.0)))]
+    #[pyo3(signature = (a1, a2, damping, input_gain, sample_time, initial_state=None, start=None))]
+    #[allow(clippy::too_many_arguments)]
     fn super_twisting_observer(
         a1: f64,
         a2: f64,
         damping: f64,
         input_gain: f64,
         sample_time: f64,
-        initial_state: (f64, f64),
+        initial_state: Option<(f64, f64)>,
+        start: Option<&str>,
     ) -> PyResult<Block> {
+        let first = first_sample(start, initial_state.is_some())?;
+        let initial_state = initial_state.unwrap_or((0.0, 0.0));
         let b = SuperTwistingObserver::new(
             SuperTwistingObserverParams {
                 a1,
@@ -420,6 +486,7 @@ impl Block {
                 block: b,
                 h: sample_time,
                 k: 0,
+                first_sample: first,
             }),
         ))
     }

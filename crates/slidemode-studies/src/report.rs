@@ -169,6 +169,14 @@ fn report(
         md,
         "\nDetails of each row are in `claims.json` (`details`).\n"
     );
+    if !with_conventions {
+        let _ = writeln!(
+            md,
+            "This study runs no convention both ways: where {} leaves a reading open, the readings are \
+             separate runs or rows, and the substitutes it rests on are listed under Substitutes and readings.\n",
+            def.source
+        );
+    }
     if with_conventions {
         let _ = writeln!(
             md,

@@ -276,7 +276,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
             json!({ "perturbed": num(e), "nominal": num(ea) }),
             Verdict::judge(e.zip(ea), |(p, n)| *p <= 1.5 * n && *n <= 1.5 * p),
             format!("runs {run} and astw_1000N"),
-        ));
+        ).extending("accurate_tracking_1000N"));
     }
     let em = e_max("astw_1000N_model_acceleration", from);
     claims.push(claim(
@@ -287,7 +287,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
         json!({ "model_acceleration": num(em), "velocity_difference": num(ea) }),
         Verdict::judge(em, |v| *v <= 3e-3),
         "runs astw_1000N_model_acceleration and astw_1000N".into(),
-    ));
+    ).extending("accurate_tracking_1000N"));
     claims
 }
 

@@ -75,6 +75,7 @@
 //! let mut c = BacksteppingSuperTwisting::new(Toy, BacksteppingParams {
 //!     joints: [joint], compensation: Compensation::None, sample_time: 1e-4,
 //!     differentiator_discretization: Discretization::ImplicitEuler, input_limit: None,
+//!     degenerate_gain: DegenerateGain::Zero,
 //!     sliding_discretization: Discretization::ExplicitEuler,
 //! }).unwrap();
 //! // q follows qd = 0.35 sin(0.6 t) from rest (plant integrated at 10 µs between samples).
