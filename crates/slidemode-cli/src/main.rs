@@ -75,7 +75,7 @@ enum Command {
         set: Vec<String>,
     },
     /// Evaluate every gain condition that applies to the scenario's blocks, against the bounds
-    /// in its \[assumptions\] table.
+    /// in its assumptions table.
     Check {
         /// The scenario file (TOML; `-` reads stdin).
         file: PathBuf,
@@ -106,6 +106,13 @@ enum Command {
         /// Run an edited copy of the study's scenario folder instead of the built-in one.
         #[arg(long, value_name = "DIR")]
         scenarios: Option<PathBuf>,
+        /// Every run's whole record and its own plots (default: lean run folders, a thinned
+        /// timeseries.csv and metrics.json; the report's figures are drawn in full either way).
+        #[arg(long)]
+        full: bool,
+        /// No progress and no verdict list (errors only).
+        #[arg(long)]
+        quiet: bool,
     },
     /// Run many variants of a scenario on all cores (grids and Monte-Carlo draws of any key
     /// path); write summary.csv (one row per run), summary.json and figures into DIR.
@@ -410,14 +417,29 @@ fn run_into_folder(
     }
 }
 
-fn study(
+/// `slidemode study`'s arguments.
+struct StudyArgs {
     name: Option<String>,
     out: Option<PathBuf>,
     list: bool,
     fast: bool,
     folder: Option<PathBuf>,
     force: bool,
-) -> Result<(), Failure> {
+    full: bool,
+    quiet: bool,
+}
+
+fn study(args: StudyArgs) -> Result<(), Failure> {
+    let StudyArgs {
+        name,
+        out,
+        list,
+        fast,
+        folder,
+        force,
+        full,
+        quiet,
+    } = args;
     if list {
         for s in slidemode_studies::STUDIES {
             say!("{:<14} {}", s.name, s.title);
@@ -438,22 +460,46 @@ fn study(
     let out = out.ok_or_else(|| Failure::Scenario("--out DIR is required".into()))?;
     let options = slidemode_studies::Options {
         fast_duration: fast.then_some(4.0),
+        full,
     };
     // Refused before the study runs: an existing folder without --force, a held lock.
     let mut staging = output::Staging::new(&out, force)?;
-    let (files, claims) = slidemode_studies::run_study(def, &options, folder.as_deref())
-        .map_err(Failure::Scenario)?;
+    // Progress per run on a terminal: which run, how many, the time so far.
+    use std::io::IsTerminal as _;
+    let terminal = !quiet && std::io::stderr().is_terminal();
+    let started = std::time::Instant::now();
+    let mut progress = |run: &str, i: usize, n: usize| {
+        if terminal {
+            eprint!(
+                "\r\x1b[2K{}: run {i}/{n} {run} ({:.1} s)",
+                def.name,
+                started.elapsed().as_secs_f64()
+            );
+        }
+    };
+    let result =
+        slidemode_studies::run_study_with_progress(def, &options, folder.as_deref(), &mut progress);
+    if terminal {
+        eprint!("\r\x1b[2K");
+    }
+    let (files, claims) = result.map_err(Failure::Scenario)?;
     for (name, bytes) in &files {
         staging.write(name, bytes).map_err(Failure::Io)?;
     }
     staging.commit().map_err(Failure::Io)?;
+    if quiet {
+        return Ok(());
+    }
     for c in &claims {
         say!("{:<14} {}", c.verdict.as_str(), c.id);
     }
+    let bytes: usize = files.iter().map(|(_, b)| b.len()).sum();
     eprintln!(
-        "wrote {} files to {} (report.md, claims.json)",
+        "wrote {} files ({}) to {} (report.md, report.html, claims.json) in {:.1} s",
         files.len(),
-        out.display()
+        human_bytes(bytes as f64),
+        out.display(),
+        started.elapsed().as_secs_f64()
     );
     Ok(())
 }
@@ -611,17 +657,17 @@ fn list(kind: Option<&str>, json: bool) -> Result<(), Failure> {
             say!("  (no keys besides `kind`)");
         }
         for k in e.keys {
-            let default = k
-                .default
-                .map_or("required".to_string(), |d| format!("default {d}"));
-            say!(
-                "  {:<22} {} [{}], {}; {}",
-                k.name,
-                k.ty,
-                k.unit,
-                k.range,
-                default
-            );
+            let default = match k.default {
+                None => "required".to_string(),
+                Some("optional") => "optional".to_string(),
+                Some(d) => format!("default {d}"),
+            };
+            let range = if k.range.is_empty() {
+                String::new()
+            } else {
+                format!(", {}", k.range)
+            };
+            say!("  {:<22} {} [{}]{range}; {}", k.name, k.ty, k.unit, default);
             say!("  {:<22} {}", "", k.doc);
         }
         say!("");
@@ -655,7 +701,18 @@ fn main() -> ExitCode {
             fast,
             scenarios,
             force,
-        } => study(name, out, list, fast, scenarios, force),
+            full,
+            quiet,
+        } => study(StudyArgs {
+            name,
+            out,
+            list,
+            fast,
+            folder: scenarios,
+            force,
+            full,
+            quiet,
+        }),
         Command::Sweep {
             scenario,
             sweep,

@@ -7,19 +7,12 @@ use std::fmt::Write;
 use serde_json::Value;
 use slidemode_studies::html::{page, sha256, Source};
 
-/// `x` with 4 significant digits.
+/// `x` with 4 significant digits (the studies' rule, [`slidemode_studies::values::number`]).
 pub fn sig4(x: f64) -> String {
-    if !x.is_finite() {
-        return "—".into();
-    }
-    let a = x.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if (1e-3..1e4).contains(&a) {
-        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
-        format!("{x:.decimals$}")
+    if x.is_finite() {
+        slidemode_studies::values::number(x)
     } else {
-        format!("{x:.3e}")
+        "—".into()
     }
 }
 
@@ -169,7 +162,7 @@ mod tests {
         assert_eq!(sig4(1.234567), "1.235");
         assert_eq!(sig4(123.4567), "123.5");
         assert_eq!(sig4(0.0123456), "0.01235");
-        assert_eq!(sig4(1.5e-7), "1.500e-7");
+        assert_eq!(sig4(1.5e-7), "1.5e-7");
         assert_eq!(sig4(0.0), "0");
         assert_eq!(sig4(f64::NAN), "—");
     }

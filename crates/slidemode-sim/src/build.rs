@@ -368,7 +368,7 @@ fn build_plant(
                     length: *length,
                     gravity: *gravity,
                     viscous_friction: *viscous_friction,
-                    inertia: *inertia,
+                    inertia: inertia.unwrap_or(mass * length * length),
                 })
                 .map_err(param(s))?,
             ),
@@ -487,6 +487,14 @@ pub(crate) fn build_sensor(
                     *sample_time,
                 ),
             };
+            // Noise is redrawn with its sensor's samples unless it has its own period.
+            let period = period.or(spec.sample_time).ok_or_else(|| {
+                err(
+                    "sensor.noise.sample_time",
+                    "needed for a continuous sensor (no sensor.sample_time): how often the \
+                     noise is redrawn, e.g. 1e-3",
+                )
+            })?;
             Some(Noise {
                 kind,
                 period_steps: steps_of("sensor.noise.sample_time", period, dt)?,

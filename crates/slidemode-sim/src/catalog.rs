@@ -128,6 +128,47 @@ fn build_catalog() -> Vec<Entry> {
     let mut all = CATALOG[..split].to_vec();
     all.extend(laws);
     all.extend_from_slice(&CATALOG[split..]);
+    // The plain serde tables: keys generated from their definitions (`table_keys`).
+    use crate::table_keys::{
+        DYNAMICS_KEYS, INPUT_GAIN_KEYS, NOISE_KEYS, PLANT_KEYS, SIGNAL_KEYS, TABLE_KEYS,
+    };
+    for e in all.iter_mut() {
+        let source: &[(&str, &[KeyDoc])] = match e.key {
+            "plant.kind" => PLANT_KEYS,
+            "reference/disturbance/signal kind" | "reference kind" => SIGNAL_KEYS,
+            "sensor.noise.kind" => NOISE_KEYS,
+            "actuator.dynamics.kind" => DYNAMICS_KEYS,
+            "controller.input_gain.kind" => INPUT_GAIN_KEYS,
+            _ => continue,
+        };
+        if let Some((_, keys)) = source.iter().find(|(k, _)| *k == e.kind) {
+            e.keys = keys;
+            e.documented = true;
+        }
+    }
+    for (table, keys) in TABLE_KEYS {
+        all.push(Entry {
+            key: "table",
+            kind: table,
+            summary: match *table {
+                "scenario" => "the file's top level: schema_version, name, seed and the tables",
+                "simulation" => "[simulation]: integrator, step, duration, divergence bound",
+                "sensor" => "[sensor]: noise, quantization, sampling and delay of the measurement",
+                "actuator" => "[actuator]: saturation, rate limit and dynamics of the input",
+                "controller" => {
+                    "[controller]: sampling, input gain, the law, pre-feedback, compensation"
+                }
+                "metrics" => "[metrics]: window, band, final window, chattering cutoff",
+                "output" => "[output]: decimation of the record",
+                "assumptions" => {
+                    "[assumptions]: the bounds `slidemode check` evaluates conditions against"
+                }
+                _ => "a scenario table",
+            },
+            keys,
+            documented: true,
+        });
+    }
     for e in all.iter_mut().filter(|e| e.key == "derivative.kind") {
         if let Some((_, keys)) = crate::derivative_keys::DERIVATIVE_KEYS
             .iter()

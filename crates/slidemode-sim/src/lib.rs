@@ -31,6 +31,7 @@ pub mod session;
 pub mod signal;
 pub mod simulation;
 pub mod sweep;
+pub mod table_keys;
 pub mod template;
 
 pub use build::{build, build_with_plant, ExternalPlant, DEFAULT_DIVERGENCE_BOUND};

@@ -26,6 +26,8 @@
 //! | `peak` | `max |u|` |
 //! | `total_variation_per_second` | `Σ |u_{k+1} − u_k| / window length` (chattering index) |
 //! | `high_frequency_power_share` | share of u's power (mean removed) above `chattering_cutoff`, from a fixed-size periodogram ([`crate::chattering`]) |
+//! | `step_info` (per output) | python-control's `step_info` of the plant output for a set-point reference ([`StepInfo`]): `step`, `rise_time` (10 → 90 %), `peak`, `peak_time`, `overshoot` \[%\], `settling_time` within `settling_band` = 2 % of the step; null for a reference that varies over the window |
+//! | `units` | the unit of every number, by its `output.<channel>.<metric>` name |
 
 use serde::Serialize;
 
@@ -336,6 +338,108 @@ impl ControlAccumulator {
     }
 }
 
+/// python-control's `step_info` of one output channel, for a set-point (step) reference: the
+/// response of the plant output `y` to the step `Δ = r − y(t0)` the reference asks at the window
+/// start, with `step_info`'s conventions (rise from 10 % to 90 % of the step, settling within
+/// 2 % of it, overshoot in percent). Absent (null) when the reference varies over the window or
+/// there is no step (`Δ = 0`): a tracking reference is judged by the error metrics instead.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct StepInfo {
+    /// `Δ = r − y(t0)` [output unit].
+    pub step: f64,
+    /// From the first time `sign(Δ)(y − y0) ≥ 0.1|Δ|` to the first time it is `≥ 0.9|Δ|` \[s\]
+    /// (null: 90 % never reached).
+    pub rise_time: Option<f64>,
+    /// `max |y − y(t0)|`, the response's peak [output unit].
+    pub peak: f64,
+    /// When the peak is first reached \[s\].
+    pub peak_time: f64,
+    /// `100 · max(0, max sign(Δ)(y − y0) − |Δ|) / |Δ|` \[%\].
+    pub overshoot: f64,
+    /// First time after which `|y − r| ≤ settling_band` holds to the end \[s\] (null: never).
+    pub settling_time: Option<f64>,
+    /// `0.02 |Δ|` [output unit].
+    pub settling_band: f64,
+}
+
+impl StepInfo {
+    /// Every field with its `metrics.json` name, in order (`None`: not reached).
+    pub fn cells(&self) -> [(&'static str, Option<f64>); 7] {
+        [
+            ("step", Some(self.step)),
+            ("rise_time", self.rise_time),
+            ("peak", Some(self.peak)),
+            ("peak_time", Some(self.peak_time)),
+            ("overshoot", Some(self.overshoot)),
+            ("settling_time", self.settling_time),
+            ("settling_band", Some(self.settling_band)),
+        ]
+    }
+}
+
+/// Online accumulation of [`StepInfo`] from `(t, y, r)` samples.
+#[derive(Debug, Clone, Default)]
+pub struct StepInfoAccumulator {
+    start: Option<(f64, f64, f64)>,
+    varies: bool,
+    t10: Option<f64>,
+    t90: Option<f64>,
+    peak: f64,
+    peak_time: f64,
+    furthest: f64,
+    settling_time: Option<f64>,
+}
+
+impl StepInfoAccumulator {
+    /// Adds the output `y` and the reference `r` at `t` (times increasing).
+    #[inline]
+    pub fn push(&mut self, t: f64, y: f64, r: f64) {
+        let (t0, y0, r0) = *self.start.get_or_insert((t, y, r));
+        if r != r0 {
+            self.varies = true;
+        }
+        let step = r0 - y0;
+        let (size, dir) = (step.abs(), slidemode_core::functions::sign(step));
+        let rise = dir * (y - y0);
+        if self.t10.is_none() && rise >= 0.1 * size {
+            self.t10 = Some(t);
+        }
+        if self.t90.is_none() && rise >= 0.9 * size {
+            self.t90 = Some(t);
+        }
+        let a = (y - y0).abs();
+        if a > self.peak || t == t0 {
+            self.peak = a;
+            self.peak_time = t;
+        }
+        self.furthest = self.furthest.max(rise);
+        if (y - r0).abs() > 0.02 * size {
+            self.settling_time = None;
+        } else if self.settling_time.is_none() {
+            self.settling_time = Some(t);
+        }
+    }
+
+    /// The step info (`None`: the reference varied, there was no step, or no sample).
+    pub fn finish(&self) -> Option<StepInfo> {
+        let (_, y0, r0) = self.start?;
+        let step = r0 - y0;
+        if self.varies || step == 0.0 {
+            return None;
+        }
+        let size = step.abs();
+        Some(StepInfo {
+            step,
+            rise_time: self.t10.zip(self.t90).map(|(a, b)| b - a),
+            peak: self.peak,
+            peak_time: self.peak_time,
+            overshoot: 100.0 * (self.furthest - size).max(0.0) / size,
+            settling_time: self.settling_time,
+            settling_band: 0.02 * size,
+        })
+    }
+}
+
 /// Error metrics of one channel from stored samples (the online accumulator, fed in order).
 pub fn error_metrics(t: &[f64], e: &[f64], settings: &MetricsSettings) -> ErrorMetrics {
     let mut acc = ErrorAccumulator::new(settings);
@@ -504,5 +608,40 @@ mod tests {
             e.push_held(t, before, value(k));
         }
         assert_relative_eq!(e.finish().ise, exact, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn step_info_follows_python_control() {
+        // y = 2 (1 − e^{−t}) (1 + 0.2 e^{−t} sin 5t)-ish: a step of 2 from rest with an overshoot.
+        let (mut acc, dt) = (StepInfoAccumulator::default(), 1e-3);
+        let y = |t: f64| 2.0 * (1.0 - (-2.0 * t).exp() * ((4.0 * t).cos() + 0.5 * (4.0 * t).sin()));
+        for k in 0..=10_000 {
+            let t = k as f64 * dt;
+            acc.push(t, y(t), 2.0);
+        }
+        let s = acc.finish().unwrap();
+        assert_eq!(s.step, 2.0);
+        // Peak of the underdamped response at t = pi/4 (y' = 0): overshoot e^{-pi/2} = 20.79 %.
+        assert!(
+            (s.peak_time - std::f64::consts::FRAC_PI_4).abs() <= dt,
+            "{s:?}"
+        );
+        assert_relative_eq!(
+            s.overshoot,
+            100.0 * (-std::f64::consts::FRAC_PI_2).exp(),
+            max_relative = 1e-5
+        );
+        assert_relative_eq!(s.settling_band, 0.04);
+        let rise = s.rise_time.unwrap();
+        assert!(rise > 0.0 && rise < 0.5, "{rise}");
+        assert!(s.settling_time.unwrap() > s.peak_time);
+        // A moving reference has no step info; neither has a start on the reference.
+        let mut moving = StepInfoAccumulator::default();
+        moving.push(0.0, 0.0, 1.0);
+        moving.push(1.0, 0.5, 1.1);
+        assert!(moving.finish().is_none());
+        let mut none = StepInfoAccumulator::default();
+        none.push(0.0, 1.0, 1.0);
+        assert!(none.finish().is_none());
     }
 }

@@ -18,14 +18,15 @@ pub const SCHEMA_VERSION: u32 = 1;
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
-    /// Must equal [`SCHEMA_VERSION`].
+    /// Must equal [`SCHEMA_VERSION`] (1).
     pub schema_version: u32,
     /// Short identifier, used in reports.
     pub name: String,
     /// One or two sentences on what the scenario shows.
     #[serde(default)]
     pub description: String,
-    /// Seed of every random stream (sensor noise).
+    /// Seed of every random stream (sensor noise) (default 0).
+    #[serde(default)]
     pub seed: u64,
     /// Time base and integrator.
     pub simulation: SimulationSpec,
@@ -520,7 +521,8 @@ pub struct ExternalPlantSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
-    /// `rk4` (the papers' convention) or `euler`.
+    /// `rk4` (the papers' convention; default rk4) or `euler`.
+    #[serde(default)]
     pub integrator: IntegratorKind,
     /// Integration step `dt` \[s\].
     pub dt: f64,
@@ -570,10 +572,11 @@ impl SimulationSpec {
 }
 
 /// Fixed-step integrators.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum IntegratorKind {
-    /// Classic fourth-order Runge–Kutta.
+    /// Classic fourth-order Runge–Kutta (the default).
+    #[default]
     Rk4,
     /// Explicit (forward) Euler.
     Euler,
@@ -593,8 +596,9 @@ pub enum PlantSpec {
         gravity: f64,
         /// `Vs` \[N m s/rad\].
         viscous_friction: f64,
-        /// `J` \[kg m^2\].
-        inertia: f64,
+        /// `J` \[kg m^2\] (default M L^2, a point mass at the rod's end).
+        #[serde(default)]
+        inertia: Option<f64>,
         /// `(theta, omega)` at t = 0.
         initial_state: Vec<f64>,
     },
@@ -970,15 +974,17 @@ pub enum NoiseSpec {
     Uniform {
         /// \[output unit\].
         amplitude: f64,
-        /// A new value every `sample_time` \[s\].
-        sample_time: f64,
+        /// A new value every `sample_time` \[s\] (default: the sensor's `sample_time`).
+        #[serde(default)]
+        sample_time: Option<f64>,
     },
     /// Zero-mean Gaussian.
     Gaussian {
         /// Standard deviation \[output unit\].
         std_dev: f64,
-        /// A new value every `sample_time` \[s\].
-        sample_time: f64,
+        /// A new value every `sample_time` \[s\] (default: the sensor's `sample_time`).
+        #[serde(default)]
+        sample_time: Option<f64>,
     },
 }
 

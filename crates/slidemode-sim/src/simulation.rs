@@ -12,7 +12,8 @@ use crate::closed_loop::ClosedLoop;
 use crate::error::{DivergenceError, DivergenceKind};
 use crate::integrator::Integrator;
 use crate::metrics::{
-    ControlAccumulator, ControlMetrics, ErrorAccumulator, ErrorMetrics, MetricsSettings,
+    ControlAccumulator, ControlMetrics, ErrorAccumulator, ErrorMetrics, MetricsSettings, StepInfo,
+    StepInfoAccumulator,
 };
 use crate::recorder::{Column, NullSink, RowSink, TimeSeries};
 
@@ -47,6 +48,14 @@ pub struct Metrics {
     /// Steps after which the plant's state had to be projected back into its physical domain
     /// (e.g. a chamber pressure outside \[exhaust, supply\]); 0 for plants without constraints.
     pub plant_projections: u64,
+    /// Per output channel, python-control's `step_info` of the plant output for a set-point
+    /// reference (null for a reference that varies over the window, or no step).
+    #[serde(default)]
+    pub step_info: BTreeMap<String, Option<StepInfo>>,
+    /// The unit of every number above, by its `output.<channel>.<metric>` /
+    /// `input.<channel>.<metric>` / `output.<channel>.step_info.<field>` name.
+    #[serde(default)]
+    pub units: BTreeMap<String, String>,
 }
 
 impl Metrics {
@@ -71,6 +80,11 @@ impl Metrics {
         for (name, u) in &self.inputs {
             for (metric, v) in u.cells() {
                 out.push((format!("input.{name}.{metric}"), v));
+            }
+        }
+        for (name, s) in &self.step_info {
+            for (field, v) in s.iter().flat_map(StepInfo::cells) {
+                out.push((format!("output.{name}.step_info.{field}"), v));
             }
         }
         out
@@ -376,6 +390,8 @@ impl Simulation {
             .iter()
             .map(|_| ControlAccumulator::new(&self.metrics, self.dt))
             .collect();
+        let mut steps_info: Vec<StepInfoAccumulator> =
+            vec![StepInfoAccumulator::default(); errors.len()];
         let [w0, w1] = self.metrics.window;
         let half = 0.5 * self.dt;
         let window_samples = ((w1 - w0) / self.dt).round() as usize + 1;
@@ -397,6 +413,7 @@ impl Simulation {
                 error.partial = Some(Box::new(self.finish(
                     &errors,
                     &inputs,
+                    &steps_info,
                     $k,
                     plant_projections,
                 )));
@@ -431,6 +448,9 @@ impl Simulation {
             }
             if in_window {
                 let sig = &self.lp.sig;
+                for ((acc, y), r) in steps_info.iter_mut().zip(&sig.y).zip(&sig.r) {
+                    acc.push(t, *y, r[0]);
+                }
                 if jumps {
                     for ((acc, e), b) in errors.iter_mut().zip(&sig.e).zip(&e_before) {
                         acc.push_held(t, *b, *e);
@@ -464,7 +484,7 @@ impl Simulation {
             }
         }
         progress(self.steps, self.steps);
-        let metrics = self.finish(&errors, &inputs, self.steps, plant_projections);
+        let metrics = self.finish(&errors, &inputs, &steps_info, self.steps, plant_projections);
         // Finite samples can still sum past f64's range (a reference of 1e308): a metric that
         // overflows is reported, never written as null.
         let overflow = metrics
@@ -491,6 +511,7 @@ impl Simulation {
         &self,
         errors: &[ErrorAccumulator],
         inputs: &[ControlAccumulator],
+        steps_info: &[StepInfoAccumulator],
         steps: u64,
         plant_projections: u64,
     ) -> Metrics {
@@ -508,7 +529,61 @@ impl Simulation {
             .zip(inputs)
             .map(|(s, u)| (s.name.to_string(), u.finish()))
             .collect();
+        let step_info = p
+            .outputs()
+            .iter()
+            .zip(steps_info)
+            .map(|(s, a)| (s.name.to_string(), a.finish()))
+            .collect();
+        let mut units = BTreeMap::new();
+        let power = |u: &str, k: &str| {
+            if u.contains(' ') || u.contains('/') {
+                format!("({u}){k}")
+            } else {
+                format!("{u}{k}")
+            }
+        };
+        for s in p.outputs() {
+            let u = s.unit;
+            for (metric, unit) in [
+                ("ame", u.to_string()),
+                ("mean", u.to_string()),
+                ("mse", power(u, "^2")),
+                ("sd", u.to_string()),
+                ("rms", u.to_string()),
+                ("iae", format!("{u} s")),
+                ("ise", format!("{} s", power(u, "^2"))),
+                ("itae", format!("{u} s^2")),
+                ("time_to_band", "s".into()),
+                ("settling_time", "s".into()),
+                ("steady_state_mean_abs", u.to_string()),
+                ("steady_state_max_abs", u.to_string()),
+                ("overshoot", u.to_string()),
+                ("step_info.step", u.to_string()),
+                ("step_info.rise_time", "s".into()),
+                ("step_info.peak", u.to_string()),
+                ("step_info.peak_time", "s".into()),
+                ("step_info.overshoot", "%".into()),
+                ("step_info.settling_time", "s".into()),
+                ("step_info.settling_band", u.to_string()),
+            ] {
+                units.insert(format!("output.{}.{metric}", s.name), unit);
+            }
+        }
+        for s in p.inputs() {
+            let u = s.unit;
+            for (metric, unit) in [
+                ("energy", format!("{} s", power(u, "^2"))),
+                ("peak", u.to_string()),
+                ("total_variation_per_second", format!("{u}/s")),
+                ("high_frequency_power_share", "-".into()),
+            ] {
+                units.insert(format!("input.{}.{metric}", s.name), unit);
+            }
+        }
         Metrics {
+            step_info,
+            units,
             scenario: self.name.clone(),
             window: self.metrics.window,
             final_window: [w1 - self.metrics.final_window, w1],

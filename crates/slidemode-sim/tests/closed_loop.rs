@@ -300,5 +300,6 @@ fn metrics_are_finite_and_consistent() {
     let u = &r.metrics.inputs["torque"];
     assert!(u.energy > 0.0 && u.peak > 0.0);
     let json = serde_json::to_string(&r.metrics).unwrap();
-    assert!(!json.contains("NaN") && !json.contains("inf"));
+    // (Key names such as `step_info` contain "inf": look for values only.)
+    assert!(!json.contains("NaN") && !json.contains(":inf") && !json.contains(":-inf"));
 }

@@ -247,12 +247,22 @@ fn exercise(table: toml::Table) -> Option<String> {
                 let m = metrics.ok()?;
                 let json = serde_json::to_value(&m).unwrap();
                 // serde_json writes a non-finite number as null; only these may be absent.
-                let optional = ["time_to_band", "settling_time", "band", "chattering_cutoff"];
+                let optional = [
+                    "time_to_band",
+                    "settling_time",
+                    "band",
+                    "chattering_cutoff",
+                    "rise_time",
+                ];
                 fn nulls(v: &serde_json::Value, key: &str, out: &mut Vec<String>) {
                     match v {
                         serde_json::Value::Null => out.push(key.to_string()),
                         serde_json::Value::Object(o) => {
                             for (k, x) in o {
+                                // A channel without step info (a moving reference) is null.
+                                if key == "step_info" && x.is_null() {
+                                    continue;
+                                }
                                 nulls(x, k, out);
                             }
                         }

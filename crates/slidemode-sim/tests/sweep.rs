@@ -166,7 +166,11 @@ values = [1.1, -1.0]
     assert!(row.starts_with("2,2,1.1,1,diverged,"), "{row}");
     // No metric of a failed run is written, as a number or as NaN.
     assert!(row.ends_with(",,,"), "{row}");
-    assert!(!csv.contains("NaN") && !csv.contains("inf"));
+    // The header names columns such as `…step_info…`: look at the cells only.
+    assert!(csv
+        .lines()
+        .skip(1)
+        .all(|l| !l.contains("NaN") && !l.contains("inf")));
     assert_eq!(r.counts()["diverged"], 1);
     assert_eq!(r.counts()["refused"], 2);
 }

@@ -68,6 +68,7 @@ pub fn evaluate_conventions(
     claims: &mut [Claim],
     options: &Options,
     def: &crate::registry::StudyDef,
+    progress: crate::runner::Progress,
 ) -> Result<Vec<AlternativeRuns>, String> {
     let evaluate = def.evaluate;
     let mut out = Vec::new();
@@ -81,7 +82,7 @@ pub fn evaluate_conventions(
                     .map_err(|e| format!("convention {}: {}.toml: {e}", c.id, r.name))
             })
             .collect::<Result<_, _>>()?;
-        let mut alternative = run_all(&scenarios, options, def.full_resolution)
+        let mut alternative = run_all(&scenarios, options, def.full_resolution, &mut *progress)
             .map_err(|e| format!("convention {} ({}): {e}", c.id, c.alternative))?;
         let swap = |runs: &mut [Run], alternative: &mut [Run]| {
             for a in alternative.iter_mut() {

@@ -18,8 +18,9 @@ pub mod runner;
 mod salgado2014;
 mod shtessel2012;
 mod taleb2013;
+pub mod values;
 
 pub use claims::{Claim, Verdict};
 pub use registry::{find, StudyDef, STUDIES};
-pub use report::run_study;
+pub use report::{run_study, run_study_with_progress};
 pub use runner::Options;

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use crate::claims::{Claim, Verdict};
 use crate::conventions::{evaluate_conventions, verdict_depends_on, AlternativeRuns};
-use crate::outputs::run_files;
+use crate::outputs::{lean_run_files, run_files};
 use crate::registry::StudyDef;
 use crate::runner::{read_folder, run_all, Options, Run};
 
@@ -13,19 +13,11 @@ use crate::runner::{read_folder, run_all, Options, Run};
 pub type Files = Vec<(String, Vec<u8>)>;
 
 fn value_text(v: &serde_json::Value) -> String {
-    match v {
-        serde_json::Value::Number(n) => n.as_f64().map_or(n.to_string(), |x| format!("{x:.4e}")),
-        serde_json::Value::Null => "-".into(),
-        other => {
-            let s = other.to_string();
-            if s.len() > 160 {
-                format!("{}…", &s[..160])
-            } else {
-                s
-            }
-        }
-    }
+    crate::values::compact(v, 6)
 }
+
+/// Rows of a composite value's own table before the rest is left to `claims.json`.
+const VALUE_ROWS: usize = 40;
 
 fn cell(s: &str) -> String {
     s.replace('|', "\\|").replace('\n', " ")
@@ -38,6 +30,16 @@ pub fn run_study(
     options: &Options,
     folder: Option<&Path>,
 ) -> Result<(Files, Vec<Claim>), String> {
+    run_study_with_progress(def, options, folder, &mut |_, _, _| {})
+}
+
+/// [`run_study`], telling `progress` before each run (the alternatives of conventions too).
+pub fn run_study_with_progress(
+    def: &StudyDef,
+    options: &Options,
+    folder: Option<&Path>,
+    progress: crate::runner::Progress,
+) -> Result<(Files, Vec<Claim>), String> {
     let scenarios: Vec<(String, String)> = match folder {
         Some(dir) => read_folder(
             dir,
@@ -49,9 +51,16 @@ pub fn run_study(
             .map(|(n, t)| (n.to_string(), t.to_string()))
             .collect(),
     };
-    let mut runs = run_all(&scenarios, options, def.full_resolution)?;
+    let mut runs = run_all(&scenarios, options, def.full_resolution, &mut *progress)?;
     let mut claims = (def.evaluate)(&runs, options);
-    let alternatives = evaluate_conventions(def.conventions, &mut runs, &mut claims, options, def)?;
+    let alternatives = evaluate_conventions(
+        def.conventions,
+        &mut runs,
+        &mut claims,
+        options,
+        def,
+        &mut *progress,
+    )?;
     crate::claims::note_failed_premises(&mut claims);
     let mut files: Files = Vec::new();
     for alt in &alternatives {
@@ -71,7 +80,12 @@ pub fn run_study(
     }
     for run in &runs {
         if let Ok(out) = &run.outcome {
-            for (name, bytes) in run_files(&run.text, out, &run.name)? {
+            let run_files = if options.full {
+                run_files(&run.text, out, &run.name)?
+            } else {
+                lean_run_files(&run.text, out)
+            };
+            for (name, bytes) in run_files {
                 files.push((format!("runs/{}/{name}", run.name), bytes));
             }
         } else {
@@ -167,8 +181,36 @@ fn report(
     }
     let _ = writeln!(
         md,
-        "\nDetails of each row are in `claims.json` (`details`).\n"
+        "\nDetails of each row are in `claims.json` (`details`); numbers are shown at 4 significant \
+         digits (`claims.json` has them in full), in the units the metric column names.\n"
     );
+    // Values too large or too nested for their cell get a table of their own.
+    let composite: Vec<&Claim> = claims
+        .iter()
+        .filter(|c| {
+            let leaves = crate::values::flatten(&c.value);
+            crate::values::is_composite(&c.value)
+                && (leaves.len() > 6 || leaves.iter().any(|(k, _)| k.contains(['.', '['])))
+        })
+        .collect();
+    if !composite.is_empty() {
+        let _ = writeln!(md, "### Composite values\n");
+        for c in composite {
+            let leaves = crate::values::flatten(&c.value);
+            let _ = writeln!(md, "`{}`\n\n| quantity | value |\n|---|---|", c.id);
+            for (k, v) in leaves.iter().take(VALUE_ROWS) {
+                let _ = writeln!(md, "| {} | {} |", cell(k), cell(v));
+            }
+            if leaves.len() > VALUE_ROWS {
+                let _ = writeln!(
+                    md,
+                    "| … | {} more in `claims.json` |",
+                    leaves.len() - VALUE_ROWS
+                );
+            }
+            let _ = writeln!(md);
+        }
+    }
     if !with_conventions {
         let _ = writeln!(
             md,
@@ -246,7 +288,16 @@ fn report(
     for r in runs {
         match &r.outcome {
             Ok(_) => {
-                let _ = writeln!(md, "- [`{0}`](runs/{0}/): finished; `timeseries.csv`, `metrics.json` and plots in its folder", r.name);
+                let what = if options.full {
+                    "`timeseries.csv`, `metrics.json` and plots"
+                } else {
+                    "`metrics.json` and a thinned `timeseries.csv` (`--full`: the whole record and plots)"
+                };
+                let _ = writeln!(
+                    md,
+                    "- [`{0}`](runs/{0}/): finished; {what} in its folder",
+                    r.name
+                );
             }
             Err(e) => {
                 let _ = writeln!(md, "- `{}`: **{e}**", r.name);

@@ -23,7 +23,13 @@ pub struct Run {
 pub struct Options {
     /// Shorten every run to this horizon \[s\] (metric windows are clipped) — for CI.
     pub fast_duration: Option<f64>,
+    /// Every run's full files (the whole record, its own plots); default: lean run folders
+    /// ([`crate::outputs::lean_run_files`]).
+    pub full: bool,
 }
+
+/// Told before each run: `(run name, its index from 1, how many runs)`.
+pub type Progress<'a> = &'a mut dyn FnMut(&str, usize, usize);
 
 /// Reads `DIR/NAME.toml` for every expected name, instead of the embedded copies. The folder
 /// must hold exactly the study's scenarios: a missing one, or a `.toml` the study does not know
@@ -122,10 +128,14 @@ pub fn run_all(
     scenarios: &[(String, String)],
     options: &Options,
     full_columns: &[&str],
+    progress: Progress,
 ) -> Result<Vec<Run>, String> {
+    let total = scenarios.len();
     scenarios
         .iter()
-        .map(|(name, text)| {
+        .enumerate()
+        .map(|(i, (name, text))| {
+            progress(name, i + 1, total);
             let job = match options.fast_duration {
                 Some(d) => shorten(text, d),
                 None => Job::from_toml(text),

@@ -8,6 +8,7 @@ use slidemode_studies::{run_study, Options, STUDIES};
 fn every_study_writes_a_complete_claims_file() {
     let options = Options {
         fast_duration: Some(4.0),
+        full: false,
     };
     for def in STUDIES {
         let (files, claims) =
@@ -77,6 +78,19 @@ fn every_study_writes_a_complete_claims_file() {
         assert!(files
             .iter()
             .any(|(n, _)| n.starts_with("figures/") && n.ends_with(".png")));
+        // Lean run folders: no per-run plots, a thinned record.
+        for (n, bytes) in &files {
+            if n.starts_with("runs/") {
+                assert!(!n.ends_with(".png") && !n.ends_with(".svg"), "{n}");
+                if n.ends_with("timeseries.csv") {
+                    let lines = bytes.iter().filter(|b| **b == b'\n').count();
+                    assert!(
+                        lines <= slidemode_studies::outputs::LEAN_ROWS + 2,
+                        "{n}: {lines}"
+                    );
+                }
+            }
+        }
     }
 }
 
@@ -84,6 +98,7 @@ fn every_study_writes_a_complete_claims_file() {
 fn conventions_both_parts_and_premises_are_reported() {
     let options = Options {
         fast_duration: Some(4.0),
+        full: false,
     };
     let def = slidemode_studies::find("salgado2014").unwrap();
     let (files, claims) = run_study(def, &options, None).unwrap();

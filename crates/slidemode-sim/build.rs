@@ -1,0 +1,362 @@
+//! Generates the per-key documentation of the scenario tables that are plain serde types (plants,
+//! signals, sensor noise, actuator dynamics and the fixed tables) from their definitions and doc
+//! comments in `src/scenario.rs` and `src/signal.rs`, so that `slidemode list KIND` documents
+//! every key from the one source of truth. (Laws and derivative sources carry hand-written
+//! `KeyDoc`s with ranges and examples.)
+//!
+//! Per field: the name (serde's `rename`), a TOML type from the Rust type, required unless it
+//! is an `Option` or has `#[serde(default…)]`, the unit from the first `[...]` of its doc
+//! comment, a default from a `(default …)` / `default …` phrase of the doc, and the doc itself.
+
+use std::fmt::Write;
+
+use syn::{Attribute, Expr, Fields, Item, Lit, Meta, Type};
+
+fn doc_of(attrs: &[Attribute]) -> String {
+    let mut out = Vec::new();
+    for a in attrs {
+        if let Meta::NameValue(nv) = &a.meta {
+            if nv.path.is_ident("doc") {
+                if let Expr::Lit(l) = &nv.value {
+                    if let Lit::Str(s) = &l.lit {
+                        out.push(s.value().trim().to_string());
+                    }
+                }
+            }
+        }
+    }
+    out.join(" ").replace('\\', "")
+}
+
+/// Whether a container carries `#[serde(default)]` (every field from its `Default`).
+fn container_default(attrs: &[Attribute]) -> bool {
+    serde_of(attrs).1
+}
+
+/// A literal default value as text (`1.0`, `-2`, `true`, `"rk4"`), if `e` is one.
+fn literal(e: &Expr) -> Option<String> {
+    match e {
+        Expr::Lit(l) => match &l.lit {
+            Lit::Float(f) => Some(f.base10_digits().to_string()),
+            Lit::Int(i) => Some(i.base10_digits().to_string()),
+            Lit::Bool(b) => Some(b.value.to_string()),
+            Lit::Str(s) => Some(format!("{:?}", s.value())),
+            _ => None,
+        },
+        Expr::Unary(u) if matches!(u.op, syn::UnOp::Neg(_)) => {
+            literal(&u.expr).map(|v| format!("-{v}"))
+        }
+        Expr::Paren(p) => literal(&p.expr),
+        _ => None,
+    }
+}
+
+/// The literal field values of `impl Default for NAME`'s struct expression.
+fn default_values(file_items: &[syn::ItemImpl], name: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for imp in file_items {
+        let Some((_, path, _)) = &imp.trait_ else {
+            continue;
+        };
+        if !path.is_ident("Default") {
+            continue;
+        }
+        let Type::Path(tp) = &*imp.self_ty else {
+            continue;
+        };
+        if !tp.path.is_ident(name) {
+            continue;
+        }
+        for item in &imp.items {
+            let syn::ImplItem::Fn(f) = item else { continue };
+            let Some(syn::Stmt::Expr(Expr::Struct(st), _)) = f.block.stmts.last() else {
+                continue;
+            };
+            for fv in &st.fields {
+                if let (syn::Member::Named(id), Some(v)) = (&fv.member, literal(&fv.expr)) {
+                    out.push((id.to_string(), v));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// `(rename, has a serde default)` from a field's serde attributes.
+fn serde_of(attrs: &[Attribute]) -> (Option<String>, bool) {
+    let (mut rename, mut default) = (None, false);
+    for a in attrs.iter().filter(|a| a.path().is_ident("serde")) {
+        let _ = a.parse_nested_meta(|m| {
+            if m.path.is_ident("rename") {
+                if let Ok(v) = m.value() {
+                    if let Ok(Lit::Str(s)) = v.parse::<Lit>() {
+                        rename = Some(s.value());
+                    }
+                }
+            } else if m.path.is_ident("default") {
+                default = true;
+                if let Ok(v) = m.value() {
+                    let _ = v.parse::<Lit>();
+                }
+            } else if let Ok(v) = m.value() {
+                let _ = v.parse::<Lit>();
+            }
+            Ok(())
+        });
+    }
+    (rename, default)
+}
+
+fn last_segment(ty: &Type) -> Option<(&syn::Ident, Vec<&Type>)> {
+    let Type::Path(p) = ty else { return None };
+    let seg = p.path.segments.last()?;
+    let args = match &seg.arguments {
+        syn::PathArguments::AngleBracketed(a) => a
+            .args
+            .iter()
+            .filter_map(|g| match g {
+                syn::GenericArgument::Type(t) => Some(t),
+                _ => None,
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
+    Some((&seg.ident, args))
+}
+
+/// `(TOML type, optional because Option)`.
+fn toml_type(ty: &Type, unit_enums: &[String]) -> (String, bool) {
+    if let Type::Array(a) = ty {
+        let n = match &a.len {
+            Expr::Lit(l) => match &l.lit {
+                Lit::Int(i) => i.base10_digits().to_string(),
+                _ => "n".into(),
+            },
+            _ => "n".into(),
+        };
+        return (
+            format!("[{}; {n}]", toml_type(&a.elem, unit_enums).0),
+            false,
+        );
+    }
+    let Some((ident, args)) = last_segment(ty) else {
+        return ("value".into(), false);
+    };
+    let name = ident.to_string();
+    match name.as_str() {
+        "Option" => (toml_type(args[0], unit_enums).0, true),
+        "Box" => toml_type(args[0], unit_enums),
+        "Vec" => {
+            let inner = toml_type(args[0], unit_enums).0;
+            (format!("list of {inner}"), false)
+        }
+        "f64" | "f32" => ("number".into(), false),
+        "usize" | "u32" | "u64" | "i32" | "i64" => ("integer".into(), false),
+        "bool" => ("boolean".into(), false),
+        "String" => ("string".into(), false),
+        "SignalSpec" => ("signal table".into(), false),
+        other if unit_enums.iter().any(|e| e == other) => ("string".into(), false),
+        _ => ("table".into(), false),
+    }
+}
+
+fn snake(ident: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in ident.chars().enumerate() {
+        if c.is_uppercase() {
+            if i > 0 {
+                out.push('_');
+            }
+            out.extend(c.to_lowercase());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// The unit: the first `[...]` of the doc that is not a link (`` [`X`] ``) or a table name
+/// (`[[reference]]`), else `-`.
+fn unit_of(doc: &str) -> String {
+    let mut rest = doc;
+    while let Some(a) = rest.find('[') {
+        let after = &rest[a + 1..];
+        let Some(b) = after.find(']') else { break };
+        let inside = &after[..b];
+        if !inside.is_empty() && !inside.starts_with(['`', '[']) {
+            return inside.to_string();
+        }
+        rest = &after[b + 1..];
+    }
+    "-".into()
+}
+
+/// A default stated in the doc: `(default X)` or `default X` up to `)`, `;` or `.` + space.
+fn default_of(doc: &str) -> Option<String> {
+    let i = doc.find("default")?;
+    let rest = doc[i + "default".len()..].trim_start_matches([':', ' ']);
+    let end = rest.find([')', ';']).unwrap_or(rest.len());
+    let mut v = rest[..end].trim();
+    if let Some(j) = v.find(". ") {
+        v = &v[..j];
+    }
+    let v = v.trim_end_matches('.').trim();
+    (!v.is_empty() && v.len() < 60).then(|| v.to_string())
+}
+
+fn escape(s: &str) -> String {
+    s.replace('\\', "\\\\").replace('"', "\\\"")
+}
+
+/// The `KeyDoc`s of `fields`; `defaults`: `Some(literal values)` when the container has
+/// `#[serde(default)]` (every field optional).
+fn key_docs(
+    fields: &Fields,
+    unit_enums: &[String],
+    defaults: Option<&[(String, String)]>,
+) -> String {
+    let mut out = String::new();
+    for f in fields.iter() {
+        let Some(ident) = &f.ident else { continue };
+        let doc = doc_of(&f.attrs);
+        let (rename, serde_default) = serde_of(&f.attrs);
+        let name = rename.unwrap_or_else(|| ident.to_string());
+        let (ty, option) = toml_type(&f.ty, unit_enums);
+        let literal =
+            defaults.and_then(|d| d.iter().find(|(k, _)| ident == k).map(|(_, v)| v.clone()));
+        let default = if option || serde_default || defaults.is_some() {
+            Some(
+                literal
+                    .or_else(|| default_of(&doc))
+                    .unwrap_or_else(|| "optional".into()),
+            )
+        } else {
+            None
+        };
+        let _ = write!(
+            out,
+            "KeyDoc {{ name: \"{}\", ty: \"{}\", unit: \"{}\", default: {}, range: \"\", doc: \"{}\", example: \"\" }}, ",
+            escape(&name),
+            escape(&ty),
+            escape(&unit_of(&doc)),
+            default.map_or("None".into(), |d| format!("Some(\"{}\")", escape(&d))),
+            escape(&doc)
+        );
+    }
+    out
+}
+
+struct Parsed {
+    structs: Vec<syn::ItemStruct>,
+    enums: Vec<syn::ItemEnum>,
+    impls: Vec<syn::ItemImpl>,
+}
+
+impl Parsed {
+    fn structure(&self, name: &str) -> Option<&syn::ItemStruct> {
+        self.structs.iter().find(|s| s.ident == name)
+    }
+    fn enumeration(&self, name: &str) -> Option<&syn::ItemEnum> {
+        self.enums.iter().find(|e| e.ident == name)
+    }
+    /// The `KeyDoc`s of a struct's fields.
+    fn struct_docs(&self, s: &syn::ItemStruct, unit_enums: &[String]) -> String {
+        let defaults =
+            container_default(&s.attrs).then(|| default_values(&self.impls, &s.ident.to_string()));
+        key_docs(&s.fields, unit_enums, defaults.as_deref())
+    }
+}
+
+/// `(kind, keys)` of every variant of a tagged enum (`kind = "…"`); a newtype variant takes the
+/// fields of its struct.
+fn variants(p: &Parsed, name: &str, unit_enums: &[String]) -> String {
+    let Some(e) = p.enumeration(name) else {
+        panic!("build.rs: no enum {name}")
+    };
+    let mut out = String::new();
+    for v in &e.variants {
+        let keys = match &v.fields {
+            Fields::Named(_) => key_docs(&v.fields, unit_enums, None),
+            Fields::Unnamed(u) => {
+                let inner = u.unnamed.first().and_then(|f| last_segment(&f.ty));
+                match inner.and_then(|(i, _)| p.structure(&i.to_string())) {
+                    Some(s) => p.struct_docs(s, unit_enums),
+                    None => String::new(),
+                }
+            }
+            Fields::Unit => String::new(),
+        };
+        let _ = writeln!(out, "    (\"{}\", &[{keys}]),", snake(&v.ident.to_string()));
+    }
+    out
+}
+
+fn main() {
+    let mut parsed = Parsed {
+        structs: Vec::new(),
+        enums: Vec::new(),
+        impls: Vec::new(),
+    };
+    for file in ["src/scenario.rs", "src/signal.rs"] {
+        println!("cargo:rerun-if-changed={file}");
+        let text = std::fs::read_to_string(file).expect("source file");
+        let ast = syn::parse_file(&text).expect("the scenario sources parse");
+        for item in ast.items {
+            match item {
+                Item::Struct(s) => parsed.structs.push(s),
+                Item::Enum(e) => parsed.enums.push(e),
+                Item::Impl(i) => parsed.impls.push(i),
+                _ => {}
+            }
+        }
+    }
+    // Enums whose variants are all unit variants are TOML strings.
+    let unit_enums: Vec<String> = parsed
+        .enums
+        .iter()
+        .filter(|e| e.variants.iter().all(|v| matches!(v.fields, Fields::Unit)))
+        .map(|e| e.ident.to_string())
+        .collect();
+    let mut out = String::from(
+        "// Generated by build.rs from src/scenario.rs and src/signal.rs: do not edit.\n",
+    );
+    for (constant, enumeration) in [
+        ("PLANT_KEYS", "PlantSpec"),
+        ("SIGNAL_KEYS", "SignalSpec"),
+        ("NOISE_KEYS", "NoiseSpec"),
+        ("DYNAMICS_KEYS", "DynamicsSpec"),
+        ("INPUT_GAIN_KEYS", "InputGainSpec"),
+    ] {
+        let _ = writeln!(
+            out,
+            "/// `(kind, keys)` of every `{enumeration}` variant.\npub const {constant}: &[(&str, &[KeyDoc])] = &[\n{}];",
+            variants(&parsed, enumeration, &unit_enums)
+        );
+    }
+    let mut tables = String::new();
+    for (table, structure) in [
+        ("scenario", "Scenario"),
+        ("simulation", "SimulationSpec"),
+        ("sensor", "SensorSpec"),
+        ("actuator", "ActuatorSpec"),
+        ("controller", "ControllerSpec"),
+        ("metrics", "MetricsSpec"),
+        ("output", "OutputSpec"),
+        ("assumptions", "AssumptionsSpec"),
+    ] {
+        let s = parsed
+            .structure(structure)
+            .unwrap_or_else(|| panic!("build.rs: no struct {structure}"));
+        let _ = writeln!(
+            tables,
+            "    (\"{table}\", &[{}]),",
+            parsed.struct_docs(s, &unit_enums)
+        );
+    }
+    let _ = writeln!(
+        out,
+        "/// `(table, keys)` of the scenario's fixed tables.\npub const TABLE_KEYS: &[(&str, &[KeyDoc])] = &[\n{tables}];"
+    );
+    let dir = std::env::var("OUT_DIR").expect("OUT_DIR");
+    std::fs::write(format!("{dir}/table_keys.rs"), out).expect("write table_keys.rs");
+}
