@@ -39,7 +39,6 @@ fn main() {
 
     // Your plant: explicit Euler at 0.1 ms, the input held over each 1 ms period.
     let (mut x, mut v, dt) = (1.0_f64, 0.0_f64, 1e-4);
-    let mut u = 0.0;
     let mut late = 0.0_f64; // max |x| over the last second
     for k in 0..5000 {
         let t = k as f64 * h;
@@ -50,7 +49,7 @@ fn main() {
             differentiator.set_state(state);
         }
         let estimate = differentiator.step(x); // z0 ≈ e, z1 ≈ ė (the reference is 0)
-        u = controller
+        let u = controller
             .step(TrackingInput {
                 error: x,
                 error_rate: estimate.z[1],

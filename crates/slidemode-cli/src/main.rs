@@ -196,12 +196,34 @@ fn read_job(file: &Path) -> Result<(String, Job), Failure> {
 fn read_job_with(file: &Path, set: &[String]) -> Result<(String, Job), Failure> {
     let text = read_input(file)?;
     if set.is_empty() {
-        let job = Job::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
+        let job =
+            Job::from_toml(&text).map_err(|e| scenario_failures(file, e, text.parse().ok()))?;
         return Ok((text, job));
     }
     let (table, resolved) = scenario_with_set(file, &text, set)?;
-    let job = Job::from_table(table).map_err(|e| scenario_failure(file, e))?;
+    let job =
+        Job::from_table(table.clone()).map_err(|e| scenario_failures(file, e, Some(table)))?;
     Ok((resolved, job))
+}
+
+/// The error that stopped the scenario, and every other structural error of its table
+/// (unknown and missing keys; [`slidemode_sim::schema`]) listed after it.
+fn scenario_failures(file: &Path, e: ScenarioError, table: Option<toml::Table>) -> Failure {
+    let others: Vec<ScenarioError> = table
+        .map(|t| slidemode_sim::schema::structural_errors(&t))
+        .unwrap_or_default()
+        .into_iter()
+        .filter(|o| o.path != e.path)
+        .collect();
+    if others.is_empty() {
+        return scenario_failure(file, e);
+    }
+    let mut text = format!("{}: invalid scenario: {e}", file.display());
+    text.push_str(&format!("\nand {} more:", others.len()));
+    for o in &others {
+        text.push_str(&format!("\n  {o}"));
+    }
+    Failure::Scenario(text)
 }
 
 /// A scenario's table with `--set` overrides applied, and its text as run: the file's own
@@ -538,9 +560,10 @@ fn print_table(rows: &[CheckRow]) {
         13,
     ];
     say!(
-        "{:<w0$}  {:<w1$}  {:<w2$}  {:>14}  {:>14}  {:>14}  inequality",
+        "{:<w0$}  {:<w1$}  {:<10}  {:<w2$}  {:>14}  {:>14}  {:>14}  inequality",
         "block",
         "condition",
+        "kind",
         "verdict",
         "lhs",
         "rhs",
@@ -551,9 +574,10 @@ fn print_table(rows: &[CheckRow]) {
     );
     for r in rows {
         say!(
-            "{:<w0$}  {:<w1$}  {:<w2$}  {:>14}  {:>14}  {:>14}  {}{}",
+            "{:<w0$}  {:<w1$}  {:<10}  {:<w2$}  {:>14}  {:>14}  {:>14}  {}{}",
             r.block,
             r.id,
+            r.kind,
             r.verdict,
             number(r.lhs),
             number(r.rhs),

@@ -288,6 +288,51 @@ fn check_reports_conditions_as_table_and_json() {
         .find(|r| r["id"] == "dfl2005_root_gain")
         .unwrap();
     assert_eq!(root_gain["verdict"], "violated");
+    // Each condition says whether it is necessary or sufficient.
+    assert!(rows
+        .iter()
+        .all(|r| ["sufficient", "necessary", "assumption", "value"]
+            .contains(&r["kind"].as_str().unwrap())));
+    assert_eq!(sign["kind"], "sufficient");
+    let o = slidemode(&[
+        "check",
+        root()
+            .join("scenarios/double_integrator_nested.toml")
+            .to_str()
+            .unwrap(),
+        "--json",
+    ]);
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let alpha = rows
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["id"] == "hosm_alpha")
+        .unwrap();
+    assert_eq!(alpha["kind"], "necessary");
+    // A differentiation scenario: the assumed bound against the test signal's actual one
+    // (noisy sines: |f''| ≤ 5.009 against the assumed L = 6).
+    let o = slidemode(&[
+        "check",
+        root()
+            .join("scenarios/differentiation_noisy_sines.toml")
+            .to_str()
+            .unwrap(),
+        "--json",
+    ]);
+    let rows: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let bound = rows
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["id"] == "signal_bound")
+        .unwrap();
+    assert_eq!(bound["kind"], "assumption");
+    assert_eq!(bound["verdict"], "holds");
+    assert!(
+        (bound["rhs"].as_f64().unwrap() - 5.009).abs() < 1e-3,
+        "{bound}"
+    );
     // Every shipped scenario can be checked.
     for file in scenarios() {
         let o = slidemode(&["check", file.to_str().unwrap(), "--json"]);
@@ -707,4 +752,51 @@ fn list_kind_prints_its_keys_and_new_writes_a_template_that_validates() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no template yet"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn validate_lists_every_missing_and_unknown_key_at_once() {
+    let dir = std::env::temp_dir().join(format!("slidemode-all-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("new.toml");
+    std::fs::write(
+        &file,
+        r#"schema_version = 1
+name = "new"
+[simulation]
+dt = 1e-3
+duration = 1.0
+[plant]
+kind = "pendulum"
+mass = 1.1
+gravity = 9.81
+viscous_fricton = 0.18
+initial_state = [0.0, 0.0]
+[[reference]]
+kind = "sine"
+amplitude = 1.0
+[derivative]
+kind = "measured"
+[controller]
+[controller.law]
+kind = "super_twisting"
+k1 = [1.5]
+"#,
+    )
+    .unwrap();
+    let o = slidemode(&["validate", file.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    for path in [
+        "plant.viscous_fricton",
+        "plant.length",
+        "reference[0].angular_frequency",
+        "controller.law.k2",
+    ] {
+        assert!(
+            err.contains(&format!("`{path}`")),
+            "{path} missing from:\n{err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -31,6 +31,23 @@ pub struct CheckRow {
     pub margin: Option<f64>,
     /// What is missing, or what a value means.
     pub note: String,
+    /// `sufficient` (the result follows when it holds; violated, it may still follow),
+    /// `necessary` (violated, the result cannot follow), `assumption` (a bound the design
+    /// assumed, compared with the scenario's actual signal) or `value`.
+    pub kind: String,
+}
+
+/// Whether condition `id` is necessary or sufficient for the result it guards (the gain rules
+/// of Levant, Davila–Fridman–Levant, Gao–Hung and the papers' theorems are sufficient).
+pub fn kind_of(id: &str) -> &'static str {
+    match id {
+        // α K_m > C: otherwise the disturbance can hold σ away from 0 (Levant 2003/2005).
+        "hosm_alpha" => "necessary",
+        // q h < 1: otherwise the discrete reaching law overshoots σ = 0 every sample.
+        "discrete_reaching_qh" => "necessary",
+        "signal_bound" => "assumption",
+        _ => "sufficient",
+    }
 }
 
 pub(crate) fn row(block: &str, c: &Condition, note: impl Into<String>) -> CheckRow {
@@ -47,6 +64,7 @@ pub(crate) fn row(block: &str, c: &Condition, note: impl Into<String>) -> CheckR
         rhs: Some(c.rhs).filter(|v| v.is_finite()),
         margin: Some(c.margin).filter(|v| v.is_finite()),
         note,
+        kind: kind_of(c.id).to_string(),
     }
 }
 
@@ -67,6 +85,7 @@ pub(crate) fn value_row(
         rhs: Some(value).filter(|v| v.is_finite()),
         margin: None,
         note: note.into(),
+        kind: "value".to_string(),
     }
 }
 
@@ -80,6 +99,7 @@ pub(crate) fn missing(block: &str, id: &str, inequality: &str, keys: &str) -> Ch
         rhs: None,
         margin: None,
         note: format!("state {keys} in [assumptions]"),
+        kind: kind_of(id).to_string(),
     }
 }
 
@@ -146,16 +166,65 @@ pub fn check(file: &ScenarioFile) -> Vec<CheckRow> {
         ScenarioFile::Differentiation(s) => {
             let none = AssumptionsSpec::default();
             for (i, d) in s.differentiator.iter().enumerate() {
-                derivative_rows(
-                    &format!("differentiator[{i}] ({})", d.label),
-                    &d.spec,
-                    &none,
-                    &mut out,
-                );
+                let block = format!("differentiator[{i}] ({})", d.label);
+                derivative_rows(&block, &d.spec, &none, &mut out);
+                signal_bound_row(&block, &d.spec, s, &mut out);
             }
         }
     }
     out
+}
+
+/// A differentiator's assumed bound `L ≥ sup |f^(n+1)|` against the test signal's actual one,
+/// sampled at every step of the run (the derivatives are the signal's exact ones).
+fn signal_bound_row(
+    block: &str,
+    spec: &DerivativeSpec,
+    s: &crate::scenario::DifferentiationScenario,
+    out: &mut Vec<CheckRow>,
+) {
+    let (order, assumed) = match spec {
+        DerivativeSpec::SuperTwisting {
+            lipschitz: Some(l), ..
+        } => (2, *l),
+        DerivativeSpec::Levant {
+            order, lipschitz, ..
+        } => (order + 1, *lipschitz),
+        _ => return,
+    };
+    if order > crate::signal::MAX_DERIVATIVE {
+        out.push(CheckRow {
+            block: block.to_string(),
+            id: "signal_bound".into(),
+            inequality: format!("L >= sup |f^({order})| of the test signal"),
+            verdict: "not_checkable".into(),
+            lhs: Some(assumed),
+            rhs: None,
+            margin: None,
+            note: format!(
+                "the signals' derivatives are known up to order {}",
+                crate::signal::MAX_DERIVATIVE
+            ),
+            kind: kind_of("signal_bound").to_string(),
+        });
+        return;
+    }
+    let dt = s.simulation.dt;
+    let steps = (s.simulation.duration / dt).round() as u64;
+    let actual = (0..=steps.min(50_000_000))
+        .map(|k| s.signal.eval_to(k as f64 * dt, order)[order].abs())
+        .fold(0.0_f64, f64::max);
+    let c = Condition::at_least(
+        "signal_bound",
+        "L >= sup |f^(n+1)| of the test signal (the bound the gains assume, against the signal's exact derivative)",
+        assumed,
+        actual,
+    );
+    out.push(row(
+        block,
+        &c,
+        format!("L = {assumed}, sup |f^({order})| = {actual:.6} over the run, sampled every dt"),
+    ));
 }
 
 fn check_closed_loop(s: &Scenario, out: &mut Vec<CheckRow>) {

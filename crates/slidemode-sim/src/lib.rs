@@ -26,6 +26,7 @@ mod pre_feedback;
 pub mod recorder;
 pub mod rng;
 pub mod scenario;
+pub mod schema;
 mod sensor;
 pub mod session;
 pub mod signal;

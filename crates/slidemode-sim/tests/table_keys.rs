@@ -138,3 +138,54 @@ fn every_key_of_the_shipped_scenarios_is_documented() {
         }
     }
 }
+
+#[test]
+fn the_structural_pass_finds_nothing_in_a_valid_scenario_and_everything_in_a_broken_one() {
+    for file in shipped() {
+        let doc: toml::Table = std::fs::read_to_string(&file).unwrap().parse().unwrap();
+        let found = slidemode_sim::schema::structural_errors(&doc);
+        assert!(found.is_empty(), "{}: {found:?}", file.display());
+    }
+    let broken: toml::Table = r#"
+schema_version = 1
+name = "x"
+[simulation]
+dt = 1e-3
+duration = 1.0
+[plant]
+kind = "pendulum"
+mass = 1.0
+gravity = 9.81
+viscous_fricton = 0.1
+initial_state = [0.0, 0.0]
+[[reference]]
+kind = "sine"
+amplitude = 1.0
+[derivative]
+kind = "measured"
+[controller]
+[controller.law]
+kind = "super_twisting"
+k1 = [1.0]
+bogus = 1
+"#
+    .parse()
+    .unwrap();
+    let paths: Vec<String> = slidemode_sim::schema::structural_errors(&broken)
+        .into_iter()
+        .map(|e| e.path)
+        .collect();
+    for expected in [
+        "plant.viscous_fricton",
+        "plant.length",
+        "plant.viscous_friction",
+        "reference[0].angular_frequency",
+        "controller.law.bogus",
+        "controller.law.k2",
+    ] {
+        assert!(
+            paths.iter().any(|p| p == expected),
+            "{expected} not in {paths:?}"
+        );
+    }
+}

@@ -175,6 +175,7 @@ impl LawKind for FixedTime {
                     rhs: None,
                     margin: None,
                     note: "not verified against the paper here (spec H3 [unverified]); not checked".into(),
+                    kind: "sufficient".into(),
                 }),
             }
         }

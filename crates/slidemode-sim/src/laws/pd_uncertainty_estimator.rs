@@ -127,6 +127,7 @@ impl LawKind for PdUncertaintyEstimator {
                                 rhs: Some(m),
                                 margin: None,
                                 note: format!("m = {m:.6e}; |x1 - xr| <= m / l with l = {:.6}", 0.5 * (kd + f0) - 0.5 * disc.sqrt()),
+                                kind: "value".into(),
                             });
                         }
                     }
