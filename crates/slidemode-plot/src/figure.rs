@@ -90,10 +90,6 @@ impl Frame {
     pub fn px(&self, x: f64) -> f64 {
         self.left + (x - self.x_range.0) / (self.x_range.1 - self.x_range.0) * self.width
     }
-    pub fn py(&self, y: f64) -> f64 {
-        self.top + self.height
-            - (y - self.y_range.0) / (self.y_range.1 - self.y_range.0) * self.height
-    }
 }
 
 fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {

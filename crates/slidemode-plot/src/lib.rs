@@ -4,11 +4,9 @@
 
 mod figure;
 mod heatmap;
-mod raster;
+mod render;
 pub mod standard;
-mod svg;
 pub mod sweep;
-mod ticks;
 
 pub use figure::{Figure, Panel, Series};
 pub use heatmap::Heatmap;
@@ -17,12 +15,12 @@ pub use standard::{differentiation_figures, figures, standard_figures};
 impl Figure {
     /// The figure as an RGB PNG file.
     pub fn to_png(&self) -> Result<Vec<u8>, String> {
-        raster::render_png(self)
+        render::render_png(self)
     }
 
     /// The figure as an SVG document.
     pub fn to_svg(&self) -> String {
-        svg::render_svg(self)
+        render::render_svg(self)
     }
 }
 

@@ -1,0 +1,255 @@
+//! The figures drawn by `plotters`, with a vector font (DejaVu Sans, shipped in `fonts/` under its
+//! free license) for PNG and the viewer's sans-serif for SVG: one panel per quantity with its
+//! unit, a light grid, a translucent legend, and the series with the smallest range drawn last
+//! so that a small series is never hidden under a large one.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle};
+
+use crate::figure::{colours, envelope, Figure, Frame};
+
+/// The font every PNG text is drawn with.
+const FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+
+/// Registers the shipped font once (plotters' `ab_glyph` back end draws only registered fonts).
+pub(crate) fn fonts() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The bytes are a valid TrueType font (a test draws with them).
+        let _ = register_font(FAMILY, FontStyle::Normal, FONT);
+    });
+}
+
+pub(crate) fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("cannot draw the figure: {e:?}")
+}
+
+/// A tick or cell label: at most 4 significant digits, scientific outside [1e-3, 1e4).
+pub(crate) fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e4).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{v:.2e}");
+        match s.split_once('e') {
+            Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            None => s,
+        }
+    }
+}
+
+fn range(ys: &[f64]) -> f64 {
+    let (lo, hi) = ys
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    if hi >= lo {
+        hi - lo
+    } else {
+        0.0
+    }
+}
+
+/// The legend's corner: the one whose box (a third of the width, 40 % of the height) holds the
+/// fewest data points, so that the translucent legend covers as little as possible.
+fn emptiest_corner(panel: &crate::figure::Panel, frame: &Frame) -> SeriesLabelPosition {
+    let ((x0, x1), (y0, y1)) = (frame.x_range, frame.y_range);
+    let (wx, wy) = ((x1 - x0) / 3.0, 0.4 * (y1 - y0));
+    let mut counts = [0usize; 4]; // upper right, upper left, lower right, lower left
+    for s in &panel.series {
+        let stride = (s.x.len() / 4000).max(1);
+        for (x, y) in s.x.iter().zip(&s.y).step_by(stride) {
+            let (right, left) = (*x >= x1 - wx, *x <= x0 + wx);
+            let (upper, lower) = (*y >= y1 - wy, *y <= y0 + wy);
+            for (k, inside) in [right && upper, left && upper, right && lower, left && lower]
+                .into_iter()
+                .enumerate()
+            {
+                counts[k] += usize::from(inside);
+            }
+        }
+    }
+    let best = (0..4).min_by_key(|k| (counts[*k], *k)).unwrap_or(0);
+    [
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
+    ][best]
+        .clone()
+}
+
+/// Draws `fig` on `root`.
+pub(crate) fn draw<DB: DrawingBackend>(
+    fig: &Figure,
+    root: &DrawingArea<DB, Shift>,
+) -> Result<(), String> {
+    fonts();
+    root.fill(&WHITE).map_err(err)?;
+    let (w, _) = root.dim_in_pixel();
+    let (title, body) = root.split_vertically(36);
+    title
+        .draw_text(
+            &fig.title,
+            &TextStyle::from((FAMILY, 19).into_font()).pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Center,
+            )),
+            (w as i32 / 2, 20),
+        )
+        .map_err(err)?;
+    let frames = fig.frames();
+    let n = fig.panels.len().max(1);
+    let areas = body.split_evenly((n, 1));
+    for (i, ((area, panel), frame)) in areas.iter().zip(&fig.panels).zip(&frames).enumerate() {
+        let last = i + 1 == n;
+        let (x0, x1) = frame.x_range;
+        let (y0, y1) = frame.y_range;
+        let mut chart = ChartBuilder::on(area)
+            .margin_left(10)
+            .margin_right(24)
+            .margin_top(6)
+            .margin_bottom(if last { 4 } else { 10 })
+            .x_label_area_size(if last { 46 } else { 24 })
+            .y_label_area_size(84)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .bold_line_style(RGBColor(215, 215, 215))
+            .light_line_style(TRANSPARENT)
+            .axis_style(RGBColor(90, 90, 90))
+            .x_labels(10)
+            .y_labels(6)
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
+            .label_style((FAMILY, 14))
+            .axis_desc_style((FAMILY, 15))
+            .x_desc(if last { fig.x_label.as_str() } else { "" })
+            .y_desc(panel.y_label.as_str())
+            .draw()
+            .map_err(err)?;
+        let (plot_w, plot_h) = chart.plotting_area().dim_in_pixel();
+        let pixel_frame = Frame {
+            left: 0.0,
+            top: 0.0,
+            width: plot_w as f64,
+            height: plot_h as f64,
+            x_range: frame.x_range,
+            y_range: frame.y_range,
+        };
+        let palette = colours(panel);
+        let corner = emptiest_corner(panel, frame);
+        // Largest range first: the smallest series is drawn last, on top.
+        let mut order: Vec<usize> = (0..panel.series.len()).collect();
+        order.sort_by(|a, b| {
+            range(&panel.series[*b].y)
+                .total_cmp(&range(&panel.series[*a].y))
+                .then(a.cmp(b))
+        });
+        for k in order {
+            let s = &panel.series[k];
+            let [r, g, b] = palette[k];
+            let colour = RGBColor(r, g, b);
+            let points = envelope(s, &pixel_frame);
+            // Wide polylines get miter spikes at the acute turns of a chattering envelope:
+            // such a series is drawn 1 px wide, a smooth one 2 px.
+            let reversals = points
+                .windows(3)
+                .filter(|w| (w[1].1 - w[0].1) * (w[2].1 - w[1].1) < 0.0)
+                .count();
+            let dense = 10 * reversals > points.len();
+            let style = colour.stroke_width(if dense { 1 } else { 2 });
+            let legend = move |(x, y): (i32, i32)| {
+                PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(3))
+            };
+            let anno = if s.dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(points, 7, 5, style))
+                    .map_err(err)?
+            } else {
+                chart
+                    .draw_series(LineSeries::new(points, style))
+                    .map_err(err)?
+            };
+            // Unlabelled series (the overlay's many runs) stay out of the legend.
+            if !s.label.is_empty() {
+                anno.label(s.label.as_str()).legend(legend);
+            }
+        }
+        if panel.series.iter().any(|s| !s.label.is_empty()) {
+            chart
+                .configure_series_labels()
+                .position(corner)
+                .background_style(WHITE.mix(0.72))
+                .border_style(RGBColor(190, 190, 190))
+                .label_font((FAMILY, 13))
+                .draw()
+                .map_err(err)?;
+        }
+    }
+    root.present().map_err(err)
+}
+
+/// An RGB buffer as a PNG file.
+pub(crate) fn png(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, width, height);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut writer = enc.write_header().map_err(|e| e.to_string())?;
+        writer.write_image_data(rgb).map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
+
+/// The figure as a PNG file.
+pub(crate) fn render_png(fig: &Figure) -> Result<Vec<u8>, String> {
+    let mut rgb = vec![255u8; (fig.width * fig.height * 3) as usize];
+    {
+        let root =
+            BitMapBackend::with_buffer(&mut rgb, (fig.width, fig.height)).into_drawing_area();
+        draw(fig, &root)?;
+    }
+    png(fig.width, fig.height, &rgb)
+}
+
+/// The figure as an SVG document.
+pub(crate) fn render_svg(fig: &Figure) -> String {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (fig.width, fig.height)).into_drawing_area();
+        if let Err(e) = draw(fig, &root) {
+            return format!("<svg xmlns=\"http://www.w3.org/2000/svg\"><text>{e}</text></svg>");
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick;
+
+    #[test]
+    fn labels_have_four_significant_digits() {
+        assert_eq!(tick(0.412_37), "0.4124");
+        assert_eq!(tick(1234.6), "1235");
+        assert_eq!(tick(-2e-6), "-2e-6");
+        assert_eq!(tick(1.5e5), "1.5e5");
+        assert_eq!(tick(2.0), "2");
+    }
+}
