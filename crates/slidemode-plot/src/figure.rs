@@ -37,6 +37,21 @@ pub struct Figure {
     pub width: u32,
     /// Height \[px\].
     pub height: u32,
+    /// A time window shaded in every panel, e.g. the metric or steady-state window.
+    pub shade: Option<Shade>,
+    /// A zoom inset on a short window, drawn in each panel (where chattering is the point).
+    pub zoom: Option<(f64, f64)>,
+}
+
+/// A shaded time window and what it is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shade {
+    /// Start \[s\].
+    pub from: f64,
+    /// End \[s\].
+    pub to: f64,
+    /// Legend text, e.g. `final window`.
+    pub label: String,
 }
 
 /// Line colours (colour-blind-friendly tab10 subset).

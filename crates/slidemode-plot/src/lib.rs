@@ -8,7 +8,7 @@ mod render;
 pub mod standard;
 pub mod sweep;
 
-pub use figure::{Figure, Panel, Series};
+pub use figure::{Figure, Panel, Series, Shade};
 pub use heatmap::Heatmap;
 pub use standard::{differentiation_figures, figures, standard_figures};
 
@@ -55,6 +55,8 @@ mod tests {
             }],
             width: 900,
             height: 500,
+            shade: None,
+            zoom: None,
         }
     }
 

@@ -65,7 +65,8 @@ fn range(ys: &[f64]) -> f64 {
 
 /// The legend's corner: the one whose box (a third of the width, 40 % of the height) holds the
 /// fewest data points, so that the translucent legend covers as little as possible.
-fn emptiest_corner(panel: &crate::figure::Panel, frame: &Frame) -> SeriesLabelPosition {
+/// The four corners (upper right, upper left, lower right, lower left) from the emptiest.
+fn emptiest_corner(panel: &crate::figure::Panel, frame: &Frame) -> [usize; 4] {
     let ((x0, x1), (y0, y1)) = (frame.x_range, frame.y_range);
     let (wx, wy) = ((x1 - x0) / 3.0, 0.4 * (y1 - y0));
     let mut counts = [0usize; 4]; // upper right, upper left, lower right, lower left
@@ -82,15 +83,17 @@ fn emptiest_corner(panel: &crate::figure::Panel, frame: &Frame) -> SeriesLabelPo
             }
         }
     }
-    let best = (0..4).min_by_key(|k| (counts[*k], *k)).unwrap_or(0);
-    [
-        SeriesLabelPosition::UpperRight,
-        SeriesLabelPosition::UpperLeft,
-        SeriesLabelPosition::LowerRight,
-        SeriesLabelPosition::LowerLeft,
-    ][best]
-        .clone()
+    let mut ranked = [0usize, 1, 2, 3];
+    ranked.sort_by_key(|k| (counts[*k], *k));
+    ranked
 }
+
+const CORNERS: [SeriesLabelPosition; 4] = [
+    SeriesLabelPosition::UpperRight,
+    SeriesLabelPosition::UpperLeft,
+    SeriesLabelPosition::LowerRight,
+    SeriesLabelPosition::LowerLeft,
+];
 
 /// Draws `fig` on `root`.
 pub(crate) fn draw<DB: DrawingBackend>(
@@ -151,8 +154,25 @@ pub(crate) fn draw<DB: DrawingBackend>(
             x_range: frame.x_range,
             y_range: frame.y_range,
         };
+        if let Some(sh) = &fig.shade {
+            let (a, b) = (sh.from.max(x0), sh.to.min(x1));
+            if b > a {
+                let grey = RGBColor(110, 110, 110).mix(0.13);
+                let anno = chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(a, y0), (b, y1)],
+                        grey.filled(),
+                    )))
+                    .map_err(err)?;
+                if i == 0 {
+                    anno.label(sh.label.as_str()).legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 22, y + 5)], grey.filled())
+                    });
+                }
+            }
+        }
         let palette = colours(panel);
-        let corner = emptiest_corner(panel, frame);
+        let corners = emptiest_corner(panel, frame);
         // Largest range first: the smallest series is drawn last, on top.
         let mut order: Vec<usize> = (0..panel.series.len()).collect();
         order.sort_by(|a, b| {
@@ -190,10 +210,23 @@ pub(crate) fn draw<DB: DrawingBackend>(
                 anno.label(s.label.as_str()).legend(legend);
             }
         }
+        if let Some(window) = fig.zoom {
+            let (px, py) = chart.plotting_area().get_pixel_range();
+            let (ax, ay) = area.get_pixel_range();
+            inset(
+                area,
+                panel,
+                &palette,
+                window,
+                (px, py),
+                (ax.start, ay.start),
+                corners[1],
+            )?;
+        }
         if panel.series.iter().any(|s| !s.label.is_empty()) {
             chart
                 .configure_series_labels()
-                .position(corner)
+                .position(CORNERS[corners[0]].clone())
                 .background_style(WHITE.mix(0.72))
                 .border_style(RGBColor(190, 190, 190))
                 .label_font((FAMILY, 13))
@@ -202,6 +235,102 @@ pub(crate) fn draw<DB: DrawingBackend>(
         }
     }
     root.present().map_err(err)
+}
+
+/// A zoom inset of `panel` on the time `window`, in `corner` of the plotting area (pixel
+/// ranges `plot`, the panel area's origin `origin`): the same series, their own y range.
+fn inset<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &crate::figure::Panel,
+    palette: &[[u8; 3]],
+    (t0, t1): (f64, f64),
+    (px, py): (std::ops::Range<i32>, std::ops::Range<i32>),
+    (ox, oy): (i32, i32),
+    corner: usize,
+) -> Result<(), String> {
+    let (w, h) = (
+        (px.end - px.start) * 32 / 100,
+        (py.end - py.start) * 44 / 100,
+    );
+    if w < 120 || h < 70 || t1 <= t0 {
+        return Ok(());
+    }
+    let right = corner % 2 == 0;
+    let upper = corner < 2;
+    let x = if right { px.end - w - 8 } else { px.start + 56 };
+    let y = if upper { py.start + 6 } else { py.end - h - 26 };
+    let sub = area
+        .clone()
+        .shrink(((x - ox) as u32, (y - oy) as u32), (w as u32, h as u32));
+    sub.fill(&WHITE).map_err(err)?;
+    let inside = |s: &crate::figure::Series| -> Vec<(f64, f64)> {
+        s.x.iter()
+            .zip(&s.y)
+            .filter(|(t, v)| **t >= t0 && **t <= t1 && v.is_finite())
+            .map(|(t, v)| (*t, *v))
+            .collect()
+    };
+    let ys: Vec<f64> = panel
+        .series
+        .iter()
+        .flat_map(|s| inside(s).into_iter().map(|p| p.1))
+        .collect();
+    let (lo, hi) = ys
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    if hi < lo {
+        return Ok(());
+    }
+    let pad = if hi > lo {
+        0.08 * (hi - lo)
+    } else {
+        0.5 * lo.abs().max(1e-12)
+    };
+    let mut chart = ChartBuilder::on(&sub)
+        .margin(4)
+        .margin_top(16)
+        .x_label_area_size(18)
+        .y_label_area_size(52)
+        .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .bold_line_style(RGBColor(225, 225, 225))
+        .light_line_style(TRANSPARENT)
+        .x_labels(3)
+        .y_labels(3)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .label_style((FAMILY, 11))
+        .draw()
+        .map_err(err)?;
+    for (k, s) in panel.series.iter().enumerate() {
+        let [r, g, b] = palette[k];
+        let style = RGBColor(r, g, b).stroke_width(1);
+        let points = inside(s);
+        if s.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(points, 5, 4, style))
+                .map_err(err)?;
+        } else {
+            chart
+                .draw_series(LineSeries::new(points, style))
+                .map_err(err)?;
+        }
+    }
+    sub.draw(&Rectangle::new(
+        [(0, 0), (w - 1, h - 1)],
+        RGBColor(120, 120, 120).stroke_width(1),
+    ))
+    .map_err(err)?;
+    sub.draw_text(
+        &format!("zoom {} to {} s", tick(t0), tick(t1)),
+        &TextStyle::from((FAMILY, 11).into_font()),
+        (56, 3),
+    )
+    .map_err(err)
 }
 
 /// An RGB buffer as a PNG file.

@@ -32,6 +32,8 @@ fn figure(title: &str, panels: Vec<Panel>) -> Figure {
         height: 110 + n * PANEL_HEIGHT,
         panels,
         width: WIDTH,
+        shade: None,
+        zoom: None,
     }
 }
 
@@ -238,7 +240,27 @@ pub fn differentiation_figures(ts: &TimeSeries, scenario: &str) -> Vec<(String, 
 /// The figures of any job's output.
 pub fn figures(output: &slidemode_sim::JobOutput, scenario: &str) -> Vec<(String, Figure)> {
     match output {
-        slidemode_sim::JobOutput::ClosedLoop(r) => standard_figures(&r.series, scenario),
+        slidemode_sim::JobOutput::ClosedLoop(r) => {
+            let mut figs = standard_figures(&r.series, scenario);
+            // The steady-state window of the metrics, shaded; the control input zoomed on the
+            // run's last 1 % (at least 0.05 s), where chattering shows.
+            let [a, b] = r.metrics.final_window;
+            for (stem, fig) in &mut figs {
+                if b > a {
+                    fig.shade = Some(crate::Shade {
+                        from: a,
+                        to: b,
+                        label: "final window".into(),
+                    });
+                }
+                if stem == "control" {
+                    let [w0, w1] = r.metrics.window;
+                    let span = (0.01 * (w1 - w0)).max(0.05).min(w1 - w0);
+                    fig.zoom = Some((w1 - span, w1));
+                }
+            }
+            figs
+        }
         slidemode_sim::JobOutput::Differentiation(r) => {
             differentiation_figures(&r.series, scenario)
         }

@@ -240,6 +240,8 @@ fn histogram(result: &SweepResult, column: &str) -> Option<Figure> {
         }],
         width: 1000,
         height: 520,
+        shade: None,
+        zoom: None,
     })
 }
 
@@ -310,6 +312,8 @@ fn against_axis(result: &SweepResult, metrics: &[String]) -> Figure {
         panels,
         width: 1000,
         height: 110 + 230 * n,
+        shade: None,
+        zoom: None,
     }
 }
 
@@ -421,6 +425,8 @@ fn overlay(result: &SweepResult) -> Option<Figure> {
         panels,
         width: 1000,
         height: 110 + 260 * n,
+        shade: None,
+        zoom: None,
     })
 }
 

@@ -396,5 +396,17 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
             ),
         ));
     }
+    // The steady-state window of the §4.1 claims (t ≥ 5 s), shaded on Fig. 1.
+    if let Some(m) = crate::measure::metrics(runs, "sim_printed") {
+        for (stem, fig) in &mut out {
+            if stem == "fig1_simulation" {
+                fig.shade = Some(slidemode_plot::Shade {
+                    from: 5.0_f64.min(m.window[1]),
+                    to: m.window[1],
+                    label: "t >= 5 s (claims)".into(),
+                });
+            }
+        }
+    }
     out
 }

@@ -295,6 +295,8 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                 height: 110 + 200 * panels.len() as u32,
                 panels,
                 width: 1100,
+                shade: None,
+                zoom: None,
             };
             (format!("ranking_{mode}"), figure)
         })

@@ -12,6 +12,8 @@ pub fn figure(title: &str, panels: Vec<Panel>) -> Figure {
         height: 110 + 230 * n,
         panels,
         width: 1000,
+        shade: None,
+        zoom: None,
     }
 }
 

@@ -661,5 +661,22 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
             }],
         ),
     ));
+    // The final window the claims read, shaded; the control torques zoomed on the last 0.2 s,
+    // where TWT's and SPDSTA's chattering is the point.
+    if let Some(m) = metrics(runs, "pendulum_pd_half_pi") {
+        let [a, b] = m.final_window;
+        for (stem, fig) in &mut out {
+            if stem.starts_with("fig1") || stem.starts_with("fig2") || stem.starts_with("fig4") {
+                fig.shade = Some(slidemode_plot::Shade {
+                    from: a,
+                    to: b,
+                    label: "final window (claims)".into(),
+                });
+            }
+            if stem.starts_with("fig4") {
+                fig.zoom = Some((b - 0.2, b));
+            }
+        }
+    }
     out
 }
