@@ -138,12 +138,39 @@ pub fn standard_figures(ts: &TimeSeries, scenario: &str) -> Vec<(String, Figure)
                 .push(s);
         }
     }
+    // One quantity per panel (a gain, its rate and a flag do not share an axis) while that
+    // stays readable; beyond 8 panels, the fields of one unit share one.
+    if by_panel.values().map(Vec::len).sum::<usize>() <= 8 {
+        by_panel = by_panel
+            .into_iter()
+            .flat_map(|((ch, unit), series)| {
+                series
+                    .into_iter()
+                    .map(move |s| ((format!("{ch}\u{0}{}", s.label), unit.clone()), vec![s]))
+            })
+            .collect();
+    }
     if !by_panel.is_empty() {
         let panels = by_panel
             .into_iter()
-            .map(|((ch, unit), series)| Panel {
-                y_label: format!("{ch} [{unit}]"),
-                series,
+            .map(|((key, unit), series)| {
+                let ch = key.split('\u{0}').next().unwrap_or_default().to_string();
+                // Name the quantities, not just the channel: `sliding_variable [rad]`.
+                let names: Vec<&str> = series.iter().map(|s| s.label.as_str()).collect();
+                let what = if names.len() <= 2 {
+                    names.join(", ")
+                } else {
+                    format!("{ch} internals")
+                };
+                let channel = if names.len() <= 2 {
+                    format!(" ({ch})")
+                } else {
+                    String::new()
+                };
+                Panel {
+                    y_label: format!("{what}{channel} [{unit}]"),
+                    series,
+                }
             })
             .collect();
         out.push((
