@@ -49,6 +49,15 @@ pub(crate) fn tick(v: f64) -> String {
     }
 }
 
+/// A tick value that is zero but for rounding (3.47e-18 on a 0.05-wide axis) as 0.
+pub(crate) fn snap(v: f64, span: f64) -> f64 {
+    if v.abs() < 1e-9 * span.abs() {
+        0.0
+    } else {
+        v
+    }
+}
+
 fn range(ys: &[f64]) -> f64 {
     let (lo, hi) = ys
         .iter()
@@ -137,8 +146,8 @@ pub(crate) fn draw<DB: DrawingBackend>(
             .axis_style(RGBColor(90, 90, 90))
             .x_labels(10)
             .y_labels(6)
-            .x_label_formatter(&|v| tick(*v))
-            .y_label_formatter(&|v| tick(*v))
+            .x_label_formatter(&|v| tick(snap(*v, x1 - x0)))
+            .y_label_formatter(&|v| tick(snap(*v, y1 - y0)))
             .label_style((FAMILY, 14))
             .axis_desc_style((FAMILY, 15))
             .x_desc(if last { fig.x_label.as_str() } else { "" })
@@ -185,22 +194,22 @@ pub(crate) fn draw<DB: DrawingBackend>(
             let [r, g, b] = palette[k];
             let colour = RGBColor(r, g, b);
             let points = envelope(s, &pixel_frame);
-            // Wide polylines get miter spikes at the acute turns of a chattering envelope:
-            // such a series is drawn 1 px wide, a smooth one 2 px.
-            let reversals = points
-                .windows(3)
-                .filter(|w| (w[1].1 - w[0].1) * (w[2].1 - w[1].1) < 0.0)
-                .count();
-            let dense = 10 * reversals > points.len();
-            let style = colour.stroke_width(if dense { 1 } else { 2 });
+            // 2 px lines drawn as two 1 px polylines a pixel apart: a wide polyline's miter
+            // joins spike at the acute turns of a chattering envelope.
+            let style = colour.stroke_width(1);
+            let dy = (y1 - y0) / plot_h.max(1) as f64;
             let legend = move |(x, y): (i32, i32)| {
                 PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(3))
             };
             let anno = if s.dashed {
                 chart
-                    .draw_series(DashedLineSeries::new(points, 7, 5, style))
+                    .draw_series(DashedLineSeries::new(points, 7, 5, colour.stroke_width(2)))
                     .map_err(err)?
             } else {
+                let shifted: Vec<(f64, f64)> = points.iter().map(|(x, y)| (*x, y + dy)).collect();
+                chart
+                    .draw_series(LineSeries::new(shifted, style))
+                    .map_err(err)?;
                 chart
                     .draw_series(LineSeries::new(points, style))
                     .map_err(err)?

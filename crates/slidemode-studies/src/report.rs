@@ -184,6 +184,24 @@ fn report(
         "\nDetails of each row are in `claims.json` (`details`); numbers are shown at 4 significant \
          digits (`claims.json` has them in full), in the units the metric column names.\n"
     );
+    // Why each failing claim fails, in one line: its criterion against what was measured.
+    let failing: Vec<&Claim> = claims
+        .iter()
+        .filter(|c| c.verdict == Verdict::DoesNotHold)
+        .collect();
+    if !failing.is_empty() {
+        let _ = writeln!(md, "### Why these claims do not hold\n");
+        for c in failing {
+            let _ = writeln!(
+                md,
+                "- `{}`: the criterion is \"{}\"; measured: {}.",
+                c.id,
+                c.metric.replace('\n', " "),
+                crate::values::compact(&c.value, 6)
+            );
+        }
+        let _ = writeln!(md);
+    }
     // Values too large or too nested for their cell get a table of their own.
     let composite: Vec<&Claim> = claims
         .iter()
