@@ -153,11 +153,11 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Write a commented scenario around a controller law that validates as written:
-    /// `slidemode new smc > my.toml`.
+    /// Write a commented scenario around a controller law or a plant that validates as
+    /// written: `slidemode new smc > my.toml`, `slidemode new crane > my.toml`.
     New {
-        /// A law (`super_twisting`, `controller.law.smc`) or a kind nested in one
-        /// (`controller.law.smc.surface.terminal`).
+        /// A law (`super_twisting`, `controller.law.smc`), a kind nested in one
+        /// (`controller.law.smc.surface.terminal`), or a plant (`pendulum`: its shipped example).
         kind: String,
     },
 }

@@ -83,6 +83,10 @@ fn inline(kind: &str, keys: &[KeyDoc]) -> String {
 /// (`controller.law.smc.surface.terminal`); `Err` says why another name has none.
 pub fn template(name: &str) -> Result<String, String> {
     let matches = find(name);
+    // A plant kind: its shipped example scenario (a PD/PID loop where there is one).
+    if let Some(plant) = matches.iter().find(|e| e.key == "plant.kind") {
+        return plant_example(plant.kind);
+    }
     let mut chosen: Vec<_> = matches
         .iter()
         .filter(|e| e.key.starts_with("controller.law."))
@@ -101,7 +105,7 @@ pub fn template(name: &str) -> Result<String, String> {
         ([], found) => {
             let keys: Vec<_> = found.iter().map(|e| e.key).collect();
             return Err(format!(
-                "`{name}` ({}) has no template yet: `slidemode new` writes one for each controller law (`slidemode list controller.law`)",
+                "`{name}` ({}) has no template yet: `slidemode new` writes one for each controller law (`slidemode list controller.law`) and each plant (`slidemode list plant`)",
                 keys.join(", ")
             ));
         }
@@ -193,4 +197,37 @@ pub fn template(name: &str) -> Result<String, String> {
     }
     s.push_str("\n[metrics]\nband = 0.01            # settling band [output unit]\nfinal_window = 5.0     # [s] steady-state window at the end\n\n[output]\ndecimation = 20        # record every 20th step\n");
     Ok(s)
+}
+
+mod shipped {
+    include!(concat!(env!("OUT_DIR"), "/shipped.rs"));
+}
+
+/// The shipped scenario whose plant is `kind` (preferring `KIND_pd`, `KIND_pid`), under a header
+/// saying where it comes from.
+fn plant_example(kind: &str) -> Result<String, String> {
+    let plant_of = |text: &str| -> Option<String> {
+        let doc: toml::Table = text.parse().ok()?;
+        Some(doc.get("plant")?.get("kind")?.as_str()?.to_string())
+    };
+    let candidates: Vec<&(&str, &str)> = shipped::SHIPPED
+        .iter()
+        .filter(|(_, text)| plant_of(text).as_deref() == Some(kind))
+        .collect();
+    let preferred = [format!("{kind}_pd"), format!("{kind}_pid")];
+    let chosen = candidates
+        .iter()
+        .find(|(stem, _)| preferred.iter().any(|p| p == stem))
+        .or_else(|| candidates.first())
+        .ok_or_else(|| {
+            format!(
+                "plant `{kind}` has no shipped example to start from; its keys: `slidemode list plant.{kind}`"
+            )
+        })?;
+    Ok(format!(
+        "# slidemode new {kind}: the shipped example scenarios/{}.toml, a loop around this plant that\n\
+         # validates as written. Every plant key: `slidemode list plant.{kind}`; a controller law\n\
+         # around any plant: `slidemode new LAW`.\n{}",
+        chosen.0, chosen.1
+    ))
 }

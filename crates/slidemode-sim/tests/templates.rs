@@ -73,7 +73,11 @@ fn names_select_kinds_and_ambiguity_is_explained() {
     assert!(template("super_twisting")
         .unwrap()
         .contains("kind = \"super_twisting\""));
-    let err = template("pendulum").unwrap_err();
+    // A plant gives its shipped example; a signal has no template.
+    assert!(template("pendulum")
+        .unwrap()
+        .contains("kind = \"pendulum\""));
+    let err = template("square").unwrap_err();
     assert!(err.contains("no template yet"), "{err}");
     assert!(template("nonsense").unwrap_err().contains("unknown kind"));
     // Every law and nested kind is in the catalog with its keys.
@@ -137,4 +141,27 @@ fn documented_derivative_keys_exist_and_the_required_ones_are_required() {
         .iter()
         .filter(|e| e.key == "derivative.kind")
         .all(|e| e.documented));
+}
+
+#[test]
+fn every_plant_but_the_external_one_has_a_template_that_validates() {
+    let plants: Vec<&str> = catalog()
+        .iter()
+        .filter(|e| e.key == "plant.kind")
+        .map(|e| e.kind)
+        .collect();
+    assert!(plants.len() >= 13);
+    for kind in plants {
+        match template(kind) {
+            Ok(text) => {
+                assert!(text.starts_with(&format!("# slidemode new {kind}:")));
+                Job::from_toml(&text).unwrap_or_else(|e| panic!("{kind}: {e}"));
+            }
+            Err(e) => {
+                // The external plant's equations come from a program (Python's CallablePlant).
+                assert_eq!(kind, "external", "{kind}: {e}");
+                assert!(e.contains("slidemode list plant.external"), "{e}");
+            }
+        }
+    }
 }
