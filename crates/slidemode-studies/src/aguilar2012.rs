@@ -85,6 +85,7 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
         ),
         conventions: Vec::new(),
         extends: None,
+        unit: None,
     };
 
     // §4.1: both sign readings.
@@ -274,6 +275,18 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
             "run lab_estimator_explicit".into(),
         ));
     }
+    // s = ė + l e is a rate [rad/s]; errors are angles.
+    crate::claims::set_units(
+        &mut claims,
+        &[
+            ("sim_s_below", "rad/s"),
+            ("lab_s_below", "rad/s"),
+            ("sim_error_below", "rad"),
+            ("lab_error_below", "rad"),
+            ("lab_error_in", "rad"),
+            ("beyond_sampled_1ms", "rad"),
+        ],
+    );
     claims
 }
 

@@ -69,6 +69,9 @@ pub struct Claim {
     /// row holds while that claim does not).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub extends: Option<String>,
+    /// The unit of every number in `value`, when they share one (the report prints it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
 }
 
 impl Claim {
@@ -92,6 +95,7 @@ impl Claim {
             details,
             conventions: Vec::new(),
             extends: None,
+            unit: None,
         }
     }
 
@@ -99,6 +103,15 @@ impl Claim {
     pub fn extending(mut self, id: &str) -> Self {
         self.extends = Some(id.to_string());
         self
+    }
+}
+
+/// Sets the unit of the claims whose id starts with one of `prefixes` (`(prefix, unit)`).
+pub fn set_units(claims: &mut [Claim], prefixes: &[(&str, &str)]) {
+    for c in claims.iter_mut() {
+        if let Some((_, unit)) = prefixes.iter().find(|(p, _)| c.id.starts_with(p)) {
+            c.unit = Some(unit.to_string());
+        }
     }
 }
 

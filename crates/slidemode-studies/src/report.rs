@@ -16,6 +16,17 @@ fn value_text(v: &serde_json::Value) -> String {
     crate::values::compact(v, 6)
 }
 
+/// A claim's value with its unit, when its numbers share one.
+fn claim_value(c: &Claim) -> String {
+    match &c.unit {
+        Some(u) if crate::values::is_composite(&c.value) => {
+            format!("{} [{u}]", value_text(&c.value))
+        }
+        Some(u) => format!("{} {u}", value_text(&c.value)),
+        None => value_text(&c.value),
+    }
+}
+
 /// Rows of a composite value's own table before the rest is left to `claims.json`.
 const VALUE_ROWS: usize = 40;
 
@@ -175,7 +186,7 @@ fn report(
             cell(&c.claim),
             cell(&c.source),
             cell(&c.metric),
-            cell(&value_text(&c.value)),
+            cell(&claim_value(c)),
             c.verdict.as_str()
         );
     }
@@ -197,7 +208,7 @@ fn report(
                 "- `{}`: the criterion is \"{}\"; measured: {}.",
                 c.id,
                 c.metric.replace('\n', " "),
-                crate::values::compact(&c.value, 6)
+                claim_value(c)
             );
         }
         let _ = writeln!(md);
@@ -290,7 +301,7 @@ fn report(
                 "- **{}**: {}: {} ({}; {}).",
                 c.verdict.as_str(),
                 c.claim,
-                value_text(&c.value),
+                claim_value(c),
                 c.metric,
                 c.details
             );

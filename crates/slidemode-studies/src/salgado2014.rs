@@ -438,6 +438,19 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
     pendulum(runs, &mut claims, horizon - 5.0_f64.min(0.5 * horizon));
     arm(runs, &mut claims);
     beyond(runs, &mut claims);
+    // The claims whose numbers share one unit.
+    crate::claims::set_units(
+        &mut claims,
+        &[
+            ("pendulum_pdsta_twt_reach", "rad"),
+            ("pendulum_zero_error_only_twt", "rad"),
+            ("pendulum_twt_energy", "N^2 m^2 s"),
+            ("arm_noise_pd_cannot_pdsta_can", "rad"),
+            ("arm_pdsta_twt_reach", "rad"),
+            ("arm_twt_energy", "N^2 m^2 s"),
+            ("arm_spdsta_within_5s", "s"),
+        ],
+    );
     claims
 }
 
