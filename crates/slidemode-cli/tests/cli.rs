@@ -748,7 +748,15 @@ fn list_kind_prints_its_keys_and_new_writes_a_template_that_validates() {
             String::from_utf8_lossy(&v.stderr)
         );
     }
+    // A plant gives its shipped example, which validates; a signal has no template.
     let o = slidemode(&["new", "pendulum"]);
+    assert!(o.status.success());
+    let file = dir.join("p.toml");
+    std::fs::write(&file, &o.stdout).unwrap();
+    assert!(slidemode(&["validate", file.to_str().unwrap()])
+        .status
+        .success());
+    let o = slidemode(&["new", "square"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no template yet"));
     let _ = std::fs::remove_dir_all(&dir);
