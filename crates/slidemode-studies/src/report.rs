@@ -107,7 +107,25 @@ pub fn run_study_with_progress(
         }
     }
     let mut figure_names = Vec::new();
-    for (stem, fig) in (def.figures)(&runs) {
+    // The metrics' final window, shaded on every time plot that sets no window of its own,
+    // when all the study's closed loops share it.
+    let mut windows: Vec<[f64; 2]> = runs
+        .iter()
+        .filter_map(|r| match &r.outcome {
+            Ok(slidemode_sim::JobOutput::ClosedLoop(o)) => Some(o.metrics.final_window),
+            _ => None,
+        })
+        .collect();
+    windows.dedup();
+    let shared = (windows.len() == 1).then(|| windows[0]);
+    for (stem, mut fig) in (def.figures)(&runs) {
+        if let (None, Some([a, b]), true) = (&fig.shade, shared, fig.x_label.starts_with("time")) {
+            fig.shade = Some(slidemode_plot::Shade {
+                from: a,
+                to: b,
+                label: "final window (metrics)".into(),
+            });
+        }
         files.push((format!("figures/{stem}.png"), fig.to_png()?));
         files.push((format!("figures/{stem}.svg"), fig.to_svg().into_bytes()));
         figure_names.push(stem);
