@@ -39,8 +39,19 @@ pub struct Figure {
     pub height: u32,
     /// A time window shaded in every panel, e.g. the metric or steady-state window.
     pub shade: Option<Shade>,
-    /// A zoom inset on a short window, drawn in each panel (where chattering is the point).
-    pub zoom: Option<(f64, f64)>,
+    /// A zoom inset on a short time window (where chattering is the point).
+    pub zoom: Option<Zoom>,
+}
+
+/// A zoom inset: the time window `[from, to]`, drawn in panel `panel` (`None`: every panel).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Zoom {
+    /// Start \[s\].
+    pub from: f64,
+    /// End \[s\].
+    pub to: f64,
+    /// The panel (top is 0) that gets the inset; `None`: every panel.
+    pub panel: Option<usize>,
 }
 
 /// A shaded time window and what it is.

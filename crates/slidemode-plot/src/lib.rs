@@ -8,7 +8,7 @@ mod render;
 pub mod standard;
 pub mod sweep;
 
-pub use figure::{Figure, Panel, Series, Shade};
+pub use figure::{Figure, Panel, Series, Shade, Zoom};
 pub use heatmap::Heatmap;
 pub use standard::{differentiation_figures, figures, standard_figures};
 

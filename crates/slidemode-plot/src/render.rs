@@ -219,7 +219,12 @@ pub(crate) fn draw<DB: DrawingBackend>(
                 anno.label(s.label.as_str()).legend(legend);
             }
         }
-        if let Some(window) = fig.zoom {
+        if let Some(z) = fig
+            .zoom
+            .as_ref()
+            .filter(|z| z.panel.map_or(true, |p| p == i))
+        {
+            let window = (z.from, z.to);
             let (px, py) = chart.plotting_area().get_pixel_range();
             let (ax, ay) = area.get_pixel_range();
             inset(

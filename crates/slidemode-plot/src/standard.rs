@@ -283,7 +283,11 @@ pub fn figures(output: &slidemode_sim::JobOutput, scenario: &str) -> Vec<(String
                 if stem == "control" {
                     let [w0, w1] = r.metrics.window;
                     let span = (0.01 * (w1 - w0)).max(0.05).min(w1 - w0);
-                    fig.zoom = Some((w1 - span, w1));
+                    fig.zoom = Some(crate::Zoom {
+                        from: w1 - span,
+                        to: w1,
+                        panel: None,
+                    });
                 }
             }
             figs

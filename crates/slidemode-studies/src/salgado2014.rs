@@ -687,7 +687,11 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                 });
             }
             if stem.starts_with("fig4") {
-                fig.zoom = Some((b - 0.2, b));
+                fig.zoom = Some(slidemode_plot::Zoom {
+                    from: b - 0.2,
+                    to: b,
+                    panel: None,
+                });
             }
         }
     }

@@ -288,6 +288,19 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
         Verdict::judge(em, |v| *v <= 3e-3),
         "runs astw_1000N_model_acceleration and astw_1000N".into(),
     ).extending("accurate_tracking_1000N"));
+    // The claims whose numbers share one unit.
+    crate::claims::set_units(
+        &mut claims,
+        &[
+            ("accurate_tracking", "m"),
+            ("error_smaller_at_500N", "m"),
+            ("input_far_from_saturation", "V"),
+            ("constant_gain_larger_input", "V"),
+            ("beyond_constant_gain_tracks", "m"),
+            ("beyond_mass", "m"),
+            ("beyond_model_acceleration", "m"),
+        ],
+    );
     claims
 }
 
@@ -329,10 +342,17 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
         panel("input [V]", input),
         two("disturbance.force", "force [N]"),
     ];
-    vec![(
-        "figs5_12".into(),
-        figure("shtessel2012: position, error, gain, input, force", panels),
-    )]
+    let mut fig = figure("shtessel2012: position, error, gain, input, force", panels);
+    // The input panel zoomed on the run's last 0.1 s: the constant gain's chattering.
+    if let Some(m) = metrics(runs, "astw_1000N") {
+        let end = m.window[1];
+        fig.zoom = Some(slidemode_plot::Zoom {
+            from: end - 0.1,
+            to: end,
+            panel: Some(3),
+        });
+    }
+    vec![("figs5_12".into(), fig)]
 }
 
 #[cfg(test)]

@@ -257,6 +257,19 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
         Verdict::judge(em.zip(ev), |(m, v)| *m <= 1.5 * v && *v <= 1.5 * m),
         "runs adaptive_square_3cm_model_acceleration and adaptive_square_3cm".into(),
     ));
+    // The claims whose numbers share one unit.
+    crate::claims::set_units(
+        &mut claims,
+        &[
+            ("smaller_transient_error", "m"),
+            ("better_accuracy", "m"),
+            ("lower_control_magnitude", "V^2 s"),
+            ("less_chattering", "V/s"),
+            ("beyond_adaptive_tracks", "m"),
+            ("beyond_mass", "m"),
+            ("beyond_model_acceleration", "m"),
+        ],
+    );
     claims
 }
 
@@ -297,10 +310,17 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
             [line(a, "disturbance.force", "F", false, 3, 0.0)],
         ),
     ];
-    vec![(
-        "square_3cm".into(),
-        figure("taleb2013: 3 cm square, adaptive vs constant K", panels),
-    )]
+    let mut fig = figure("taleb2013: 3 cm square, adaptive vs constant K", panels);
+    // The input panel zoomed on the run's last 0.1 s: the constant gain's chattering.
+    if let Some(m) = metrics(runs, "adaptive_square_3cm") {
+        let end = m.window[1];
+        fig.zoom = Some(slidemode_plot::Zoom {
+            from: end - 0.1,
+            to: end,
+            panel: Some(3),
+        });
+    }
+    vec![("square_3cm".into(), fig)]
 }
 
 #[cfg(test)]
