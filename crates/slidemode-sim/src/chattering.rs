@@ -3,16 +3,18 @@
 //! [`SEGMENT`] samples at a time.
 //!
 //! A window of `n ≤ SEGMENT` samples is one periodogram, exactly as before this was online: the
-//! samples minus their mean, zero-padded to the next power of two, a radix-2 FFT, and the power
-//! of bins `1..=N/2` (frequency `k / (N dt)`) above the cutoff over the power of all of them.
+//! samples minus their mean, zero-padded to the next power of two, a real-input FFT (the
+//! maintained `realfft`/`rustfft` crates), and the power of bins `1..=N/2` (frequency
+//! `k / (N dt)`) above the cutoff over the power of all of them.
 //! A longer window is cut into consecutive segments of `SEGMENT` samples (Bartlett's method):
 //! each segment has its own mean removed and is transformed alone (the last one zero-padded to
 //! `SEGMENT`), and the share is Σ high-band power / Σ power over all segments. Memory is one
 //! segment (4 MiB per input channel, 8 MiB more while it is transformed) whatever the duration;
-//! the frequency resolution is `1 / (SEGMENT dt)` (0.02 Hz at dt = 1e-4 s), far finer than any cutoff in use. Removing each
-//! segment's mean instead of the window's only drops power below that resolution.
+//! the frequency resolution is `1 / (SEGMENT dt)` (0.02 Hz at dt = 1e-4 s), far finer than any
+//! cutoff in use. Removing each segment's mean instead of the window's only drops power below
+//! that resolution.
 
-use crate::fft::fft;
+use realfft::RealFftPlanner;
 
 /// Samples per periodogram segment: 2^19 (52 s at dt = 1e-4 s, 5.2 s at 1e-5 s), so that the
 /// window of every shipped scenario is a single periodogram.
@@ -83,16 +85,24 @@ impl HighFrequencyShare {
     }
 }
 
-/// Total and above-cutoff power of the one-sided periodogram of `u` (mean removed) padded to `n`.
+/// Total and above-cutoff power of the one-sided periodogram of `u` (mean removed) padded to `n`,
+/// from a real-input FFT (realfft on rustfft).
 fn periodogram(u: &[f64], n: usize, dt: f64, cutoff: f64) -> (f64, f64) {
     let mean = u.iter().sum::<f64>() / u.len() as f64;
-    let mut re: Vec<f64> = u.iter().map(|v| v - mean).collect();
-    re.resize(n, 0.0);
-    let mut im = vec![0.0; n];
-    fft(&mut re, &mut im);
+    let mut input: Vec<f64> = u.iter().map(|v| v - mean).collect();
+    input.resize(n, 0.0);
+    if n < 2 {
+        // One sample: no bin above 0 Hz.
+        return (0.0, 0.0);
+    }
+    let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    let mut spectrum = fft.make_output_vec();
+    // The buffers have the lengths the plan asks for: the transform cannot fail.
+    fft.process(&mut input, &mut spectrum)
+        .expect("buffers sized by the plan");
     let (mut total, mut high) = (0.0, 0.0);
-    for k in 1..=n / 2 {
-        let p = re[k] * re[k] + im[k] * im[k];
+    for (k, c) in spectrum.iter().enumerate().skip(1) {
+        let p = c.re * c.re + c.im * c.im;
         total += p;
         if k as f64 / (n as f64 * dt) > cutoff {
             high += p;

@@ -14,7 +14,6 @@ mod derivative;
 pub mod derivative_keys;
 pub mod differentiation;
 pub mod error;
-mod fft;
 pub mod integrator;
 pub mod job;
 pub mod laws;

@@ -159,6 +159,21 @@ fn polynomial(coefficients: &[f64], tau: f64, max_order: usize) -> Derivatives {
 /// `s_k = (1/k) Σ_{j=1..k} j g_j c_{k−j}`, `c_k = −(1/k) Σ j g_j s_{k−j}`, and `f^(k) = k! A s_k`.
 /// Orders above `max_order` are left 0 (the value alone needs one `sin`, not `sin_cos`).
 fn chirp(amplitude: f64, w0: f64, beta: f64, phase: f64, t: f64, max_order: usize) -> Derivatives {
+    // One monomorphic copy per order: the recursion unrolls and its divisions by 1 and 2 fold,
+    // with the same operations in the same order (the same bits) as the loop over `max_order`.
+    match max_order {
+        0 => chirp_to::<0>(amplitude, w0, beta, phase, t),
+        1 => chirp_to::<1>(amplitude, w0, beta, phase, t),
+        2 => chirp_to::<2>(amplitude, w0, beta, phase, t),
+        3 => chirp_to::<3>(amplitude, w0, beta, phase, t),
+        4 => chirp_to::<4>(amplitude, w0, beta, phase, t),
+        _ => chirp_to::<MAX_DERIVATIVE>(amplitude, w0, beta, phase, t),
+    }
+}
+
+#[inline(always)]
+fn chirp_to<const N: usize>(amplitude: f64, w0: f64, beta: f64, phase: f64, t: f64) -> Derivatives {
+    let max_order = N;
     let g = [
         phase + w0 * t + 0.5 * beta * t * t,
         w0 + beta * t,
