@@ -54,7 +54,7 @@ impl Actuator {
     /// The command entering the dynamics.
     pub fn command(&self, u_c: &[f64], u_cmd: &mut [f64]) {
         if self.rate_limit.is_some() {
-            u_cmd.copy_from_slice(&self.held);
+            crate::short_copy::copy(u_cmd, &self.held);
         } else {
             for (c, u) in u_cmd.iter_mut().zip(u_c) {
                 *c = self.saturate(*u);
@@ -65,7 +65,7 @@ impl Actuator {
     /// The input applied to the plant.
     pub fn output(&self, xa: &[f64], u_cmd: &[f64], u_a: &mut [f64]) {
         match self.dynamics {
-            None => u_a.copy_from_slice(u_cmd),
+            None => crate::short_copy::copy(u_a, u_cmd),
             Some(d) => {
                 let per = d.states_per_channel();
                 for (i, u) in u_a.iter_mut().enumerate() {

@@ -232,11 +232,15 @@ impl ClosedLoop {
         for (r, ch) in slot.r.iter_mut().zip(&self.references) {
             *r = match ch {
                 ReferenceChannel::Signal(s) => s.eval_to(t, self.reference_order),
-                ReferenceChannel::Filter { input, .. } => input.eval_to(t, 0),
+                ReferenceChannel::Filter { input, .. } => {
+                    let mut rho = [0.0; MAX_DERIVATIVE + 1];
+                    rho[0] = input.value(t);
+                    rho
+                }
             };
         }
         for (w, s) in slot.w.iter_mut().zip(&self.disturbances) {
-            *w = s.eval_to(t, 0)[0];
+            *w = s.value(t);
         }
         i
     }
@@ -317,7 +321,7 @@ impl ClosedLoop {
         self.actuator.command(&sig.u_c, &mut sig.u_cmd);
         self.actuator
             .output(&x[l.actuator.clone()], &sig.u_cmd, &mut sig.u_a);
-        sig.w.copy_from_slice(&terms.w);
+        crate::short_copy::copy(&mut sig.w, &terms.w);
     }
 
     /// At `t = 0`, before the first [`Self::sample`]: blocks whose continuous state starts from

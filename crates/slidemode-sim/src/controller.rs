@@ -163,7 +163,7 @@ impl Controller {
             }
         }
         match &self.gain {
-            InputGain::Identity => u.copy_from_slice(&self.nu),
+            InputGain::Identity => crate::short_copy::copy(u, &self.nu),
             InputGain::Diagonal(g) => {
                 for i in 0..u.len() {
                     u[i] = g[i] * self.nu[i];
@@ -195,7 +195,7 @@ impl Controller {
         u_c: &mut [f64],
     ) {
         match self.mode {
-            Mode::Sampled { .. } => u_c.copy_from_slice(&self.held_u),
+            Mode::Sampled { .. } => crate::short_copy::copy(u_c, &self.held_u),
             Mode::Continuous => {
                 if let Some(whole) = &self.whole {
                     whole.evaluate(t, e, d, r, y_m, plant, u_c, &mut self.held_diag);
@@ -222,7 +222,7 @@ impl Controller {
     /// computes them together; the loop integrates where it evaluated).
     pub fn derivative(&self, dxc: &mut [f64]) {
         if self.mode == Mode::Continuous {
-            dxc.copy_from_slice(&self.dx);
+            crate::short_copy::copy(dxc, &self.dx);
         }
     }
 

@@ -27,6 +27,7 @@ pub mod rng;
 pub mod scenario;
 pub mod schema;
 mod sensor;
+mod short_copy;
 pub mod session;
 pub mod signal;
 pub mod simulation;

@@ -59,7 +59,7 @@ impl Sensor {
     /// The measurement at the current time, from the true output `y`.
     pub fn measure(&self, y: &[f64], y_m: &mut [f64]) {
         match &self.sampling {
-            Some(s) => y_m.copy_from_slice(&s.held),
+            Some(s) => crate::short_copy::copy(y_m, &s.held),
             None => {
                 for (i, (m, v)) in y_m.iter_mut().zip(y).enumerate() {
                     *m = self.noisy(i, *v);

@@ -45,7 +45,7 @@ struct Open<'a> {
 impl OdeSystem for Open<'_> {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
         for (w, s) in self.w.iter_mut().zip(self.disturbances) {
-            *w = s.eval_to(t, 0)[0];
+            *w = s.value(t);
         }
         self.plant.rhs(t, x, self.u, &self.w, dx);
     }

@@ -369,6 +369,62 @@ impl SignalSpec {
         self.eval_to(t, MAX_DERIVATIVE)
     }
 
+    /// The value alone at `t`: bit-identical to `self.eval_to(t, 0)[0]` (the same operations
+    /// in the same order) without building the derivative arrays (disturbances and filter
+    /// inputs read only the value).
+    pub fn value(&self, t: f64) -> f64 {
+        match self {
+            SignalSpec::Constant { value } => *value,
+            SignalSpec::Step {
+                time,
+                initial,
+                final_value,
+            } => {
+                if t < *time {
+                    *initial
+                } else {
+                    *final_value
+                }
+            }
+            SignalSpec::Ramp { slope, start } => {
+                if t < *start {
+                    0.0
+                } else {
+                    polynomial(&[0.0, *slope], t - start, 0)[0]
+                }
+            }
+            SignalSpec::Sine {
+                amplitude,
+                angular_frequency,
+                phase,
+                offset,
+            } => chirp_to::<0>(*amplitude, *angular_frequency, 0.0, *phase, t)[0] + offset,
+            SignalSpec::Square { .. } => self.eval_to(t, 0)[0],
+            SignalSpec::Chirp {
+                amplitude,
+                initial_angular_frequency,
+                sweep_rate,
+                phase,
+            } => chirp_to::<0>(
+                *amplitude,
+                *initial_angular_frequency,
+                *sweep_rate,
+                *phase,
+                t,
+            )[0],
+            SignalSpec::Polynomial { coefficients } => polynomial(coefficients, t, 0)[0],
+            SignalSpec::PiecewisePolynomial { .. } => self.eval_to(t, 0)[0],
+            SignalSpec::Sum { terms } => {
+                let mut v = 0.0;
+                for term in terms {
+                    v += term.value(t);
+                }
+                v
+            }
+            SignalSpec::ThirdOrderFilter { input, .. } => input.value(t),
+        }
+    }
+
     /// Value and derivatives up to `max_order` at `t` (higher entries 0): the loop evaluates
     /// each signal only to the order it reads. Entries up to `max_order` are bit-identical to
     /// [`Self::eval`]'s.
@@ -444,6 +500,74 @@ impl SignalSpec {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn value_is_the_first_entry_of_eval_to_bit_for_bit() {
+        let sine = |a: f64, w: f64, p: f64, o: f64| SignalSpec::Sine {
+            amplitude: a,
+            angular_frequency: w,
+            phase: p,
+            offset: o,
+        };
+        let signals = [
+            SignalSpec::Constant { value: -0.0 },
+            SignalSpec::Step {
+                time: 0.3,
+                initial: 1.0,
+                final_value: -2.0,
+            },
+            SignalSpec::Ramp {
+                slope: 1.7,
+                start: 0.2,
+            },
+            sine(0.5, 5.0, std::f64::consts::FRAC_PI_2, 0.0),
+            sine(-1.3, 0.7, 0.1, 0.25),
+            SignalSpec::Square {
+                amplitude: 0.2,
+                period: 0.7,
+                offset: 0.1,
+                delay: 0.05,
+            },
+            SignalSpec::Chirp {
+                amplitude: 2.0,
+                initial_angular_frequency: 1.0,
+                sweep_rate: 0.3,
+                phase: 0.4,
+            },
+            SignalSpec::Polynomial {
+                coefficients: vec![1.0, -2.0, 0.5, 0.125],
+            },
+            SignalSpec::PiecewisePolynomial {
+                pieces: vec![
+                    PolynomialPiece {
+                        start: 0.0,
+                        coefficients: vec![0.0, 1.0],
+                    },
+                    PolynomialPiece {
+                        start: 0.5,
+                        coefficients: vec![0.5, 0.0, -3.0],
+                    },
+                ],
+            },
+            SignalSpec::Sum {
+                terms: vec![
+                    SignalSpec::Constant { value: 0.84 },
+                    sine(0.2, 0.2, 0.0, 0.0),
+                    sine(0.5, 2.0, 0.0, -0.0),
+                ],
+            },
+        ];
+        for s in &signals {
+            for k in 0..2000 {
+                let t = k as f64 * 1.37e-3 - 0.01;
+                assert_eq!(
+                    s.value(t).to_bits(),
+                    s.eval_to(t, 0)[0].to_bits(),
+                    "{s:?} at {t}"
+                );
+            }
+        }
+    }
 
     fn check_against_finite_differences(s: &SignalSpec, times: &[f64]) {
         let h = 1e-4;

@@ -429,8 +429,8 @@ impl Simulation {
             let jumps = k > 0 && in_window && self.lp.is_instant(k);
             if jumps {
                 self.lp.evaluate(t, &x);
-                e_before.copy_from_slice(&self.lp.sig.e);
-                u_before.copy_from_slice(&self.lp.sig.u_a);
+                crate::short_copy::copy(&mut e_before, &self.lp.sig.e);
+                crate::short_copy::copy(&mut u_before, &self.lp.sig.u_a);
             }
             self.lp.sample(k, t, &x);
             if !self.signals_finite() {
