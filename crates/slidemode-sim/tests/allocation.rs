@@ -1,6 +1,8 @@
 //! The run loop does not allocate per step: the allocations of a whole run (accumulators,
-//! buffers, the final periodogram) are the same for a run four times as long. Counted by a
-//! global allocator, per thread so that nothing else in this binary interferes.
+//! buffers, the final periodogram) are the same for a run four times as long, but for the few
+//! more buffers the real FFT's plan makes for a longer transform (it grows with the log of its
+//! length: 2 more from 2^15 to 2^17 points). Counted by a global allocator, per thread so that
+//! nothing else in this binary interferes.
 
 #![allow(unsafe_code)] // the counting allocator, nothing else
 
@@ -59,6 +61,9 @@ fn allocations_of_run(text: &str) -> (u64, u64) {
     (ALLOCATIONS.with(Cell::get) - before, metrics.steps)
 }
 
+/// The most allocations the periodogram's FFT plan may add from 2^15 to 2^17 points.
+const FFT_PLAN_GROWTH: u64 = 8;
+
 #[test]
 fn allocations_do_not_grow_with_the_number_of_steps() {
     for path in [
@@ -76,8 +81,9 @@ fn allocations_do_not_grow_with_the_number_of_steps() {
         let (short, short_steps) = allocations_of_run(&scenario(path, 2.0));
         let (long, long_steps) = allocations_of_run(&scenario(path, 8.0));
         assert!(long_steps >= 4 * short_steps - 4, "{path}");
-        assert_eq!(
-            short, long,
+        // One allocation per step would add 60 000; the FFT plan adds a handful.
+        assert!(
+            (short..=short + FFT_PLAN_GROWTH).contains(&long),
             "{path}: {short} allocations in {short_steps} steps, {long} in {long_steps}"
         );
     }

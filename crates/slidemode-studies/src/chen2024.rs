@@ -786,6 +786,12 @@ fn evaluate(runs: &[Run], options: &Options) -> Vec<Claim> {
         }
     }
     claims.extend(sensitivity_claims(runs));
+    // The claims whose numbers share one unit: the improvements, in percent. The others are
+    // ratios and exponents (no unit) or mix errors in rad, rates, forces, power shares and
+    // times, whose units the metric column names.
+    for c in claims.iter_mut().filter(|c| c.id.ends_with("_improvement")) {
+        c.unit = Some("%".into());
+    }
     claims
 }
 
@@ -875,6 +881,9 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
                     )
                 })
                 .collect();
+            // No zoom inset: these panels compare the laws' and observers' error envelopes over
+            // the whole run (large oscillations, not a thin chattering band), and an inset
+            // would hide part of them (tried: it showed nothing the panel does not).
             out.push((
                 format!("{stem}_errors"),
                 figure(
