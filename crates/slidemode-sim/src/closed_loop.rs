@@ -138,7 +138,7 @@ pub(crate) struct ClosedLoop {
     pub layout: Layout,
     pub sig: Signals,
     /// Highest reference derivative any stage reads (see [`ClosedLoop::set_reference_order`]).
-    reference_order: usize,
+    pub reference_order: usize,
     time_terms: [TimeTerms; 2],
     /// The slot the next new instant overwrites.
     oldest: usize,
@@ -466,5 +466,92 @@ impl OdeSystem for ClosedLoop {
             &sig.u_cmd,
             &mut dx[l.actuator.clone()],
         );
+    }
+}
+
+impl crate::pipeline::Pipeline for ClosedLoop {
+    fn start(&mut self, t: f64, x: &mut [f64]) {
+        ClosedLoop::start(self, t, x);
+    }
+    fn is_instant(&self, k: u64) -> bool {
+        ClosedLoop::is_instant(self, k)
+    }
+    fn evaluate(&mut self, t: f64, x: &[f64]) {
+        ClosedLoop::evaluate(self, t, x);
+    }
+    fn sample(&mut self, k: u64, t: f64, x: &[f64]) {
+        ClosedLoop::sample(self, k, t, x);
+    }
+    fn errors(&self) -> &[f64] {
+        &self.sig.e
+    }
+    fn applied_inputs(&self) -> &[f64] {
+        &self.sig.u_a
+    }
+    fn outputs(&self) -> &[f64] {
+        &self.sig.y
+    }
+    fn reference(&self, i: usize) -> f64 {
+        self.sig.r[i][0]
+    }
+    fn record_row(&self, t: f64, x: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        let sig = &self.sig;
+        out.push(t);
+        out.extend_from_slice(&x[self.layout.plant.clone()]);
+        out.extend_from_slice(&sig.u_a);
+        out.extend_from_slice(&sig.y);
+        out.extend(sig.r.iter().map(|r| r[0]));
+        out.extend_from_slice(&sig.y_m);
+        out.extend_from_slice(&sig.e);
+        out.extend_from_slice(&sig.d);
+        out.extend_from_slice(&sig.u_c);
+        out.extend_from_slice(self.derivative.diagnostics());
+        out.extend_from_slice(&self.controller.held_diag);
+        if let Some(pf) = &self.pre_feedback {
+            out.extend_from_slice(&pf.last);
+        }
+        out.extend_from_slice(&sig.w);
+    }
+
+    /// Whether every recorded signal besides the state (references, outputs, measurements,
+    /// errors, rates, commands, applied inputs, the blocks' internals, disturbances) is finite:
+    /// `v · 0` is NaN exactly when `v` is NaN or infinite (else ±0), so one sum tells.
+    fn signals_finite(&self) -> bool {
+        let sig = &self.sig;
+        let pieces: [&[f64]; 10] = [
+            &sig.u_a,
+            &sig.y,
+            &sig.y_m,
+            &sig.e,
+            &sig.d,
+            &sig.u_c,
+            &sig.u_cmd,
+            self.derivative.diagnostics(),
+            &self.controller.held_diag,
+            &sig.w,
+        ];
+        let mut acc = 0.0;
+        for piece in pieces {
+            for v in piece {
+                acc += v * 0.0;
+            }
+        }
+        for r in &sig.r {
+            acc += r[0] * 0.0;
+        }
+        if let Some(pf) = &self.pre_feedback {
+            for v in &pf.last {
+                acc += v * 0.0;
+            }
+        }
+        acc == 0.0
+    }
+
+    fn project(&mut self, x: &mut [f64]) -> bool {
+        let projected = self.plant.project(&mut x[self.layout.plant.clone()]);
+        self.controller
+            .project(&mut x[self.layout.controller.clone()]);
+        projected
     }
 }

@@ -9,6 +9,7 @@ pub mod catalog;
 pub mod chattering;
 pub mod check;
 mod closed_loop;
+pub mod compiled;
 mod controller;
 mod derivative;
 pub mod derivative_keys;
@@ -19,6 +20,7 @@ pub mod job;
 pub mod laws;
 pub mod metrics;
 pub mod overrides;
+mod pipeline;
 #[cfg(test)]
 mod plant_fuzz;
 mod pre_feedback;

@@ -15,7 +15,9 @@ use crate::metrics::{
     ControlAccumulator, ControlMetrics, ErrorAccumulator, ErrorMetrics, MetricsSettings, StepInfo,
     StepInfoAccumulator,
 };
+use crate::pipeline::Pipeline;
 use crate::recorder::{Column, NullSink, RowSink, TimeSeries};
+use slidemode_plants::SignalInfo;
 
 /// Everything a run produces.
 #[derive(Debug, Clone, PartialEq)]
@@ -239,102 +241,6 @@ impl Simulation {
         }
     }
 
-    fn record_row(&self, t: f64, x: &[f64], out: &mut Vec<f64>) {
-        out.clear();
-        let sig = &self.lp.sig;
-        out.push(t);
-        out.extend_from_slice(&x[self.lp.layout.plant.clone()]);
-        out.extend_from_slice(&sig.u_a);
-        out.extend_from_slice(&sig.y);
-        out.extend(sig.r.iter().map(|r| r[0]));
-        out.extend_from_slice(&sig.y_m);
-        out.extend_from_slice(&sig.e);
-        out.extend_from_slice(&sig.d);
-        out.extend_from_slice(&sig.u_c);
-        out.extend_from_slice(self.lp.derivative.diagnostics());
-        out.extend_from_slice(&self.lp.controller.held_diag);
-        if let Some(pf) = &self.lp.pre_feedback {
-            out.extend_from_slice(&pf.last);
-        }
-        out.extend_from_slice(&sig.w);
-    }
-
-    fn check(&self, k: u64, x: &[f64]) -> Result<(), DivergenceError> {
-        for (i, v) in x.iter().enumerate() {
-            if !v.is_finite() || v.abs() > self.divergence_bound {
-                return Err(DivergenceError {
-                    time: k as f64 * self.dt,
-                    step: k,
-                    state: self.state_names[i].clone(),
-                    value: *v,
-                    bound: self.divergence_bound,
-                    kind: DivergenceKind::State,
-                    partial: None,
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// Whether every recorded signal besides the state (references, outputs, measurements,
-    /// errors, rates, commands, applied inputs, the blocks' internals, disturbances) is finite:
-    /// `v · 0` is NaN exactly when `v` is NaN or infinite (else ±0), so one sum tells.
-    fn signals_finite(&self) -> bool {
-        let sig = &self.lp.sig;
-        let pieces: [&[f64]; 10] = [
-            &sig.u_a,
-            &sig.y,
-            &sig.y_m,
-            &sig.e,
-            &sig.d,
-            &sig.u_c,
-            &sig.u_cmd,
-            self.lp.derivative.diagnostics(),
-            &self.lp.controller.held_diag,
-            &sig.w,
-        ];
-        let mut acc = 0.0;
-        for piece in pieces {
-            for v in piece {
-                acc += v * 0.0;
-            }
-        }
-        for r in &sig.r {
-            acc += r[0] * 0.0;
-        }
-        if let Some(pf) = &self.lp.pre_feedback {
-            for v in &pf.last {
-                acc += v * 0.0;
-            }
-        }
-        acc == 0.0
-    }
-
-    /// The first non-finite recorded signal at step `k`, named by its column.
-    fn signal_divergence(&self, k: u64, t: f64, x: &[f64]) -> DivergenceError {
-        let mut row = Vec::new();
-        self.record_row(t, x, &mut row);
-        let columns = self.columns();
-        let (name, value) = row
-            .iter()
-            .zip(&columns)
-            .find(|(v, _)| !v.is_finite())
-            .map_or_else(
-                // `u_cmd` is not recorded when the actuator leaves the command unchanged.
-                || ("command".to_string(), f64::NAN),
-                |(v, c)| (c.name.clone(), *v),
-            );
-        DivergenceError {
-            time: t,
-            step: k,
-            state: name,
-            value,
-            bound: self.divergence_bound,
-            kind: DivergenceKind::Signal,
-            partial: None,
-        }
-    }
-
     /// Runs without recording a time series; returns the metrics.
     pub fn run_metrics(
         self,
@@ -373,137 +279,119 @@ impl Simulation {
 
     /// Runs from the initial state, handing each recorded row (every `decimation`-th step and
     /// the last) to `sink` as it is computed; `progress(k, steps)` is called now and then.
-    /// Memory does not grow with the duration: metrics accumulate online.
+    /// Memory does not grow with the duration: metrics accumulate online. A loop of the shape
+    /// [`crate::compiled`] covers runs as one monomorphic loop; the others run the general
+    /// pipeline. Both give the same bytes.
     pub fn run_into(
-        mut self,
+        self,
         sink: &mut dyn RowSink,
         progress: &mut dyn FnMut(u64, u64),
     ) -> Result<Metrics, DivergenceError> {
+        self.run_pipeline(sink, progress, true)
+    }
+
+    /// Whether [`Self::run_into`] takes the compiled loop ([`crate::compiled`]) for this run.
+    pub fn is_compiled(&self) -> bool {
+        crate::compiled::compilable(&self.lp)
+    }
+
+    /// [`Self::run`] through the general pipeline even where the compiled loop applies: the
+    /// reference the compiled loop is tested against (the bytes must agree).
+    pub fn run_general(
+        self,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<SimulationResult, DivergenceError> {
+        let mut series = TimeSeries::new(self.columns());
+        let metrics = self.run_pipeline(&mut series, progress, false)?;
+        Ok(SimulationResult { series, metrics })
+    }
+
+    fn run_pipeline(
+        self,
+        sink: &mut dyn RowSink,
+        progress: &mut dyn FnMut(u64, u64),
+        compiled: bool,
+    ) -> Result<Metrics, DivergenceError> {
         let p = self.lp.plant.as_ref();
-        let mut errors: Vec<ErrorAccumulator> = p
-            .outputs()
+        let mut plan = RunPlan {
+            columns: self.columns(),
+            outputs: p.outputs(),
+            inputs: p.inputs(),
+            name: self.name,
+            integrator: self.integrator,
+            x0: self.x0,
+            dt: self.dt,
+            steps: self.steps,
+            decimation: self.decimation,
+            divergence_bound: self.divergence_bound,
+            state_names: self.state_names,
+            metrics: self.metrics,
+        };
+        let mut lp = self.lp;
+        if compiled && crate::compiled::compilable(&lp) {
+            return crate::compiled::run(lp, &mut plan, sink, progress);
+        }
+        run_loop(&mut lp, &mut plan, sink, progress)
+    }
+}
+
+/// Everything a run needs besides the loop itself.
+pub(crate) struct RunPlan {
+    pub name: String,
+    pub integrator: Integrator,
+    pub x0: Vec<f64>,
+    pub dt: f64,
+    pub steps: u64,
+    pub decimation: u64,
+    pub divergence_bound: f64,
+    pub state_names: Vec<String>,
+    pub metrics: MetricsSettings,
+    /// The recorded columns (named in a divergence).
+    pub columns: Vec<Column>,
+    pub outputs: &'static [SignalInfo],
+    pub inputs: &'static [SignalInfo],
+}
+
+impl RunPlan {
+    fn check(&self, k: u64, x: &[f64]) -> Result<(), DivergenceError> {
+        for (i, v) in x.iter().enumerate() {
+            if !v.is_finite() || v.abs() > self.divergence_bound {
+                return Err(DivergenceError {
+                    time: k as f64 * self.dt,
+                    step: k,
+                    state: self.state_names[i].clone(),
+                    value: *v,
+                    bound: self.divergence_bound,
+                    kind: DivergenceKind::State,
+                    partial: None,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The first non-finite recorded signal at step `k`, named by its column.
+    fn signal_divergence<L: Pipeline>(&self, lp: &L, k: u64, t: f64, x: &[f64]) -> DivergenceError {
+        let mut row = Vec::new();
+        lp.record_row(t, x, &mut row);
+        let (name, value) = row
             .iter()
-            .map(|_| ErrorAccumulator::new(&self.metrics))
-            .collect();
-        let mut inputs: Vec<ControlAccumulator> = p
-            .inputs()
-            .iter()
-            .map(|_| ControlAccumulator::new(&self.metrics, self.dt))
-            .collect();
-        let mut steps_info: Vec<StepInfoAccumulator> =
-            vec![StepInfoAccumulator::default(); errors.len()];
-        let [w0, w1] = self.metrics.window;
-        let half = 0.5 * self.dt;
-        let window_samples = ((w1 - w0) / self.dt).round() as usize + 1;
-        for acc in &mut inputs {
-            acc.reserve(window_samples);
+            .zip(&self.columns)
+            .find(|(v, _)| !v.is_finite())
+            .map_or_else(
+                // `u_cmd` is not recorded when the actuator leaves the command unchanged.
+                || ("command".to_string(), f64::NAN),
+                |(v, c)| (c.name.clone(), *v),
+            );
+        DivergenceError {
+            time: t,
+            step: k,
+            state: name,
+            value,
+            bound: self.divergence_bound,
+            kind: DivergenceKind::Signal,
+            partial: None,
         }
-        let mut x = self.x0.clone();
-        // Left limits e(t⁻), u(t⁻) at sample instants, for the integrals (see `metrics`).
-        let mut e_before = vec![0.0; errors.len()];
-        let mut u_before = vec![0.0; inputs.len()];
-        let mut row = Vec::new(); // sized by the first record, reused after
-        let report_every = (self.steps / 200).max(1);
-        let every_step = sink.every_step();
-        let mut plant_projections = 0u64;
-        // The metrics so far, for a run that stops early (a diverged run still reports them).
-        macro_rules! diverged {
-            ($error:expr, $k:expr) => {{
-                let mut error = $error;
-                error.partial = Some(Box::new(self.finish(
-                    &errors,
-                    &inputs,
-                    &steps_info,
-                    $k,
-                    plant_projections,
-                )));
-                return Err(error);
-            }};
-        }
-        for k in 0..=self.steps {
-            let t = k as f64 * self.dt;
-            if k == 0 {
-                self.lp.start(t, &mut x);
-            }
-            let in_window = t >= w0 - half && t <= w1 + half;
-            let jumps = k > 0 && in_window && self.lp.is_instant(k);
-            if jumps {
-                self.lp.evaluate(t, &x);
-                crate::short_copy::copy(&mut e_before, &self.lp.sig.e);
-                crate::short_copy::copy(&mut u_before, &self.lp.sig.u_a);
-            }
-            self.lp.sample(k, t, &x);
-            if !self.signals_finite() {
-                diverged!(self.signal_divergence(k, t, &x), k);
-            }
-            let recorded = k % self.decimation == 0 || k == self.steps;
-            if recorded || every_step {
-                self.record_row(t, &x, &mut row);
-                if every_step {
-                    sink.step_row(&row);
-                }
-                if recorded {
-                    sink.row(&row);
-                }
-            }
-            if in_window {
-                let sig = &self.lp.sig;
-                for ((acc, y), r) in steps_info.iter_mut().zip(&sig.y).zip(&sig.r) {
-                    acc.push(t, *y, r[0]);
-                }
-                if jumps {
-                    for ((acc, e), b) in errors.iter_mut().zip(&sig.e).zip(&e_before) {
-                        acc.push_held(t, *b, *e);
-                    }
-                    for ((acc, u), b) in inputs.iter_mut().zip(&sig.u_a).zip(&u_before) {
-                        acc.push_held(t, *b, *u);
-                    }
-                } else {
-                    for (acc, e) in errors.iter_mut().zip(&sig.e) {
-                        acc.push(t, *e);
-                    }
-                    for (acc, u) in inputs.iter_mut().zip(&sig.u_a) {
-                        acc.push(t, *u);
-                    }
-                }
-            }
-            if k % report_every == 0 {
-                progress(k, self.steps);
-            }
-            if k == self.steps {
-                break;
-            }
-            self.integrator.step(&mut self.lp, t, self.dt, &mut x);
-            if self.lp.plant.project(&mut x[self.lp.layout.plant.clone()]) {
-                plant_projections += 1;
-            }
-            let range = self.lp.layout.controller.clone();
-            self.lp.controller.project(&mut x[range]);
-            if let Err(e) = self.check(k + 1, &x) {
-                diverged!(e, k + 1);
-            }
-        }
-        progress(self.steps, self.steps);
-        let metrics = self.finish(&errors, &inputs, &steps_info, self.steps, plant_projections);
-        // Finite samples can still sum past f64's range (a reference of 1e308): a metric that
-        // overflows is reported, never written as null.
-        let overflow = metrics
-            .cells()
-            .into_iter()
-            .find(|(_, v)| v.is_some_and(|v| !v.is_finite()));
-        if let Some((name, value)) = overflow {
-            return Err(DivergenceError {
-                time: self.steps as f64 * self.dt,
-                step: self.steps,
-                state: name,
-                value: value.unwrap_or(f64::NAN),
-                bound: self.divergence_bound,
-                kind: DivergenceKind::Metric,
-                // Its metrics are the overflowed ones: none to report.
-                partial: None,
-            });
-        }
-        Ok(metrics)
     }
 
     /// The metrics of the samples accumulated over `steps` steps.
@@ -515,22 +403,21 @@ impl Simulation {
         steps: u64,
         plant_projections: u64,
     ) -> Metrics {
-        let p = self.lp.plant.as_ref();
         let [_, w1] = self.metrics.window;
-        let errors = p
-            .outputs()
+        let errors = self
+            .outputs
             .iter()
             .zip(errors)
             .map(|(s, e)| (s.name.to_string(), e.finish()))
             .collect();
-        let inputs = p
-            .inputs()
+        let inputs = self
+            .inputs
             .iter()
             .zip(inputs)
             .map(|(s, u)| (s.name.to_string(), u.finish()))
             .collect();
-        let step_info = p
-            .outputs()
+        let step_info = self
+            .outputs
             .iter()
             .zip(steps_info)
             .map(|(s, a)| (s.name.to_string(), a.finish()))
@@ -543,7 +430,7 @@ impl Simulation {
                 format!("{u}{k}")
             }
         };
-        for s in p.outputs() {
+        for s in self.outputs {
             let u = s.unit;
             for (metric, unit) in [
                 ("ame", u.to_string()),
@@ -570,7 +457,7 @@ impl Simulation {
                 units.insert(format!("output.{}.{metric}", s.name), unit);
             }
         }
-        for s in p.inputs() {
+        for s in self.inputs {
             let u = s.unit;
             for (metric, unit) in [
                 ("energy", format!("{} s", power(u, "^2"))),
@@ -595,4 +482,135 @@ impl Simulation {
             plant_projections,
         }
     }
+}
+
+/// The run loop over any pipeline: the general [`ClosedLoop`] or a compiled one.
+pub(crate) fn run_loop<L: Pipeline>(
+    lp: &mut L,
+    plan: &mut RunPlan,
+    sink: &mut dyn RowSink,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<Metrics, DivergenceError> {
+    let mut errors: Vec<ErrorAccumulator> = plan
+        .outputs
+        .iter()
+        .map(|_| ErrorAccumulator::new(&plan.metrics))
+        .collect();
+    let mut inputs: Vec<ControlAccumulator> = plan
+        .inputs
+        .iter()
+        .map(|_| ControlAccumulator::new(&plan.metrics, plan.dt))
+        .collect();
+    let mut steps_info: Vec<StepInfoAccumulator> =
+        vec![StepInfoAccumulator::default(); errors.len()];
+    let [w0, w1] = plan.metrics.window;
+    let half = 0.5 * plan.dt;
+    let window_samples = ((w1 - w0) / plan.dt).round() as usize + 1;
+    for acc in &mut inputs {
+        acc.reserve(window_samples);
+    }
+    let mut x = plan.x0.clone();
+    // Left limits e(t⁻), u(t⁻) at sample instants, for the integrals (see `metrics`).
+    let mut e_before = vec![0.0; errors.len()];
+    let mut u_before = vec![0.0; inputs.len()];
+    let mut row = Vec::new(); // sized by the first record, reused after
+    let report_every = (plan.steps / 200).max(1);
+    let every_step = sink.every_step();
+    let mut plant_projections = 0u64;
+    // The metrics so far, for a run that stops early (a diverged run still reports them).
+    macro_rules! diverged {
+        ($error:expr, $k:expr) => {{
+            let mut error = $error;
+            error.partial = Some(Box::new(plan.finish(
+                &errors,
+                &inputs,
+                &steps_info,
+                $k,
+                plant_projections,
+            )));
+            return Err(error);
+        }};
+    }
+    for k in 0..=plan.steps {
+        let t = k as f64 * plan.dt;
+        if k == 0 {
+            lp.start(t, &mut x);
+        }
+        let in_window = t >= w0 - half && t <= w1 + half;
+        let jumps = k > 0 && in_window && lp.is_instant(k);
+        if jumps {
+            lp.evaluate(t, &x);
+            crate::short_copy::copy(&mut e_before, lp.errors());
+            crate::short_copy::copy(&mut u_before, lp.applied_inputs());
+        }
+        lp.sample(k, t, &x);
+        if !lp.signals_finite() {
+            diverged!(plan.signal_divergence(lp, k, t, &x), k);
+        }
+        let recorded = k % plan.decimation == 0 || k == plan.steps;
+        if recorded || every_step {
+            lp.record_row(t, &x, &mut row);
+            if every_step {
+                sink.step_row(&row);
+            }
+            if recorded {
+                sink.row(&row);
+            }
+        }
+        if in_window {
+            for (i, (acc, y)) in steps_info.iter_mut().zip(lp.outputs()).enumerate() {
+                acc.push(t, *y, lp.reference(i));
+            }
+            let (e_now, u_now) = (lp.errors(), lp.applied_inputs());
+            if jumps {
+                for ((acc, e), b) in errors.iter_mut().zip(e_now).zip(&e_before) {
+                    acc.push_held(t, *b, *e);
+                }
+                for ((acc, u), b) in inputs.iter_mut().zip(u_now).zip(&u_before) {
+                    acc.push_held(t, *b, *u);
+                }
+            } else {
+                for (acc, e) in errors.iter_mut().zip(e_now) {
+                    acc.push(t, *e);
+                }
+                for (acc, u) in inputs.iter_mut().zip(u_now) {
+                    acc.push(t, *u);
+                }
+            }
+        }
+        if k % report_every == 0 {
+            progress(k, plan.steps);
+        }
+        if k == plan.steps {
+            break;
+        }
+        plan.integrator.step(lp, t, plan.dt, &mut x);
+        if lp.project(&mut x) {
+            plant_projections += 1;
+        }
+        if let Err(e) = plan.check(k + 1, &x) {
+            diverged!(e, k + 1);
+        }
+    }
+    progress(plan.steps, plan.steps);
+    let metrics = plan.finish(&errors, &inputs, &steps_info, plan.steps, plant_projections);
+    // Finite samples can still sum past f64's range (a reference of 1e308): a metric that
+    // overflows is reported, never written as null.
+    let overflow = metrics
+        .cells()
+        .into_iter()
+        .find(|(_, v)| v.is_some_and(|v| !v.is_finite()));
+    if let Some((name, value)) = overflow {
+        return Err(DivergenceError {
+            time: plan.steps as f64 * plan.dt,
+            step: plan.steps,
+            state: name,
+            value: value.unwrap_or(f64::NAN),
+            bound: plan.divergence_bound,
+            kind: DivergenceKind::Metric,
+            // Its metrics are the overflowed ones: none to report.
+            partial: None,
+        });
+    }
+    Ok(metrics)
 }

@@ -110,6 +110,12 @@ pub trait LawStage: fmt::Debug + Send + Sync {
     fn step(&mut self, e: &[f64], d: &[f64], dd: &[f64], r: &[Derivatives], diag: &mut [f64]);
     /// A copy (the loop is cloned for batches).
     fn clone_box(&self) -> Box<dyn LawStage>;
+    /// Runs a single-channel loop as the compiled loop, monomorphic in this stage's type
+    /// ([`crate::compiled`]).
+    fn run_single(
+        self: Box<Self>,
+        run: crate::compiled::CompiledRun<'_>,
+    ) -> Result<crate::Metrics, crate::error::DivergenceError>;
 }
 
 impl Clone for Box<dyn LawStage> {
@@ -242,6 +248,12 @@ where
     fn clone_box(&self) -> Box<dyn LawStage> {
         Box::new(self.clone())
     }
+    fn run_single(
+        self: Box<Self>,
+        run: crate::compiled::CompiledRun<'_>,
+    ) -> Result<crate::Metrics, crate::error::DivergenceError> {
+        crate::compiled::run_with(*self, run)
+    }
 }
 
 /// One core block per channel that is discrete by design (the build refuses it without
@@ -292,5 +304,11 @@ where
     }
     fn clone_box(&self) -> Box<dyn LawStage> {
         Box::new(self.clone())
+    }
+    fn run_single(
+        self: Box<Self>,
+        run: crate::compiled::CompiledRun<'_>,
+    ) -> Result<crate::Metrics, crate::error::DivergenceError> {
+        crate::compiled::run_with(*self, run)
     }
 }
