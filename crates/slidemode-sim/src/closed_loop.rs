@@ -27,6 +27,7 @@ use crate::integrator::OdeSystem;
 use crate::pre_feedback::PreFeedback;
 use crate::sensor::Sensor;
 use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
+use crate::time_cache::TimeCache;
 
 /// One reference channel.
 #[derive(Debug, Clone)]
@@ -112,14 +113,10 @@ impl Layout {
     }
 }
 
-/// The time-only terms of the loop at one instant: each reference channel's stateless part (the
-/// signal, or a filter's input ρ) and each disturbance. RK4 evaluates the loop at three distinct
-/// times per step (t, t + h/2 twice, t + h, which is the next step's t), so two cached instants
-/// halve the number of evaluations without changing a bit of any value.
+/// The time-only terms of the loop at one instant (cached, see [`TimeCache`]): each reference
+/// channel's stateless part (the signal, or a filter's input ρ) and each disturbance.
 #[derive(Debug, Clone)]
 struct TimeTerms {
-    /// The instant (NaN: empty).
-    t: f64,
     r: Vec<Derivatives>,
     w: Vec<f64>,
 }
@@ -139,9 +136,7 @@ pub(crate) struct ClosedLoop {
     pub sig: Signals,
     /// Highest reference derivative any stage reads (see [`ClosedLoop::set_reference_order`]).
     pub reference_order: usize,
-    time_terms: [TimeTerms; 2],
-    /// The slot the next new instant overwrites.
-    oldest: usize,
+    time_terms: TimeCache<TimeTerms>,
     /// `sig` holds the evaluation at the last sampled `(t, x)`: the first integrator stage, which
     /// evaluates at that same point, reuses it.
     fresh: bool,
@@ -176,14 +171,12 @@ impl ClosedLoop {
             actuator.state_dim(nu),
         ]);
         let empty = TimeTerms {
-            t: f64::NAN,
             r: vec![[0.0; MAX_DERIVATIVE + 1]; references.len()],
             w: vec![0.0; disturbances.len()],
         };
         ClosedLoop {
             reference_order: MAX_DERIVATIVE,
-            time_terms: [empty.clone(), empty],
-            oldest: 0,
+            time_terms: TimeCache::new(empty),
             fresh: false,
             sensor_sampled: false,
             plant,
@@ -222,33 +215,29 @@ impl ClosedLoop {
 
     /// The cache slot holding the time-only terms at `t`, computing them if `t` is new.
     fn time_terms(&mut self, t: f64) -> usize {
-        if let Some(i) = self.time_terms.iter().position(|s| s.t == t) {
-            return i;
-        }
-        let i = self.oldest;
-        self.oldest = 1 - i;
-        let slot = &mut self.time_terms[i];
-        slot.t = t;
-        for (r, ch) in slot.r.iter_mut().zip(&self.references) {
-            *r = match ch {
-                ReferenceChannel::Signal(s) => s.eval_to(t, self.reference_order),
-                ReferenceChannel::Filter { input, .. } => {
-                    let mut rho = [0.0; MAX_DERIVATIVE + 1];
-                    rho[0] = input.value(t);
-                    rho
-                }
-            };
-        }
-        for (w, s) in slot.w.iter_mut().zip(&self.disturbances) {
-            *w = s.value(t);
-        }
-        i
+        let (references, disturbances) = (&self.references, &self.disturbances);
+        let order = self.reference_order;
+        self.time_terms.slot(t, |slot| {
+            for (r, ch) in slot.r.iter_mut().zip(references) {
+                *r = match ch {
+                    ReferenceChannel::Signal(s) => s.eval_to(t, order),
+                    ReferenceChannel::Filter { input, .. } => {
+                        let mut rho = [0.0; MAX_DERIVATIVE + 1];
+                        rho[0] = input.value(t);
+                        rho
+                    }
+                };
+            }
+            for (w, s) in slot.w.iter_mut().zip(disturbances) {
+                *w = s.value(t);
+            }
+        })
     }
 
     /// Fills `self.sig` at `(t, x)` with the held discrete values.
     pub fn evaluate(&mut self, t: f64, x: &[f64]) {
         let slot = self.time_terms(t);
-        let terms = &self.time_terms[slot];
+        let terms = self.time_terms.get(slot);
         let l = &self.layout;
         let xp = &x[l.plant.clone()];
         let xr = &x[l.reference.clone()];

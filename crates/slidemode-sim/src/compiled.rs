@@ -28,6 +28,7 @@ use crate::recorder::RowSink;
 use crate::sensor::Sensor;
 use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
 use crate::simulation::{run_loop, Metrics, RunPlan};
+use crate::time_cache::TimeCache;
 
 /// Runs `lp`, which [`compilable`] accepted, as the compiled loop of its law stage.
 pub(crate) fn run(
@@ -84,10 +85,9 @@ pub(crate) fn run_with<L: LawStage>(
     run_loop(&mut single, run.plan, run.sink, run.progress)
 }
 
-/// The time-only terms at one instant (see `ClosedLoop`'s cache: the same two slots).
+/// The time-only terms at one instant (cached like `ClosedLoop`'s, see [`TimeCache`]).
 #[derive(Debug, Clone)]
 struct TimeTerms {
-    t: f64,
     r: Derivatives,
     w: Vec<f64>,
 }
@@ -105,8 +105,7 @@ struct SingleLoop<L> {
     actuator: Actuator,
     layout: Layout,
     reference_order: usize,
-    time_terms: [TimeTerms; 2],
-    oldest: usize,
+    time_terms: TimeCache<TimeTerms>,
     fresh: bool,
     sensor_sampled: bool,
     reads_output_rate: bool,
@@ -147,7 +146,6 @@ impl<L: LawStage> SingleLoop<L> {
             _ => SignalSpec::Constant { value: 0.0 },
         };
         let empty = TimeTerms {
-            t: f64::NAN,
             r: [0.0; MAX_DERIVATIVE + 1],
             w: vec![0.0; disturbances.len()],
         };
@@ -160,8 +158,7 @@ impl<L: LawStage> SingleLoop<L> {
             law,
             reads_output_rate: derivative.reads_output_rate(),
             reference_order,
-            time_terms: [empty.clone(), empty],
-            oldest: 0,
+            time_terms: TimeCache::new(empty),
             fresh: false,
             sensor_sampled: false,
             law_dx,
@@ -189,18 +186,14 @@ impl<L: LawStage> SingleLoop<L> {
 
     /// The cache slot of the time-only terms at `t` (`ClosedLoop::time_terms`).
     fn time_terms(&mut self, t: f64) -> usize {
-        if let Some(i) = self.time_terms.iter().position(|s| s.t == t) {
-            return i;
-        }
-        let i = self.oldest;
-        self.oldest = 1 - i;
-        let slot = &mut self.time_terms[i];
-        slot.t = t;
-        slot.r = self.reference.eval_to(t, self.reference_order);
-        for (w, s) in slot.w.iter_mut().zip(&self.disturbances) {
-            *w = s.value(t);
-        }
-        i
+        let (reference, disturbances) = (&self.reference, &self.disturbances);
+        let order = self.reference_order;
+        self.time_terms.slot(t, |slot| {
+            slot.r = reference.eval_to(t, order);
+            for (w, s) in slot.w.iter_mut().zip(disturbances) {
+                *w = s.value(t);
+            }
+        })
     }
 
     fn is_continuous(&self) -> bool {
@@ -227,7 +220,7 @@ impl<L: LawStage> SingleLoop<L> {
         let slot = self.time_terms(t);
         let l = &self.layout;
         let xp = &x[l.plant.clone()];
-        self.r = self.time_terms[slot].r;
+        self.r = self.time_terms.get(slot).r;
         self.plant
             .output(t, xp, from_ref(&self.u_a), from_mut(&mut self.y));
         if self.reads_output_rate {
@@ -272,7 +265,7 @@ impl<L: LawStage> SingleLoop<L> {
             from_ref(&self.u_cmd),
             from_mut(&mut self.u_a),
         );
-        crate::short_copy::copy(&mut self.w, &self.time_terms[slot].w);
+        crate::short_copy::copy(&mut self.w, &self.time_terms.get(slot).w);
     }
 }
 

@@ -36,6 +36,7 @@ pub mod simulation;
 pub mod sweep;
 pub mod table_keys;
 pub mod template;
+mod time_cache;
 
 pub use build::{build, build_with_plant, ExternalPlant, DEFAULT_DIVERGENCE_BOUND};
 pub use error::{DivergenceError, DivergenceKind, ScenarioError};
