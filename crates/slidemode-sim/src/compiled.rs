@@ -1,14 +1,14 @@
 //! The compiled loop: a single-channel closed loop run as one monomorphic loop.
 //!
-//! The general pipeline ([`ClosedLoop`]) pays for its generality at every integrator stage:
+//! The general pipeline (`ClosedLoop`) pays for its generality at every integrator stage:
 //! vectors over channels, a `dyn` call into the law stage, options for the parts a loop may
 //! have. Most loops of this field have one output and one input, a stateless reference, no
 //! pre-feedback and an actuator without dynamics or rate limit. For those, the law stage picks
 //! its own concrete type once per run ([`LawStage::run_single`](crate::laws::LawStage)), and
 //! the loop below is generic over it: the law's block inlines into the loop, the signals are
-//! scalars, and the run loop ([`run_loop`]) is the same code as the general pipeline's.
+//! scalars, and the run loop (`run_loop`) is the same code as the general pipeline's.
 //!
-//! Bytes: every stage calls the same block methods as [`ClosedLoop`] with the same operands in
+//! Bytes: every stage calls the same block methods as `ClosedLoop` with the same operands in
 //! the same order (one-element slices where the general code passes one channel's vector), so
 //! every output is bit-identical; `tests/compiled.rs` checks it on every shipped scenario.
 
@@ -30,7 +30,7 @@ use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
 use crate::simulation::{run_loop, Metrics, RunPlan};
 use crate::time_cache::TimeCache;
 
-/// Runs `lp`, which [`compilable`] accepted, as the compiled loop of its law stage.
+/// Runs `lp`, which `compilable` accepted, as the compiled loop of its law stage.
 pub(crate) fn run(
     mut lp: ClosedLoop,
     plan: &mut RunPlan,

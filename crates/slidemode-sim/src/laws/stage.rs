@@ -204,6 +204,7 @@ where
             off += n;
         }
     }
+    #[inline(always)]
     fn output_and_derivative(
         &self,
         t: f64,
