@@ -38,12 +38,18 @@ fn main() {
                     std::hint::black_box(run_c(case, steps));
                 }));
             }
+            let compiled = slidemode_sim::load(&text).is_ok_and(|s| s.is_compiled());
             println!(
-                "{:<26} {:>14.1} {:>10.1} {:>8.3}",
+                "{:<26} {:>14.1} {:>10.1} {:>8.3}  {}",
                 case.name,
                 rust,
                 c,
-                rust / c
+                rust / c,
+                if compiled {
+                    "compiled loop"
+                } else {
+                    "general pipeline"
+                }
             );
         }
         println!("({steps} RK4 steps of {DT} s per run; ratio = slidemode / C, lower is faster)");
