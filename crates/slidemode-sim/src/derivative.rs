@@ -468,6 +468,7 @@ impl DerivativeSource {
     }
 
     /// Evaluates (continuous) or reads (sampled) the estimates and writes the error rate `d`.
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn rate(
         &mut self,
@@ -517,6 +518,7 @@ impl DerivativeSource {
         }
     }
 
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn derivative(
         &self,
