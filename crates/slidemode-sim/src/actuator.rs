@@ -44,6 +44,7 @@ impl Actuator {
             .map_or(0, |d| d.states_per_channel() * channels)
     }
 
+    #[inline(always)]
     fn saturate(&self, v: f64) -> f64 {
         match self.saturation {
             Some(limit) => clamp_symmetric(v, limit),
@@ -52,6 +53,7 @@ impl Actuator {
     }
 
     /// The command entering the dynamics.
+    #[inline(always)]
     pub fn command(&self, u_c: &[f64], u_cmd: &mut [f64]) {
         if self.rate_limit.is_some() {
             crate::short_copy::copy(u_cmd, &self.held);
@@ -63,6 +65,7 @@ impl Actuator {
     }
 
     /// The input applied to the plant.
+    #[inline(always)]
     pub fn output(&self, xa: &[f64], u_cmd: &[f64], u_a: &mut [f64]) {
         match self.dynamics {
             None => crate::short_copy::copy(u_a, u_cmd),
@@ -75,6 +78,7 @@ impl Actuator {
         }
     }
 
+    #[inline(always)]
     pub fn derivative(&self, xa: &[f64], u_cmd: &[f64], dxa: &mut [f64]) {
         match self.dynamics {
             None => {}

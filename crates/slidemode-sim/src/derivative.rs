@@ -86,6 +86,7 @@ impl DerivativeBlock {
     }
 
     /// Whether the block differentiates the measurement (then `ė = estimate − ṙ`).
+    #[inline(always)]
     pub fn acts_on_output(&self) -> bool {
         matches!(
             self,
@@ -94,6 +95,7 @@ impl DerivativeBlock {
     }
 
     /// Index in `fields()` of the first-derivative estimate.
+    #[inline(always)]
     pub fn rate_field(&self) -> usize {
         match self {
             DerivativeBlock::Backward(_) | DerivativeBlock::Filtered(_) => 0,
@@ -228,6 +230,7 @@ impl DerivativeBlock {
     }
 
     /// Continuous form: writes the diagnostics at `(t, x)`.
+    #[inline(always)]
     pub fn output(&self, t: f64, x: &[f64], i: &DerivativeInput, diag: &mut [f64]) {
         match self {
             DerivativeBlock::Backward(_) => {}
@@ -312,6 +315,7 @@ impl DerivativeSource {
     }
 
     /// The diagnostics of every channel (empty for the ideal sensor).
+    #[inline(always)]
     pub fn diagnostics(&self) -> &[f64] {
         match self {
             DerivativeSource::Measured => &[],
@@ -346,6 +350,7 @@ impl DerivativeSource {
         }
     }
 
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn input(
         block: &DerivativeBlock,
@@ -424,6 +429,7 @@ impl DerivativeSource {
 
     /// Copies field `field(block)` of every channel's diagnostics into `out`, when every block
     /// has that field; says whether it did.
+    #[inline(always)]
     fn read_field(&self, field: fn(&DerivativeBlock) -> Option<usize>, out: &mut [f64]) -> bool {
         match self {
             DerivativeSource::Blocks {
@@ -443,6 +449,7 @@ impl DerivativeSource {
 
     /// Writes `ë` per channel when every block estimates the error's second derivative (a
     /// Levant differentiator of order ≥ 2 on the error) and says whether it did.
+    #[inline(always)]
     pub fn second_derivatives(&self, out: &mut [f64]) -> bool {
         self.read_field(DerivativeBlock::second_field, out)
     }
@@ -550,6 +557,7 @@ impl DerivativeSource {
         }
     }
 
+    #[inline(always)]
     pub fn is_instant(&self, k: u64) -> bool {
         matches!(self, DerivativeSource::Blocks { mode: Mode::Sampled { period_steps }, .. } if k % period_steps == 0)
     }

@@ -51,12 +51,14 @@ impl Sensor {
         }
     }
 
+    #[inline(always)]
     fn noisy(&self, i: usize, y: f64) -> f64 {
         let n = self.noise.as_ref().map_or(0.0, |n| n.held[i]);
         self.quantize(y + n)
     }
 
     /// The measurement at the current time, from the true output `y`.
+    #[inline(always)]
     pub fn measure(&self, y: &[f64], y_m: &mut [f64]) {
         match &self.sampling {
             Some(s) => crate::short_copy::copy(y_m, &s.held),
@@ -69,6 +71,7 @@ impl Sensor {
     }
 
     /// Whether anything happens at step `k`.
+    #[inline(always)]
     pub fn is_instant(&self, k: u64) -> bool {
         self.noise.as_ref().is_some_and(|n| k % n.period_steps == 0)
             || self
