@@ -10,7 +10,8 @@
 //!
 //! Bytes: every stage calls the same block methods as `ClosedLoop` with the same operands in
 //! the same order (one-element slices where the general code passes one channel's vector), so
-//! every output is bit-identical; `tests/compiled.rs` checks it on every shipped scenario.
+//! every output is bit-identical; `tests/compiled.rs` checks it on every shipped scenario the
+//! compiled loop covers (78 of them).
 
 use core::slice::{from_mut, from_ref};
 
