@@ -398,6 +398,10 @@ impl StepInfoAccumulator {
         if r != r0 {
             self.varies = true;
         }
+        if self.varies {
+            // A reference that varied has no step info (`finish`): nothing more to track.
+            return;
+        }
         let step = r0 - y0;
         let (size, dir) = (step.abs(), slidemode_core::functions::sign(step));
         let rise = dir * (y - y0);
