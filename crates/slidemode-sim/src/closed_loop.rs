@@ -332,9 +332,8 @@ impl ClosedLoop {
                 .start(t, &mut x[range], &sig.e, &sig.y_m, &sig.u_a, &sig.y_rate);
         }
         if self.controller.starts_from_sample() {
+            // `evaluate` also reads the derivative source's `ë` into the controller.
             self.evaluate(t, x);
-            self.derivative
-                .second_derivatives(&mut self.controller.second);
             let sig = &self.sig;
             let range = self.layout.controller.clone();
             self.controller.start(&sig.e, &sig.d, &sig.r, &mut x[range]);
@@ -384,8 +383,6 @@ impl ClosedLoop {
                     if let Some(d_hat) = &mut self.controller.compensation {
                         self.derivative.disturbance_estimates(d_hat);
                     }
-                    self.derivative
-                        .second_derivatives(&mut self.controller.second);
                     self.plant.measure_states(
                         &x[self.layout.plant.clone()],
                         &mut self.sig.measured_states,

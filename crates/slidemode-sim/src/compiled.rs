@@ -290,9 +290,8 @@ impl<L: LawStage> Pipeline for SingleLoop<L> {
             );
         }
         if self.is_continuous() && self.law.starts_from_sample() {
+            // `evaluate_at` also reads the derivative source's `ë` into the controller.
             self.evaluate_at(t, x);
-            self.derivative
-                .second_derivatives(&mut self.controller.second);
             let range = self.layout.controller.clone();
             self.law.start(
                 from_ref(&self.e),
@@ -330,8 +329,6 @@ impl<L: LawStage> Pipeline for SingleLoop<L> {
         }
         if self.controller.is_instant(k) {
             self.evaluate_at(t, x);
-            self.derivative
-                .second_derivatives(&mut self.controller.second);
             self.law.step(
                 from_ref(&self.e),
                 from_ref(&self.d),

@@ -585,15 +585,19 @@ mod tests {
             ControlAccumulator::new(&settings, dt),
         );
         let value = |k: usize| (k / 10) as f64;
-        for k in 0..=100 {
-            let t = k as f64 * dt;
+        // `(u(t_k⁻), u(t_k⁺))`: the value jumps at every tenth step.
+        let limits = |k: usize| {
             let before = if k % 10 == 0 && k > 0 {
                 value(k - 1)
             } else {
                 value(k)
             };
-            held.push_held(t, before, value(k));
-            trapezoid.push(t, value(k));
+            (before, value(k))
+        };
+        for k in 0..=100 {
+            let (before, after) = limits(k);
+            held.push_held(k as f64 * dt, before, after);
+            trapezoid.push(k as f64 * dt, after);
         }
         // Exact: Σ_k k² · 1 ms over the ten holds = 285e-3.
         let exact: f64 = (0..10).map(|k| (k * k) as f64 * 1e-3).sum();
@@ -603,13 +607,8 @@ mod tests {
         // The error integrals follow the same rule.
         let mut e = ErrorAccumulator::new(&settings);
         for k in 0..=100 {
-            let t = k as f64 * dt;
-            let before = if k % 10 == 0 && k > 0 {
-                value(k - 1)
-            } else {
-                value(k)
-            };
-            e.push_held(t, before, value(k));
+            let (before, after) = limits(k);
+            e.push_held(k as f64 * dt, before, after);
         }
         assert_relative_eq!(e.finish().ise, exact, max_relative = 1e-12);
     }

@@ -1,6 +1,6 @@
 //! Shared helpers for the studies' figures.
 
-use slidemode_plot::{Figure, Panel, Series};
+use slidemode_plot::{Figure, Panel, Series, Zoom};
 use slidemode_sim::recorder::TimeSeries;
 
 /// Stacked panels over time, 1000 px wide, 230 px per panel.
@@ -14,6 +14,16 @@ pub fn figure(title: &str, panels: Vec<Panel>) -> Figure {
         width: 1000,
         shade: None,
         zoom: None,
+    }
+}
+
+/// A zoom inset on the last `seconds` of a run ending at `end`, in `panel` (`None`: every
+/// panel).
+pub fn zoom_on_last(end: f64, seconds: f64, panel: Option<usize>) -> Zoom {
+    Zoom {
+        from: end - seconds,
+        to: end,
+        panel,
     }
 }
 

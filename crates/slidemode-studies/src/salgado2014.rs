@@ -687,11 +687,7 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                 });
             }
             if stem.starts_with("fig4") {
-                fig.zoom = Some(slidemode_plot::Zoom {
-                    from: b - 0.2,
-                    to: b,
-                    panel: None,
-                });
+                fig.zoom = Some(crate::plots::zoom_on_last(b, 0.2, None));
             }
         }
     }

@@ -5,7 +5,7 @@ use serde_json::json;
 
 use crate::claims::{Claim, Verdict};
 use crate::measure::{column, full, max_abs_after, mean_after, metrics, num, series};
-use crate::plots::{figure, line, panel};
+use crate::plots::{figure, line, panel, zoom_on_last};
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
 
@@ -344,14 +344,7 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
     ];
     let mut fig = figure("shtessel2012: position, error, gain, input, force", panels);
     // The input panel zoomed on the run's last 0.1 s: the constant gain's chattering.
-    if let Some(m) = metrics(runs, "astw_1000N") {
-        let end = m.window[1];
-        fig.zoom = Some(slidemode_plot::Zoom {
-            from: end - 0.1,
-            to: end,
-            panel: Some(3),
-        });
-    }
+    fig.zoom = metrics(runs, "astw_1000N").map(|m| zoom_on_last(m.window[1], 0.1, Some(3)));
     vec![("figs5_12".into(), fig)]
 }
 

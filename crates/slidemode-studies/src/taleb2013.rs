@@ -6,7 +6,7 @@ use slidemode_sim::recorder::TimeSeries;
 
 use crate::claims::{Claim, Verdict};
 use crate::measure::{column, full, max_abs_after, mean_after, metrics, num, series};
-use crate::plots::{figure, line, panel};
+use crate::plots::{figure, line, panel, zoom_on_last};
 use crate::registry::StudyDef;
 use crate::runner::{Options, Run};
 
@@ -312,14 +312,8 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
     ];
     let mut fig = figure("taleb2013: 3 cm square, adaptive vs constant K", panels);
     // The input panel zoomed on the run's last 0.1 s: the constant gain's chattering.
-    if let Some(m) = metrics(runs, "adaptive_square_3cm") {
-        let end = m.window[1];
-        fig.zoom = Some(slidemode_plot::Zoom {
-            from: end - 0.1,
-            to: end,
-            panel: Some(3),
-        });
-    }
+    fig.zoom =
+        metrics(runs, "adaptive_square_3cm").map(|m| zoom_on_last(m.window[1], 0.1, Some(3)));
     vec![("square_3cm".into(), fig)]
 }
 
