@@ -166,6 +166,7 @@ pub fn run_slidemode_batch(
         threads,
         record_runs: 0,
         record_rows: 0,
+        ..Default::default()
     };
     sweep
         .run(&options, &slidemode_sim::batch::NoHook)

@@ -169,6 +169,7 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
         threads,
         record_runs: slidemode_plot::sweep::OVERLAY_RUNS,
         record_rows: OVERLAY_ROWS,
+        ..BatchOptions::default()
     };
     let result = sweep.run(&options, &hook).map_err(Failure::Io)?;
     if let Ok(mut bar) = hook.bar.lock() {

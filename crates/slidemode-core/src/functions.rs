@@ -17,14 +17,7 @@ use crate::Real;
 /// `sign(x)` with `sign(0) = 0`; NaN stays NaN.
 #[inline]
 pub fn sign<T: Real>(x: T) -> T {
-    if x > T::zero() {
-        T::one()
-    } else if x < T::zero() {
-        -T::one()
-    } else {
-        // 0, −0 and NaN: returning x keeps NaN visible and maps ±0 to ±0 (= 0).
-        x
-    }
+    x.sign()
 }
 
 /// `sig(x, p) = |x|^p · sign(x)`; for `p = 0` this is [`sign`].

@@ -12,6 +12,20 @@ pub trait Real: Float + FloatConst + Debug + Display + Default + Send + Sync + '
     fn lit(value: f64) -> Self;
     /// Widens to `f64`, for error messages and diagnostics.
     fn as_f64(self) -> f64;
+    /// `sign(x)` with `sign(0) = 0` and NaN kept ([`functions::sign`](crate::functions::sign)
+    /// calls it). A branch here, so that a type holding several runs in lanes can replace it
+    /// with a lane-wise select.
+    #[inline]
+    fn sign(self) -> Self {
+        if self > Self::zero() {
+            Self::one()
+        } else if self < Self::zero() {
+            -Self::one()
+        } else {
+            // 0, −0 and NaN: returning x keeps NaN visible and maps ±0 to ±0 (= 0).
+            self
+        }
+    }
 }
 
 impl Real for f32 {

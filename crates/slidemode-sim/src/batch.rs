@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::ScenarioError;
+use crate::lane_blocks::LANES;
 use crate::overrides::KeyPath;
 use crate::recorder::{Column, RowSink, ThinnedSeries, TimeSeries};
 use crate::scenario::{parse_table, ScenarioFile};
@@ -73,6 +74,9 @@ pub struct BatchOptions {
     pub record_runs: usize,
     /// Rows of each such record (at most).
     pub record_rows: usize,
+    /// Runs groups of variants that differ in numbers only in lockstep, one run per SIMD lane
+    /// ([`crate::lockstep`]; the outcomes are the same bits either way). Default: on.
+    pub lockstep: bool,
 }
 
 impl Default for BatchOptions {
@@ -81,8 +85,16 @@ impl Default for BatchOptions {
             threads: 0,
             record_runs: 0,
             record_rows: 2000,
+            lockstep: true,
         }
     }
+}
+
+/// A variant resolved, parsed and built, ready to run.
+struct Prepared {
+    table: toml::Table,
+    scenario: Box<crate::scenario::Scenario>,
+    sim: crate::Simulation,
 }
 
 /// Receives each run's rows and its end; e.g. the CLI's per-run folders (`--keep-runs`).
@@ -211,16 +223,91 @@ impl Batch {
             .build()
             .map_err(|e| format!("cannot start the worker threads: {e}"))?;
         Ok(pool.install(|| {
-            variants
-                .par_iter()
+            // Groups of consecutive variants, each tried in lockstep; a group's outcomes are
+            // each variant's own, so the grouping does not change a bit.
+            let group = if options.lockstep { LANES } else { 1 };
+            let groups: Vec<Vec<RunOutcome>> = variants
+                .par_chunks(group)
                 .enumerate()
-                .map(|(i, v)| {
-                    let outcome = self.run_one(first + i, v, options, hook);
-                    hook.done(&outcome);
-                    outcome
-                })
-                .collect()
+                .map(|(g, chunk)| self.run_group(first + g * group, chunk, options, hook))
+                .collect();
+            groups.into_iter().flatten().collect()
         }))
+    }
+
+    /// Runs consecutive variants from index `first`: in lockstep where they allow it, else
+    /// one by one.
+    fn run_group(
+        &self,
+        first: usize,
+        chunk: &[Variant],
+        options: &BatchOptions,
+        hook: &dyn RunHook,
+    ) -> Vec<RunOutcome> {
+        let prepared: Vec<Result<Prepared, Box<RunOutcome>>> = chunk
+            .iter()
+            .enumerate()
+            .map(|(i, v)| self.prepare(first + i, v))
+            .collect();
+        let recorded = |i: usize| first + i < options.record_runs;
+        let mut recorders: Vec<Option<Box<dyn RunRecorder>>> = prepared
+            .iter()
+            .enumerate()
+            .map(|(i, p)| match p {
+                Ok(p) => hook.start(first + i, &p.table, &p.sim.columns()),
+                Err(_) => None,
+            })
+            .collect();
+        let mut lockstep = None;
+        let ready = prepared.iter().filter(|p| p.is_ok()).count();
+        if chunk.len() > 1
+            && ready > 1
+            && recorders.iter().all(Option::is_none)
+            && !(0..chunk.len()).any(recorded)
+        {
+            lockstep = self.run_lockstep(&prepared);
+        }
+        let mut metrics = lockstep.map(Vec::into_iter);
+        prepared
+            .into_iter()
+            .zip(recorders.iter_mut())
+            .enumerate()
+            .map(|(i, (p, recorder))| {
+                let outcome = match (p, metrics.as_mut()) {
+                    (Err(refused), _) => *refused,
+                    (Ok(p), Some(m)) => RunOutcome {
+                        index: first + i,
+                        seed: Some(p.scenario.seed),
+                        status: RunStatus::Ok,
+                        message: String::new(),
+                        metrics: m.next(),
+                        record: None,
+                    },
+                    (Ok(p), None) => self.run_prepared(first + i, p, recorder.take(), options),
+                };
+                hook.done(&outcome);
+                outcome
+            })
+            .collect()
+    }
+
+    /// The metrics of the prepared variants of a group run in lockstep (padded to [`LANES`]
+    /// runs with copies of the first), or `None` when they do not run in lanes.
+    fn run_lockstep(&self, prepared: &[Result<Prepared, Box<RunOutcome>>]) -> Option<Vec<Metrics>> {
+        let ready: Vec<&Prepared> = prepared.iter().filter_map(|p| p.as_ref().ok()).collect();
+        if !ready.iter().all(|p| p.sim.is_compiled()) {
+            return None;
+        }
+        let mut sims = Vec::with_capacity(LANES);
+        for p in &ready {
+            sims.push(crate::build(&p.scenario).ok()?);
+        }
+        while sims.len() < LANES {
+            sims.push(crate::build(&ready[0].scenario).ok()?);
+        }
+        let mut metrics = crate::lockstep::run_group(sims)?;
+        metrics.truncate(ready.len());
+        Some(metrics)
     }
 
     /// Runs one variant on the calling thread.
@@ -231,36 +318,61 @@ impl Batch {
         options: &BatchOptions,
         hook: &dyn RunHook,
     ) -> RunOutcome {
-        let refused = |seed: Option<u64>, e: ScenarioError| RunOutcome {
-            index,
-            seed,
-            status: RunStatus::Refused,
-            message: e.to_string(),
-            metrics: None,
-            record: None,
+        match self.prepare(index, variant) {
+            Ok(p) => {
+                let recorder = hook.start(index, &p.table, &p.sim.columns());
+                self.run_prepared(index, p, recorder, options)
+            }
+            Err(refused) => *refused,
+        }
+    }
+
+    /// Resolves, parses and builds a variant, or its refusal as an outcome.
+    fn prepare(&self, index: usize, variant: &Variant) -> Result<Prepared, Box<RunOutcome>> {
+        let refused = |seed: Option<u64>, e: ScenarioError| {
+            Box::new(RunOutcome {
+                index,
+                seed,
+                status: RunStatus::Refused,
+                message: e.to_string(),
+                metrics: None,
+                record: None,
+            })
         };
-        let table = match self.resolve(variant) {
-            Ok(t) => t,
-            Err(e) => return refused(variant.seed, e),
-        };
+        let table = self
+            .resolve(variant)
+            .map_err(|e| refused(variant.seed, e))?;
         let scenario = match ScenarioFile::from_table(table.clone()) {
             Ok(ScenarioFile::ClosedLoop(s)) => s,
             Ok(ScenarioFile::Differentiation(_)) => {
-                return refused(
+                return Err(refused(
                     variant.seed,
                     ScenarioError::new("type", "a variant must stay a closed-loop scenario"),
-                )
+                ))
             }
-            Err(e) => return refused(variant.seed, e),
+            Err(e) => return Err(refused(variant.seed, e)),
         };
+        let sim = crate::build(&scenario).map_err(|e| refused(Some(scenario.seed), e))?;
+        Ok(Prepared {
+            table,
+            scenario,
+            sim,
+        })
+    }
+
+    /// Runs a prepared variant alone.
+    fn run_prepared(
+        &self,
+        index: usize,
+        prepared: Prepared,
+        recorder: Option<Box<dyn RunRecorder>>,
+        options: &BatchOptions,
+    ) -> RunOutcome {
+        let Prepared { scenario, sim, .. } = prepared;
         let seed = Some(scenario.seed);
-        let sim = match crate::build(&scenario) {
-            Ok(sim) => sim,
-            Err(e) => return refused(seed, e),
-        };
         let columns = sim.columns();
         let mut sink = Both {
-            recorder: hook.start(index, &table, &columns),
+            recorder,
             thinned: (index < options.record_runs)
                 .then(|| ThinnedSeries::new(columns, options.record_rows)),
         };

@@ -1385,6 +1385,7 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
         divergence_bound,
         state_names,
         metrics,
+        plant_spec: s.plant.clone(),
     })
 }
 

@@ -27,6 +27,11 @@ impl Integrator {
         }
     }
 
+    /// The method.
+    pub fn kind(&self) -> IntegratorKind {
+        self.kind
+    }
+
     /// Advances `x` from `t` to `t + dt` in place.
     pub fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, dt: f64, x: &mut [f64]) {
         let [k1, k2, k3, k4] = &mut self.k;

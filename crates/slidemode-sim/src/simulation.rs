@@ -105,6 +105,8 @@ pub struct Simulation {
     pub(crate) divergence_bound: f64,
     pub(crate) state_names: Vec<String>,
     pub(crate) metrics: MetricsSettings,
+    /// The plant's scenario table, from which the lockstep builds its lanes' plant.
+    pub(crate) plant_spec: crate::scenario::PlantSpec,
 }
 
 impl Simulation {
@@ -312,11 +314,20 @@ impl Simulation {
         progress: &mut dyn FnMut(u64, u64),
         compiled: bool,
     ) -> Result<Metrics, DivergenceError> {
+        let (mut plan, mut lp) = self.into_plan();
+        if compiled && crate::compiled::compilable(&lp) {
+            return crate::compiled::run(lp, &mut plan, sink, progress);
+        }
+        run_loop(&mut lp, &mut plan, sink, progress)
+    }
+
+    /// The run's plan and its loop.
+    pub(crate) fn into_plan(self) -> (RunPlan, ClosedLoop) {
         let p = self.lp.plant.as_ref();
-        let mut plan = RunPlan {
+        let plan = RunPlan {
             columns: self.columns(),
-            outputs: p.outputs(),
-            inputs: p.inputs(),
+            outputs: p.outputs().to_vec(),
+            inputs: p.inputs().to_vec(),
             name: self.name,
             integrator: self.integrator,
             x0: self.x0,
@@ -327,11 +338,7 @@ impl Simulation {
             state_names: self.state_names,
             metrics: self.metrics,
         };
-        let mut lp = self.lp;
-        if compiled && crate::compiled::compilable(&lp) {
-            return crate::compiled::run(lp, &mut plan, sink, progress);
-        }
-        run_loop(&mut lp, &mut plan, sink, progress)
+        (plan, self.lp)
     }
 }
 
@@ -348,8 +355,16 @@ pub(crate) struct RunPlan {
     pub metrics: MetricsSettings,
     /// The recorded columns (named in a divergence).
     pub columns: Vec<Column>,
-    pub outputs: &'static [SignalInfo],
-    pub inputs: &'static [SignalInfo],
+    pub outputs: Vec<SignalInfo>,
+    pub inputs: Vec<SignalInfo>,
+}
+
+/// The metric accumulators of a finished run, one per output and input channel.
+pub(crate) struct Accumulated {
+    pub errors: Vec<ErrorAccumulator>,
+    pub inputs: Vec<ControlAccumulator>,
+    pub steps_info: Vec<StepInfoAccumulator>,
+    pub plant_projections: u64,
 }
 
 impl RunPlan {
@@ -430,7 +445,7 @@ impl RunPlan {
                 format!("{u}{k}")
             }
         };
-        for s in self.outputs {
+        for s in &self.outputs {
             let u = s.unit;
             for (metric, unit) in [
                 ("ame", u.to_string()),
@@ -457,7 +472,7 @@ impl RunPlan {
                 units.insert(format!("output.{}.{metric}", s.name), unit);
             }
         }
-        for s in self.inputs {
+        for s in &self.inputs {
             let u = s.unit;
             for (metric, unit) in [
                 ("energy", format!("{} s", power(u, "^2"))),
@@ -491,6 +506,22 @@ pub(crate) fn run_loop<L: Pipeline>(
     sink: &mut dyn RowSink,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<Metrics, DivergenceError> {
+    let acc = accumulate(lp, plan, sink, progress)?;
+    plan.metrics_of(
+        &acc.errors,
+        &acc.inputs,
+        &acc.steps_info,
+        acc.plant_projections,
+    )
+}
+
+/// The run loop: steps `lp` from `plan.x0` and accumulates the metrics of every channel.
+pub(crate) fn accumulate<L: Pipeline>(
+    lp: &mut L,
+    plan: &mut RunPlan,
+    sink: &mut dyn RowSink,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<Accumulated, DivergenceError> {
     let mut errors: Vec<ErrorAccumulator> = plan
         .outputs
         .iter()
@@ -593,24 +624,44 @@ pub(crate) fn run_loop<L: Pipeline>(
         }
     }
     progress(plan.steps, plan.steps);
-    let metrics = plan.finish(&errors, &inputs, &steps_info, plan.steps, plant_projections);
-    // Finite samples can still sum past f64's range (a reference of 1e308): a metric that
-    // overflows is reported, never written as null.
-    let overflow = metrics
-        .cells()
-        .into_iter()
-        .find(|(_, v)| v.is_some_and(|v| !v.is_finite()));
-    if let Some((name, value)) = overflow {
-        return Err(DivergenceError {
-            time: plan.steps as f64 * plan.dt,
-            step: plan.steps,
-            state: name,
-            value: value.unwrap_or(f64::NAN),
-            bound: plan.divergence_bound,
-            kind: DivergenceKind::Metric,
-            // Its metrics are the overflowed ones: none to report.
-            partial: None,
-        });
+    Ok(Accumulated {
+        errors,
+        inputs,
+        steps_info,
+        plant_projections,
+    })
+}
+
+impl RunPlan {
+    /// The metrics of a whole run from its accumulators (one per channel of this plan), or the
+    /// divergence of a metric that overflowed.
+    pub(crate) fn metrics_of(
+        &self,
+        errors: &[ErrorAccumulator],
+        inputs: &[ControlAccumulator],
+        steps_info: &[StepInfoAccumulator],
+        plant_projections: u64,
+    ) -> Result<Metrics, DivergenceError> {
+        let plan = self;
+        let metrics = plan.finish(errors, inputs, steps_info, plan.steps, plant_projections);
+        // Finite samples can still sum past f64's range (a reference of 1e308): a metric that
+        // overflows is reported, never written as null.
+        let overflow = metrics
+            .cells()
+            .into_iter()
+            .find(|(_, v)| v.is_some_and(|v| !v.is_finite()));
+        if let Some((name, value)) = overflow {
+            return Err(DivergenceError {
+                time: plan.steps as f64 * plan.dt,
+                step: plan.steps,
+                state: name,
+                value: value.unwrap_or(f64::NAN),
+                bound: plan.divergence_bound,
+                kind: DivergenceKind::Metric,
+                // Its metrics are the overflowed ones: none to report.
+                partial: None,
+            });
+        }
+        Ok(metrics)
     }
-    Ok(metrics)
 }

@@ -26,6 +26,7 @@ fn run(sweep: &str, threads: usize) -> SweepResult {
         threads,
         record_runs: 3,
         record_rows: 50,
+        ..BatchOptions::default()
     };
     s.run(&options, &NoHook).unwrap()
 }

@@ -185,6 +185,11 @@ impl<T: Real, M: NominalModel<T>> SuperTwistingObserver<T, M> {
         &self.params
     }
 
+    /// The nominal model.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
     /// `(x̂1', x̂2')` and the output at estimates `(x1_hat, x2_hat)`.
     fn evaluate(
         &self,

@@ -15,6 +15,7 @@ use super::{
 use crate::catalog::KeyDoc;
 use crate::check::{missing, row, CheckRow};
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "pd_uncertainty_estimator"`; `u` is an acceleration.
@@ -91,7 +92,9 @@ impl LawKind for PdUncertaintyEstimator {
                 .map_err(on_channel(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
@@ -145,4 +148,24 @@ impl LawKind for PdUncertaintyEstimator {
             }
         }
     }
+}
+
+/// The law of every run of a lockstep group: the gains in lanes, the sign and discretization
+/// shared.
+fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: fn(&PdUncertaintyEstimatorParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let block = Block::new(PdUncertaintyEstimatorParams {
+        kp: p(|q| q.kp),
+        kd: p(|q| q.kd),
+        f0: p(|q| q.f0),
+        tanh_slope: p(|q| q.tanh_slope),
+        km: p(|q| q.km),
+        k: p(|q| q.k),
+        sign: same(each, |b| b.params().sign)?,
+        sample_time: p(|q| q.sample_time),
+        discretization: same(each, |b| b.params().discretization)?,
+        initial_estimate: p(|q| q.initial_estimate),
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }

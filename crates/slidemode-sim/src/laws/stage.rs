@@ -2,27 +2,30 @@
 //! core's blocks, [`Channels`] (continuous and discrete forms) and [`DiscreteChannels`]
 //! (discrete by design).
 
+use std::any::Any;
 use std::fmt;
 
 use slidemode_core::controllers::{ReferenceTrackingInput, TrackingInput};
 use slidemode_core::diagnostics::{Diagnostics, Field};
-use slidemode_core::{ContinuousBlock, DiscreteBlock};
+use slidemode_core::{ContinuousBlock, DiscreteBlock, Real};
 
+use crate::lane_blocks::LaneLaw;
 use crate::signal::Derivatives;
 
-/// Everything a channel's law may read: the error, its rate and the reference's derivatives.
+/// Everything a channel's law may read: the error, its rate and the reference's derivatives
+/// (`T`: `f64`, or [`Lanes`](crate::lanes::Lanes) of several runs in the lockstep).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LawInput {
+pub struct LawInput<T = f64> {
     /// `e = y − r`.
-    pub error: f64,
+    pub error: T,
     /// `ė` from the derivative source.
-    pub error_rate: f64,
+    pub error_rate: T,
     /// `ë` from the derivative source where it estimates one (Levant A2 of order ≥ 2), else 0.
-    pub error_acceleration: f64,
+    pub error_acceleration: T,
     /// `ṙ`.
-    pub reference_rate: f64,
+    pub reference_rate: T,
     /// `r̈`.
-    pub reference_acceleration: f64,
+    pub reference_acceleration: T,
 }
 
 impl LawInput {
@@ -38,13 +41,13 @@ impl LawInput {
 }
 
 /// The input type a core block reads, made from a [`LawInput`].
-pub trait FromLawInput: Copy {
+pub trait FromLawInput<T = f64>: Copy {
     /// The block's view of the channel.
-    fn from_law_input(input: &LawInput) -> Self;
+    fn from_law_input(input: &LawInput<T>) -> Self;
 }
 
-impl FromLawInput for TrackingInput<f64> {
-    fn from_law_input(i: &LawInput) -> Self {
+impl<T: Real> FromLawInput<T> for TrackingInput<T> {
+    fn from_law_input(i: &LawInput<T>) -> Self {
         TrackingInput {
             error: i.error,
             error_rate: i.error_rate,
@@ -52,8 +55,8 @@ impl FromLawInput for TrackingInput<f64> {
     }
 }
 
-impl FromLawInput for ReferenceTrackingInput<f64> {
-    fn from_law_input(i: &LawInput) -> Self {
+impl<T: Real> FromLawInput<T> for ReferenceTrackingInput<T> {
+    fn from_law_input(i: &LawInput<T>) -> Self {
         ReferenceTrackingInput {
             error: i.error,
             error_rate: i.error_rate,
@@ -63,11 +66,11 @@ impl FromLawInput for ReferenceTrackingInput<f64> {
     }
 }
 
-impl FromLawInput for slidemode_core::controllers::hosm::SigmaDerivatives<f64> {
+impl<T: Real> FromLawInput<T> for slidemode_core::controllers::hosm::SigmaDerivatives<T> {
     /// `σ = e`, `σ' = ė`, `σ'' = ë` (where the derivative source estimates it).
-    fn from_law_input(i: &LawInput) -> Self {
+    fn from_law_input(i: &LawInput<T>) -> Self {
         slidemode_core::controllers::hosm::SigmaDerivatives {
-            values: [i.error, i.error_rate, i.error_acceleration, 0.0],
+            values: [i.error, i.error_rate, i.error_acceleration, T::zero()],
         }
     }
 }
@@ -110,6 +113,15 @@ pub trait LawStage: fmt::Debug + Send + Sync {
     fn step(&mut self, e: &[f64], d: &[f64], dd: &[f64], r: &[Derivatives], diag: &mut [f64]);
     /// A copy (the loop is cloned for batches).
     fn clone_box(&self) -> Box<dyn LawStage>;
+    /// The stage as `Any`, so that a lockstep group can find the same stage type in each run.
+    fn as_any(&self) -> &dyn Any;
+    /// The law of every run of a lockstep group ([`crate::lockstep`]), gathered from `group`
+    /// (this stage's twins, one per run, this one first); `None` when the law has no lane form
+    /// or the runs differ in more than numbers.
+    fn lanes(&self, group: &[&dyn LawStage]) -> Option<Box<dyn LaneLaw>> {
+        let _ = group;
+        None
+    }
     /// Runs a single-channel loop as the compiled loop, monomorphic in this stage's type
     /// ([`crate::compiled`]).
     fn run_single(
@@ -144,12 +156,17 @@ fn step_each<B, I, O>(
     }
 }
 
+/// Builds the lanes' law from one block of each run of a group, and the stage's
+/// `starts_from_sample`.
+pub type LaneBuilder<B> = fn(&[&B], bool) -> Option<Box<dyn LaneLaw>>;
+
 /// One core block per channel, with a continuous and a discrete form.
 #[derive(Debug, Clone)]
 pub struct Channels<B> {
     blocks: Vec<B>,
     dims: Vec<usize>,
     from_sample: bool,
+    lanes: Option<LaneBuilder<B>>,
 }
 
 impl<B, I, O> Channels<B>
@@ -163,6 +180,15 @@ where
             blocks,
             dims,
             from_sample: false,
+            lanes: None,
+        }
+    }
+
+    /// With a lane form: a single-channel loop of this law can run in a lockstep group.
+    pub fn with_lanes(self, lanes: LaneBuilder<B>) -> Self {
+        Channels {
+            lanes: Some(lanes),
+            ..self
         }
     }
 
@@ -249,6 +275,23 @@ where
     fn clone_box(&self) -> Box<dyn LawStage> {
         Box::new(self.clone())
     }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+    fn lanes(&self, group: &[&dyn LawStage]) -> Option<Box<dyn LaneLaw>> {
+        let build = self.lanes?;
+        let each = group
+            .iter()
+            .map(|stage| {
+                let c = stage.as_any().downcast_ref::<Self>()?;
+                match c.blocks.as_slice() {
+                    [b] if c.from_sample == self.from_sample => Some(b),
+                    _ => None,
+                }
+            })
+            .collect::<Option<Vec<&B>>>()?;
+        build(&each, self.from_sample)
+    }
     fn run_single(
         self: Box<Self>,
         run: crate::compiled::CompiledRun<'_>,
@@ -305,6 +348,9 @@ where
     }
     fn clone_box(&self) -> Box<dyn LawStage> {
         Box::new(self.clone())
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
     }
     fn run_single(
         self: Box<Self>,

@@ -1,0 +1,470 @@
+//! The lockstep: [`LANES`] runs of one loop structure advanced together, one run per lane of
+//! every number ([`Lanes`]), so that each block's arithmetic serves all of
+//! them at once and the time-only terms (reference, disturbances), the stage glue and the run
+//! loop's bookkeeping are paid once per group instead of once per run.
+//!
+//! Which runs: a group of runs that the compiled loop covers ([`crate::compiled`]) and that
+//! differ in numbers only — the same plant kind, derivative source, law, reference,
+//! disturbances, integrator, step, duration and metric settings, with the plant, derivative
+//! source and law on the lane shortlist ([`crate::lane_blocks`]); a continuous controller and
+//! derivative source, a sensor without noise or sampling. Batches try every group of
+//! [`LANES`] consecutive variants ([`crate::batch`]).
+//!
+//! Bytes: every stage makes the same operations on each lane as [`crate::compiled`]'s loop on
+//! the run (the lanes' operations are `f64`'s own, lane by lane), so each run's metrics are its
+//! scalar metrics, bit for bit; `tests/lockstep.rs` checks it. A run whose lanes leave lockstep
+//! (a branch that goes both ways, see [`crate::lanes`]), diverges or overflows a metric makes
+//! the whole group run again one run at a time, so every outcome, including a divergence's
+//! message, is the scalar one.
+//!
+//! The state of the group is one `f64` vector with run `j`'s state `i` at `i · LANES + j`: the
+//! integrators act element by element, so each run is integrated exactly as alone. The run
+//! loop sees the group as a loop with `LANES` output and input channels and
+//! keeps one set of metric accumulators per run.
+
+use core::slice::{from_mut, from_ref};
+
+use num_traits::{Float, Zero};
+use slidemode_core::functions::clamp_symmetric;
+use slidemode_plants::Plant;
+
+use crate::closed_loop::{ClosedLoop, Layout, ReferenceChannel};
+use crate::compiled::compilable;
+use crate::controller::{InputGain, Mode};
+use crate::integrator::{Integrator, OdeSystem};
+use crate::lane_blocks::{gather, lane_plant, same, Lane, LaneDerivative, LaneLaw, LANES};
+use crate::lanes::{take_divergence, Lanes};
+use crate::laws::LawInput;
+use crate::pipeline::Pipeline;
+use crate::recorder::NullSink;
+use crate::scenario::PlantSpec;
+use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
+use crate::simulation::{accumulate, Metrics, RunPlan, Simulation};
+use crate::time_cache::TimeCache;
+
+/// Runs `sims` (exactly [`LANES`] of them) in lockstep and returns each run's metrics, or
+/// `None` when the group cannot run in lanes or did not stay in lockstep to the end (diverged,
+/// left lockstep, overflowed a metric): the caller then runs each alone.
+pub fn run_group(sims: Vec<Simulation>) -> Option<Vec<Metrics>> {
+    if sims.len() != LANES || !sims.iter().all(|s| compilable(&s.lp)) {
+        return None;
+    }
+    let specs: Vec<&PlantSpec> = sims.iter().map(|s| &s.plant_spec).collect();
+    let plant = lane_plant(&specs)?;
+    let (plans, loops): (Vec<RunPlan>, Vec<ClosedLoop>) =
+        sims.into_iter().map(Simulation::into_plan).unzip();
+    let mut group = LaneLoop::gather(&loops, plant)?;
+    let mut plan = group_plan(&plans)?;
+    // Decisions made while gathering (the blocks' parameter checks) agreed in every lane.
+    take_divergence();
+    let acc = accumulate(&mut group, &mut plan, &mut NullSink, &mut |_, _| {}).ok()?;
+    if take_divergence() {
+        return None;
+    }
+    plans
+        .iter()
+        .enumerate()
+        .map(|(j, p)| {
+            p.metrics_of(
+                &acc.errors[j..=j],
+                &acc.inputs[j..=j],
+                &acc.steps_info[j..=j],
+                acc.plant_projections,
+            )
+            .ok()
+        })
+        .collect()
+}
+
+/// The group's plan: the runs' common settings, their states interleaved, one output and one
+/// input channel per run.
+fn group_plan(plans: &[RunPlan]) -> Option<RunPlan> {
+    let each: Vec<&RunPlan> = plans.iter().collect();
+    same(&each, |p| {
+        (
+            p.dt.to_bits(),
+            p.steps,
+            p.decimation,
+            p.divergence_bound.to_bits(),
+            p.integrator.kind(),
+            p.x0.len(),
+        )
+    })?;
+    same(&each, |p| p.metrics.clone())?;
+    let p0 = &plans[0];
+    let (output, input) = match (p0.outputs.as_slice(), p0.inputs.as_slice()) {
+        ([o], [i]) => (*o, *i),
+        _ => return None,
+    };
+    let n = p0.x0.len() * LANES;
+    Some(RunPlan {
+        name: p0.name.clone(),
+        integrator: Integrator::new(p0.integrator.kind(), n),
+        x0: (0..n).map(|k| plans[k % LANES].x0[k / LANES]).collect(),
+        dt: p0.dt,
+        steps: p0.steps,
+        decimation: p0.decimation,
+        divergence_bound: p0.divergence_bound,
+        state_names: (0..n)
+            .map(|k| format!("run {} {}", k % LANES, p0.state_names[k / LANES]))
+            .collect(),
+        metrics: p0.metrics.clone(),
+        columns: p0.columns.clone(),
+        outputs: vec![output; LANES],
+        inputs: vec![input; LANES],
+    })
+}
+
+/// The time-only terms at one instant, shared by every lane.
+#[derive(Debug, Clone)]
+struct TimeTerms {
+    r: Derivatives,
+    w: Vec<f64>,
+}
+
+/// `InputGain` with the runs' gains in lanes.
+enum LaneGain {
+    Identity,
+    Diagonal(Lane),
+    Plant,
+}
+
+/// The group's loop: `SingleLoop` of [`crate::compiled`] with every signal in lanes.
+struct LaneLoop {
+    plant: Box<dyn Plant<Lane> + Send + Sync>,
+    derivative: LaneDerivative,
+    law: Box<dyn LaneLaw>,
+    gain: LaneGain,
+    saturation: Option<Lane>,
+    quantization: Option<Lane>,
+    reference: SignalSpec,
+    disturbances: Vec<SignalSpec>,
+    layout: Layout,
+    reference_order: usize,
+    reads_output_rate: bool,
+    time_terms: TimeCache<TimeTerms>,
+    fresh: bool,
+    /// The group's state and its derivative, per state index.
+    x: Vec<Lane>,
+    dx: Vec<Lane>,
+    derivative_diag: Vec<Lane>,
+    law_diag: Vec<Lane>,
+    law_dx: Vec<Lane>,
+    matrix: [Lane; 1],
+    r: Derivatives,
+    y: Lane,
+    y_rate: Lane,
+    y_m: Lane,
+    e: Lane,
+    d: Lane,
+    u_c: Lane,
+    u_cmd: Lane,
+    u_a: Lane,
+    w: Vec<f64>,
+    w_lanes: Vec<Lane>,
+}
+
+impl LaneLoop {
+    /// The group's loop from each run's loop, when they differ in numbers only and every part
+    /// has a lane form.
+    fn gather(loops: &[ClosedLoop], plant: Box<dyn Plant<Lane> + Send + Sync>) -> Option<Self> {
+        let each: Vec<&ClosedLoop> = loops.iter().collect();
+        let lp = &loops[0];
+        let layout = same(&each, |l| l.layout.clone())?;
+        same(&each, |l| l.reference_order)?;
+        let reference = same(&each, |l| match l.references.as_slice() {
+            [ReferenceChannel::Signal(s)] => Some(s.clone()),
+            _ => None,
+        })??;
+        let disturbances = same(&each, |l| l.disturbances.clone())?;
+        let ideal_sensor = each
+            .iter()
+            .all(|l| l.sensor.noise.is_none() && l.sensor.sampling.is_none());
+        let continuous = each.iter().all(|l| l.controller.mode == Mode::Continuous);
+        if !ideal_sensor || !continuous {
+            return None;
+        }
+        let quantization = match same(&each, |l| l.sensor.quantization.is_some())? {
+            true => Some(gather(&each, |l| l.sensor.quantization.unwrap_or(f64::NAN))),
+            false => None,
+        };
+        let saturation = match same(&each, |l| l.actuator.saturation.is_some())? {
+            true => Some(gather(&each, |l| l.actuator.saturation.unwrap_or(f64::NAN))),
+            false => None,
+        };
+        same(&each, |l| std::mem::discriminant(&l.controller.gain))?;
+        let gain = match &lp.controller.gain {
+            InputGain::Identity => LaneGain::Identity,
+            InputGain::Plant => LaneGain::Plant,
+            InputGain::Diagonal(_) => {
+                LaneGain::Diagonal(gather(&each, |l| match &l.controller.gain {
+                    InputGain::Diagonal(g) => g.first().copied().unwrap_or(f64::NAN),
+                    _ => f64::NAN,
+                }))
+            }
+        };
+        let sources: Vec<_> = each.iter().map(|l| &l.derivative).collect();
+        let derivative = LaneDerivative::gather(&sources)?;
+        let stages = each
+            .iter()
+            .map(|l| l.controller.laws.as_deref())
+            .collect::<Option<Vec<_>>>()?;
+        let law = stages[0].lanes(&stages)?;
+        let signal = |f: fn(&ClosedLoop) -> f64| gather(&each, f);
+        let n = lp.layout.actuator.end;
+        let mut group = LaneLoop {
+            reads_output_rate: matches!(derivative, LaneDerivative::Measured),
+            derivative_diag: vec![Lane::zero(); derivative.width()],
+            law_diag: vec![Lane::zero(); law.width()],
+            law_dx: vec![Lane::zero(); law.state_dim()],
+            x: vec![Lane::zero(); n],
+            dx: vec![Lane::zero(); n],
+            matrix: [Lane::zero()],
+            r: lp.sig.r[0],
+            y: signal(|l| l.sig.y[0]),
+            y_rate: signal(|l| l.sig.y_rate[0]),
+            y_m: signal(|l| l.sig.y_m[0]),
+            e: signal(|l| l.sig.e[0]),
+            d: signal(|l| l.sig.d[0]),
+            u_c: signal(|l| l.sig.u_c[0]),
+            u_cmd: signal(|l| l.sig.u_cmd[0]),
+            u_a: signal(|l| l.sig.u_a[0]),
+            w: lp.sig.w.clone(),
+            w_lanes: vec![Lane::zero(); disturbances.len()],
+            time_terms: TimeCache::new(TimeTerms {
+                r: [0.0; MAX_DERIVATIVE + 1],
+                w: vec![0.0; disturbances.len()],
+            }),
+            fresh: false,
+            reference_order: lp.reference_order,
+            plant,
+            derivative,
+            law,
+            gain,
+            saturation,
+            quantization,
+            reference,
+            disturbances,
+            layout,
+        };
+        // The parts' state sizes must be the scalar ones (the layout is shared).
+        let l = &group.layout;
+        (group.derivative.state_dim() == l.derivative.len()
+            && group.law.state_dim() == l.controller.len()
+            && l.reference.is_empty()
+            && l.actuator.is_empty())
+        .then_some(())?;
+        group.w_lanes = group.w.iter().map(|&v| Lane::splat(v)).collect();
+        Some(group)
+    }
+
+    /// The group's `f64` state (run `j`'s state `i` at `i · LANES + j`) into `self.x`.
+    fn load(&mut self, x: &[f64]) {
+        for (lane, chunk) in self.x.iter_mut().zip(x.chunks_exact(LANES)) {
+            *lane = Lanes(core::array::from_fn(|j| chunk[j]));
+        }
+    }
+
+    fn store(from: &[Lane], x: &mut [f64]) {
+        for (lane, chunk) in from.iter().zip(x.chunks_exact_mut(LANES)) {
+            chunk.copy_from_slice(&lane.0);
+        }
+    }
+
+    fn time_terms(&mut self, t: f64) -> usize {
+        let (reference, disturbances) = (&self.reference, &self.disturbances);
+        let order = self.reference_order;
+        self.time_terms.slot(t, |slot| {
+            slot.r = reference.eval_to(t, order);
+            for (w, s) in slot.w.iter_mut().zip(disturbances) {
+                *w = s.value(t);
+            }
+        })
+    }
+
+    fn law_input(&self) -> LawInput<Lane> {
+        LawInput {
+            error: self.e,
+            error_rate: self.d,
+            // `ë` is 0 unless the source estimates it, and no source on the shortlist does.
+            error_acceleration: Lane::zero(),
+            reference_rate: Lane::splat(self.r[1]),
+            reference_acceleration: Lane::splat(self.r[2]),
+        }
+    }
+
+    /// `Controller::apply_gain` for one channel, lane by lane.
+    fn apply_gain(&mut self) -> Lane {
+        let nu = self.law_diag[0];
+        match self.gain {
+            LaneGain::Identity => nu,
+            LaneGain::Diagonal(g) => g * nu,
+            LaneGain::Plant => {
+                self.plant
+                    .input_matrix(from_ref(&self.y_m), &mut self.matrix);
+                // The scalar loop's one-term sum, per lane.
+                let m = self.matrix[0];
+                Lanes(core::array::from_fn(|j| {
+                    [m.0[j] * nu.0[j]].into_iter().sum::<f64>()
+                }))
+            }
+        }
+    }
+
+    /// `SingleLoop::evaluate_at` on the loaded state.
+    fn evaluate_at(&mut self, t: f64) {
+        let slot = self.time_terms(t);
+        self.r = self.time_terms.get(slot).r;
+        let tl = Lane::splat(t);
+        let l = &self.layout;
+        let xp = &self.x[l.plant.clone()];
+        self.plant
+            .output(tl, xp, from_ref(&self.u_a), from_mut(&mut self.y));
+        if self.reads_output_rate {
+            self.plant
+                .output_rate(tl, xp, from_ref(&self.u_a), from_mut(&mut self.y_rate));
+        }
+        // The sensor without noise: `quantize(y + 0)`.
+        let measured = self.y + Lane::zero();
+        self.y_m = match self.quantization {
+            Some(q) => q * (measured / q).round(),
+            None => measured,
+        };
+        self.e = self.y_m - Lane::splat(self.r[0]);
+        self.d = self.derivative.rate(
+            tl,
+            &self.x[l.derivative.clone()],
+            self.y_m,
+            self.u_a,
+            self.y_rate,
+            Lane::splat(self.r[1]),
+            &mut self.derivative_diag,
+        );
+        let input = self.law_input();
+        self.law.output_and_derivative(
+            tl,
+            &self.x[l.controller.clone()],
+            &input,
+            &mut self.law_diag,
+            &mut self.law_dx,
+        );
+        self.u_c = self.apply_gain();
+        self.u_cmd = match self.saturation {
+            Some(limit) => clamp_symmetric(self.u_c, limit),
+            None => self.u_c,
+        };
+        self.u_a = self.u_cmd;
+        let w = &self.time_terms.get(slot).w;
+        crate::short_copy::copy(&mut self.w, w);
+        for (lane, &v) in self.w_lanes.iter_mut().zip(w) {
+            *lane = Lane::splat(v);
+        }
+    }
+}
+
+impl Pipeline for LaneLoop {
+    fn start(&mut self, t: f64, x: &mut [f64]) {
+        self.load(x);
+        if self.derivative.starts_from_sample() {
+            self.evaluate_at(t);
+            let range = self.layout.derivative.clone();
+            self.derivative.start(self.y_m, &mut self.x[range]);
+        }
+        if self.law.starts_from_sample() {
+            self.evaluate_at(t);
+            let range = self.layout.controller.clone();
+            let input = self.law_input();
+            self.law.start(&input, &mut self.x[range]);
+        }
+        Self::store(&self.x, x);
+    }
+
+    /// Nothing is sampled in a lockstep group.
+    fn is_instant(&self, _k: u64) -> bool {
+        false
+    }
+
+    fn evaluate(&mut self, t: f64, x: &[f64]) {
+        self.load(x);
+        self.evaluate_at(t);
+    }
+
+    fn sample(&mut self, _k: u64, t: f64, x: &[f64]) {
+        self.evaluate(t, x);
+        self.fresh = true;
+    }
+
+    fn errors(&self) -> &[f64] {
+        &self.e.0
+    }
+    fn applied_inputs(&self) -> &[f64] {
+        &self.u_a.0
+    }
+    fn outputs(&self) -> &[f64] {
+        &self.y.0
+    }
+    fn reference(&self, _i: usize) -> f64 {
+        self.r[0]
+    }
+
+    fn signals_finite(&self) -> bool {
+        // `v · 0` is NaN exactly when `v` is not finite (see `ClosedLoop`).
+        let zero = Lane::zero();
+        let mut acc = zero;
+        for v in [
+            self.u_a, self.y, self.y_m, self.e, self.d, self.u_c, self.u_cmd,
+        ] {
+            acc = acc + v * zero;
+        }
+        for v in self.derivative_diag.iter().chain(&self.law_diag) {
+            acc = acc + *v * zero;
+        }
+        let mut shared = self.r[0] * 0.0;
+        for v in &self.w {
+            shared += v * 0.0;
+        }
+        shared == 0.0 && acc.0.iter().all(|v| *v == 0.0)
+    }
+
+    /// A group is run for its metrics only: the row holds the time alone.
+    fn record_row(&self, t: f64, _x: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.push(t);
+    }
+
+    fn project(&mut self, x: &mut [f64]) -> bool {
+        self.load(x);
+        let projected = self.plant.project(&mut self.x[self.layout.plant.clone()]);
+        self.law
+            .project(&mut self.x[self.layout.controller.clone()]);
+        Self::store(&self.x, x);
+        projected
+    }
+}
+
+impl OdeSystem for LaneLoop {
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.load(x);
+        if !std::mem::take(&mut self.fresh) {
+            self.evaluate_at(t);
+        }
+        let tl = Lane::splat(t);
+        let l = &self.layout;
+        self.plant.rhs(
+            tl,
+            &self.x[l.plant.clone()],
+            from_ref(&self.u_a),
+            &self.w_lanes,
+            &mut self.dx[l.plant.clone()],
+        );
+        self.derivative.derivative(
+            tl,
+            &self.x[l.derivative.clone()],
+            self.y_m,
+            self.u_a,
+            &mut self.dx[l.derivative.clone()],
+        );
+        self.dx[l.controller.clone()].copy_from_slice(&self.law_dx);
+        Self::store(&self.dx, dx);
+    }
+}

@@ -1,0 +1,148 @@
+//! The lockstep (`slidemode_sim::lockstep`): a group of runs in SIMD lanes gives each run its
+//! scalar metrics, bit for bit; batches give the same outcomes with and without it, including
+//! a run that diverges inside a group and runs the lockstep does not cover.
+
+use slidemode_sim::batch::{Batch, BatchOptions, NoHook, RunOutcome, Variant};
+use slidemode_sim::lane_blocks::LANES;
+use slidemode_sim::overrides::KeyPath;
+use slidemode_sim::Simulation;
+
+fn text(path: &str) -> String {
+    std::fs::read_to_string(format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+}
+
+/// Seed 001's §4.1 loop (the Monte-Carlo sweep's), cut to 0.5 s.
+fn seed_001() -> String {
+    text("scenarios/studies/aguilar2012/sim_printed.toml")
+        .replace("duration = 20.0", "duration = 0.5")
+        .replace("final_window = 5.0", "final_window = 0.2")
+}
+
+fn variants(key: &str, values: &[f64]) -> Vec<Variant> {
+    values
+        .iter()
+        .map(|v| Variant {
+            seed: None,
+            overrides: vec![(KeyPath::parse(key).unwrap(), toml::Value::Float(*v))],
+        })
+        .collect()
+}
+
+fn build_all(scenario: &str, variants: &[Variant]) -> Vec<Simulation> {
+    let batch = Batch::from_toml(scenario).unwrap();
+    variants
+        .iter()
+        .map(|v| {
+            let table = batch.resolve(v).unwrap();
+            slidemode_sim::load(&toml::to_string(&table).unwrap()).unwrap()
+        })
+        .collect()
+}
+
+/// Every outcome as JSON text (the bits of every number survive).
+fn bytes(outcomes: &[RunOutcome]) -> Vec<String> {
+    outcomes
+        .iter()
+        .map(|o| {
+            format!(
+                "{} {:?} {:?} {} {}",
+                o.index,
+                o.seed,
+                o.status,
+                o.message,
+                serde_json::to_string(&o.metrics).unwrap()
+            )
+        })
+        .collect()
+}
+
+fn run_batch(scenario: &str, variants: &[Variant], lockstep: bool, threads: usize) -> Vec<String> {
+    let options = BatchOptions {
+        threads,
+        lockstep,
+        ..BatchOptions::default()
+    };
+    bytes(
+        &Batch::from_toml(scenario)
+            .unwrap()
+            .run(variants, &options, &NoHook)
+            .unwrap(),
+    )
+}
+
+fn gravities(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| 14.03 * (0.8 + 0.4 * i as f64 / n as f64))
+        .collect()
+}
+
+#[test]
+fn a_group_in_lanes_gives_each_run_its_scalar_metrics_bit_for_bit() {
+    let scenario = seed_001();
+    let vs = variants("plant.gravity_coefficient", &gravities(LANES));
+    let lanes = slidemode_sim::lockstep::run_group(build_all(&scenario, &vs))
+        .expect("seed 001's loop runs in lanes");
+    for (sim, m) in build_all(&scenario, &vs).into_iter().zip(&lanes) {
+        let alone = sim.run_metrics(&mut |_, _| {}).unwrap();
+        assert_eq!(
+            serde_json::to_string(&alone).unwrap(),
+            serde_json::to_string(m).unwrap()
+        );
+    }
+    // The runs differ (the lanes are not one run repeated).
+    assert_ne!(
+        serde_json::to_string(&lanes[0]).unwrap(),
+        serde_json::to_string(&lanes[1]).unwrap()
+    );
+}
+
+#[test]
+fn gains_and_observer_parameters_in_lanes_too() {
+    let scenario = seed_001();
+    for (key, base) in [
+        ("controller.law.k[0]", 61.28),
+        ("derivative.a2", 41.6),
+        ("plant.input_gain", 5.4),
+    ] {
+        let values: Vec<f64> = (0..LANES)
+            .map(|i| base * (0.9 + 0.2 * i as f64 / LANES as f64))
+            .collect();
+        let vs = variants(key, &values);
+        let lanes = slidemode_sim::lockstep::run_group(build_all(&scenario, &vs))
+            .unwrap_or_else(|| panic!("{key} in lanes"));
+        for (sim, m) in build_all(&scenario, &vs).into_iter().zip(&lanes) {
+            let alone = sim.run_metrics(&mut |_, _| {}).unwrap();
+            assert_eq!(alone, *m, "{key}");
+        }
+    }
+}
+
+#[test]
+fn batches_give_the_same_outcomes_with_and_without_lanes() {
+    // 19 runs: two full groups and a padded one; one run diverges (a tiny divergence bound),
+    // so its group runs again one by one.
+    let mut vs = variants("plant.gravity_coefficient", &gravities(19));
+    vs[9].overrides.push((
+        KeyPath::parse("plant.initial_state[0]").unwrap(),
+        toml::Value::Float(1e9),
+    ));
+    let scalar = run_batch(&seed_001(), &vs, false, 1);
+    assert!(scalar[9].contains("Diverged"), "{}", scalar[9]);
+    assert_eq!(scalar, run_batch(&seed_001(), &vs, true, 1));
+    assert_eq!(scalar, run_batch(&seed_001(), &vs, true, 2));
+}
+
+#[test]
+fn loops_off_the_shortlist_run_alone() {
+    // A noisy sensor is not run in lanes; the batch still gives the scalar outcomes.
+    let scenario = seed_001().replace(
+        "[derivative]",
+        "[sensor]\nnoise = { kind = \"uniform\", amplitude = 1e-3, sample_time = 1e-3 }\n\n[derivative]",
+    );
+    let vs = variants("plant.gravity_coefficient", &gravities(LANES));
+    assert!(slidemode_sim::lockstep::run_group(build_all(&scenario, &vs)).is_none());
+    assert_eq!(
+        run_batch(&scenario, &vs, false, 2),
+        run_batch(&scenario, &vs, true, 2)
+    );
+}
