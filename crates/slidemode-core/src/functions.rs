@@ -15,13 +15,13 @@
 use crate::Real;
 
 /// `sign(x)` with `sign(0) = 0`; NaN stays NaN.
-#[inline]
+#[inline(always)]
 pub fn sign<T: Real>(x: T) -> T {
     x.sign()
 }
 
 /// `sig(x, p) = |x|^p · sign(x)`; for `p = 0` this is [`sign`].
-#[inline]
+#[inline(always)]
 pub fn sig<T: Real>(x: T, p: T) -> T {
     if p == T::zero() {
         return sign(x);
@@ -34,13 +34,13 @@ pub fn sig<T: Real>(x: T, p: T) -> T {
 }
 
 /// `sat(x)`: `x` clipped to [−1, 1].
-#[inline]
+#[inline(always)]
 pub fn sat<T: Real>(x: T) -> T {
     x.max(-T::one()).min(T::one())
 }
 
 /// `x` clipped to `[-limit, limit]` (`limit ≥ 0`).
-#[inline]
+#[inline(always)]
 pub fn clamp_symmetric<T: Real>(x: T, limit: T) -> T {
     x.max(-limit).min(limit)
 }

@@ -16,42 +16,43 @@ use slidemode_core::observers::{
     DisturbanceEstimator, DisturbanceEstimatorOutput, HighGainObserver, HighGainObserverOutput,
     ObserverInput, SuperTwistingObserver, SuperTwistingObserverOutput, ViscousModel,
 };
-use slidemode_core::{ContinuousBlock, DiscreteBlock};
+use slidemode_core::{ContinuousBlock, DiscreteBlock, Real};
 
 use crate::controller::Mode;
+use crate::field_values::FieldValues;
 use crate::signal::Derivatives;
 
-/// What a derivative block reads at an instant.
+/// What a derivative block reads at an instant (`T`: `f64`, or the lanes of a lockstep group).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct DerivativeInput {
-    pub time: f64,
+pub(crate) struct DerivativeInput<T = f64> {
+    pub time: T,
     /// The differentiated signal: the error (differentiators) or the measurement (observer).
-    pub signal: f64,
+    pub signal: T,
     /// The plant input of this channel (the observer's nominal model uses it).
-    pub input: f64,
+    pub input: T,
     /// The output's rate from the plant state (read by the disturbance observer only).
-    pub rate: f64,
+    pub rate: T,
 }
 
 /// One channel's block.
 #[derive(Debug, Clone)]
-pub(crate) enum DerivativeBlock {
-    Backward(BackwardDifference<f64>),
+pub(crate) enum DerivativeBlock<T: Real = f64> {
+    Backward(BackwardDifference<T>),
     /// `use_z0_rate`: seed 000's estimate `z0'` instead of Levant's `z1`.
     SuperTwisting {
-        block: SuperTwistingDifferentiator<f64>,
+        block: SuperTwistingDifferentiator<T>,
         use_z0_rate: bool,
     },
-    Levant(LevantDifferentiator<f64>),
-    Filtered(FilteredDerivative<f64>),
-    Observer(SuperTwistingObserver<f64, ViscousModel<f64>>),
-    HighGain(HighGainObserver<f64>),
+    Levant(LevantDifferentiator<T>),
+    Filtered(FilteredDerivative<T>),
+    Observer(SuperTwistingObserver<T, ViscousModel<T>>),
+    HighGain(HighGainObserver<T>),
     /// O1 on the measured output rate.
-    Disturbance(DisturbanceEstimator<f64, ViscousModel<f64>>),
+    Disturbance(DisturbanceEstimator<T, ViscousModel<T>>),
 }
 
 /// The disturbance observer reads the velocity where the others read the position.
-fn rate_input(i: &DerivativeInput) -> ObserverInput<f64> {
+fn rate_input<T: Real>(i: &DerivativeInput<T>) -> ObserverInput<T> {
     ObserverInput {
         time: i.time,
         measured: i.rate,
@@ -59,7 +60,7 @@ fn rate_input(i: &DerivativeInput) -> ObserverInput<f64> {
     }
 }
 
-fn observer_input(i: &DerivativeInput) -> ObserverInput<f64> {
+fn observer_input<T: Real>(i: &DerivativeInput<T>) -> ObserverInput<T> {
     ObserverInput {
         time: i.time,
         measured: i.signal,
@@ -67,7 +68,7 @@ fn observer_input(i: &DerivativeInput) -> ObserverInput<f64> {
     }
 }
 
-impl DerivativeBlock {
+impl<T: Real> DerivativeBlock<T> {
     /// The recorded fields.
     pub fn fields(&self) -> &'static [Field] {
         match self {
@@ -138,7 +139,7 @@ impl DerivativeBlock {
         }
     }
 
-    pub fn initial_state(&self, x: &mut [f64]) {
+    pub fn initial_state(&self, x: &mut [T]) {
         match self {
             DerivativeBlock::Backward(_) => {}
             DerivativeBlock::SuperTwisting { block, .. } => {
@@ -152,7 +153,7 @@ impl DerivativeBlock {
         }
     }
 
-    pub fn derivative(&self, t: f64, x: &[f64], i: &DerivativeInput, dx: &mut [f64]) {
+    pub fn derivative(&self, t: T, x: &[T], i: &DerivativeInput<T>, dx: &mut [T]) {
         match self {
             DerivativeBlock::Backward(_) => {}
             DerivativeBlock::SuperTwisting { block, .. } => block.derivative(t, x, &i.signal, dx),
@@ -184,7 +185,7 @@ impl DerivativeBlock {
     }
 
     /// Continuous form, at `t = 0`: the state from the first sample.
-    pub fn start(&self, i: &DerivativeInput, x: &mut [f64]) {
+    pub fn start(&self, i: &DerivativeInput<T>, x: &mut [T]) {
         if let DerivativeBlock::Disturbance(b) = self {
             b.initial_state_from(&rate_input(i), x);
         }
@@ -193,7 +194,7 @@ impl DerivativeBlock {
     /// `start = "first_sample"`, at `t = 0`: the estimate of the signal itself (`z0`, `x̂1`, the
     /// filter's state) takes the first sample `f(0)`; the derivative estimates keep their 0.
     /// Continuous blocks write `x`, sampled ones their held state (before their first step).
-    pub fn start_on_sample(&mut self, mode: Mode, signal: f64, x: &mut [f64]) {
+    pub fn start_on_sample(&mut self, mode: Mode, signal: T, x: &mut [T]) {
         if mode == Mode::Continuous {
             if !x.is_empty() && !matches!(self, DerivativeBlock::Disturbance(_)) {
                 x[0] = signal;
@@ -231,60 +232,62 @@ impl DerivativeBlock {
 
     /// Continuous form: writes the diagnostics at `(t, x)`.
     #[inline(always)]
-    pub fn output(&self, t: f64, x: &[f64], i: &DerivativeInput, diag: &mut [f64]) {
+    pub fn output(&self, t: T, x: &[T], i: &DerivativeInput<T>, diag: &mut [T]) {
         match self {
             DerivativeBlock::Backward(_) => {}
             DerivativeBlock::SuperTwisting { block, .. } => {
-                ContinuousBlock::output(block, t, x, &i.signal).write(diag)
+                ContinuousBlock::output(block, t, x, &i.signal).values(diag)
             }
             DerivativeBlock::Levant(b) => {
                 write_prefix(&ContinuousBlock::output(b, t, x, &i.signal), diag)
             }
-            DerivativeBlock::Filtered(b) => ContinuousBlock::output(b, t, x, &i.signal).write(diag),
+            DerivativeBlock::Filtered(b) => {
+                ContinuousBlock::output(b, t, x, &i.signal).values(diag)
+            }
             DerivativeBlock::Observer(b) => {
-                ContinuousBlock::output(b, t, x, &observer_input(i)).write(diag)
+                ContinuousBlock::output(b, t, x, &observer_input(i)).values(diag)
             }
             DerivativeBlock::HighGain(b) => {
-                ContinuousBlock::output(b, t, x, &observer_input(i)).write(diag)
+                ContinuousBlock::output(b, t, x, &observer_input(i)).values(diag)
             }
             DerivativeBlock::Disturbance(b) => {
-                ContinuousBlock::output(b, t, x, &rate_input(i)).write(diag)
+                ContinuousBlock::output(b, t, x, &rate_input(i)).values(diag)
             }
         }
     }
 
     /// Discrete form: one step on the sample.
-    pub fn step(&mut self, i: &DerivativeInput, diag: &mut [f64]) {
+    pub fn step(&mut self, i: &DerivativeInput<T>, diag: &mut [T]) {
         match self {
-            DerivativeBlock::Backward(b) => b.step(i.signal).write(diag),
-            DerivativeBlock::SuperTwisting { block, .. } => block.step(i.signal).write(diag),
+            DerivativeBlock::Backward(b) => b.step(i.signal).values(diag),
+            DerivativeBlock::SuperTwisting { block, .. } => block.step(i.signal).values(diag),
             DerivativeBlock::Levant(b) => write_prefix(&b.step(i.signal), diag),
-            DerivativeBlock::Filtered(b) => b.step(i.signal).write(diag),
-            DerivativeBlock::Observer(b) => b.step(observer_input(i)).write(diag),
-            DerivativeBlock::HighGain(b) => b.step(observer_input(i)).write(diag),
-            DerivativeBlock::Disturbance(b) => b.step(rate_input(i)).write(diag),
+            DerivativeBlock::Filtered(b) => b.step(i.signal).values(diag),
+            DerivativeBlock::Observer(b) => b.step(observer_input(i)).values(diag),
+            DerivativeBlock::HighGain(b) => b.step(observer_input(i)).values(diag),
+            DerivativeBlock::Disturbance(b) => b.step(rate_input(i)).values(diag),
         }
     }
 }
 
 /// Writes only as many fields as `diag` holds (Levant's unused higher orders are left out).
-fn write_prefix<D: Diagnostics>(out: &D, diag: &mut [f64]) {
-    let mut all = [0.0; 16];
-    out.write(&mut all[..D::FIELDS.len()]);
+fn write_prefix<T: Real, D: Diagnostics + FieldValues<T>>(out: &D, diag: &mut [T]) {
+    let mut all = [T::zero(); 16];
+    out.values(&mut all[..D::FIELDS.len()]);
     diag.copy_from_slice(&all[..diag.len()]);
 }
 
 /// The derivative stage of the loop.
 #[derive(Debug, Clone)]
-pub(crate) enum DerivativeSource {
+pub(crate) enum DerivativeSource<T: Real = f64> {
     /// `ė = ẏ − ṙ` from the plant state: an ideal velocity sensor (an idealization).
     Measured,
     /// One block per channel; `held` holds each channel's diagnostics (`width` each);
     /// `first_sample[i]`: channel i starts on its first sample.
     Blocks {
-        blocks: Vec<DerivativeBlock>,
+        blocks: Vec<DerivativeBlock<T>>,
         mode: Mode,
-        held: Vec<f64>,
+        held: Vec<T>,
         width: usize,
         first_sample: Vec<bool>,
     },
@@ -305,7 +308,9 @@ impl DerivativeSource {
             first_sample,
         }
     }
+}
 
+impl<T: Real> DerivativeSource<T> {
     /// The recorded fields per channel (none for the ideal sensor).
     pub fn fields(&self) -> &'static [Field] {
         match self {
@@ -316,7 +321,7 @@ impl DerivativeSource {
 
     /// The diagnostics of every channel (empty for the ideal sensor).
     #[inline(always)]
-    pub fn diagnostics(&self) -> &[f64] {
+    pub fn diagnostics(&self) -> &[T] {
         match self {
             DerivativeSource::Measured => &[],
             DerivativeSource::Blocks { held, .. } => held,
@@ -334,7 +339,7 @@ impl DerivativeSource {
         }
     }
 
-    pub fn initial_state(&self, x: &mut [f64]) {
+    pub fn initial_state(&self, x: &mut [T]) {
         if let DerivativeSource::Blocks {
             blocks,
             mode: Mode::Continuous,
@@ -353,20 +358,20 @@ impl DerivativeSource {
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn input(
-        block: &DerivativeBlock,
-        t: f64,
+        block: &DerivativeBlock<T>,
+        t: T,
         i: usize,
-        e: &[f64],
-        y_m: &[f64],
-        u: &[f64],
-        y_rate: &[f64],
-    ) -> DerivativeInput {
+        e: &[T],
+        y_m: &[T],
+        u: &[T],
+        y_rate: &[T],
+    ) -> DerivativeInput<T> {
         let signal = if block.acts_on_output() { y_m[i] } else { e[i] };
         DerivativeInput {
             time: t,
             signal,
-            input: u.get(i).copied().unwrap_or(0.0),
-            rate: y_rate.get(i).copied().unwrap_or(0.0),
+            input: u.get(i).copied().unwrap_or(T::zero()),
+            rate: y_rate.get(i).copied().unwrap_or(T::zero()),
         }
     }
 
@@ -391,15 +396,7 @@ impl DerivativeSource {
     /// At `t = 0`: the blocks' states from the first sample, channel by channel (`x`: the
     /// continuous states of the source).
     #[allow(clippy::too_many_arguments)]
-    pub fn start(
-        &mut self,
-        t: f64,
-        x: &mut [f64],
-        e: &[f64],
-        y_m: &[f64],
-        u: &[f64],
-        y_rate: &[f64],
-    ) {
+    pub fn start(&mut self, t: T, x: &mut [T], e: &[T], y_m: &[T], u: &[T], y_rate: &[T]) {
         if let DerivativeSource::Blocks {
             blocks,
             mode,
@@ -430,7 +427,7 @@ impl DerivativeSource {
     /// Copies field `field(block)` of every channel's diagnostics into `out`, when every block
     /// has that field; says whether it did.
     #[inline(always)]
-    fn read_field(&self, field: fn(&DerivativeBlock) -> Option<usize>, out: &mut [f64]) -> bool {
+    fn read_field(&self, field: fn(&DerivativeBlock<T>) -> Option<usize>, out: &mut [T]) -> bool {
         match self {
             DerivativeSource::Blocks {
                 blocks,
@@ -450,7 +447,7 @@ impl DerivativeSource {
     /// Writes `ë` per channel when every block estimates the error's second derivative (a
     /// Levant differentiator of order ≥ 2 on the error) and says whether it did.
     #[inline(always)]
-    pub fn second_derivatives(&self, out: &mut [f64]) -> bool {
+    pub fn second_derivatives(&self, out: &mut [T]) -> bool {
         self.read_field(DerivativeBlock::second_field, out)
     }
 
@@ -470,7 +467,7 @@ impl DerivativeSource {
     }
 
     /// The disturbance estimates `d̂` per channel, when the source is a disturbance observer.
-    pub fn disturbance_estimates(&self, out: &mut [f64]) -> bool {
+    pub fn disturbance_estimates(&self, out: &mut [T]) -> bool {
         self.read_field(DerivativeBlock::disturbance_field, out)
     }
 
@@ -479,19 +476,19 @@ impl DerivativeSource {
     #[allow(clippy::too_many_arguments)]
     pub fn rate(
         &mut self,
-        t: f64,
-        x: &[f64],
-        e: &[f64],
-        y_m: &[f64],
-        u: &[f64],
-        y_rate: &[f64],
+        t: T,
+        x: &[T],
+        e: &[T],
+        y_m: &[T],
+        u: &[T],
+        y_rate: &[T],
         r: &[Derivatives],
-        d: &mut [f64],
+        d: &mut [T],
     ) {
         match self {
             DerivativeSource::Measured => {
                 for i in 0..d.len() {
-                    d[i] = y_rate[i] - r[i][1];
+                    d[i] = y_rate[i] - T::lit(r[i][1]);
                 }
             }
             DerivativeSource::Blocks {
@@ -516,7 +513,7 @@ impl DerivativeSource {
                     }
                     let estimate = diag[b.rate_field()];
                     d[i] = if b.acts_on_output() {
-                        estimate - r[i][1]
+                        estimate - T::lit(r[i][1])
                     } else {
                         estimate
                     };
@@ -529,13 +526,13 @@ impl DerivativeSource {
     #[allow(clippy::too_many_arguments)]
     pub fn derivative(
         &self,
-        t: f64,
-        x: &[f64],
-        e: &[f64],
-        y_m: &[f64],
-        u: &[f64],
-        y_rate: &[f64],
-        dx: &mut [f64],
+        t: T,
+        x: &[T],
+        e: &[T],
+        y_m: &[T],
+        u: &[T],
+        y_rate: &[T],
+        dx: &mut [T],
     ) {
         if let DerivativeSource::Blocks {
             blocks,
@@ -563,7 +560,7 @@ impl DerivativeSource {
     }
 
     /// Sampled mode, at an instant: steps every channel on `(e, y_m, u)` at `t_k`.
-    pub fn sample(&mut self, k: u64, t: f64, e: &[f64], y_m: &[f64], u: &[f64], y_rate: &[f64]) {
+    pub fn sample(&mut self, k: u64, t: T, e: &[T], y_m: &[T], u: &[T], y_rate: &[T]) {
         if !self.is_instant(k) {
             return;
         }

@@ -6,25 +6,29 @@
 //! they would use: numeric parameters become lanes, everything else (a sign convention, a
 //! discretization, a start rule) must be the same in every run, or the group is not run in
 //! lanes. Which blocks can be gathered is a shortlist that grows block by block: the plant
-//! kinds in `lane_plant`, the derivative sources in `LaneDerivative::gather`, and the
+//! kinds in `lane_plant`, the derivative blocks in `DerivativeBlock::gather`, and the
 //! laws whose build calls [`Channels::with_lanes`].
 
-use slidemode_core::controllers::PdUncertaintyEstimatorOutput;
+use num_traits::Zero;
 use slidemode_core::diagnostics::Diagnostics;
-use slidemode_core::observers::{
-    ObserverInput, SuperTwistingObserver, SuperTwistingObserverOutput, SuperTwistingObserverParams,
-    ViscousModel,
+use slidemode_core::differentiators::{
+    BackwardDifference, LevantDifferentiator, LevantDifferentiatorParams,
+    SuperTwistingDifferentiator, SuperTwistingDifferentiatorParams,
 };
-use slidemode_core::ContinuousBlock;
-use slidemode_plants::{DcMotorPendulum, DcMotorPendulumParams, Pendulum, PendulumParams, Plant};
+use slidemode_core::observers::{SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel};
+use slidemode_core::{ContinuousBlock, DiscreteBlock};
+use slidemode_plants::{
+    DcMotorPendulum, DcMotorPendulumParams, DoubleIntegrator, DoubleIntegratorParams,
+    IntegratorOutput, Pendulum, PendulumParams, Plant,
+};
 
-use crate::controller::Mode;
 use crate::derivative::{DerivativeBlock, DerivativeSource};
+use crate::field_values::FieldValues;
 use crate::lanes::Lanes;
 #[cfg(doc)]
 use crate::laws::Channels;
 use crate::laws::{FromLawInput, LawInput};
-use crate::scenario::PlantSpec;
+use crate::scenario::{ChainOutput, PlantSpec};
 
 /// Runs per lockstep group: one AVX-512 vector of `f64`.
 pub const LANES: usize = 8;
@@ -42,39 +46,6 @@ pub(crate) fn same<S: ?Sized, V: PartialEq>(each: &[&S], f: impl Fn(&S) -> V) ->
     let first = f(each[0]);
     each[1..].iter().all(|s| f(s) == first).then_some(first)
 }
-
-/// A block output's diagnostics as values of its own number type, in the order of
-/// [`Diagnostics::write`] (tested against it).
-pub trait LaneFields<T> {
-    /// Writes the fields (`out.len() == FIELDS.len()`).
-    fn values(&self, out: &mut [T]);
-}
-
-macro_rules! lane_fields {
-    ($ty:ident { $($field:ident),* $(,)? }) => {
-        impl<T: slidemode_core::Real> LaneFields<T> for $ty<T> {
-            fn values(&self, out: &mut [T]) {
-                let fields = [$(self.$field),*];
-                out.copy_from_slice(&fields);
-            }
-        }
-    };
-}
-
-lane_fields!(PdUncertaintyEstimatorOutput {
-    u,
-    sliding_variable,
-    estimate,
-    pd_term,
-    feedforward
-});
-lane_fields!(SuperTwistingObserverOutput {
-    x1_hat,
-    x2_hat,
-    error,
-    root_term,
-    sign_term
-});
 
 /// A channel law for every run of a group (continuous form), the lanes' twin of
 /// [`LawStage`](crate::laws::LawStage) on one channel.
@@ -117,7 +88,7 @@ impl<B, I, O> LaneLaw for LaneChannel<B>
 where
     B: ContinuousBlock<Lane, Input = I, Output = O> + Send + Sync,
     I: FromLawInput<Lane>,
-    O: Diagnostics + LaneFields<Lane>,
+    O: Diagnostics + FieldValues<Lane>,
 {
     fn width(&self) -> usize {
         O::FIELDS.len()
@@ -172,6 +143,23 @@ pub(crate) fn lane_plant(specs: &[&PlantSpec]) -> Option<Box<dyn Plant<Lane> + S
             })
             .ok()?,
         )),
+        PlantSpec::DoubleIntegrator { .. } => {
+            // Parameter-free: the same chain for every run.
+            let (order, output) = same(specs, |s| match s {
+                PlantSpec::DoubleIntegrator { order, output, .. } => (*order, *output),
+                _ => (0, None),
+            })?;
+            Some(Box::new(
+                DoubleIntegrator::new(DoubleIntegratorParams {
+                    order,
+                    output: match output {
+                        None | Some(ChainOutput::Position) => IntegratorOutput::Position,
+                        Some(ChainOutput::Full) => IntegratorOutput::Full,
+                    },
+                })
+                .ok()?,
+            ))
+        }
         PlantSpec::Pendulum { .. } => {
             let inertia = gather(specs, |s| match s {
                 // As the scalar build: `M L²` by default.
@@ -198,169 +186,132 @@ pub(crate) fn lane_plant(specs: &[&PlantSpec]) -> Option<Box<dyn Plant<Lane> + S
     }
 }
 
-/// The derivative source of every run (continuous form): the twin of [`DerivativeSource`] on
-/// one channel, for the shortlist of sources.
-pub(crate) enum LaneDerivative {
-    /// `ė = ẏ − ṙ` from the plant state.
-    Measured,
-    /// The super-twisting observer (B1) on the measurement; `ė = x̂2 − ṙ`.
-    Observer {
-        block: Box<SuperTwistingObserver<Lane, ViscousModel<Lane>>>,
-        first_sample: bool,
-    },
-}
-
-impl LaneDerivative {
-    /// The source of every run, when each is on the shortlist and they differ in numbers only.
-    pub fn gather(sources: &[&DerivativeSource]) -> Option<Self> {
-        if sources
+/// The blocks of each run that are variant `$pat` (binding `$b`), or `None` from the caller.
+macro_rules! each_of {
+    ($each:expr, $pat:pat => $b:expr) => {
+        $each
             .iter()
-            .all(|s| matches!(s, DerivativeSource::Measured))
-        {
-            return Some(LaneDerivative::Measured);
-        }
-        let observers: Vec<(&SuperTwistingObserver<f64, ViscousModel<f64>>, bool)> = sources
-            .iter()
-            .map(|s| match s {
-                DerivativeSource::Blocks {
-                    blocks,
-                    mode: Mode::Continuous,
-                    first_sample,
-                    ..
-                } => match (blocks.as_slice(), first_sample.as_slice()) {
-                    ([DerivativeBlock::Observer(b)], [f]) => Some((b, *f)),
-                    _ => None,
-                },
+            .map(|d| match d {
+                $pat => Some($b),
                 _ => None,
             })
-            .collect::<Option<_>>()?;
-        let each: Vec<&SuperTwistingObserver<f64, ViscousModel<f64>>> =
-            observers.iter().map(|(b, _)| *b).collect();
-        let flags: Vec<&bool> = observers.iter().map(|(_, f)| f).collect();
-        let first_sample = same(&flags, |f| *f)?;
-        let p = |f: fn(&SuperTwistingObserverParams<f64>) -> f64| gather(&each, |b| f(b.params()));
-        let block = SuperTwistingObserver::new(
-            SuperTwistingObserverParams {
-                a1: p(|q| q.a1),
-                a2: p(|q| q.a2),
-                sample_time: p(|q| q.sample_time),
-                discretization: same(&each, |b| b.params().discretization)?,
-                initial_state: [p(|q| q.initial_state[0]), p(|q| q.initial_state[1])],
-            },
-            ViscousModel {
-                damping: gather(&each, |b| b.model().damping),
-                input_gain: gather(&each, |b| b.model().input_gain),
-            },
-        )
-        .ok()?;
-        Some(LaneDerivative::Observer {
-            block: Box::new(block),
+            .collect::<Option<Vec<_>>>()?
+    };
+}
+
+impl DerivativeSource<Lane> {
+    /// The derivative source of every run (one channel), when each is on the shortlist and
+    /// they differ in numbers only.
+    pub(crate) fn gather(each: &[&DerivativeSource]) -> Option<Self> {
+        if each.iter().all(|s| matches!(s, DerivativeSource::Measured)) {
+            return Some(DerivativeSource::Measured);
+        }
+        let parts = each_of!(each, DerivativeSource::Blocks {
+            blocks,
+            mode,
+            width,
             first_sample,
+            ..
+        } => (blocks, *mode, *width, first_sample));
+        let parts: Vec<_> = parts
+            .into_iter()
+            .map(
+                |(blocks, mode, width, first)| match (blocks.as_slice(), first.as_slice()) {
+                    ([b], [f]) => Some((b, mode, width, *f)),
+                    _ => None,
+                },
+            )
+            .collect::<Option<_>>()?;
+        let each_part: Vec<_> = parts.iter().collect();
+        let (mode, width, first_sample) = same(&each_part, |(_, m, w, f)| (*m, *w, *f))?;
+        let blocks: Vec<&DerivativeBlock> = parts.iter().map(|(b, ..)| *b).collect();
+        Some(DerivativeSource::Blocks {
+            blocks: vec![DerivativeBlock::gather(&blocks)?],
+            mode,
+            // As the scalar source before its first sample.
+            held: vec![Lane::zero(); width],
+            width,
+            first_sample: vec![first_sample],
         })
-    }
-
-    pub fn state_dim(&self) -> usize {
-        match self {
-            LaneDerivative::Measured => 0,
-            LaneDerivative::Observer { block, .. } => block.state_dim(),
-        }
-    }
-
-    /// Diagnostics per run.
-    pub fn width(&self) -> usize {
-        match self {
-            LaneDerivative::Measured => 0,
-            LaneDerivative::Observer { .. } => SuperTwistingObserverOutput::<f64>::FIELDS.len(),
-        }
-    }
-
-    /// Whether the state starts from the first sample.
-    pub fn starts_from_sample(&self) -> bool {
-        matches!(
-            self,
-            LaneDerivative::Observer {
-                first_sample: true,
-                ..
-            }
-        )
-    }
-
-    /// At `t = 0`, `start = "first_sample"`: `x̂1` takes the measurement.
-    pub fn start(&self, y_m: Lane, x: &mut [Lane]) {
-        if self.starts_from_sample() && !x.is_empty() {
-            x[0] = y_m;
-        }
-    }
-
-    /// The diagnostics into `diag` and the error rate (`DerivativeSource::rate`).
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    pub fn rate(
-        &self,
-        t: Lane,
-        x: &[Lane],
-        y_m: Lane,
-        u: Lane,
-        y_rate: Lane,
-        reference_rate: Lane,
-        diag: &mut [Lane],
-    ) -> Lane {
-        match self {
-            LaneDerivative::Measured => y_rate - reference_rate,
-            LaneDerivative::Observer { block, .. } => {
-                let input = ObserverInput {
-                    time: t,
-                    measured: y_m,
-                    input: u,
-                };
-                let out = block.output(t, x, &input);
-                out.values(diag);
-                out.x2_hat - reference_rate
-            }
-        }
-    }
-
-    /// The state derivative (`DerivativeSource::derivative`).
-    #[inline(always)]
-    pub fn derivative(&self, t: Lane, x: &[Lane], y_m: Lane, u: Lane, dx: &mut [Lane]) {
-        if let LaneDerivative::Observer { block, .. } = self {
-            let input = ObserverInput {
-                time: t,
-                measured: y_m,
-                input: u,
-            };
-            block.derivative(t, x, &input, dx);
-        }
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use slidemode_core::controllers::PdUncertaintyEstimatorOutput;
-
-    #[test]
-    fn lane_fields_follow_the_diagnostics_order() {
-        let law = PdUncertaintyEstimatorOutput {
-            u: 1.0,
-            sliding_variable: 2.0,
-            estimate: 3.0,
-            pd_term: 4.0,
-            feedforward: 5.0,
-        };
-        let observer = SuperTwistingObserverOutput {
-            x1_hat: 1.0,
-            x2_hat: 2.0,
-            error: 3.0,
-            root_term: 4.0,
-            sign_term: 5.0,
-        };
-        let (mut a, mut b) = ([0.0; 5], [0.0; 5]);
-        law.write(&mut a);
-        law.values(&mut b);
-        assert_eq!(a, b);
-        observer.write(&mut a);
-        observer.values(&mut b);
-        assert_eq!(a, b);
+impl DerivativeBlock<Lane> {
+    /// The block of every run (the shortlist: backward difference, super-twisting and Levant
+    /// differentiators, super-twisting observer), fresh as the runs' built blocks are.
+    fn gather(each: &[&DerivativeBlock]) -> Option<Self> {
+        same(each, std::mem::discriminant)?;
+        match each[0] {
+            DerivativeBlock::Backward(_) => {
+                let bs = each_of!(each, DerivativeBlock::Backward(b) => b);
+                let h = gather(&bs, DiscreteBlock::sample_time);
+                Some(DerivativeBlock::Backward(BackwardDifference::new(h).ok()?))
+            }
+            DerivativeBlock::SuperTwisting { .. } => {
+                let bs = each_of!(each, DerivativeBlock::SuperTwisting { block, use_z0_rate } => (block, *use_z0_rate));
+                let blocks: Vec<&SuperTwistingDifferentiator<f64>> =
+                    bs.iter().map(|(b, _)| *b).collect();
+                let flags: Vec<&bool> = bs.iter().map(|(_, f)| f).collect();
+                let p = |f: fn(&SuperTwistingDifferentiatorParams<f64>) -> f64| {
+                    gather(&blocks, |b| f(b.params()))
+                };
+                let block = SuperTwistingDifferentiator::new(SuperTwistingDifferentiatorParams {
+                    k1: p(|q| q.k1),
+                    k2: p(|q| q.k2),
+                    sample_time: p(|q| q.sample_time),
+                    discretization: same(&blocks, |b| b.params().discretization)?,
+                    initial_state: [p(|q| q.initial_state[0]), p(|q| q.initial_state[1])],
+                })
+                .ok()?;
+                Some(DerivativeBlock::SuperTwisting {
+                    block,
+                    use_z0_rate: same(&flags, |f| *f)?,
+                })
+            }
+            DerivativeBlock::Levant(_) => {
+                let bs = each_of!(each, DerivativeBlock::Levant(b) => b);
+                let p = |f: &dyn Fn(&LevantDifferentiatorParams<f64>) -> f64| {
+                    gather(&bs, |b| f(b.params()))
+                };
+                let lambdas = match same(&bs, |b| b.params().lambdas.is_some())? {
+                    true => Some(core::array::from_fn(|i| {
+                        p(&|q| q.lambdas.map_or(f64::NAN, |l| l[i]))
+                    })),
+                    false => None,
+                };
+                let block = LevantDifferentiator::new(LevantDifferentiatorParams {
+                    order: same(&bs, |b| b.params().order)?,
+                    lipschitz: p(&|q| q.lipschitz),
+                    lambdas,
+                    sample_time: p(&|q| q.sample_time),
+                    discretization: same(&bs, |b| b.params().discretization)?,
+                    initial_state: core::array::from_fn(|i| p(&|q| q.initial_state[i])),
+                })
+                .ok()?;
+                Some(DerivativeBlock::Levant(block))
+            }
+            DerivativeBlock::Observer(_) => {
+                let bs = each_of!(each, DerivativeBlock::Observer(b) => b);
+                let p = |f: fn(&SuperTwistingObserverParams<f64>) -> f64| {
+                    gather(&bs, |b| f(b.params()))
+                };
+                let block = SuperTwistingObserver::new(
+                    SuperTwistingObserverParams {
+                        a1: p(|q| q.a1),
+                        a2: p(|q| q.a2),
+                        sample_time: p(|q| q.sample_time),
+                        discretization: same(&bs, |b| b.params().discretization)?,
+                        initial_state: [p(|q| q.initial_state[0]), p(|q| q.initial_state[1])],
+                    },
+                    ViscousModel {
+                        damping: gather(&bs, |b| b.model().damping),
+                        input_gain: gather(&bs, |b| b.model().input_gain),
+                    },
+                )
+                .ok()?;
+                Some(DerivativeBlock::Observer(block))
+            }
+            _ => None,
+        }
     }
 }

@@ -37,7 +37,7 @@ fn diverge() {
 }
 
 /// `N` values of `f64`, one per run, operated on lane by lane.
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy)]
 #[repr(transparent)]
 pub struct Lanes<const N: usize>(pub [f64; N]);
 
@@ -134,6 +134,14 @@ impl<const N: usize> Neg for Lanes<N> {
     #[inline(always)]
     fn neg(self) -> Self {
         self.map(|a| -a)
+    }
+}
+
+/// `==` is a decision too: lanes that are equal in some lanes only have left lockstep.
+impl<const N: usize> PartialEq for Lanes<N> {
+    #[inline(always)]
+    fn eq(&self, other: &Self) -> bool {
+        self.decide2(other, |a, b| a == b)
     }
 }
 
@@ -436,6 +444,10 @@ mod tests {
         assert!(!take_divergence(), "taking it resets it");
         let _ = Lanes::<N>([1.0, 1.0, 2.0, 1.0]).as_f64();
         assert!(take_divergence());
+        assert!(Lanes::<N>::splat(0.5) == Lanes::lit(0.5));
+        assert!(!take_divergence());
+        assert!(x == Lanes::splat(-1.0), "lane 0's answer");
+        assert!(take_divergence(), "the other lanes are not -1");
     }
 
     #[test]

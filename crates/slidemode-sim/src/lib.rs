@@ -15,6 +15,7 @@ mod derivative;
 pub mod derivative_keys;
 pub mod differentiation;
 pub mod error;
+pub mod field_values;
 pub mod integrator;
 pub mod job;
 pub mod lane_blocks;

@@ -31,8 +31,9 @@ use slidemode_plants::Plant;
 use crate::closed_loop::{ClosedLoop, Layout, ReferenceChannel};
 use crate::compiled::compilable;
 use crate::controller::{InputGain, Mode};
+use crate::derivative::DerivativeSource;
 use crate::integrator::{Integrator, OdeSystem};
-use crate::lane_blocks::{gather, lane_plant, same, Lane, LaneDerivative, LaneLaw, LANES};
+use crate::lane_blocks::{gather, lane_plant, same, Lane, LaneLaw, LANES};
 use crate::lanes::{take_divergence, Lanes};
 use crate::laws::LawInput;
 use crate::pipeline::Pipeline;
@@ -132,7 +133,9 @@ enum LaneGain {
 /// The group's loop: `SingleLoop` of [`crate::compiled`] with every signal in lanes.
 struct LaneLoop {
     plant: Box<dyn Plant<Lane> + Send + Sync>,
-    derivative: LaneDerivative,
+    derivative: DerivativeSource<Lane>,
+    /// `ë` where the derivative source estimates it, else 0.
+    second: [Lane; 1],
     law: Box<dyn LaneLaw>,
     gain: LaneGain,
     saturation: Option<Lane>,
@@ -147,7 +150,6 @@ struct LaneLoop {
     /// The group's state and its derivative, per state index.
     x: Vec<Lane>,
     dx: Vec<Lane>,
-    derivative_diag: Vec<Lane>,
     law_diag: Vec<Lane>,
     law_dx: Vec<Lane>,
     matrix: [Lane; 1],
@@ -204,7 +206,7 @@ impl LaneLoop {
             }
         };
         let sources: Vec<_> = each.iter().map(|l| &l.derivative).collect();
-        let derivative = LaneDerivative::gather(&sources)?;
+        let derivative = DerivativeSource::<Lane>::gather(&sources)?;
         let stages = each
             .iter()
             .map(|l| l.controller.laws.as_deref())
@@ -213,8 +215,8 @@ impl LaneLoop {
         let signal = |f: fn(&ClosedLoop) -> f64| gather(&each, f);
         let n = lp.layout.actuator.end;
         let mut group = LaneLoop {
-            reads_output_rate: matches!(derivative, LaneDerivative::Measured),
-            derivative_diag: vec![Lane::zero(); derivative.width()],
+            reads_output_rate: derivative.reads_output_rate(),
+            second: [Lane::zero()],
             law_diag: vec![Lane::zero(); law.width()],
             law_dx: vec![Lane::zero(); law.state_dim()],
             x: vec![Lane::zero(); n],
@@ -286,8 +288,7 @@ impl LaneLoop {
         LawInput {
             error: self.e,
             error_rate: self.d,
-            // `ë` is 0 unless the source estimates it, and no source on the shortlist does.
-            error_acceleration: Lane::zero(),
+            error_acceleration: self.second[0],
             reference_rate: Lane::splat(self.r[1]),
             reference_acceleration: Lane::splat(self.r[2]),
         }
@@ -331,15 +332,17 @@ impl LaneLoop {
             None => measured,
         };
         self.e = self.y_m - Lane::splat(self.r[0]);
-        self.d = self.derivative.rate(
+        self.derivative.rate(
             tl,
             &self.x[l.derivative.clone()],
-            self.y_m,
-            self.u_a,
-            self.y_rate,
-            Lane::splat(self.r[1]),
-            &mut self.derivative_diag,
+            from_ref(&self.e),
+            from_ref(&self.y_m),
+            from_ref(&self.u_a),
+            from_ref(&self.y_rate),
+            from_ref(&self.r),
+            from_mut(&mut self.d),
         );
+        self.derivative.second_derivatives(&mut self.second);
         let input = self.law_input();
         self.law.output_and_derivative(
             tl,
@@ -368,7 +371,14 @@ impl Pipeline for LaneLoop {
         if self.derivative.starts_from_sample() {
             self.evaluate_at(t);
             let range = self.layout.derivative.clone();
-            self.derivative.start(self.y_m, &mut self.x[range]);
+            self.derivative.start(
+                Lane::splat(t),
+                &mut self.x[range],
+                from_ref(&self.e),
+                from_ref(&self.y_m),
+                from_ref(&self.u_a),
+                from_ref(&self.y_rate),
+            );
         }
         if self.law.starts_from_sample() {
             self.evaluate_at(t);
@@ -379,9 +389,9 @@ impl Pipeline for LaneLoop {
         Self::store(&self.x, x);
     }
 
-    /// Nothing is sampled in a lockstep group.
-    fn is_instant(&self, _k: u64) -> bool {
-        false
+    /// The derivative source's instants (the sensor and the controller are continuous).
+    fn is_instant(&self, k: u64) -> bool {
+        self.derivative.is_instant(k)
     }
 
     fn evaluate(&mut self, t: f64, x: &[f64]) {
@@ -389,8 +399,20 @@ impl Pipeline for LaneLoop {
         self.evaluate_at(t);
     }
 
-    fn sample(&mut self, _k: u64, t: f64, x: &[f64]) {
-        self.evaluate(t, x);
+    fn sample(&mut self, k: u64, t: f64, x: &[f64]) {
+        self.load(x);
+        if self.derivative.is_instant(k) {
+            self.evaluate_at(t);
+            self.derivative.sample(
+                k,
+                Lane::splat(t),
+                from_ref(&self.e),
+                from_ref(&self.y_m),
+                from_ref(&self.u_a),
+                from_ref(&self.y_rate),
+            );
+        }
+        self.evaluate_at(t);
         self.fresh = true;
     }
 
@@ -416,7 +438,7 @@ impl Pipeline for LaneLoop {
         ] {
             acc = acc + v * zero;
         }
-        for v in self.derivative_diag.iter().chain(&self.law_diag) {
+        for v in self.derivative.diagnostics().iter().chain(&self.law_diag) {
             acc = acc + *v * zero;
         }
         let mut shared = self.r[0] * 0.0;
@@ -460,8 +482,10 @@ impl OdeSystem for LaneLoop {
         self.derivative.derivative(
             tl,
             &self.x[l.derivative.clone()],
-            self.y_m,
-            self.u_a,
+            from_ref(&self.e),
+            from_ref(&self.y_m),
+            from_ref(&self.u_a),
+            from_ref(&self.y_rate),
             &mut self.dx[l.derivative.clone()],
         );
         self.dx[l.controller.clone()].copy_from_slice(&self.law_dx);

@@ -146,3 +146,93 @@ fn loops_off_the_shortlist_run_alone() {
         run_batch(&scenario, &vs, true, 2)
     );
 }
+
+/// Every shipped closed-loop scenario, 1 s long.
+fn shipped() -> Vec<(String, String)> {
+    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                walk(&path, out);
+            } else if path.extension().is_some_and(|e| e == "toml") {
+                out.push(path);
+            }
+        }
+    }
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let mut paths = Vec::new();
+    walk(&root, &mut paths);
+    paths.sort();
+    paths
+        .into_iter()
+        .map(|p| {
+            let name = p.strip_prefix(&root).unwrap().display().to_string();
+            (name, std::fs::read_to_string(&p).unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn every_shipped_loop_the_lanes_cover_gives_its_scalar_bits() {
+    let mut covered = Vec::new();
+    for (path, text) in shipped() {
+        let Ok(batch) = Batch::from_toml(&text) else {
+            continue; // differentiation studies
+        };
+        let cut = |key: &str, v: f64| (KeyPath::parse(key).unwrap(), toml::Value::Float(v));
+        // Eight runs that differ in their first initial state.
+        let x0 = batch
+            .base()
+            .get("plant")
+            .and_then(|p| p.get("initial_state"))
+            .and_then(|v| v.as_array())
+            .and_then(|a| a.first())
+            .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)));
+        let Some(x0) = x0 else { continue };
+        let vs: Vec<Variant> = (0..LANES)
+            .map(|j| Variant {
+                seed: None,
+                overrides: vec![
+                    cut("simulation.duration", 1.0),
+                    cut("metrics.final_window", 0.5),
+                    cut(
+                        "plant.initial_state[0]",
+                        x0 * (1.0 + 0.01 * j as f64) + 0.01 * j as f64,
+                    ),
+                ],
+            })
+            .collect();
+        let Ok(sims) = vs
+            .iter()
+            .map(|v| {
+                let table = batch.resolve(v).map_err(|_| ())?;
+                slidemode_sim::load(&toml::to_string(&table).unwrap()).map_err(|_| ())
+            })
+            .collect::<Result<Vec<_>, ()>>()
+        else {
+            continue;
+        };
+        let Some(lanes) = slidemode_sim::lockstep::run_group(sims) else {
+            continue;
+        };
+        for (v, m) in vs.iter().zip(&lanes) {
+            let table = batch.resolve(v).unwrap();
+            let sim = slidemode_sim::load(&toml::to_string(&table).unwrap()).unwrap();
+            let alone = sim.run_metrics(&mut |_, _| {}).unwrap();
+            assert_eq!(
+                serde_json::to_string(&alone).unwrap(),
+                serde_json::to_string(m).unwrap(),
+                "{path}"
+            );
+        }
+        covered.push(path);
+    }
+    eprintln!(
+        "{} shipped loops run in lanes:\n{}",
+        covered.len(),
+        covered.join("\n")
+    );
+    // The shortlist covers the seed-001 loops, the pendulum PD loops (a sampled backward
+    // difference), super-twisting laws and differentiators.
+    assert!(covered.len() >= 15, "{covered:?}");
+}

@@ -219,6 +219,7 @@ impl<T: Real> PdUncertaintyEstimator<T> {
     }
 
     /// `(a, b, output)` with `ŵ' = a ŵ + b` at the current s.
+    #[inline(always)]
     fn linear_form(
         &self,
         w: T,
@@ -249,6 +250,7 @@ impl<T: Real> PdUncertaintyEstimator<T> {
         (a, b, out)
     }
 
+    #[inline(always)]
     fn evaluate(
         &self,
         w: T,
@@ -308,6 +310,7 @@ impl<T: Real> ContinuousBlock<T> for PdUncertaintyEstimator<T> {
     ) -> PdUncertaintyEstimatorOutput<T> {
         self.evaluate(x[0], input).1
     }
+    #[inline(always)]
     fn output_and_derivative(
         &self,
         _t: T,

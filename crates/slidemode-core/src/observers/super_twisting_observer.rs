@@ -191,6 +191,7 @@ impl<T: Real, M: NominalModel<T>> SuperTwistingObserver<T, M> {
     }
 
     /// `(x̂1', x̂2')` and the output at estimates `(x1_hat, x2_hat)`.
+    #[inline(always)]
     fn evaluate(
         &self,
         x1_hat: T,
@@ -252,10 +253,12 @@ impl<T: Real, M: NominalModel<T>> ContinuousBlock<T> for SuperTwistingObserver<T
     fn initial_state(&self, x: &mut [T]) {
         x[..2].copy_from_slice(&self.params.initial_state);
     }
+    #[inline(always)]
     fn derivative(&self, _t: T, x: &[T], input: &ObserverInput<T>, dx: &mut [T]) {
         let (rates, _) = self.evaluate(x[0], x[1], input);
         dx[..2].copy_from_slice(&rates);
     }
+    #[inline(always)]
     fn output(&self, _t: T, x: &[T], input: &ObserverInput<T>) -> SuperTwistingObserverOutput<T> {
         self.evaluate(x[0], x[1], input).1
     }

@@ -7,6 +7,7 @@ use slidemode_core::controllers::{Pid as PidBlock, PidParams};
 use super::{on_channel, per_channel, BuiltLaw, Channels, LawContext, LawKind};
 use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "pid"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -56,6 +57,26 @@ impl LawKind for Pid {
                 .map_err(on_channel(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
+}
+
+/// The law of every run of a lockstep group: the gains (and limits) in lanes.
+fn lanes(each: &[&PidBlock<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: fn(&PidParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let output_limit = match same(each, |b| b.params().output_limit.is_some())? {
+        true => Some(p(|q| q.output_limit.unwrap_or(f64::NAN))),
+        false => None,
+    };
+    let block = PidBlock::new(PidParams {
+        kp: p(|q| q.kp),
+        ki: p(|q| q.ki),
+        kd: p(|q| q.kd),
+        output_limit,
+        sample_time: p(|q| q.sample_time),
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }

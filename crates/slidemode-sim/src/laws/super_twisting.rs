@@ -15,6 +15,7 @@ use super::{
 use crate::catalog::KeyDoc;
 use crate::check::{missing, row, CheckRow};
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "super_twisting"`.
@@ -84,7 +85,9 @@ impl LawKind for SuperTwisting {
                 .map_err(on_channel(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
@@ -105,4 +108,22 @@ impl LawKind for SuperTwisting {
             )),
         }
     }
+}
+
+/// The law of every run of a lockstep group: the gains and the surface in lanes.
+fn lanes(each: &[&SuperTwistingController<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: fn(&SuperTwistingControllerParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let block = SuperTwistingController::new(SuperTwistingControllerParams {
+        k1: p(|q| q.k1),
+        k2: p(|q| q.k2),
+        surface: SlidingSurface {
+            error_gain: p(|q| q.surface.error_gain),
+            rate_gain: p(|q| q.surface.rate_gain),
+        },
+        sample_time: p(|q| q.sample_time),
+        discretization: same(each, |b| b.params().discretization)?,
+        initial_integral: p(|q| q.initial_integral),
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }
