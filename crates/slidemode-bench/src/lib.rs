@@ -157,16 +157,26 @@ pub fn batch_steps(sweep: &slidemode_sim::sweep::Sweep) -> u64 {
     (duration / DT).round() as u64
 }
 
-/// Runs the sweep through slidemode's batch on `threads` threads.
+/// Runs the sweep through slidemode's batch on `threads` threads (in lockstep groups, as
+/// `slidemode sweep` does).
 pub fn run_slidemode_batch(
     sweep: &slidemode_sim::sweep::Sweep,
     threads: usize,
+) -> slidemode_sim::sweep::SweepResult {
+    run_slidemode_batch_with(sweep, threads, true)
+}
+
+/// [`run_slidemode_batch`] with the lockstep on or off (off: every run alone).
+pub fn run_slidemode_batch_with(
+    sweep: &slidemode_sim::sweep::Sweep,
+    threads: usize,
+    lockstep: bool,
 ) -> slidemode_sim::sweep::SweepResult {
     let options = slidemode_sim::batch::BatchOptions {
         threads,
         record_runs: 0,
         record_rows: 0,
-        ..Default::default()
+        lockstep,
     };
     sweep
         .run(&options, &slidemode_sim::batch::NoHook)

@@ -3,7 +3,8 @@
 //! [`Diagnostics::write`](slidemode_core::diagnostics::Diagnostics::write) gives `f64` only.
 
 use slidemode_core::controllers::{
-    PdUncertaintyEstimatorOutput, PidOutput, SuperTwistingControllerOutput,
+    PdUncertaintyEstimatorOutput, PidOutput, SlidingModeOutput, SlidingPdOutput,
+    SuperTwistingControllerOutput, TwistingOutput,
 };
 use slidemode_core::differentiators::{
     BackwardDifferenceOutput, FilteredDerivativeOutput, LevantDifferentiatorOutput,
@@ -74,6 +75,9 @@ field_values! {
     DisturbanceEstimatorOutput { disturbance, rate }
     PdUncertaintyEstimatorOutput { u, sliding_variable, estimate, pd_term, feedforward }
     SuperTwistingControllerOutput { u, sliding_variable, root_term, integral, switching }
+    TwistingOutput { u, position_term, rate_term }
+    SlidingPdOutput { u, pd_term, sign_term, sliding_variable }
+    SlidingModeOutput { u, sliding_variable, switching }
 }
 
 impl<T: Real> FieldValues<T> for LevantDifferentiatorOutput<T> {

@@ -69,6 +69,8 @@ pub trait LaneLaw: Send + Sync {
     );
     /// After an integration step: the state back into its admissible set.
     fn project(&self, x: &mut [Lane]);
+    /// Sampled mode, at an instant: one step on the input, its diagnostics into `diag`.
+    fn step(&mut self, input: &LawInput<Lane>, diag: &mut [Lane]);
 }
 
 /// A core block over lanes as a [`LaneLaw`] (the twin of [`Channels`]).
@@ -86,7 +88,10 @@ impl<B> LaneChannel<B> {
 
 impl<B, I, O> LaneLaw for LaneChannel<B>
 where
-    B: ContinuousBlock<Lane, Input = I, Output = O> + Send + Sync,
+    B: ContinuousBlock<Lane, Input = I, Output = O>
+        + DiscreteBlock<Lane, Input = I, Output = O>
+        + Send
+        + Sync,
     I: FromLawInput<Lane>,
     O: Diagnostics + FieldValues<Lane>,
 {
@@ -117,6 +122,9 @@ where
     }
     fn project(&self, x: &mut [Lane]) {
         self.block.project(x);
+    }
+    fn step(&mut self, input: &LawInput<Lane>, diag: &mut [Lane]) {
+        self.block.step(I::from_law_input(input)).values(diag);
     }
 }
 

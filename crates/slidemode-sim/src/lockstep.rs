@@ -6,8 +6,9 @@
 //! Which runs: a group of runs that the compiled loop covers ([`crate::compiled`]) and that
 //! differ in numbers only — the same plant kind, derivative source, law, reference,
 //! disturbances, integrator, step, duration and metric settings, with the plant, derivative
-//! source and law on the lane shortlist ([`crate::lane_blocks`]); a continuous controller and
-//! derivative source, a sensor without noise or sampling. Batches try every group of
+//! source and law on the lane shortlist ([`crate::lane_blocks`]). Sensors (noise, quantization,
+//! sampling) stay one per run, lane by lane; the controller and the derivative source may be
+//! sampled. Batches try every group of
 //! [`LANES`] consecutive variants ([`crate::batch`]).
 //!
 //! Bytes: every stage makes the same operations on each lane as [`crate::compiled`]'s loop on
@@ -24,7 +25,7 @@
 
 use core::slice::{from_mut, from_ref};
 
-use num_traits::{Float, Zero};
+use num_traits::Zero;
 use slidemode_core::functions::clamp_symmetric;
 use slidemode_plants::Plant;
 
@@ -39,6 +40,7 @@ use crate::laws::LawInput;
 use crate::pipeline::Pipeline;
 use crate::recorder::NullSink;
 use crate::scenario::PlantSpec;
+use crate::sensor::Sensor;
 use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
 use crate::simulation::{accumulate, Metrics, RunPlan, Simulation};
 use crate::time_cache::TimeCache;
@@ -137,9 +139,16 @@ struct LaneLoop {
     /// `ë` where the derivative source estimates it, else 0.
     second: [Lane; 1],
     law: Box<dyn LaneLaw>,
+    /// The controller's mode (the same in every run).
+    mode: Mode,
+    /// `u_c` held in sampled mode.
+    held_u: Lane,
     gain: LaneGain,
     saturation: Option<Lane>,
-    quantization: Option<Lane>,
+    /// Each run's sensor.
+    sensors: Vec<Sensor>,
+    /// `start` took the sensors' samples of step 0 (see `SingleLoop::start`).
+    sensor_sampled: bool,
     reference: SignalSpec,
     disturbances: Vec<SignalSpec>,
     layout: Layout,
@@ -179,17 +188,16 @@ impl LaneLoop {
             _ => None,
         })??;
         let disturbances = same(&each, |l| l.disturbances.clone())?;
-        let ideal_sensor = each
-            .iter()
-            .all(|l| l.sensor.noise.is_none() && l.sensor.sampling.is_none());
-        let continuous = each.iter().all(|l| l.controller.mode == Mode::Continuous);
-        if !ideal_sensor || !continuous {
-            return None;
-        }
-        let quantization = match same(&each, |l| l.sensor.quantization.is_some())? {
-            true => Some(gather(&each, |l| l.sensor.quantization.unwrap_or(f64::NAN))),
-            false => None,
-        };
+        // Each run keeps its own sensor (its noise streams, holds and delays), run lane by
+        // lane with the scalar code; their instants must coincide.
+        same(&each, |l| {
+            (
+                l.sensor.noise.as_ref().map(|n| n.period_steps),
+                l.sensor.sampling.as_ref().map(|s| s.period_steps),
+            )
+        })?;
+        let sensors = each.iter().map(|l| l.sensor.clone()).collect();
+        let mode = same(&each, |l| l.controller.mode)?;
         let saturation = match same(&each, |l| l.actuator.saturation.is_some())? {
             true => Some(gather(&each, |l| l.actuator.saturation.unwrap_or(f64::NAN))),
             false => None,
@@ -218,7 +226,12 @@ impl LaneLoop {
             reads_output_rate: derivative.reads_output_rate(),
             second: [Lane::zero()],
             law_diag: vec![Lane::zero(); law.width()],
-            law_dx: vec![Lane::zero(); law.state_dim()],
+            law_dx: match mode {
+                Mode::Continuous => vec![Lane::zero(); law.state_dim()],
+                Mode::Sampled { .. } => Vec::new(),
+            },
+            mode,
+            held_u: Lane::zero(),
             x: vec![Lane::zero(); n],
             dx: vec![Lane::zero(); n],
             matrix: [Lane::zero()],
@@ -244,7 +257,8 @@ impl LaneLoop {
             law,
             gain,
             saturation,
-            quantization,
+            sensors,
+            sensor_sampled: false,
             reference,
             disturbances,
             layout,
@@ -252,7 +266,7 @@ impl LaneLoop {
         // The parts' state sizes must be the scalar ones (the layout is shared).
         let l = &group.layout;
         (group.derivative.state_dim() == l.derivative.len()
-            && group.law.state_dim() == l.controller.len()
+            && group.law_dx.len() == l.controller.len()
             && l.reference.is_empty()
             && l.actuator.is_empty())
         .then_some(())?;
@@ -282,6 +296,18 @@ impl LaneLoop {
                 *w = s.value(t);
             }
         })
+    }
+
+    /// Each run's sensor samples its true output at step `k`.
+    fn sample_sensors(&mut self, k: u64) {
+        for (j, sensor) in self.sensors.iter_mut().enumerate() {
+            sensor.sample(k, from_ref(&self.y.0[j]));
+        }
+    }
+
+    /// `Controller::is_instant`.
+    fn controller_instant(&self, k: u64) -> bool {
+        matches!(self.mode, Mode::Sampled { period_steps } if k % period_steps == 0)
     }
 
     fn law_input(&self) -> LawInput<Lane> {
@@ -325,12 +351,9 @@ impl LaneLoop {
             self.plant
                 .output_rate(tl, xp, from_ref(&self.u_a), from_mut(&mut self.y_rate));
         }
-        // The sensor without noise: `quantize(y + 0)`.
-        let measured = self.y + Lane::zero();
-        self.y_m = match self.quantization {
-            Some(q) => q * (measured / q).round(),
-            None => measured,
-        };
+        for (j, sensor) in self.sensors.iter().enumerate() {
+            sensor.measure(from_ref(&self.y.0[j]), from_mut(&mut self.y_m.0[j]));
+        }
         self.e = self.y_m - Lane::splat(self.r[0]);
         self.derivative.rate(
             tl,
@@ -343,15 +366,20 @@ impl LaneLoop {
             from_mut(&mut self.d),
         );
         self.derivative.second_derivatives(&mut self.second);
-        let input = self.law_input();
-        self.law.output_and_derivative(
-            tl,
-            &self.x[l.controller.clone()],
-            &input,
-            &mut self.law_diag,
-            &mut self.law_dx,
-        );
-        self.u_c = self.apply_gain();
+        self.u_c = match self.mode {
+            Mode::Sampled { .. } => self.held_u,
+            Mode::Continuous => {
+                let input = self.law_input();
+                self.law.output_and_derivative(
+                    tl,
+                    &self.x[l.controller.clone()],
+                    &input,
+                    &mut self.law_diag,
+                    &mut self.law_dx,
+                );
+                self.apply_gain()
+            }
+        };
         self.u_cmd = match self.saturation {
             Some(limit) => clamp_symmetric(self.u_c, limit),
             None => self.u_c,
@@ -369,6 +397,11 @@ impl Pipeline for LaneLoop {
     fn start(&mut self, t: f64, x: &mut [f64]) {
         self.load(x);
         if self.derivative.starts_from_sample() {
+            if self.sensors[0].is_instant(0) {
+                self.evaluate_at(t);
+                self.sample_sensors(0);
+                self.sensor_sampled = true;
+            }
             self.evaluate_at(t);
             let range = self.layout.derivative.clone();
             self.derivative.start(
@@ -380,7 +413,7 @@ impl Pipeline for LaneLoop {
                 from_ref(&self.y_rate),
             );
         }
-        if self.law.starts_from_sample() {
+        if self.mode == Mode::Continuous && self.law.starts_from_sample() {
             self.evaluate_at(t);
             let range = self.layout.controller.clone();
             let input = self.law_input();
@@ -389,9 +422,9 @@ impl Pipeline for LaneLoop {
         Self::store(&self.x, x);
     }
 
-    /// The derivative source's instants (the sensor and the controller are continuous).
+    /// The sensors', the derivative source's and the controller's instants.
     fn is_instant(&self, k: u64) -> bool {
-        self.derivative.is_instant(k)
+        self.sensors[0].is_instant(k) || self.derivative.is_instant(k) || self.controller_instant(k)
     }
 
     fn evaluate(&mut self, t: f64, x: &[f64]) {
@@ -401,6 +434,10 @@ impl Pipeline for LaneLoop {
 
     fn sample(&mut self, k: u64, t: f64, x: &[f64]) {
         self.load(x);
+        if self.sensors[0].is_instant(k) && !std::mem::take(&mut self.sensor_sampled) {
+            self.evaluate_at(t);
+            self.sample_sensors(k);
+        }
         if self.derivative.is_instant(k) {
             self.evaluate_at(t);
             self.derivative.sample(
@@ -411,6 +448,12 @@ impl Pipeline for LaneLoop {
                 from_ref(&self.u_a),
                 from_ref(&self.y_rate),
             );
+        }
+        if self.controller_instant(k) {
+            self.evaluate_at(t);
+            let input = self.law_input();
+            self.law.step(&input, &mut self.law_diag);
+            self.held_u = self.apply_gain();
         }
         self.evaluate_at(t);
         self.fresh = true;
@@ -457,8 +500,10 @@ impl Pipeline for LaneLoop {
     fn project(&mut self, x: &mut [f64]) -> bool {
         self.load(x);
         let projected = self.plant.project(&mut self.x[self.layout.plant.clone()]);
-        self.law
-            .project(&mut self.x[self.layout.controller.clone()]);
+        if self.mode == Mode::Continuous {
+            self.law
+                .project(&mut self.x[self.layout.controller.clone()]);
+        }
         Self::store(&self.x, x);
         projected
     }

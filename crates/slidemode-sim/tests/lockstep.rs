@@ -133,14 +133,40 @@ fn batches_give_the_same_outcomes_with_and_without_lanes() {
 }
 
 #[test]
-fn loops_off_the_shortlist_run_alone() {
-    // A noisy sensor is not run in lanes; the batch still gives the scalar outcomes.
+fn noise_seeds_run_in_lanes_each_with_its_own_stream() {
+    // A noisy, quantized sensor: each run keeps its sensor; seeds make the runs differ.
     let scenario = seed_001().replace(
         "[derivative]",
-        "[sensor]\nnoise = { kind = \"uniform\", amplitude = 1e-3, sample_time = 1e-3 }\n\n[derivative]",
+        "[sensor]\nquantization = 1e-4\nnoise = { kind = \"gaussian\", std_dev = 1e-3, sample_time = 1e-3 }\n\n[derivative]",
     );
-    let vs = variants("plant.gravity_coefficient", &gravities(LANES));
-    assert!(slidemode_sim::lockstep::run_group(build_all(&scenario, &vs)).is_none());
+    let vs: Vec<Variant> = (0..LANES as u64)
+        .map(|s| Variant {
+            seed: Some(100 + s),
+            overrides: Vec::new(),
+        })
+        .collect();
+    let lanes = slidemode_sim::lockstep::run_group(build_all(&scenario, &vs)).expect("in lanes");
+    for (sim, m) in build_all(&scenario, &vs).into_iter().zip(&lanes) {
+        assert_eq!(sim.run_metrics(&mut |_, _| {}).unwrap(), *m);
+    }
+    assert_ne!(lanes[0], lanes[1]);
+    assert_eq!(
+        run_batch(&scenario, &vs, false, 2),
+        run_batch(&scenario, &vs, true, 2)
+    );
+}
+
+#[test]
+fn loops_off_the_shortlist_run_alone() {
+    // The high-gain observer has no lane form (yet); the batch gives the scalar outcomes.
+    let scenario = text("scenarios/pendulum_high_gain_observer.toml")
+        .replace("duration = 20.0", "duration = 0.5")
+        .replace("final_window = 5.0", "final_window = 0.2");
+    let vs = variants(
+        "plant.mass",
+        &[1.0, 1.05, 1.1, 1.15, 1.2, 1.25, 1.3, 1.35, 1.4],
+    );
+    assert!(slidemode_sim::lockstep::run_group(build_all(&scenario, &vs[..LANES])).is_none());
     assert_eq!(
         run_batch(&scenario, &vs, false, 2),
         run_batch(&scenario, &vs, true, 2)
@@ -174,7 +200,7 @@ fn shipped() -> Vec<(String, String)> {
 
 #[test]
 fn every_shipped_loop_the_lanes_cover_gives_its_scalar_bits() {
-    let mut covered = Vec::new();
+    let (mut covered, mut alone) = (Vec::new(), Vec::new());
     for (path, text) in shipped() {
         let Ok(batch) = Batch::from_toml(&text) else {
             continue; // differentiation studies
@@ -212,7 +238,11 @@ fn every_shipped_loop_the_lanes_cover_gives_its_scalar_bits() {
         else {
             continue;
         };
+        let compiled = sims.iter().all(Simulation::is_compiled);
         let Some(lanes) = slidemode_sim::lockstep::run_group(sims) else {
+            if compiled {
+                alone.push(path);
+            }
             continue;
         };
         for (v, m) in vs.iter().zip(&lanes) {
@@ -232,7 +262,9 @@ fn every_shipped_loop_the_lanes_cover_gives_its_scalar_bits() {
         covered.len(),
         covered.join("\n")
     );
+    eprintln!("compiled loops not in lanes:\n{}", alone.join("\n"));
     // The shortlist covers the seed-001 loops, the pendulum PD loops (a sampled backward
-    // difference), super-twisting laws and differentiators.
-    assert!(covered.len() >= 15, "{covered:?}");
+    // difference), the benchmark's single-channel continuous loops, the super-twisting and
+    // twisting laws and differentiators.
+    assert!(covered.len() >= 24, "{covered:?}");
 }

@@ -1,7 +1,8 @@
 //! `scripts/bench`: slidemode ns/step, plain C ns/step and their ratio for each benchmarked
 //! loop, measured in this process, interleaved, best of five runs; then the batch: runs per
-//! second of the shipped Monte-Carlo sweep through `slidemode sweep`'s batch, of the C OpenMP
-//! reference and of the C AVX-512 lockstep reference, on the same threads, best of three.
+//! second of the shipped Monte-Carlo sweep through `slidemode sweep`'s batch (in lanes, and one
+//! run at a time), of the C OpenMP reference and of the C AVX-512 lockstep reference, on the
+//! same threads, best of three.
 //!
 //! `engine-ratio [SECONDS [LOOP]]`: simulated seconds per loop run (default 20, at least the
 //! scenarios' 5 s final window), and optionally one loop by name (`batch` for the batch only).
@@ -9,7 +10,8 @@
 
 use slidemode_bench::{
     batch_steps, batch_sweep, gravities, ns_per_step, run_c, run_c_batch, run_c_lockstep,
-    run_slidemode, run_slidemode_batch, runs_per_second, scenario_text, CASES, DT,
+    run_slidemode, run_slidemode_batch, run_slidemode_batch_with, runs_per_second, scenario_text,
+    CASES, DT,
 };
 
 fn main() {
@@ -64,10 +66,13 @@ fn main() {
     let sweep = batch_sweep(1000);
     let gml = gravities(&sweep);
     let (runs, steps) = (gml.len(), batch_steps(&sweep));
-    let (mut rust, mut c, mut simd) = (0.0f64, 0.0f64, None::<f64>);
+    let (mut rust, mut alone, mut c, mut simd) = (0.0f64, 0.0f64, 0.0f64, None::<f64>);
     for _ in 0..3 {
         rust = rust.max(runs_per_second(runs, || {
             std::hint::black_box(run_slidemode_batch(&sweep, threads));
+        }));
+        alone = alone.max(runs_per_second(runs, || {
+            std::hint::black_box(run_slidemode_batch_with(&sweep, threads, false));
         }));
         c = c.max(runs_per_second(runs, || {
             std::hint::black_box(run_c_batch(&gml, steps, threads));
@@ -87,7 +92,11 @@ fn main() {
     println!("{:<34} {:>10} {:>16}", "", "runs/s", "slidemode / it");
     println!(
         "{:<34} {:>10.0} {:>16}",
-        "slidemode sweep (batch)", rust, ""
+        "slidemode sweep (lanes of 8 runs)", rust, ""
+    );
+    println!(
+        "{:<34} {:>10.0} {:>16}",
+        "slidemode, one run at a time", alone, ""
     );
     println!(
         "{:<34} {:>10.0} {:>16.3}",

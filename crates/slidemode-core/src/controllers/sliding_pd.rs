@@ -99,6 +99,11 @@ impl<T: Real> SlidingPd<T> {
         Ok(SlidingPd { params })
     }
 
+    /// The parameters.
+    pub fn params(&self) -> &SlidingPdParams<T> {
+        &self.params
+    }
+
     fn law(&self, input: &TrackingInput<T>) -> SlidingPdOutput<T> {
         let p = &self.params;
         let pd_term = -(p.kp * input.error + p.kd * input.error_rate);

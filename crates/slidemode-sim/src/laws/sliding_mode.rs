@@ -8,6 +8,7 @@ use slidemode_core::ParamError;
 use super::{on_channel, per_channel, BuiltLaw, Channels, LawContext, LawKind};
 use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "sliding_mode"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -87,6 +88,33 @@ impl LawKind for SlidingMode {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
+}
+
+/// The law of every run of a lockstep group: the gains and the layer's width in lanes, the
+/// layer's kind shared.
+fn lanes(each: &[&SlidingModeController<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: fn(&SlidingModeParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let width = |q: &SlidingModeParams<f64>| match q.boundary_layer {
+        BoundaryLayer::None => f64::NAN,
+        BoundaryLayer::Saturation { width } | BoundaryLayer::Tanh { width } => width,
+    };
+    let boundary_layer = match same(each, |b| std::mem::discriminant(&b.params().boundary_layer))
+        .map(|_| &each[0].params().boundary_layer)?
+    {
+        BoundaryLayer::None => BoundaryLayer::None,
+        BoundaryLayer::Saturation { .. } => BoundaryLayer::Saturation { width: p(width) },
+        BoundaryLayer::Tanh { .. } => BoundaryLayer::Tanh { width: p(width) },
+    };
+    let block = SlidingModeController::new(SlidingModeParams {
+        gain: p(|q| q.gain),
+        surface_slope: p(|q| q.surface_slope),
+        boundary_layer,
+        sample_time: p(|q| q.sample_time),
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }

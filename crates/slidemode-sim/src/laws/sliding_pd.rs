@@ -2,12 +2,13 @@
 //! seed 000's SPDSTA with the A1 derivative ([`slidemode_core::controllers::SlidingPd`]).
 
 use serde::Deserialize;
-use slidemode_core::controllers::{SlidingPd as Block, SlidingPdParams};
+use slidemode_core::controllers::{SlidingPd as Block, SlidingPdParams, SlidingSurface};
 
 use super::super_twisting::{surface, SURFACE_KEYS};
 use super::{on_channel, per_channel, BuiltLaw, Channels, LawContext, LawKind};
 use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "sliding_pd"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -51,6 +52,25 @@ impl LawKind for SlidingPd {
                 .map_err(on_channel(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
+}
+
+/// The law of every run of a lockstep group: the gains and the surface in lanes.
+fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: fn(&SlidingPdParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let block = Block::new(SlidingPdParams {
+        kp: p(|q| q.kp),
+        kd: p(|q| q.kd),
+        k_sign: p(|q| q.k_sign),
+        surface: SlidingSurface {
+            error_gain: p(|q| q.surface.error_gain),
+            rate_gain: p(|q| q.surface.rate_gain),
+        },
+        sample_time: p(|q| q.sample_time),
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }

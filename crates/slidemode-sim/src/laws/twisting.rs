@@ -9,6 +9,7 @@ use super::{on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContex
 use crate::catalog::KeyDoc;
 use crate::check::{missing, row, CheckRow};
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "twisting"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -42,7 +43,9 @@ impl LawKind for Twisting {
                 .map_err(on_channel(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
@@ -69,4 +72,16 @@ impl LawKind for Twisting {
             )),
         }
     }
+}
+
+/// The law of every run of a lockstep group: the gains in lanes.
+fn lanes(each: &[&TwistingBlock<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: fn(&TwistingParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let block = TwistingBlock::new(TwistingParams {
+        r1: p(|q| q.r1),
+        r2: p(|q| q.r2),
+        sample_time: p(|q| q.sample_time),
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }
