@@ -2,6 +2,7 @@
 //! stage code serves `f64` runs and the lanes of a lockstep group ([`crate::lockstep`]):
 //! [`Diagnostics::write`](slidemode_core::diagnostics::Diagnostics::write) gives `f64` only.
 
+use slidemode_core::controllers::smc::SmcOutput;
 use slidemode_core::controllers::{
     PdUncertaintyEstimatorOutput, PidOutput, SlidingModeOutput, SlidingPdOutput,
     SuperTwistingControllerOutput, TwistingOutput,
@@ -78,6 +79,7 @@ field_values! {
     TwistingOutput { u, position_term, rate_term }
     SlidingPdOutput { u, pd_term, sign_term, sliding_variable }
     SlidingModeOutput { u, sliding_variable, switching }
+    SmcOutput { u, sliding_variable, reaching, equivalent, rate_weight, clamped }
 }
 
 impl<T: Real> FieldValues<T> for LevantDifferentiatorOutput<T> {

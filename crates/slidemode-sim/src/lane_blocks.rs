@@ -47,6 +47,35 @@ pub(crate) fn same<S: ?Sized, V: PartialEq>(each: &[&S], f: impl Fn(&S) -> V) ->
     each[1..].iter().all(|s| f(s) == first).then_some(first)
 }
 
+/// The enum value of every run as one value of lanes: `$E::$V` with each numeric field
+/// `$f` gathered and each other field `$b` shared (the variant must be the same in every run,
+/// else the caller gets `None`). Every variant must be listed (the match is exhaustive).
+macro_rules! gather_enum {
+    ($each:expr, $E:ident { $($V:ident { $($f:ident),* $(; $($b:ident),*)? }),* $(,)? }) => {{
+        let each = $each;
+        crate::lane_blocks::same(each, |v| std::mem::discriminant(v))?;
+        match each[0] {
+            $(
+                $E::$V { .. } => $E::$V {
+                    $(
+                        $f: crate::lane_blocks::gather(each, |v| match v {
+                            $E::$V { $f, .. } => *$f,
+                            _ => f64::NAN,
+                        }),
+                    )*
+                    $($(
+                        $b: crate::lane_blocks::same(each, |v| match v {
+                            $E::$V { $b, .. } => Some(*$b),
+                            _ => None,
+                        })??,
+                    )*)?
+                },
+            )*
+        }
+    }};
+}
+pub(crate) use gather_enum;
+
 /// A channel law for every run of a group (continuous form), the lanes' twin of
 /// [`LawStage`](crate::laws::LawStage) on one channel.
 pub trait LaneLaw: Send + Sync {

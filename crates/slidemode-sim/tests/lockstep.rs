@@ -264,7 +264,8 @@ fn every_shipped_loop_the_lanes_cover_gives_its_scalar_bits() {
     );
     eprintln!("compiled loops not in lanes:\n{}", alone.join("\n"));
     // The shortlist covers the seed-001 loops, the pendulum PD loops (a sampled backward
-    // difference), the benchmark's single-channel continuous loops, the super-twisting and
-    // twisting laws and differentiators.
-    assert!(covered.len() >= 24, "{covered:?}");
+    // difference), the benchmark's loops on one channel (continuous and sampled, noisy
+    // sensors), the salgado2014 loops. Some groups leave lockstep on a clamp that acts in some
+    // runs only (the fast-terminal surface's e_min) and run alone: they are not counted.
+    assert!(covered.len() >= 55, "{covered:?}");
 }

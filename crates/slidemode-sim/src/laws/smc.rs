@@ -23,6 +23,7 @@ use crate::check::{missing, row, value_row, CheckRow};
 use slidemode_core::analysis::Condition;
 use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, gather_enum, same, LaneChannel, LaneLaw};
 use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "smc"`.
@@ -328,9 +329,9 @@ impl LawKind for Smc {
                 .map_err(super::on_law)
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::starting_from_sample(
-            blocks,
-        ))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::starting_from_sample(blocks).with_lanes(lanes),
+        )))
     }
 }
 
@@ -469,3 +470,39 @@ pub const REACHING_KEYS: &[(&str, &str, &[KeyDoc])] = &[
         KeyDoc::required("mu", "list", "1/sigma unit", ">= 0", "mu", "[0.5]"),
     ]),
 ];
+
+/// The law of every run of a lockstep group: the surface's and the reaching law's numbers in
+/// lanes, their kinds and flags shared.
+fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let surfaces: Vec<&Surface<f64>> = each.iter().map(|b| &b.params().surface).collect();
+    let reachings: Vec<&Reaching<f64>> = each.iter().map(|b| &b.params().reaching).collect();
+    let surface = gather_enum!(&surfaces[..], Surface {
+        Linear { lambda },
+        Integral { lambda, kp, kd },
+        Terminal { beta, gamma, e_min },
+        NonsingularTerminal { beta, gamma },
+        FastTerminal { alpha, beta, gamma, e_min },
+        IntegralTerminal { k1, k2, a2 },
+        Pid { kp, ki, freeze_above; start_on_surface },
+        Global { lambda, decay },
+        PredefinedTime { settling_time, p, e_min, exp_cap },
+    });
+    let reaching = gather_enum!(&reachings[..], Reaching {
+        ConstantRate { gain },
+        Exponential { gain, rate },
+        PowerRate { gain, exponent },
+        Saturation { gain, width },
+        SuperTwisting { k1, k2 },
+        FixedTime { k1, k2, p, q, gain },
+        UniformSuperTwisting { k1, k2, mu },
+    });
+    let block = Block::new(SmcParams {
+        surface,
+        reaching,
+        equivalent_control: same(each, |b| b.params().equivalent_control)?,
+        sample_time: gather(each, |b| b.params().sample_time),
+        discretization: same(each, |b| b.params().discretization)?,
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
+}
