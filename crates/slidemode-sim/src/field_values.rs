@@ -2,6 +2,10 @@
 //! stage code serves `f64` runs and the lanes of a lockstep group ([`crate::lockstep`]):
 //! [`Diagnostics::write`](slidemode_core::diagnostics::Diagnostics::write) gives `f64` only.
 
+use slidemode_core::controllers::dynamic_smc::DynamicSmcOutput;
+use slidemode_core::controllers::fixed_time::FixedTimeOutput;
+use slidemode_core::controllers::hosm::HosmOutput;
+use slidemode_core::controllers::lqr::LqrOutput;
 use slidemode_core::controllers::smc::SmcOutput;
 use slidemode_core::controllers::{
     PdUncertaintyEstimatorOutput, PidOutput, SlidingModeOutput, SlidingPdOutput,
@@ -80,6 +84,10 @@ field_values! {
     SlidingPdOutput { u, pd_term, sign_term, sliding_variable }
     SlidingModeOutput { u, sliding_variable, switching }
     SmcOutput { u, sliding_variable, reaching, equivalent, rate_weight, clamped }
+    HosmOutput { u, sliding_variable, psi }
+    LqrOutput { u, feedback }
+    FixedTimeOutput { u, sliding_variable, integral }
+    DynamicSmcOutput { u, sliding_variable, input_rate }
 }
 
 impl<T: Real> FieldValues<T> for LevantDifferentiatorOutput<T> {

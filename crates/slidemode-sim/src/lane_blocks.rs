@@ -15,7 +15,10 @@ use slidemode_core::differentiators::{
     BackwardDifference, LevantDifferentiator, LevantDifferentiatorParams,
     SuperTwistingDifferentiator, SuperTwistingDifferentiatorParams,
 };
-use slidemode_core::observers::{SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel};
+use slidemode_core::observers::{
+    HighGainObserver, HighGainObserverParams, SuperTwistingObserver, SuperTwistingObserverParams,
+    ViscousModel,
+};
 use slidemode_core::{ContinuousBlock, DiscreteBlock};
 use slidemode_plants::{
     DcMotorPendulum, DcMotorPendulumParams, DoubleIntegrator, DoubleIntegratorParams,
@@ -275,7 +278,8 @@ impl DerivativeSource<Lane> {
 
 impl DerivativeBlock<Lane> {
     /// The block of every run (the shortlist: backward difference, super-twisting and Levant
-    /// differentiators, super-twisting observer), fresh as the runs' built blocks are.
+    /// differentiators, super-twisting and high-gain observers), fresh as the runs' built
+    /// blocks are.
     fn gather(each: &[&DerivativeBlock]) -> Option<Self> {
         same(each, std::mem::discriminant)?;
         match each[0] {
@@ -347,6 +351,22 @@ impl DerivativeBlock<Lane> {
                 )
                 .ok()?;
                 Some(DerivativeBlock::Observer(block))
+            }
+            DerivativeBlock::HighGain(_) => {
+                let bs = each_of!(each, DerivativeBlock::HighGain(b) => b);
+                let p = |f: &dyn Fn(&HighGainObserverParams<f64>) -> f64| {
+                    gather(&bs, |b| f(b.params()))
+                };
+                let block = HighGainObserver::new(HighGainObserverParams {
+                    epsilon: p(&|q| q.epsilon),
+                    alpha: [p(&|q| q.alpha[0]), p(&|q| q.alpha[1])],
+                    input_gain: p(&|q| q.input_gain),
+                    estimate_limit: p(&|q| q.estimate_limit),
+                    sample_time: p(&|q| q.sample_time),
+                    initial_state: [p(&|q| q.initial_state[0]), p(&|q| q.initial_state[1])],
+                })
+                .ok()?;
+                Some(DerivativeBlock::HighGain(block))
             }
             _ => None,
         }

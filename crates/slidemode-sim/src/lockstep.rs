@@ -52,14 +52,18 @@ pub fn run_group(sims: Vec<Simulation>) -> Option<Vec<Metrics>> {
     if sims.len() != LANES || !sims.iter().all(|s| compilable(&s.lp)) {
         return None;
     }
+    // Decisions from here on, the gathered blocks' constructors included (parameter checks,
+    // a Riccati iteration), must agree in every lane.
+    take_divergence();
     let specs: Vec<&PlantSpec> = sims.iter().map(|s| &s.plant_spec).collect();
     let plant = lane_plant(&specs)?;
     let (plans, loops): (Vec<RunPlan>, Vec<ClosedLoop>) =
         sims.into_iter().map(Simulation::into_plan).unzip();
     let mut group = LaneLoop::gather(&loops, plant)?;
     let mut plan = group_plan(&plans)?;
-    // Decisions made while gathering (the blocks' parameter checks) agreed in every lane.
-    take_divergence();
+    if take_divergence() {
+        return None;
+    }
     let acc = accumulate(&mut group, &mut plan, &mut NullSink, &mut |_, _| {}).ok()?;
     if take_divergence() {
         return None;

@@ -9,6 +9,7 @@ use super::{discretization, on_channel, per_channel, BuiltLaw, Channels, CheckCo
 use crate::catalog::KeyDoc;
 use crate::check::{missing, row, CheckRow};
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "dynamic"`.
@@ -76,7 +77,9 @@ impl LawKind for Dynamic {
                     .map_err(on_channel(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
@@ -90,4 +93,18 @@ impl LawKind for Dynamic {
             None => out.push(missing("controller.law", "dynamic_w", "W > sup |d'|", "disturbance_rate_bound")),
         }
     }
+}
+
+/// The law of every run of a lockstep group: the gains in lanes, the discretization shared.
+fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: fn(&DynamicSmcParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let block = Block::new(DynamicSmcParams {
+        lambda: p(|q| q.lambda),
+        w: p(|q| q.w),
+        sample_time: p(|q| q.sample_time),
+        discretization: same(each, |b| b.params().discretization)?,
+        initial_input: p(|q| q.initial_input),
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }

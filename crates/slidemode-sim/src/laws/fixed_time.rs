@@ -11,6 +11,7 @@ use super::{discretization, on_channel, per_channel, BuiltLaw, Channels, CheckCo
 use crate::catalog::KeyDoc;
 use crate::check::{missing, row, value_row, CheckRow};
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, gather_enum, same, LaneChannel, LaneLaw};
 use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "fixed_time"`.
@@ -146,7 +147,9 @@ impl LawKind for FixedTime {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
@@ -180,4 +183,31 @@ impl LawKind for FixedTime {
             }
         }
     }
+}
+
+/// The law of every run of a lockstep group: the reaching law's numbers and the surface in
+/// lanes, its variant and the discretization shared.
+fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let laws: Vec<&Reaching<f64>> = each.iter().map(|b| &b.params().law).collect();
+    let law = gather_enum!(&laws[..], Reaching {
+        ConstantRate { gain },
+        Exponential { gain, rate },
+        PowerRate { gain, exponent },
+        Saturation { gain, width },
+        SuperTwisting { k1, k2 },
+        FixedTime { k1, k2, p, q, gain },
+        UniformSuperTwisting { k1, k2, mu },
+    });
+    let p = |f: fn(&FixedTimeParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let block = Block::new(FixedTimeParams {
+        law,
+        surface: slidemode_core::controllers::SlidingSurface {
+            error_gain: p(|q| q.surface.error_gain),
+            rate_gain: p(|q| q.surface.rate_gain),
+        },
+        sample_time: p(|q| q.sample_time),
+        discretization: same(each, |b| b.params().discretization)?,
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }

@@ -8,6 +8,7 @@ use super::{on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContex
 use crate::catalog::KeyDoc;
 use crate::check::{value_row, CheckRow};
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "lqr"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -41,7 +42,9 @@ impl LawKind for Lqr {
                     .map_err(on_channel(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
@@ -55,4 +58,18 @@ impl LawKind for Lqr {
             out.push(value_row(&b, "lqr_k_rate", &format!("K_de of the {which} [1/s]"), k[1], format!("closed loop s^2 + {:.6} s + {:.6}", k[1], k[0])));
         }
     }
+}
+
+/// The law of every run of a lockstep group: the weights in lanes (the Riccati solutions are
+/// computed lane by lane; an iteration that ends at different steps leaves lockstep).
+fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: fn(&LqrParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let block = Block::new(LqrParams {
+        q_error: p(|q| q.q_error),
+        q_rate: p(|q| q.q_rate),
+        r: p(|q| q.r),
+        sample_time: p(|q| q.sample_time),
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }

@@ -12,6 +12,7 @@ use super::{on_channel, on_law, per_channel, BuiltLaw, Channels, CheckContext, L
 use crate::catalog::KeyDoc;
 use crate::check::{missing, row, CheckRow};
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "nested"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -130,7 +131,9 @@ impl LawKind for Nested {
                 .map_err(|e| if e.name() == "alpha" { on_channel(i)(e) } else { on_law(e) })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
@@ -147,4 +150,18 @@ impl LawKind for Nested {
             })
         });
     }
+}
+
+/// The law of every run of a lockstep group: `α`, the `β`s and `q` in lanes, the order shared.
+fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: &dyn Fn(&NestedParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let block = Block::new(NestedParams {
+        order: same(each, |b| b.params().order)?,
+        alpha: p(&|q| q.alpha),
+        betas: core::array::from_fn(|i| p(&|q| q.betas[i])),
+        q: p(&|q| q.q),
+        sample_time: p(&|q| q.sample_time),
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }

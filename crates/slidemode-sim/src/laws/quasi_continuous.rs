@@ -9,6 +9,7 @@ use super::{on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContex
 use crate::catalog::KeyDoc;
 use crate::check::CheckRow;
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "quasi_continuous"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -44,10 +45,25 @@ impl LawKind for QuasiContinuous {
                 .map_err(|e| if e.name() == "alpha" { on_channel(i)(e) } else { super::on_law(e) })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(Channels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            Channels::new(blocks).with_lanes(lanes),
+        )))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
         hosm_rows(&self.alpha, ctx, out, |_, _, _| None);
     }
+}
+
+/// The law of every run of a lockstep group: `α` and the `β`s in lanes, the order shared.
+fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: &dyn Fn(&QuasiContinuousParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let block = Block::new(QuasiContinuousParams {
+        order: same(each, |b| b.params().order)?,
+        alpha: p(&|q| q.alpha),
+        betas: core::array::from_fn(|i| p(&|q| q.betas[i])),
+        sample_time: p(&|q| q.sample_time),
+    })
+    .ok()?;
+    Some(Box::new(LaneChannel::new(block, from_sample)))
 }
