@@ -34,6 +34,8 @@ fn read(path: &Path) -> Result<String, Failure> {
 /// Progress across the workers, and the per-run folders of `--keep-runs`.
 struct Hook {
     done: AtomicU64,
+    /// Runs that ran in a lockstep group.
+    in_lanes: AtomicU64,
     total: u64,
     bar: Mutex<Bar>,
     keep: Option<PathBuf>,
@@ -57,6 +59,10 @@ impl RunHook for Hook {
                 None
             }
         }
+    }
+
+    fn in_lanes(&self, _index: usize) {
+        self.in_lanes.fetch_add(1, Ordering::Relaxed);
     }
 
     fn done(&self, _outcome: &RunOutcome) {
@@ -159,6 +165,7 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
     let mut staging = Staging::new(args.out, args.force)?;
     let hook = Hook {
         done: AtomicU64::new(0),
+        in_lanes: AtomicU64::new(0),
         total: total as u64,
         bar: Mutex::new(Bar::counting(!args.quiet, "runs")),
         keep: args.keep_runs.then(|| staging.dir().join("runs")),
@@ -215,11 +222,17 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
     staging.commit().map_err(Failure::Io)?;
     let counts = result.counts();
     if !args.quiet {
+        let in_lanes = hook.in_lanes.load(Ordering::Relaxed);
         eprintln!(
-            "{total} runs: {} ok, {} diverged, {} refused; wrote {count} files to {}{}",
+            "{total} runs: {} ok, {} diverged, {} refused{}; wrote {count} files to {}{}",
             counts["ok"],
             counts["diverged"],
             counts["refused"],
+            if in_lanes > 0 {
+                format!(" ({in_lanes} of them in SIMD lanes, 8 runs per group)")
+            } else {
+                String::new()
+            },
             args.out.display(),
             if args.keep_runs {
                 " and a folder per run to runs/"

@@ -117,6 +117,8 @@ pub trait RunHook: Sync {
     }
     /// Run `index` ended (called for every run, refused ones included).
     fn done(&self, _outcome: &RunOutcome) {}
+    /// Run `index` ran in a lockstep group (called before its `done`).
+    fn in_lanes(&self, _index: usize) {}
 }
 
 /// A hook that does nothing.
@@ -224,8 +226,12 @@ impl Batch {
             .map_err(|e| format!("cannot start the worker threads: {e}"))?;
         Ok(pool.install(|| {
             // Groups of consecutive variants, each tried in lockstep; a group's outcomes are
-            // each variant's own, so the grouping does not change a bit.
-            let group = if options.lockstep { LANES } else { 1 };
+            // each variant's own, so the grouping does not change a bit. A group is about
+            // twice as fast per run as a run alone, but one core runs it: with fewer groups
+            // than threads, runs alone finish first.
+            let threads = rayon::current_num_threads();
+            let lanes = options.lockstep && variants.len() >= LANES * threads;
+            let group = if lanes { LANES } else { 1 };
             let groups: Vec<Vec<RunOutcome>> = variants
                 .par_chunks(group)
                 .enumerate()
@@ -260,8 +266,9 @@ impl Batch {
             .collect();
         let mut lockstep = None;
         let ready = prepared.iter().filter(|p| p.is_ok()).count();
-        if chunk.len() > 1
-            && ready > 1
+        // A group costs about LANES / 2 runs alone: a short one (the batch's tail, refusals)
+        // runs alone.
+        if ready >= LANES / 2
             && recorders.iter().all(Option::is_none)
             && !(0..chunk.len()).any(recorded)
         {
@@ -275,14 +282,17 @@ impl Batch {
             .map(|(i, (p, recorder))| {
                 let outcome = match (p, metrics.as_mut()) {
                     (Err(refused), _) => *refused,
-                    (Ok(p), Some(m)) => RunOutcome {
-                        index: first + i,
-                        seed: Some(p.scenario.seed),
-                        status: RunStatus::Ok,
-                        message: String::new(),
-                        metrics: m.next(),
-                        record: None,
-                    },
+                    (Ok(p), Some(m)) => {
+                        hook.in_lanes(first + i);
+                        RunOutcome {
+                            index: first + i,
+                            seed: Some(p.scenario.seed),
+                            status: RunStatus::Ok,
+                            message: String::new(),
+                            metrics: m.next(),
+                            record: None,
+                        }
+                    }
                     (Ok(p), None) => self.run_prepared(first + i, p, recorder.take(), options),
                 };
                 hook.done(&outcome);

@@ -497,6 +497,37 @@ impl RunPlan {
             plant_projections,
         }
     }
+
+    /// The metrics of a whole run from its accumulators (one per channel of this plan), or the
+    /// divergence of a metric that overflowed.
+    pub(crate) fn metrics_of(
+        &self,
+        errors: &[ErrorAccumulator],
+        inputs: &[ControlAccumulator],
+        steps_info: &[StepInfoAccumulator],
+        plant_projections: u64,
+    ) -> Result<Metrics, DivergenceError> {
+        let metrics = self.finish(errors, inputs, steps_info, self.steps, plant_projections);
+        // Finite samples can still sum past f64's range (a reference of 1e308): a metric that
+        // overflows is reported, never written as null.
+        let overflow = metrics
+            .cells()
+            .into_iter()
+            .find(|(_, v)| v.is_some_and(|v| !v.is_finite()));
+        if let Some((name, value)) = overflow {
+            return Err(DivergenceError {
+                time: self.steps as f64 * self.dt,
+                step: self.steps,
+                state: name,
+                value: value.unwrap_or(f64::NAN),
+                bound: self.divergence_bound,
+                kind: DivergenceKind::Metric,
+                // Its metrics are the overflowed ones: none to report.
+                partial: None,
+            });
+        }
+        Ok(metrics)
+    }
 }
 
 /// The run loop over any pipeline: the general [`ClosedLoop`] or a compiled one.
@@ -630,38 +661,4 @@ pub(crate) fn accumulate<L: Pipeline>(
         steps_info,
         plant_projections,
     })
-}
-
-impl RunPlan {
-    /// The metrics of a whole run from its accumulators (one per channel of this plan), or the
-    /// divergence of a metric that overflowed.
-    pub(crate) fn metrics_of(
-        &self,
-        errors: &[ErrorAccumulator],
-        inputs: &[ControlAccumulator],
-        steps_info: &[StepInfoAccumulator],
-        plant_projections: u64,
-    ) -> Result<Metrics, DivergenceError> {
-        let plan = self;
-        let metrics = plan.finish(errors, inputs, steps_info, plan.steps, plant_projections);
-        // Finite samples can still sum past f64's range (a reference of 1e308): a metric that
-        // overflows is reported, never written as null.
-        let overflow = metrics
-            .cells()
-            .into_iter()
-            .find(|(_, v)| v.is_some_and(|v| !v.is_finite()));
-        if let Some((name, value)) = overflow {
-            return Err(DivergenceError {
-                time: plan.steps as f64 * plan.dt,
-                step: plan.steps,
-                state: name,
-                value: value.unwrap_or(f64::NAN),
-                bound: plan.divergence_bound,
-                kind: DivergenceKind::Metric,
-                // Its metrics are the overflowed ones: none to report.
-                partial: None,
-            });
-        }
-        Ok(metrics)
-    }
 }

@@ -2,7 +2,9 @@
 //! scalar metrics, bit for bit; batches give the same outcomes with and without it, including
 //! a run that diverges inside a group and runs the lockstep does not cover.
 
-use slidemode_sim::batch::{Batch, BatchOptions, NoHook, RunOutcome, Variant};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use slidemode_sim::batch::{Batch, BatchOptions, RunHook, RunOutcome, Variant};
 use slidemode_sim::lane_blocks::LANES;
 use slidemode_sim::overrides::KeyPath;
 use slidemode_sim::Simulation;
@@ -56,18 +58,38 @@ fn bytes(outcomes: &[RunOutcome]) -> Vec<String> {
         .collect()
 }
 
-fn run_batch(scenario: &str, variants: &[Variant], lockstep: bool, threads: usize) -> Vec<String> {
+/// Counts the runs that ran in lanes.
+#[derive(Default)]
+struct Lanes(AtomicUsize);
+
+impl RunHook for Lanes {
+    fn in_lanes(&self, _index: usize) {
+        self.0.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+/// The outcomes' bytes and how many runs ran in lanes.
+fn run_batch_counting(
+    scenario: &str,
+    variants: &[Variant],
+    lockstep: bool,
+    threads: usize,
+) -> (Vec<String>, usize) {
     let options = BatchOptions {
         threads,
         lockstep,
         ..BatchOptions::default()
     };
-    bytes(
-        &Batch::from_toml(scenario)
-            .unwrap()
-            .run(variants, &options, &NoHook)
-            .unwrap(),
-    )
+    let hook = Lanes::default();
+    let outcomes = Batch::from_toml(scenario)
+        .unwrap()
+        .run(variants, &options, &hook)
+        .unwrap();
+    (bytes(&outcomes), hook.0.load(Ordering::Relaxed))
+}
+
+fn run_batch(scenario: &str, variants: &[Variant], lockstep: bool, threads: usize) -> Vec<String> {
+    run_batch_counting(scenario, variants, lockstep, threads).0
 }
 
 fn gravities(n: usize) -> Vec<f64> {
@@ -119,17 +141,22 @@ fn gains_and_observer_parameters_in_lanes_too() {
 
 #[test]
 fn batches_give_the_same_outcomes_with_and_without_lanes() {
-    // 19 runs: two full groups and a padded one; one run diverges (a tiny divergence bound),
-    // so its group runs again one by one.
-    let mut vs = variants("plant.gravity_coefficient", &gravities(19));
+    // 21 runs: two full groups and one of 5 padded with copies; one run diverges (a state past
+    // the divergence bound), so its group runs again one by one.
+    let mut vs = variants("plant.gravity_coefficient", &gravities(21));
     vs[9].overrides.push((
         KeyPath::parse("plant.initial_state[0]").unwrap(),
         toml::Value::Float(1e9),
     ));
-    let scalar = run_batch(&seed_001(), &vs, false, 1);
+    let (scalar, none) = run_batch_counting(&seed_001(), &vs, false, 1);
+    assert_eq!(none, 0);
     assert!(scalar[9].contains("Diverged"), "{}", scalar[9]);
-    assert_eq!(scalar, run_batch(&seed_001(), &vs, true, 1));
-    assert_eq!(scalar, run_batch(&seed_001(), &vs, true, 2));
+    // Groups 0..8 and 16..21 (padded) ran in lanes; 8..16 reran one by one.
+    for threads in [1, 2] {
+        let (lanes, in_lanes) = run_batch_counting(&seed_001(), &vs, true, threads);
+        assert_eq!(scalar, lanes, "{threads} threads");
+        assert_eq!(in_lanes, 8 + 5, "{threads} threads");
+    }
 }
 
 #[test]
@@ -150,10 +177,10 @@ fn noise_seeds_run_in_lanes_each_with_its_own_stream() {
         assert_eq!(sim.run_metrics(&mut |_, _| {}).unwrap(), *m);
     }
     assert_ne!(lanes[0], lanes[1]);
-    assert_eq!(
-        run_batch(&scenario, &vs, false, 2),
-        run_batch(&scenario, &vs, true, 2)
-    );
+    // One thread: the batch of 8 runs is one group.
+    let (lanes, in_lanes) = run_batch_counting(&scenario, &vs, true, 1);
+    assert_eq!(run_batch(&scenario, &vs, false, 2), lanes);
+    assert_eq!(in_lanes, LANES);
 }
 
 #[test]
@@ -164,10 +191,9 @@ fn loops_off_the_shortlist_run_alone() {
     let x0: Vec<f64> = (0..LANES + 1).map(|j| 1.0 + 0.1 * j as f64).collect();
     let vs = variants("plant.initial_state[0]", &x0);
     assert!(slidemode_sim::lockstep::run_group(build_all(&scenario, &vs[..LANES])).is_none());
-    assert_eq!(
-        run_batch(&scenario, &vs, false, 2),
-        run_batch(&scenario, &vs, true, 2)
-    );
+    let (lanes, in_lanes) = run_batch_counting(&scenario, &vs, true, 1);
+    assert_eq!(run_batch(&scenario, &vs, false, 2), lanes);
+    assert_eq!(in_lanes, 0);
 }
 
 /// Every shipped closed-loop scenario, 1 s long.
