@@ -308,6 +308,7 @@ impl Batch {
         if !ready.iter().all(|p| p.sim.is_compiled()) {
             return None;
         }
+        // Fresh builds: the prepared simulations stay for the one-by-one fallback.
         let mut sims = Vec::with_capacity(LANES);
         for p in &ready {
             sims.push(crate::build(&p.scenario).ok()?);

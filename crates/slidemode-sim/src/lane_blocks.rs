@@ -79,7 +79,7 @@ macro_rules! gather_enum {
 }
 pub(crate) use gather_enum;
 
-/// A channel law for every run of a group (continuous form), the lanes' twin of
+/// A channel law for every run of a group (continuous or sampled), the lanes' twin of
 /// [`LawStage`](crate::laws::LawStage) on one channel.
 pub trait LaneLaw: Send + Sync {
     /// Diagnostics per run (`fields().len()` of the scalar law); field 0 is `ν`.

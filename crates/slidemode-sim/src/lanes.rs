@@ -297,6 +297,13 @@ impl<const N: usize> Float for Lanes<N> {
             <f64 as Float>::mul_add(self.0[j], a.0[j], b.0[j])
         }))
     }
+    /// Lane-wise (the default would decide with comparisons).
+    #[inline(always)]
+    fn clamp(self, min: Self, max: Self) -> Self {
+        Lanes(core::array::from_fn(|j| {
+            <f64 as Float>::clamp(self.0[j], min.0[j], max.0[j])
+        }))
+    }
     #[inline(always)]
     fn powi(self, n: i32) -> Self {
         self.map(|v| v.powi(n))
@@ -411,6 +418,7 @@ mod tests {
                 a.sin(),
                 b.tanh(),
                 a.max(b),
+                Float::clamp(a, -1.0, 1.0),
                 Real::sign(a),
                 slidemode_core::functions::sig(a, 0.5),
                 slidemode_core::functions::sat(b),
@@ -426,6 +434,7 @@ mod tests {
             a.sin(),
             b.tanh(),
             a.max(b),
+            Float::clamp(a, -Lanes::one(), Lanes::one()),
             Real::sign(a),
             slidemode_core::functions::sig(a, Lanes::lit(0.5)),
             slidemode_core::functions::sat(b),

@@ -60,9 +60,9 @@ fn bytes(outcomes: &[RunOutcome]) -> Vec<String> {
 
 /// Counts the runs that ran in lanes.
 #[derive(Default)]
-struct Lanes(AtomicUsize);
+struct InLanes(AtomicUsize);
 
-impl RunHook for Lanes {
+impl RunHook for InLanes {
     fn in_lanes(&self, _index: usize) {
         self.0.fetch_add(1, Ordering::Relaxed);
     }
@@ -80,7 +80,7 @@ fn run_batch_counting(
         lockstep,
         ..BatchOptions::default()
     };
-    let hook = Lanes::default();
+    let hook = InLanes::default();
     let outcomes = Batch::from_toml(scenario)
         .unwrap()
         .run(variants, &options, &hook)
