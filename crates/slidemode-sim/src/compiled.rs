@@ -27,9 +27,9 @@ use crate::laws::LawStage;
 use crate::pipeline::Pipeline;
 use crate::recorder::RowSink;
 use crate::sensor::Sensor;
-use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
+use crate::signal::{Derivatives, SignalSpec};
 use crate::simulation::{run_loop, Metrics, RunPlan};
-use crate::time_cache::TimeCache;
+use crate::time_cache::{SignalTerms, TimeCache};
 
 /// Runs `lp`, which `compilable` accepted, as the compiled loop of its law stage.
 pub(crate) fn run(
@@ -86,13 +86,6 @@ pub(crate) fn run_with<L: LawStage>(
     run_loop(&mut single, run.plan, run.sink, run.progress)
 }
 
-/// The time-only terms at one instant (cached like `ClosedLoop`'s, see [`TimeCache`]).
-#[derive(Debug, Clone)]
-struct TimeTerms {
-    r: Derivatives,
-    w: Vec<f64>,
-}
-
 /// One channel's loop, generic over the law stage.
 struct SingleLoop<L> {
     law: L,
@@ -106,7 +99,7 @@ struct SingleLoop<L> {
     actuator: Actuator,
     layout: Layout,
     reference_order: usize,
-    time_terms: TimeCache<TimeTerms>,
+    time_terms: TimeCache<SignalTerms>,
     fresh: bool,
     sensor_sampled: bool,
     reads_output_rate: bool,
@@ -146,10 +139,7 @@ impl<L: LawStage> SingleLoop<L> {
             // `compilable` checked the shape.
             _ => SignalSpec::Constant { value: 0.0 },
         };
-        let empty = TimeTerms {
-            r: [0.0; MAX_DERIVATIVE + 1],
-            w: vec![0.0; disturbances.len()],
-        };
+        let empty = SignalTerms::new(disturbances.len());
         // The controller's own `state_dim` reads its law stage, which is `law` now.
         let law_dx = match controller.mode {
             Mode::Continuous => vec![0.0; law.state_dim()],
@@ -189,12 +179,8 @@ impl<L: LawStage> SingleLoop<L> {
     fn time_terms(&mut self, t: f64) -> usize {
         let (reference, disturbances) = (&self.reference, &self.disturbances);
         let order = self.reference_order;
-        self.time_terms.slot(t, |slot| {
-            slot.r = reference.eval_to(t, order);
-            for (w, s) in slot.w.iter_mut().zip(disturbances) {
-                *w = s.value(t);
-            }
-        })
+        self.time_terms
+            .slot(t, |slot| slot.fill(reference, disturbances, order, t))
     }
 
     fn is_continuous(&self) -> bool {

@@ -41,9 +41,9 @@ use crate::pipeline::Pipeline;
 use crate::recorder::NullSink;
 use crate::scenario::PlantSpec;
 use crate::sensor::Sensor;
-use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
+use crate::signal::{Derivatives, SignalSpec};
 use crate::simulation::{accumulate, Metrics, RunPlan, Simulation};
-use crate::time_cache::TimeCache;
+use crate::time_cache::{SignalTerms, TimeCache};
 
 /// Runs `sims` (exactly [`LANES`] of them) in lockstep and returns each run's metrics, or
 /// `None` when the group cannot run in lanes or did not stay in lockstep to the end (diverged,
@@ -122,13 +122,6 @@ fn group_plan(plans: &[RunPlan]) -> Option<RunPlan> {
     })
 }
 
-/// The time-only terms at one instant, shared by every lane.
-#[derive(Debug, Clone)]
-struct TimeTerms {
-    r: Derivatives,
-    w: Vec<f64>,
-}
-
 /// `InputGain` with the runs' gains in lanes.
 enum LaneGain {
     Identity,
@@ -158,7 +151,7 @@ struct LaneLoop {
     layout: Layout,
     reference_order: usize,
     reads_output_rate: bool,
-    time_terms: TimeCache<TimeTerms>,
+    time_terms: TimeCache<SignalTerms>,
     fresh: bool,
     /// The group's state and its derivative, per state index.
     x: Vec<Lane>,
@@ -250,10 +243,7 @@ impl LaneLoop {
             u_a: signal(|l| l.sig.u_a[0]),
             w: lp.sig.w.clone(),
             w_lanes: vec![Lane::zero(); disturbances.len()],
-            time_terms: TimeCache::new(TimeTerms {
-                r: [0.0; MAX_DERIVATIVE + 1],
-                w: vec![0.0; disturbances.len()],
-            }),
+            time_terms: TimeCache::new(SignalTerms::new(disturbances.len())),
             fresh: false,
             reference_order: lp.reference_order,
             plant,
@@ -294,12 +284,8 @@ impl LaneLoop {
     fn time_terms(&mut self, t: f64) -> usize {
         let (reference, disturbances) = (&self.reference, &self.disturbances);
         let order = self.reference_order;
-        self.time_terms.slot(t, |slot| {
-            slot.r = reference.eval_to(t, order);
-            for (w, s) in slot.w.iter_mut().zip(disturbances) {
-                *w = s.value(t);
-            }
-        })
+        self.time_terms
+            .slot(t, |slot| slot.fill(reference, disturbances, order, t))
     }
 
     /// Each run's sensor samples its true output at step `k`.

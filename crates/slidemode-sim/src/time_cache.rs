@@ -3,6 +3,8 @@
 //! t + h/2 twice, t + h, which is usually the next step's t), so two cached instants halve the
 //! evaluations without changing a bit of any value.
 
+use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
+
 /// Two cached instants of the terms `T`.
 #[derive(Debug, Clone)]
 pub(crate) struct TimeCache<T> {
@@ -41,6 +43,39 @@ impl<T: Clone> TimeCache<T> {
     #[inline]
     pub fn get(&self, i: usize) -> &T {
         &self.terms[i]
+    }
+}
+
+/// The time-only terms of a one-channel loop at one instant: the reference to the order the
+/// loop reads and each disturbance's value (the compiled loop's and the lockstep's).
+#[derive(Debug, Clone)]
+pub(crate) struct SignalTerms {
+    pub r: Derivatives,
+    pub w: Vec<f64>,
+}
+
+impl SignalTerms {
+    /// Empty terms for `disturbances` disturbances.
+    pub fn new(disturbances: usize) -> Self {
+        SignalTerms {
+            r: [0.0; MAX_DERIVATIVE + 1],
+            w: vec![0.0; disturbances],
+        }
+    }
+
+    /// The terms at `t`.
+    #[inline(always)]
+    pub fn fill(
+        &mut self,
+        reference: &SignalSpec,
+        disturbances: &[SignalSpec],
+        order: usize,
+        t: f64,
+    ) {
+        self.r = reference.eval_to(t, order);
+        for (w, s) in self.w.iter_mut().zip(disturbances) {
+            *w = s.value(t);
+        }
     }
 }
 

@@ -6,12 +6,12 @@ use slidemode_core::analysis::Condition;
 use slidemode_core::controllers::fixed_time::{fixed_time_bounds, FixedTime as Block, FixedTimeParams};
 use slidemode_core::controllers::smc::Reaching;
 
-use super::super_twisting::{surface, SURFACE_KEYS};
+use super::super_twisting::{lane_surface, surface, SURFACE_KEYS};
 use super::{discretization, on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind};
 use crate::catalog::KeyDoc;
 use crate::check::{missing, row, value_row, CheckRow};
 use crate::error::ScenarioError;
-use crate::lane_blocks::{gather, gather_enum, same, LaneChannel, LaneLaw};
+use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "fixed_time"`.
@@ -189,22 +189,11 @@ impl LawKind for FixedTime {
 /// lanes, its variant and the discretization shared.
 fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
     let laws: Vec<&Reaching<f64>> = each.iter().map(|b| &b.params().law).collect();
-    let law = gather_enum!(&laws[..], Reaching {
-        ConstantRate { gain },
-        Exponential { gain, rate },
-        PowerRate { gain, exponent },
-        Saturation { gain, width },
-        SuperTwisting { k1, k2 },
-        FixedTime { k1, k2, p, q, gain },
-        UniformSuperTwisting { k1, k2, mu },
-    });
+    let law = super::smc::lane_reaching(&laws)?;
     let p = |f: fn(&FixedTimeParams<f64>) -> f64| gather(each, |b| f(b.params()));
     let block = Block::new(FixedTimeParams {
         law,
-        surface: slidemode_core::controllers::SlidingSurface {
-            error_gain: p(|q| q.surface.error_gain),
-            rate_gain: p(|q| q.surface.rate_gain),
-        },
+        surface: lane_surface(each, |b| &b.params().surface),
         sample_time: p(|q| q.sample_time),
         discretization: same(each, |b| b.params().discretization)?,
     })

@@ -2,9 +2,9 @@
 //! seed 000's SPDSTA with the A1 derivative ([`slidemode_core::controllers::SlidingPd`]).
 
 use serde::Deserialize;
-use slidemode_core::controllers::{SlidingPd as Block, SlidingPdParams, SlidingSurface};
+use slidemode_core::controllers::{SlidingPd as Block, SlidingPdParams};
 
-use super::super_twisting::{surface, SURFACE_KEYS};
+use super::super_twisting::{lane_surface, surface, SURFACE_KEYS};
 use super::{on_channel, per_channel, BuiltLaw, Channels, LawContext, LawKind};
 use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
@@ -65,10 +65,7 @@ fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
         kp: p(|q| q.kp),
         kd: p(|q| q.kd),
         k_sign: p(|q| q.k_sign),
-        surface: SlidingSurface {
-            error_gain: p(|q| q.surface.error_gain),
-            rate_gain: p(|q| q.surface.rate_gain),
-        },
+        surface: lane_surface(each, |b| &b.params().surface),
         sample_time: p(|q| q.sample_time),
     })
     .ok()?;

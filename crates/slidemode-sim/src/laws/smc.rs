@@ -23,7 +23,7 @@ use crate::check::{missing, row, value_row, CheckRow};
 use slidemode_core::analysis::Condition;
 use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
-use crate::lane_blocks::{gather, gather_enum, same, LaneChannel, LaneLaw};
+use crate::lane_blocks::{gather, gather_enum, same, Lane, LaneChannel, LaneLaw};
 use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "smc"`.
@@ -487,15 +487,7 @@ fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
         Global { lambda, decay },
         PredefinedTime { settling_time, p, e_min, exp_cap },
     });
-    let reaching = gather_enum!(&reachings[..], Reaching {
-        ConstantRate { gain },
-        Exponential { gain, rate },
-        PowerRate { gain, exponent },
-        Saturation { gain, width },
-        SuperTwisting { k1, k2 },
-        FixedTime { k1, k2, p, q, gain },
-        UniformSuperTwisting { k1, k2, mu },
-    });
+    let reaching = lane_reaching(&reachings)?;
     let block = Block::new(SmcParams {
         surface,
         reaching,
@@ -505,4 +497,17 @@ fn lanes(each: &[&Block<f64>], from_sample: bool) -> Option<Box<dyn LaneLaw>> {
     })
     .ok()?;
     Some(Box::new(LaneChannel::new(block, from_sample)))
+}
+
+/// The reaching law of every run of a lockstep group (the fixed-time law's too).
+pub(crate) fn lane_reaching(each: &[&Reaching<f64>]) -> Option<Reaching<Lane>> {
+    Some(gather_enum!(each, Reaching {
+        ConstantRate { gain },
+        Exponential { gain, rate },
+        PowerRate { gain, exponent },
+        Saturation { gain, width },
+        SuperTwisting { k1, k2 },
+        FixedTime { k1, k2, p, q, gain },
+        UniformSuperTwisting { k1, k2, mu },
+    }))
 }

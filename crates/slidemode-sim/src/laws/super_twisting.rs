@@ -15,7 +15,7 @@ use super::{
 use crate::catalog::KeyDoc;
 use crate::check::{missing, row, CheckRow};
 use crate::error::ScenarioError;
-use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
+use crate::lane_blocks::{gather, same, Lane, LaneChannel, LaneLaw};
 use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "super_twisting"`.
@@ -116,14 +116,22 @@ fn lanes(each: &[&SuperTwistingController<f64>], from_sample: bool) -> Option<Bo
     let block = SuperTwistingController::new(SuperTwistingControllerParams {
         k1: p(|q| q.k1),
         k2: p(|q| q.k2),
-        surface: SlidingSurface {
-            error_gain: p(|q| q.surface.error_gain),
-            rate_gain: p(|q| q.surface.rate_gain),
-        },
+        surface: lane_surface(each, |b| &b.params().surface),
         sample_time: p(|q| q.sample_time),
         discretization: same(each, |b| b.params().discretization)?,
         initial_integral: p(|q| q.initial_integral),
     })
     .ok()?;
     Some(Box::new(LaneChannel::new(block, from_sample)))
+}
+
+/// The sliding surface of every run of a lockstep group, `surface(block)` of each.
+pub(crate) fn lane_surface<B>(
+    each: &[&B],
+    surface: impl Fn(&B) -> &SlidingSurface<f64>,
+) -> SlidingSurface<Lane> {
+    SlidingSurface {
+        error_gain: gather(each, |b| surface(b).error_gain),
+        rate_gain: gather(each, |b| surface(b).rate_gain),
+    }
 }
