@@ -5,6 +5,11 @@
 //! refuses or one that diverges becomes an outcome with its status and message, never an abort
 //! of the batch. Outcomes come back in variant order and each depends only on its variant, so a
 //! batch gives the same results, bit for bit, on any number of threads.
+//!
+//! Groups of [`LANES`] consecutive variants that differ in numbers only run in lockstep, one
+//! run per SIMD lane ([`crate::lockstep`]): each run's outcome is the bits it gets alone, about
+//! twice as fast per run. [`BatchOptions::lockstep`] turns it off; [`RunHook::in_lanes`] says
+//! which runs took it.
 
 use rayon::prelude::*;
 use serde::Serialize;

@@ -2,6 +2,7 @@
 //! stage code serves `f64` runs and the lanes of a lockstep group ([`crate::lockstep`]):
 //! [`Diagnostics::write`](slidemode_core::diagnostics::Diagnostics::write) gives `f64` only.
 
+use slidemode_core::controllers::discrete_reaching::DiscreteReachingOutput;
 use slidemode_core::controllers::dynamic_smc::DynamicSmcOutput;
 use slidemode_core::controllers::fixed_time::FixedTimeOutput;
 use slidemode_core::controllers::hosm::HosmOutput;
@@ -88,6 +89,7 @@ field_values! {
     LqrOutput { u, feedback }
     FixedTimeOutput { u, sliding_variable, integral }
     DynamicSmcOutput { u, sliding_variable, input_rate }
+    DiscreteReachingOutput { u, sliding_variable, band }
 }
 
 impl<T: Real> FieldValues<T> for LevantDifferentiatorOutput<T> {

@@ -160,6 +160,51 @@ where
     }
 }
 
+/// A block that is discrete by design over lanes as a [`LaneLaw`] (the twin of
+/// [`DiscreteChannels`](crate::laws::DiscreteChannels)): sampled mode only.
+pub struct LaneDiscrete<B> {
+    block: B,
+}
+
+impl<B> LaneDiscrete<B> {
+    /// Wraps the lanes' block.
+    pub fn new(block: B) -> Self {
+        LaneDiscrete { block }
+    }
+}
+
+impl<B, I, O> LaneLaw for LaneDiscrete<B>
+where
+    B: DiscreteBlock<Lane, Input = I, Output = O> + Send + Sync,
+    I: FromLawInput<Lane>,
+    O: Diagnostics + FieldValues<Lane>,
+{
+    fn width(&self) -> usize {
+        O::FIELDS.len()
+    }
+    fn state_dim(&self) -> usize {
+        0
+    }
+    fn starts_from_sample(&self) -> bool {
+        false
+    }
+    fn start(&self, _input: &LawInput<Lane>, _x: &mut [Lane]) {}
+    /// Never called: the build refuses these laws without `controller.sample_time`.
+    fn output_and_derivative(
+        &self,
+        _t: Lane,
+        _x: &[Lane],
+        _input: &LawInput<Lane>,
+        _diag: &mut [Lane],
+        _dx: &mut [Lane],
+    ) {
+    }
+    fn project(&self, _x: &mut [Lane]) {}
+    fn step(&mut self, input: &LawInput<Lane>, diag: &mut [Lane]) {
+        self.block.step(I::from_law_input(input)).values(diag);
+    }
+}
+
 /// The plant of every run, from the runs' scenario tables (the shortlist: the seed plants of
 /// the Monte-Carlo sweeps, DC motor–pendulum and pendulum).
 pub(crate) fn lane_plant(specs: &[&PlantSpec]) -> Option<Box<dyn Plant<Lane> + Send + Sync>> {

@@ -185,10 +185,9 @@ fn noise_seeds_run_in_lanes_each_with_its_own_stream() {
 
 #[test]
 fn loops_off_the_shortlist_run_alone() {
-    // The discrete reaching law (discrete by design) has no lane form (yet); the batch gives
-    // the scalar outcomes.
-    let scenario = text("scenarios/double_integrator_discrete_reaching.toml");
-    let x0: Vec<f64> = (0..LANES + 1).map(|j| 1.0 + 0.1 * j as f64).collect();
+    // The state-space plant has no lane form (yet); the batch gives the scalar outcomes.
+    let scenario = text("scenarios/state_space_pid.toml");
+    let x0: Vec<f64> = (0..LANES + 1).map(|j| 0.1 * j as f64).collect();
     let vs = variants("plant.initial_state[0]", &x0);
     assert!(slidemode_sim::lockstep::run_group(build_all(&scenario, &vs[..LANES])).is_none());
     let (lanes, in_lanes) = run_batch_counting(&scenario, &vs, true, 1);
@@ -290,5 +289,5 @@ fn every_shipped_loop_the_lanes_cover_gives_its_scalar_bits() {
     // difference), the benchmark's loops on one channel (continuous and sampled, noisy
     // sensors), the salgado2014 loops. Some groups leave lockstep on a clamp that acts in some
     // runs only (the fast-terminal surface's e_min) and run alone: they are not counted.
-    assert!(covered.len() >= 64, "{covered:?}");
+    assert!(covered.len() >= 65, "{covered:?}");
 }

@@ -10,6 +10,7 @@ use super::{on_channel, per_channel, BuiltLaw, CheckContext, DiscreteChannels, L
 use crate::catalog::KeyDoc;
 use crate::check::{row, value_row, CheckRow};
 use crate::error::ScenarioError;
+use crate::lane_blocks::{gather, LaneDiscrete, LaneLaw};
 
 /// `[controller.law] kind = "discrete_reaching"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -44,7 +45,9 @@ impl LawKind for DiscreteReaching {
                     .map_err(on_channel(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BuiltLaw::Channels(Box::new(DiscreteChannels::new(blocks))))
+        Ok(BuiltLaw::Channels(Box::new(
+            DiscreteChannels::new(blocks).with_lanes(lanes),
+        )))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
@@ -57,4 +60,17 @@ impl LawKind for DiscreteReaching {
             out.push(value_row(&b, "discrete_reaching_band", "quasi-sliding band |s| <= eps h / (1 - q h), without disturbance", eps * h / (1.0 - q * h), format!("2-cycle +-{:.6e}", eps * h / (2.0 - q * h))));
         }
     }
+}
+
+/// The law of every run of a lockstep group: the gains in lanes.
+fn lanes(each: &[&Block<f64>], _from_sample: bool) -> Option<Box<dyn LaneLaw>> {
+    let p = |f: fn(&DiscreteReachingParams<f64>) -> f64| gather(each, |b| f(b.params()));
+    let block = Block::new(DiscreteReachingParams {
+        q: p(|q| q.q),
+        epsilon: p(|q| q.epsilon),
+        lambda: p(|q| q.lambda),
+        sample_time: p(|q| q.sample_time),
+    })
+    .ok()?;
+    Some(Box::new(LaneDiscrete::new(block)))
 }

@@ -305,12 +305,24 @@ where
 #[derive(Debug, Clone)]
 pub struct DiscreteChannels<B> {
     blocks: Vec<B>,
+    lanes: Option<LaneBuilder<B>>,
 }
 
 impl<B> DiscreteChannels<B> {
     /// Wraps one block per channel.
     pub fn new(blocks: Vec<B>) -> Self {
-        DiscreteChannels { blocks }
+        DiscreteChannels {
+            blocks,
+            lanes: None,
+        }
+    }
+
+    /// With a lane form (see [`Channels::with_lanes`]).
+    pub fn with_lanes(self, lanes: LaneBuilder<B>) -> Self {
+        DiscreteChannels {
+            lanes: Some(lanes),
+            ..self
+        }
     }
 }
 
@@ -351,6 +363,19 @@ where
     }
     fn as_any(&self) -> &dyn Any {
         self
+    }
+    fn lanes(&self, group: &[&dyn LawStage]) -> Option<Box<dyn LaneLaw>> {
+        let build = self.lanes?;
+        let each = group
+            .iter()
+            .map(
+                |stage| match stage.as_any().downcast_ref::<Self>()?.blocks.as_slice() {
+                    [b] => Some(b),
+                    _ => None,
+                },
+            )
+            .collect::<Option<Vec<&B>>>()?;
+        build(&each, false)
     }
     fn run_single(
         self: Box<Self>,
