@@ -159,90 +159,21 @@ fn build_plant(
     }
     let (plant, x0): (Box<dyn Plant<f64> + Send + Sync>, &Vec<f64>) = match spec {
         PlantSpec::External(_) => unreachable!("handled above"),
-        PlantSpec::DoubleIntegrator {
-            order,
-            output,
-            initial_state,
-        } => (
+        PlantSpec::DoubleIntegrator { initial_state, .. } => (
             Box::new(
-                DoubleIntegrator::new(DoubleIntegratorParams {
-                    order: *order,
-                    output: match output {
-                        None | Some(ChainOutput::Position) => IntegratorOutput::Position,
-                        Some(ChainOutput::Full) => IntegratorOutput::Full,
-                    },
-                })
-                .map_err(param(s))?,
+                DoubleIntegrator::new(double_integrator_params(spec).ok_or_else(mismatch)?)
+                    .map_err(param(s))?,
             ),
             initial_state,
         ),
-        PlantSpec::CartPole {
-            cart_mass,
-            pole_mass,
-            half_length,
-            pole_inertia,
-            gravity,
-            cart_friction,
-            hinge_friction,
-            output,
-            initial_state,
-        } => (
+        PlantSpec::CartPole { initial_state, .. } => (
             Box::new(
-                CartPole::new(CartPoleParams {
-                    cart_mass: *cart_mass,
-                    pole_mass: *pole_mass,
-                    half_length: *half_length,
-                    pole_inertia: pole_inertia
-                        .unwrap_or(pole_mass * half_length * half_length / 3.0),
-                    gravity: *gravity,
-                    cart_friction: match cart_friction {
-                        None => CartFriction::None,
-                        Some(CartFrictionSpec::Viscous { coefficient }) => {
-                            CartFriction::Viscous(*coefficient)
-                        }
-                        Some(CartFrictionSpec::CoulombBsa { coefficient }) => {
-                            CartFriction::CoulombBsa(*coefficient)
-                        }
-                    },
-                    hinge_friction: *hinge_friction,
-                    output: match output {
-                        None | Some(CartPoleOutputSpec::Both) => CartPoleOutput::Both,
-                        Some(CartPoleOutputSpec::Angle) => CartPoleOutput::Angle,
-                        Some(CartPoleOutputSpec::Position) => CartPoleOutput::Position,
-                    },
-                })
-                .map_err(param(s))?,
+                CartPole::new(cart_pole_params(spec).ok_or_else(mismatch)?).map_err(param(s))?,
             ),
             initial_state,
         ),
-        PlantSpec::Crane {
-            trolley_mass,
-            payload_mass,
-            rope_length,
-            gravity,
-            friction_level,
-            friction_smoothing,
-            friction_quadratic,
-            output,
-            initial_state,
-        } => (
-            Box::new(
-                Crane::new(CraneParams {
-                    trolley_mass: *trolley_mass,
-                    payload_mass: *payload_mass,
-                    rope_length: *rope_length,
-                    gravity: *gravity,
-                    friction_level: *friction_level,
-                    friction_smoothing: *friction_smoothing,
-                    friction_quadratic: *friction_quadratic,
-                    output: match output {
-                        None | Some(CraneOutputSpec::Both) => CraneOutput::Both,
-                        Some(CraneOutputSpec::Position) => CraneOutput::Position,
-                        Some(CraneOutputSpec::Angle) => CraneOutput::Angle,
-                    },
-                })
-                .map_err(param(s))?,
-            ),
+        PlantSpec::Crane { initial_state, .. } => (
+            Box::new(Crane::new(crane_params(spec).ok_or_else(mismatch)?).map_err(param(s))?),
             initial_state,
         ),
         PlantSpec::DoublePendulumCrane(c) => (
@@ -354,24 +285,8 @@ fn build_plant(
             Box::new(build_state_space(a, b, e.as_deref(), c, d.as_deref())?),
             initial_state,
         ),
-        PlantSpec::Pendulum {
-            mass,
-            length,
-            gravity,
-            viscous_friction,
-            inertia,
-            initial_state,
-        } => (
-            Box::new(
-                Pendulum::new(PendulumParams {
-                    mass: *mass,
-                    length: *length,
-                    gravity: *gravity,
-                    viscous_friction: *viscous_friction,
-                    inertia: inertia.unwrap_or(mass * length * length),
-                })
-                .map_err(param(s))?,
-            ),
+        PlantSpec::Pendulum { initial_state, .. } => (
+            Box::new(Pendulum::new(pendulum_params(spec).ok_or_else(mismatch)?).map_err(param(s))?),
             initial_state,
         ),
         PlantSpec::TwoLinkArm {
@@ -422,21 +337,10 @@ fn build_plant(
             Box::new(HydraulicManipulator::new(p.params()?).map_err(param(s))?),
             &p.initial_state,
         ),
-        PlantSpec::DcMotorPendulum {
-            viscous_coefficient,
-            coulomb_coefficient,
-            gravity_coefficient,
-            input_gain,
-            initial_state,
-        } => (
+        PlantSpec::DcMotorPendulum { initial_state, .. } => (
             Box::new(
-                DcMotorPendulum::new(DcMotorPendulumParams {
-                    viscous_coefficient: *viscous_coefficient,
-                    coulomb_coefficient: *coulomb_coefficient,
-                    gravity_coefficient: *gravity_coefficient,
-                    input_gain: *input_gain,
-                })
-                .map_err(param(s))?,
+                DcMotorPendulum::new(dc_motor_pendulum_params(spec).ok_or_else(mismatch)?)
+                    .map_err(param(s))?,
             ),
             initial_state,
         ),
@@ -460,6 +364,141 @@ fn build_plant(
         plant,
         x0: x0.clone(),
     })
+}
+
+/// The error of a `*_params` function called on another kind's table (the match arms that call
+/// them have checked the kind: never returned).
+fn mismatch() -> ScenarioError {
+    err(
+        "plant.kind",
+        "internal error: the plant's table does not match its kind",
+    )
+}
+
+/// The double integrator's parameters from its table (`None` for another plant kind). The
+/// plants the lockstep gathers ([`crate::lane_blocks`]) read their tables through these
+/// functions too, so both builds make the same parameters.
+pub(crate) fn double_integrator_params(spec: &PlantSpec) -> Option<DoubleIntegratorParams> {
+    match spec {
+        PlantSpec::DoubleIntegrator { order, output, .. } => Some(DoubleIntegratorParams {
+            order: *order,
+            output: match output {
+                None | Some(ChainOutput::Position) => IntegratorOutput::Position,
+                Some(ChainOutput::Full) => IntegratorOutput::Full,
+            },
+        }),
+        _ => None,
+    }
+}
+
+/// The cart-pole's parameters from its table; `J = m l² / 3` by default.
+pub(crate) fn cart_pole_params(spec: &PlantSpec) -> Option<CartPoleParams<f64>> {
+    match spec {
+        PlantSpec::CartPole {
+            cart_mass,
+            pole_mass,
+            half_length,
+            pole_inertia,
+            gravity,
+            cart_friction,
+            hinge_friction,
+            output,
+            ..
+        } => Some(CartPoleParams {
+            cart_mass: *cart_mass,
+            pole_mass: *pole_mass,
+            half_length: *half_length,
+            pole_inertia: pole_inertia.unwrap_or(pole_mass * half_length * half_length / 3.0),
+            gravity: *gravity,
+            cart_friction: match cart_friction {
+                None => CartFriction::None,
+                Some(CartFrictionSpec::Viscous { coefficient }) => {
+                    CartFriction::Viscous(*coefficient)
+                }
+                Some(CartFrictionSpec::CoulombBsa { coefficient }) => {
+                    CartFriction::CoulombBsa(*coefficient)
+                }
+            },
+            hinge_friction: *hinge_friction,
+            output: match output {
+                None | Some(CartPoleOutputSpec::Both) => CartPoleOutput::Both,
+                Some(CartPoleOutputSpec::Angle) => CartPoleOutput::Angle,
+                Some(CartPoleOutputSpec::Position) => CartPoleOutput::Position,
+            },
+        }),
+        _ => None,
+    }
+}
+
+/// The crane's parameters from its table.
+pub(crate) fn crane_params(spec: &PlantSpec) -> Option<CraneParams<f64>> {
+    match spec {
+        PlantSpec::Crane {
+            trolley_mass,
+            payload_mass,
+            rope_length,
+            gravity,
+            friction_level,
+            friction_smoothing,
+            friction_quadratic,
+            output,
+            ..
+        } => Some(CraneParams {
+            trolley_mass: *trolley_mass,
+            payload_mass: *payload_mass,
+            rope_length: *rope_length,
+            gravity: *gravity,
+            friction_level: *friction_level,
+            friction_smoothing: *friction_smoothing,
+            friction_quadratic: *friction_quadratic,
+            output: match output {
+                None | Some(CraneOutputSpec::Both) => CraneOutput::Both,
+                Some(CraneOutputSpec::Position) => CraneOutput::Position,
+                Some(CraneOutputSpec::Angle) => CraneOutput::Angle,
+            },
+        }),
+        _ => None,
+    }
+}
+
+/// The pendulum's parameters from its table; `J = M L²` by default.
+pub(crate) fn pendulum_params(spec: &PlantSpec) -> Option<PendulumParams<f64>> {
+    match spec {
+        PlantSpec::Pendulum {
+            mass,
+            length,
+            gravity,
+            viscous_friction,
+            inertia,
+            ..
+        } => Some(PendulumParams {
+            mass: *mass,
+            length: *length,
+            gravity: *gravity,
+            viscous_friction: *viscous_friction,
+            inertia: inertia.unwrap_or(mass * length * length),
+        }),
+        _ => None,
+    }
+}
+
+/// The DC motor–pendulum's parameters from its table.
+pub(crate) fn dc_motor_pendulum_params(spec: &PlantSpec) -> Option<DcMotorPendulumParams<f64>> {
+    match spec {
+        PlantSpec::DcMotorPendulum {
+            viscous_coefficient,
+            coulomb_coefficient,
+            gravity_coefficient,
+            input_gain,
+            ..
+        } => Some(DcMotorPendulumParams {
+            viscous_coefficient: *viscous_coefficient,
+            coulomb_coefficient: *coulomb_coefficient,
+            gravity_coefficient: *gravity_coefficient,
+            input_gain: *input_gain,
+        }),
+        _ => None,
+    }
 }
 
 pub(crate) fn build_sensor(

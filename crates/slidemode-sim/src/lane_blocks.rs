@@ -21,17 +21,18 @@ use slidemode_core::observers::{
 };
 use slidemode_core::{ContinuousBlock, DiscreteBlock};
 use slidemode_plants::{
-    DcMotorPendulum, DcMotorPendulumParams, DoubleIntegrator, DoubleIntegratorParams,
-    IntegratorOutput, Pendulum, PendulumParams, Plant,
+    CartFriction, CartPole, CartPoleParams, Crane, CraneParams, DcMotorPendulum,
+    DcMotorPendulumParams, DoubleIntegrator, Pendulum, PendulumParams, Plant,
 };
 
+use crate::build;
 use crate::derivative::{DerivativeBlock, DerivativeSource};
 use crate::field_values::FieldValues;
 use crate::lanes::Lanes;
 #[cfg(doc)]
 use crate::laws::Channels;
 use crate::laws::{FromLawInput, LawInput};
-use crate::scenario::{ChainOutput, PlantSpec};
+use crate::scenario::PlantSpec;
 
 /// Runs per lockstep group: one AVX-512 vector of `f64`.
 pub const LANES: usize = 8;
@@ -205,70 +206,100 @@ where
     }
 }
 
-/// The plant of every run, from the runs' scenario tables (the shortlist: the seed plants of
-/// the Monte-Carlo sweeps, DC motor–pendulum and pendulum).
+/// The plant of every run, from the runs' scenario tables through the scalar build's own
+/// parameter functions (the shortlist: DC motor–pendulum, pendulum, integrator chain,
+/// cart-pole, crane).
 pub(crate) fn lane_plant(specs: &[&PlantSpec]) -> Option<Box<dyn Plant<Lane> + Send + Sync>> {
-    macro_rules! lanes {
-        ($variant:ident, $field:ident) => {
-            gather(specs, |s| match s {
-                PlantSpec::$variant { $field, .. } => *$field,
-                // `same` below checked that every run has this kind.
-                _ => f64::NAN,
-            })
+    /// Each run's parameters, or `None` when a run's plant is of another kind.
+    fn each<P>(specs: &[&PlantSpec], params: fn(&PlantSpec) -> Option<P>) -> Option<Vec<P>> {
+        specs.iter().map(|s| params(s)).collect()
+    }
+    macro_rules! refs {
+        ($v:expr) => {
+            $v.iter().collect::<Vec<_>>()
         };
     }
-    same(specs, std::mem::discriminant)?;
-    match specs[0] {
-        PlantSpec::DcMotorPendulum { .. } => Some(Box::new(
-            DcMotorPendulum::new(DcMotorPendulumParams {
-                viscous_coefficient: lanes!(DcMotorPendulum, viscous_coefficient),
-                coulomb_coefficient: lanes!(DcMotorPendulum, coulomb_coefficient),
-                gravity_coefficient: lanes!(DcMotorPendulum, gravity_coefficient),
-                input_gain: lanes!(DcMotorPendulum, input_gain),
-            })
-            .ok()?,
-        )),
-        PlantSpec::DoubleIntegrator { .. } => {
-            // Parameter-free: the same chain for every run.
-            let (order, output) = same(specs, |s| match s {
-                PlantSpec::DoubleIntegrator { order, output, .. } => (*order, *output),
-                _ => (0, None),
-            })?;
-            Some(Box::new(
-                DoubleIntegrator::new(DoubleIntegratorParams {
-                    order,
-                    output: match output {
-                        None | Some(ChainOutput::Position) => IntegratorOutput::Position,
-                        Some(ChainOutput::Full) => IntegratorOutput::Full,
-                    },
+    Some(match specs[0] {
+        PlantSpec::DcMotorPendulum { .. } => {
+            let ps = each(specs, build::dc_motor_pendulum_params)?;
+            let p = refs!(ps);
+            Box::new(
+                DcMotorPendulum::new(DcMotorPendulumParams {
+                    viscous_coefficient: gather(&p, |q| q.viscous_coefficient),
+                    coulomb_coefficient: gather(&p, |q| q.coulomb_coefficient),
+                    gravity_coefficient: gather(&p, |q| q.gravity_coefficient),
+                    input_gain: gather(&p, |q| q.input_gain),
                 })
                 .ok()?,
-            ))
+            )
         }
         PlantSpec::Pendulum { .. } => {
-            let inertia = gather(specs, |s| match s {
-                // As the scalar build: `M L²` by default.
-                PlantSpec::Pendulum {
-                    mass,
-                    length,
-                    inertia,
-                    ..
-                } => inertia.unwrap_or(mass * length * length),
-                _ => f64::NAN,
-            });
-            Some(Box::new(
+            let ps = each(specs, build::pendulum_params)?;
+            let p = refs!(ps);
+            Box::new(
                 Pendulum::new(PendulumParams {
-                    mass: lanes!(Pendulum, mass),
-                    length: lanes!(Pendulum, length),
-                    gravity: lanes!(Pendulum, gravity),
-                    viscous_friction: lanes!(Pendulum, viscous_friction),
-                    inertia,
+                    mass: gather(&p, |q| q.mass),
+                    length: gather(&p, |q| q.length),
+                    gravity: gather(&p, |q| q.gravity),
+                    viscous_friction: gather(&p, |q| q.viscous_friction),
+                    inertia: gather(&p, |q| q.inertia),
                 })
                 .ok()?,
-            ))
+            )
         }
-        _ => None,
-    }
+        PlantSpec::DoubleIntegrator { .. } => {
+            // Parameter-free: the same chain for every run.
+            let ps = each(specs, build::double_integrator_params)?;
+            let p = refs!(ps);
+            Box::new(DoubleIntegrator::new(same(&p, |q| *q)?).ok()?)
+        }
+        PlantSpec::CartPole { .. } => {
+            let ps = each(specs, build::cart_pole_params)?;
+            let p = refs!(ps);
+            let friction = |q: &CartPoleParams<f64>| match q.cart_friction {
+                CartFriction::None => f64::NAN,
+                CartFriction::Viscous(c) | CartFriction::CoulombBsa(c) => c,
+            };
+            same(&p, |q| std::mem::discriminant(&q.cart_friction))?;
+            Box::new(
+                CartPole::new(CartPoleParams {
+                    cart_mass: gather(&p, |q| q.cart_mass),
+                    pole_mass: gather(&p, |q| q.pole_mass),
+                    half_length: gather(&p, |q| q.half_length),
+                    pole_inertia: gather(&p, |q| q.pole_inertia),
+                    gravity: gather(&p, |q| q.gravity),
+                    cart_friction: match p[0].cart_friction {
+                        CartFriction::None => CartFriction::None,
+                        CartFriction::Viscous(_) => CartFriction::Viscous(gather(&p, friction)),
+                        CartFriction::CoulombBsa(_) => {
+                            CartFriction::CoulombBsa(gather(&p, friction))
+                        }
+                    },
+                    hinge_friction: gather(&p, |q| q.hinge_friction),
+                    output: same(&p, |q| q.output)?,
+                })
+                .ok()?,
+            )
+        }
+        PlantSpec::Crane { .. } => {
+            let ps = each(specs, build::crane_params)?;
+            let p = refs!(ps);
+            Box::new(
+                Crane::new(CraneParams {
+                    trolley_mass: gather(&p, |q| q.trolley_mass),
+                    payload_mass: gather(&p, |q| q.payload_mass),
+                    rope_length: gather(&p, |q| q.rope_length),
+                    gravity: gather(&p, |q| q.gravity),
+                    friction_level: gather(&p, |q| q.friction_level),
+                    friction_smoothing: gather(&p, |q| q.friction_smoothing),
+                    friction_quadratic: gather(&p, |q| q.friction_quadratic),
+                    output: same(&p, |q| q.output)?,
+                })
+                .ok()?,
+            )
+        }
+        _ => return None,
+    })
 }
 
 /// The blocks of each run that are variant `$pat` (binding `$b`), or `None` from the caller.

@@ -289,5 +289,5 @@ fn every_shipped_loop_the_lanes_cover_gives_its_scalar_bits() {
     // difference), the benchmark's loops on one channel (continuous and sampled, noisy
     // sensors), the salgado2014 loops. Some groups leave lockstep on a clamp that acts in some
     // runs only (the fast-terminal surface's e_min) and run alone: they are not counted.
-    assert!(covered.len() >= 65, "{covered:?}");
+    assert!(covered.len() >= 67, "{covered:?}");
 }
