@@ -160,6 +160,21 @@ fn step_each<B, I, O>(
 /// `starts_from_sample`.
 pub type LaneBuilder<B> = fn(&[&B], bool) -> Option<Box<dyn LaneLaw>>;
 
+/// The one block of each stage of `group`, when every stage is an `S` with a single channel
+/// (`blocks` gives its blocks, or `None` when it does not match the first stage).
+fn one_block_each<'a, S: 'static, B>(
+    group: &[&'a dyn LawStage],
+    blocks: impl Fn(&'a S) -> Option<&'a [B]>,
+) -> Option<Vec<&'a B>> {
+    group
+        .iter()
+        .map(|stage| match blocks(stage.as_any().downcast_ref::<S>()?)? {
+            [b] => Some(b),
+            _ => None,
+        })
+        .collect()
+}
+
 /// One core block per channel, with a continuous and a discrete form.
 #[derive(Debug, Clone)]
 pub struct Channels<B> {
@@ -279,18 +294,10 @@ where
         self
     }
     fn lanes(&self, group: &[&dyn LawStage]) -> Option<Box<dyn LaneLaw>> {
-        let build = self.lanes?;
-        let each = group
-            .iter()
-            .map(|stage| {
-                let c = stage.as_any().downcast_ref::<Self>()?;
-                match c.blocks.as_slice() {
-                    [b] if c.from_sample == self.from_sample => Some(b),
-                    _ => None,
-                }
-            })
-            .collect::<Option<Vec<&B>>>()?;
-        build(&each, self.from_sample)
+        let each = one_block_each(group, |c: &Self| {
+            (c.from_sample == self.from_sample).then_some(c.blocks.as_slice())
+        })?;
+        (self.lanes?)(&each, self.from_sample)
     }
     fn run_single(
         self: Box<Self>,
@@ -365,17 +372,8 @@ where
         self
     }
     fn lanes(&self, group: &[&dyn LawStage]) -> Option<Box<dyn LaneLaw>> {
-        let build = self.lanes?;
-        let each = group
-            .iter()
-            .map(
-                |stage| match stage.as_any().downcast_ref::<Self>()?.blocks.as_slice() {
-                    [b] => Some(b),
-                    _ => None,
-                },
-            )
-            .collect::<Option<Vec<&B>>>()?;
-        build(&each, false)
+        let each = one_block_each(group, |c: &Self| Some(c.blocks.as_slice()))?;
+        (self.lanes?)(&each, false)
     }
     fn run_single(
         self: Box<Self>,
