@@ -180,6 +180,7 @@ const PLOT_ROWS: usize = 100_000;
 
 /// Exit codes: 2 for a refused scenario, 3 for a diverged run, 4 for a violated condition
 /// under `check --strict`, 1 for I/O.
+#[derive(Debug)]
 pub(crate) enum Failure {
     Scenario(String),
     Diverged(String),

@@ -5,9 +5,10 @@
 //! every file is complete: a failure or a kill never leaves a partial or mixed folder, only the
 //! earlier run or nothing. An existing non-empty target is refused unless `--force`, which
 //! replaces it whole (no stale file of the earlier run survives). A lock file beside the target
-//! (`.NAME.lock`, holding the writer's PID) keeps two writers off one folder. Leftovers of
-//! writers that died (staging folders, locks, a target moved aside mid-replacement) are cleaned
-//! up by the next writer of the same folder. A long run's time series streams into the staging
+//! (`.NAME.lock`, an exclusive `flock` held for the whole write, the writer's PID inside for
+//! messages) keeps two writers off one folder. Leftovers of writers that died (staging folders,
+//! lock files, a target moved aside mid-replacement) are cleaned up by the next writer of the
+//! same folder. A long run's time series streams into the staging
 //! folder while the run computes it (memory does not grow with the duration).
 
 use std::fs;
@@ -40,12 +41,50 @@ fn lexical(path: &Path) -> PathBuf {
     out
 }
 
+/// `--out` at a symbolic link means the folder it points to (the files go there, and the link
+/// stays); a link that points nowhere, or to something other than a folder, is refused.
+fn resolve_link(target: &Path) -> Result<PathBuf, Failure> {
+    let is_link = fs::symlink_metadata(target).is_ok_and(|m| m.file_type().is_symlink());
+    if !is_link {
+        return Ok(target.to_path_buf());
+    }
+    match fs::canonicalize(target) {
+        Ok(real) if real.is_dir() => Ok(real),
+        Ok(real) => Err(Failure::Scenario(format!(
+            "--out {}: a link to {}, which is not a folder",
+            target.display(),
+            real.display()
+        ))),
+        Err(e) => Err(Failure::Scenario(format!(
+            "--out {}: a link that points nowhere ({e}); remove it or name a folder",
+            target.display()
+        ))),
+    }
+}
+
 /// Whether process `pid` is alive (Linux: `/proc/PID`; elsewhere assumed alive).
 fn alive(pid: u32) -> bool {
     if cfg!(target_os = "linux") {
         Path::new(&format!("/proc/{pid}")).exists()
     } else {
         true
+    }
+}
+
+/// Whether the open `file` is still the file at `path` (not unlinked or replaced since).
+fn same_file(file: &fs::File, path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (file.metadata(), fs::metadata(path)) {
+            (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = file;
+        path.exists()
     }
 }
 
@@ -60,6 +99,8 @@ pub struct Staging {
     target: PathBuf,
     dir: PathBuf,
     lock: PathBuf,
+    /// The locked lock file (see `take_lock`); `None` until taken.
+    held: Option<fs::File>,
     created_parents: Vec<PathBuf>,
     files: usize,
     committed: bool,
@@ -69,7 +110,7 @@ impl Staging {
     /// Takes the lock of `target`, cleans up dead writers' leftovers, refuses an existing
     /// non-empty `target` unless `force`, and creates the staging folder.
     pub fn new(target: &Path, force: bool) -> Result<Staging, Failure> {
-        let target = lexical(target);
+        let target = resolve_link(&lexical(target))?;
         let name = target
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -100,11 +141,12 @@ impl Staging {
             dir: parent.join(format!(".{name}.staging.{}", std::process::id())),
             target: target.clone(),
             lock: PathBuf::new(),
+            held: None,
             created_parents,
             files: 0,
             committed: false,
         };
-        staging.take_lock(&lock)?;
+        staging.held = Some(staging.take_lock(&lock)?);
         staging.lock = lock;
         staging.clean_leftovers(&parent, &name);
         let occupied = fs::read_dir(&target).is_ok_and(|mut d| d.next().is_some());
@@ -127,46 +169,49 @@ impl Staging {
         Ok(staging)
     }
 
-    fn take_lock(&self, lock: &Path) -> Result<(), Failure> {
-        for _ in 0..2 {
-            match fs::OpenOptions::new()
+    /// Takes the lock: an exclusive `flock` (`File::try_lock`) on `.NAME.lock`, held for the
+    /// whole write and released by the kernel when this process ends, however it ends. So a
+    /// lock is never stale and never broken by hand: a second writer either gets it after the
+    /// first let go, or is refused. The file itself is only a carrier (its PID text is for the
+    /// message): the holder removes it before letting go, and a writer that locked a file
+    /// already unlinked that way (its inode no longer at the path) tries again.
+    fn take_lock(&self, lock: &Path) -> Result<fs::File, Failure> {
+        let cannot = |e: std::io::Error| {
+            Failure::Io(format!("cannot take the lock {}: {e}", lock.display()))
+        };
+        for _ in 0..1000 {
+            let mut file = fs::OpenOptions::new()
+                .read(true)
                 .write(true)
-                .create_new(true)
+                .create(true)
+                .truncate(false)
                 .open(lock)
-            {
-                Ok(mut f) => {
-                    let _ = write!(f, "{}", std::process::id());
-                    return Ok(());
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                    let holder: Option<u32> = fs::read_to_string(lock)
-                        .ok()
-                        .and_then(|s| s.trim().parse().ok());
-                    match holder {
-                        Some(pid) if alive(pid) => {
-                            return Err(Failure::Io(format!(
-                                "--out {}: another slidemode (PID {pid}) is writing this folder; \
-                                 wait for it to finish (its lock: {})",
-                                self.target.display(),
-                                lock.display()
-                            )))
-                        }
-                        // A dead writer's lock (or one being written this instant): retry once.
-                        _ => {
-                            let _ = fs::remove_file(lock);
-                        }
-                    }
-                }
-                Err(e) => {
+                .map_err(cannot)?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(fs::TryLockError::WouldBlock) => {
+                    let holder = fs::read_to_string(lock).unwrap_or_default();
+                    let holder = match holder.trim().parse::<u32>() {
+                        Ok(pid) => format!(" (PID {pid})"),
+                        Err(_) => String::new(),
+                    };
                     return Err(Failure::Io(format!(
-                        "cannot create the lock {}: {e}",
+                        "--out {}: another slidemode{holder} is writing this folder; wait for                          it to finish (its lock: {})",
+                        self.target.display(),
                         lock.display()
-                    )))
+                    )));
                 }
+                Err(fs::TryLockError::Error(e)) => return Err(cannot(e)),
             }
+            if !same_file(&file, lock) {
+                continue; // the earlier holder removed this file as it let go
+            }
+            file.set_len(0).map_err(cannot)?;
+            write!(file, "{}", std::process::id()).map_err(cannot)?;
+            return Ok(file);
         }
         Err(Failure::Io(format!(
-            "--out {}: cannot take the lock {}; remove it if no slidemode is running",
+            "--out {}: cannot take the lock {}: it is replaced faster than it can be taken",
             self.target.display(),
             lock.display()
         )))
@@ -246,7 +291,16 @@ impl Staging {
     }
 
     /// Renames the staging folder into place (replacing an earlier folder whole).
-    pub fn commit(mut self) -> Result<(), String> {
+    pub fn commit(self) -> Result<(), String> {
+        self.commit_with(|p| fs::remove_dir_all(p))
+    }
+
+    /// [`Staging::commit`] with the removal of the earlier folder given (a test makes it fail).
+    /// The earlier folder is moved aside, the new one renamed in, then the earlier one removed;
+    /// when that removal fails the replacement is rolled back (the earlier folder whole in
+    /// place again, the new one discarded) and the error returned, so `--force` never ends
+    /// with both or with a leftover beside the target.
+    fn commit_with(mut self, remove: impl Fn(&Path) -> std::io::Result<()>) -> Result<(), String> {
         let parent = self.dir.parent().unwrap_or(Path::new(".")).to_path_buf();
         let name = self
             .target
@@ -262,7 +316,25 @@ impl Staging {
                 let _ = fs::rename(&aside, &self.target);
                 return Err(format!("cannot rename into {}: {e}", self.target.display()));
             }
-            let _ = fs::remove_dir_all(&aside);
+            if let Err(e) = remove(&aside) {
+                // Back to the state before: the new folder to staging (removed on drop), the
+                // earlier one in place. A partial removal left part of it: say so.
+                let back = fs::rename(&self.target, &self.dir)
+                    .and_then(|()| fs::rename(&aside, &self.target));
+                return Err(match back {
+                    Ok(()) => format!(
+                        "--force: cannot remove the earlier {} ({e}); it is left in place \
+                         (possibly in part) and nothing new was written",
+                        self.target.display()
+                    ),
+                    Err(b) => format!(
+                        "--force: cannot remove the earlier {} ({e}) nor put it back ({b}); \
+                         it is at {}",
+                        self.target.display(),
+                        aside.display()
+                    ),
+                });
+            }
         } else {
             fs::rename(&self.dir, &self.target)
                 .map_err(|e| format!("cannot rename into {}: {e}", self.target.display()))?;
@@ -277,8 +349,10 @@ impl Drop for Staging {
         if !self.committed {
             let _ = fs::remove_dir_all(&self.dir);
         }
-        if !self.lock.as_os_str().is_empty() {
+        // Removed while still locked, then unlocked by closing it (see `take_lock`).
+        if let Some(held) = self.held.take() {
             let _ = fs::remove_file(&self.lock);
+            drop(held);
         }
         if !self.committed {
             // Parents this writer created, deepest first, if nothing else went into them.
@@ -370,5 +444,77 @@ mod tests {
         assert_eq!(lexical(Path::new("./x/./y")), PathBuf::from("x/y"));
         assert_eq!(lexical(Path::new("../x")), PathBuf::from("../x"));
         assert_eq!(lexical(Path::new("/a/../b")), PathBuf::from("/b"));
+    }
+
+    fn fresh(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("slidemode-out-{}-{name}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_force_that_cannot_remove_the_earlier_folder_fails_and_rolls_back() {
+        let dir = fresh("rollback");
+        let target = dir.join("t");
+        fs::create_dir(&target).unwrap();
+        fs::write(target.join("old.txt"), b"earlier").unwrap();
+        let mut staging = Staging::new(&target, true).unwrap();
+        staging.write("new.txt", b"new").unwrap();
+        let denied = |_: &Path| Err(std::io::Error::other("denied"));
+        let e = staging.commit_with(denied).unwrap_err();
+        assert!(
+            e.contains("cannot remove the earlier") && e.contains("denied"),
+            "{e}"
+        );
+        // The earlier folder is back whole; no staging, lock or set-aside folder is left.
+        assert_eq!(names(&target), ["old.txt"]);
+        assert_eq!(names(&dir), ["t"]);
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn out_at_a_link_writes_into_the_folder_it_points_to() {
+        let dir = fresh("link");
+        let real = dir.join("real");
+        fs::create_dir(&real).unwrap();
+        std::os::unix::fs::symlink(&real, dir.join("link")).unwrap();
+        let mut staging = Staging::new(&dir.join("link"), false).unwrap();
+        staging.write("a.txt", b"a").unwrap();
+        staging.commit().unwrap();
+        assert!(fs::symlink_metadata(dir.join("link"))
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(names(&real), ["a.txt"]);
+        std::os::unix::fs::symlink(dir.join("nowhere"), dir.join("dangling")).unwrap();
+        assert!(Staging::new(&dir.join("dangling"), false).is_err());
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_held_lock_refuses_a_second_writer_until_released() {
+        let dir = fresh("lock");
+        let target = dir.join("t");
+        let first = Staging::new(&target, false).unwrap();
+        let second = Staging::new(&target, false);
+        assert!(
+            matches!(&second, Err(Failure::Io(m)) if m.contains("another slidemode")),
+            "a second writer got in"
+        );
+        drop(first);
+        drop(second);
+        assert!(Staging::new(&target, false).is_ok());
+        let _ = fs::remove_dir_all(&dir);
     }
 }

@@ -51,16 +51,73 @@ fn a_live_writers_lock_is_respected_and_a_dead_ones_removed() {
     let dir = tmp("out-lock");
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("run");
-    // This test process is alive: its PID in the lock stands for another writer.
-    std::fs::write(dir.join(".run.lock"), std::process::id().to_string()).unwrap();
+    // This test process holds the lock, as another writer would.
+    let lock = std::fs::File::create(dir.join(".run.lock")).unwrap();
+    lock.try_lock().unwrap();
     let o = run(&out, &[]);
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("another slidemode"));
     assert!(!out.exists());
+    drop(lock);
+    // A lock file whose holder is gone (its PID inside, no lock held) is no obstacle.
     std::fs::write(dir.join(".run.lock"), DEAD.to_string()).unwrap();
     let o = run(&out, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(names(&dir), ["run"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Two writers started together on one new folder: exactly one succeeds, 1000 times over
+/// (the other is refused by the lock, exit 1, or finds the folder written, exit 2).
+#[test]
+fn two_writers_never_both_succeed() {
+    let dir = tmp("out-race");
+    let file = root().join("scenarios/pendulum_pd.toml");
+    let writer = |out: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_slidemode"))
+            .args([
+                "run",
+                file.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .args([
+                "--quiet",
+                "--outputs",
+                "metrics",
+                "--set",
+                "simulation.duration=0.002",
+            ])
+            .args(["--set", "metrics.final_window=0.001"])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    for k in 0..1000 {
+        let out = dir.join(format!("r{k}"));
+        let (a, b) = (writer(&out), writer(&out));
+        let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+        let codes = [a.status.code(), b.status.code()];
+        let ok = codes.iter().filter(|c| **c == Some(0)).count();
+        assert_eq!(
+            ok,
+            1,
+            "race {k}: exit codes {codes:?}; {} / {}",
+            String::from_utf8_lossy(&a.stderr),
+            String::from_utf8_lossy(&b.stderr)
+        );
+        assert!(
+            codes.iter().all(|c| matches!(c, Some(0 | 1 | 2))),
+            "{codes:?}"
+        );
+        assert_eq!(names(&out), ["metrics.json"]);
+    }
+    let left: Vec<String> = names(&dir)
+        .into_iter()
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(left.is_empty(), "leftovers: {left:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

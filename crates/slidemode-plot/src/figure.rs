@@ -1,5 +1,7 @@
 //! The figure model and its layout, shared by the PNG and SVG back ends.
 
+use crate::axis::{self, Drawable};
+
 /// One line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
@@ -110,6 +112,8 @@ pub(crate) struct Frame {
     pub height: f64,
     pub x_range: (f64, f64),
     pub y_range: (f64, f64),
+    /// Some data lie beyond the drawable range and are drawn at its edge (`axis`).
+    pub clipped: bool,
 }
 
 impl Frame {
@@ -127,15 +131,23 @@ fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
         })
 }
 
-/// Widens a degenerate range and pads it by 5 %.
-fn padded(range: Option<(f64, f64)>) -> (f64, f64) {
+/// Widens a degenerate range and pads it by 5 %, within the drawable limits (`axis`).
+fn padded(range: Option<(f64, f64)>) -> Drawable {
     let (lo, hi) = range.unwrap_or((0.0, 1.0));
-    if hi - lo <= f64::EPSILON * hi.abs().max(lo.abs()).max(1e-300) {
+    let clipped = lo < -axis::LIMIT || hi > axis::LIMIT;
+    let (lo, hi) = (lo.max(-axis::LIMIT), hi.min(axis::LIMIT));
+    let (lo, hi) = if hi - lo <= f64::EPSILON * hi.abs().max(lo.abs()).max(1e-300) {
         let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
-        return (lo - d, hi + d);
+        (lo - d, hi + d)
+    } else {
+        let pad = 0.05 * (hi - lo);
+        (lo - pad, hi + pad)
+    };
+    let d = axis::drawable(lo, hi);
+    Drawable {
+        clipped: clipped || d.clipped,
+        ..d
     }
-    let pad = 0.05 * (hi - lo);
-    (lo - pad, hi + pad)
 }
 
 impl Figure {
@@ -149,21 +161,26 @@ impl Figure {
                 .flat_map(|s| s.x.iter().copied()),
         )
         .map(|(a, b)| if b > a { (a, b) } else { (a, a + 1.0) })
-        .unwrap_or((0.0, 1.0));
+        .map(|(a, b)| axis::drawable(a, b))
+        .unwrap_or(axis::drawable(0.0, 1.0));
         let width = self.width as f64 - MARGIN_LEFT - MARGIN_RIGHT;
         let height = (self.height as f64 - MARGIN_TOP - MARGIN_BOTTOM - PANEL_GAP * (n - 1.0)) / n;
         self.panels
             .iter()
             .enumerate()
-            .map(|(i, p)| Frame {
-                left: MARGIN_LEFT,
-                top: MARGIN_TOP + i as f64 * (height + PANEL_GAP),
-                width,
-                height,
-                x_range,
-                y_range: padded(finite_range(
+            .map(|(i, p)| {
+                let y = padded(finite_range(
                     p.series.iter().flat_map(|s| s.y.iter().copied()),
-                )),
+                ));
+                Frame {
+                    left: MARGIN_LEFT,
+                    top: MARGIN_TOP + i as f64 * (height + PANEL_GAP),
+                    width,
+                    height,
+                    x_range: (x_range.lo, x_range.hi),
+                    y_range: (y.lo, y.hi),
+                    clipped: x_range.clipped || y.clipped,
+                }
             })
             .collect()
     }

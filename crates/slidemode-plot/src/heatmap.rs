@@ -84,6 +84,10 @@ impl Heatmap {
                     (lo - 0.5, hi + 0.5)
                 }
             })
+            .map(|(lo, hi)| {
+                let d = crate::axis::drawable(lo, hi);
+                (d.lo, d.hi)
+            })
             .unwrap_or((0.0, 1.0));
         Layout { cols, rows, range }
     }

@@ -2,6 +2,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod axis;
 mod figure;
 mod heatmap;
 mod render;
@@ -71,6 +72,51 @@ mod tests {
         let mut buf = vec![0; reader.output_buffer_size()];
         reader.next_frame(&mut buf).unwrap();
         assert!(buf.chunks(3).any(|p| p == [31, 119, 180]));
+    }
+
+    /// Figures whose data would give plotters an infinite or sub-ulp axis (its key-point search
+    /// then never ends) are drawn, each within a wall-clock guard that turns a hang into a
+    /// failure.
+    #[test]
+    fn extreme_data_draw_in_bounded_time() {
+        let cases: Vec<Vec<f64>> = vec![
+            vec![-1.79e308, 1.79e308, 0.0],
+            vec![f64::MAX, f64::MAX],
+            vec![f64::MAX, -f64::MAX, f64::NAN, f64::INFINITY],
+            vec![1e20, 1e20 + 16384.0, 1e20],
+            vec![1.0, 1.0 + f64::EPSILON, 1.0],
+            vec![5e-324, 1e-323, 0.0],
+            vec![1e300, -1e-300],
+            vec![f64::NAN, f64::INFINITY],
+            vec![2.5],
+        ];
+        for ys in cases {
+            let n = ys.len();
+            let mut fig = figure();
+            fig.panels[0].series[0].x = (0..n).map(|k| k as f64).collect();
+            fig.panels[0].series[0].y = ys.clone();
+            fig.panels[0].series[1].x = vec![0.0, 1e308];
+            fig.panels[0].series[1].y = vec![0.0, 1.0];
+            fig.zoom = Some(Zoom {
+                from: 0.0,
+                to: 1.0,
+                panel: None,
+            });
+            let (tx, rx) = std::sync::mpsc::channel();
+            std::thread::spawn(move || {
+                let png = fig.to_png();
+                let svg = fig.to_svg();
+                let _ = tx.send((png, svg));
+            });
+            let (png, svg) = rx
+                .recv_timeout(std::time::Duration::from_secs(120))
+                .unwrap_or_else(|_| panic!("drawing {ys:?} did not end within 120 s"));
+            assert!(png.is_ok(), "{ys:?}: {png:?}");
+            assert!(
+                svg.starts_with("<svg") && !svg.contains("cannot draw"),
+                "{ys:?}"
+            );
+        }
     }
 
     #[test]

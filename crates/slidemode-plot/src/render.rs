@@ -7,6 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 
+use crate::axis;
 use crate::figure::{colours, envelope, Figure, Frame};
 
 /// The font every PNG text is drawn with.
@@ -162,6 +163,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
             height: plot_h as f64,
             x_range: frame.x_range,
             y_range: frame.y_range,
+            clipped: frame.clipped,
         };
         if let Some(sh) = &fig.shade {
             let (a, b) = (sh.from.max(x0), sh.to.min(x1));
@@ -193,7 +195,10 @@ pub(crate) fn draw<DB: DrawingBackend>(
             let s = &panel.series[k];
             let [r, g, b] = palette[k];
             let colour = RGBColor(r, g, b);
-            let points = envelope(s, &pixel_frame);
+            let points: Vec<(f64, f64)> = envelope(s, &pixel_frame)
+                .into_iter()
+                .map(|(x, y)| (axis::clamp((x0, x1), x), axis::clamp((y0, y1), y)))
+                .collect();
             // 2 px lines drawn as two 1 px polylines a pixel apart: a wide polyline's miter
             // joins spike at the acute turns of a chattering envelope.
             let style = colour.stroke_width(1);
@@ -236,6 +241,15 @@ pub(crate) fn draw<DB: DrawingBackend>(
                 (ax.start, ay.start),
                 corners[1],
             )?;
+        }
+        if frame.clipped {
+            let note = format!("values beyond ±{} drawn at the edge", tick(axis::LIMIT));
+            let style = TextStyle::from((FAMILY, 13).into_font()).color(&RGBColor(160, 30, 30));
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((x0, y1)) + Text::new(note, (6, 4), style),
+                ))
+                .map_err(err)?;
         }
         if panel.series.iter().any(|s| !s.label.is_empty()) {
             chart
@@ -297,17 +311,20 @@ fn inset<DB: DrawingBackend>(
     if hi < lo {
         return Ok(());
     }
+    let (lo, hi) = (lo.max(-axis::LIMIT), hi.min(axis::LIMIT));
     let pad = if hi > lo {
         0.08 * (hi - lo)
     } else {
         0.5 * lo.abs().max(1e-12)
     };
+    let y = axis::drawable(lo - pad, hi + pad);
+    let t = axis::drawable(t0, t1);
     let mut chart = ChartBuilder::on(&sub)
         .margin(4)
         .margin_top(16)
         .x_label_area_size(18)
         .y_label_area_size(52)
-        .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+        .build_cartesian_2d(t.lo..t.hi, y.lo..y.hi)
         .map_err(err)?;
     chart
         .configure_mesh()
@@ -323,7 +340,10 @@ fn inset<DB: DrawingBackend>(
     for (k, s) in panel.series.iter().enumerate() {
         let [r, g, b] = palette[k];
         let style = RGBColor(r, g, b).stroke_width(1);
-        let points = inside(s);
+        let points: Vec<(f64, f64)> = inside(s)
+            .into_iter()
+            .map(|(t, v)| (t, axis::clamp((y.lo, y.hi), v)))
+            .collect();
         if s.dashed {
             chart
                 .draw_series(DashedLineSeries::new(points, 5, 4, style))

@@ -189,7 +189,12 @@ fn histogram(result: &SweepResult, column: &str) -> Option<Figure> {
             hi + 0.5 * hi.abs().max(1e-12),
         )
     };
-    let width = (hi - lo) / bins as f64;
+    // A span that overflows (values near ±f64::MAX) is divided before it is taken.
+    let width = if (hi - lo).is_finite() {
+        (hi - lo) / bins as f64
+    } else {
+        hi / bins as f64 - lo / bins as f64
+    };
     let mut series = Vec::new();
     for (label, runs) in &groups {
         let mut counts = vec![0usize; bins];
