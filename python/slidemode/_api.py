@@ -38,7 +38,12 @@ class ScenarioError(ValueError):
 
 
 class DivergedError(RuntimeError):
-    """A run that diverged: ``time`` [s], ``step`` and ``state`` (a state or a column name)."""
+    """A run that diverged: ``time`` [s], ``step`` and ``state`` (a state or a column name).
+
+    Also a non-finite result where the CLI would diverge: :func:`differentiate`'s estimates
+    (``step`` the sample, ``state`` e.g. ``estimate.d2``) and a block's outputs
+    (:mod:`slidemode.blocks`: ``step`` the sample since reset, ``state`` the field).
+    """
 
     def __init__(self, time: float, step: int, state: str, text: str):
         super().__init__(text)
@@ -59,18 +64,39 @@ def _call(f, *args):
         raise DivergedError(time, step, state, text) from None
 
 
+#: The largest scenario or sweep file read (16 MiB), as the CLI's.
+MAX_INPUT_BYTES = 16 * 1024 * 1024
+
+
+def _read_text(path: Path) -> str:
+    """A scenario file's text: at most :data:`MAX_INPUT_BYTES`, no binary data, UTF-8."""
+    with open(path, "rb") as f:
+        data = f.read(MAX_INPUT_BYTES + 1)
+    nul = data.find(b"\0")
+    if nul >= 0:
+        raise ScenarioError("", f"{path}: binary data (a NUL byte at byte offset {nul}); a scenario is a TOML text")
+    if len(data) > MAX_INPUT_BYTES:
+        raise ScenarioError(
+            "", f"{path}: larger than 16 MiB ({MAX_INPUT_BYTES} bytes), the most a scenario or sweep file may hold"
+        )
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ScenarioError("", f"{path}: not UTF-8 text (an invalid byte at byte offset {e.start})") from None
+
+
 def _scenario_text(scenario: ScenarioLike) -> str:
     """TOML text from a path, a TOML string or a dict."""
     if isinstance(scenario, Mapping):
         return _toml.dumps(dict(scenario))
     if isinstance(scenario, os.PathLike):
-        return Path(scenario).read_text()
+        return _read_text(Path(scenario))
     if isinstance(scenario, str):
         if "\n" not in scenario and "=" not in scenario:
             path = Path(scenario)
-            if not path.is_file():
+            if not path.exists() or path.is_dir():
                 raise FileNotFoundError(f"no scenario file {scenario!r} (a TOML string holds '=')")
-            return path.read_text()
+            return _read_text(path)
         return scenario
     raise TypeError(f"scenario must be a path, a TOML string or a dict, not {type(scenario).__name__}")
 
@@ -177,7 +203,8 @@ def run(
     ``"timeseries"`` and/or ``"metrics"`` (default both; metrics only skips the record).
     ``plant`` (a :class:`CallablePlant`) replaces the scenario's ``[plant]`` table. Raises
     :class:`ScenarioError` for a refused scenario and :class:`DivergedError` for a diverged
-    run; an exception raised by a callable plant is re-raised as it is.
+    run; an exception raised by a callable plant is re-raised as it is. Ctrl-C stops the run
+    within about 50 ms (``KeyboardInterrupt``).
     """
     wanted = set(outputs or ("timeseries", "metrics"))
     unknown = wanted - {"timeseries", "metrics"}
@@ -277,7 +304,8 @@ def sweep(
     (or ``threads``) with the GIL released. With ``client`` (a ``dask.distributed.Client``) the
     runs are split into chunks of ``chunk_size`` (default: eight per worker), one task each; the
     result is identical to the local one (the same per-run seeds; rows in run order).
-    ``overrides`` apply to every run (as ``[set]`` in a sweep file).
+    ``overrides`` apply to every run (as ``[set]`` in a sweep file). Ctrl-C stops a local sweep
+    within about 50 ms (``KeyboardInterrupt``; no run is started after it).
     """
     text = _scenario_text(scenario)
     sets = _assignments(overrides)
@@ -329,6 +357,11 @@ def differentiate(
     (``"explicit"``, ``"implicit"`` or ``"taylor"``) runs the block sampled at ``dt``; without
     it the continuous block is integrated (RK4) on the held samples. Other parameters pass
     through by name (``k1``, ``k2``, ``time_constant``, ``initial_state``, ...).
+
+    A non-finite sample raises :class:`ScenarioError` (path ``y[k]``); an estimate that is not
+    finite (an overflow, e.g. ``lipschitz=1e308``) raises :class:`DivergedError` at its sample
+    (``step = k``, ``time = k · dt``, ``state`` e.g. ``estimate.d2``), as the CLI's study
+    diverges: no NaN or inf is returned. Ctrl-C stops it (``KeyboardInterrupt``).
     """
     if method not in _METHODS:
         raise ValueError(f"method {method!r}; valid: {', '.join(sorted(_METHODS))}")

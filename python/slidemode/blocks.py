@@ -6,6 +6,21 @@ returns ``{field: ndarray}``. Laws read ``(error, error_rate)`` with ``error = y
 differentiators read the signal. ``fields`` names the outputs (``u`` and the law's internals;
 ``z0 … zn`` of a differentiator), ``reset()`` restores the initial state. Invalid parameters
 raise :class:`slidemode.ScenarioError` naming the parameter.
+
+Non-finite values never pass silently:
+
+* a non-finite input (NaN, ±inf) raises ``ValueError`` naming the input and the value
+  (``run``: the first bad sample, ``signal[17]``) before the block sees it: its state is
+  unchanged and it can go on;
+* a sample after which any output (the result or an internal, every field) is not finite, e.g.
+  an input of 1e308 that overflows, raises :class:`slidemode.DivergedError` with ``step`` the
+  sample's index since the last ``reset()``, ``time = step · sample_time`` and ``state`` the
+  field (``run`` also names the index in its arrays and returns nothing). The block keeps that
+  sample's (non-finite) state and refuses every further sample with the same error until
+  ``reset()``.
+
+``run`` on long arrays stops on Ctrl-C (``KeyboardInterrupt``); the block has then stepped the
+samples before it (``reset()`` to start over).
 """
 
 from __future__ import annotations
@@ -15,11 +30,11 @@ from typing import Optional, Sequence
 import numpy as np
 
 from . import _native
-from ._api import ScenarioError
+from ._api import ScenarioError, _call
 
 
 class Block:
-    """A core block (see the module doc)."""
+    """A core block (see the module doc for non-finite inputs and outputs)."""
 
     def __init__(self, native: "_native.Block"):
         self._b = native
@@ -37,13 +52,25 @@ class Block:
         return self._b.fields
 
     def reset(self) -> None:
+        """Back to the initial state and sample 0 (this also clears a divergence)."""
         self._b.reset()
 
     def step(self, *values: float) -> dict[str, float]:
-        return self._b.step(*[float(v) for v in values])
+        """One sample, the inputs in the order of :attr:`inputs`; returns ``{field: value}``.
+
+        Raises ``ValueError`` for a non-finite input (state unchanged) and
+        :class:`slidemode.DivergedError` when an output is not finite (see the module doc).
+        """
+        return _call(self._b.step, *[float(v) for v in values])
 
     def run(self, *arrays: Sequence[float]) -> dict[str, np.ndarray]:
-        return self._b.run(*[np.ascontiguousarray(np.asarray(a, dtype=np.float64)) for a in arrays])
+        """Every sample of equally long arrays, one per input; returns ``{field: ndarray}``.
+
+        Every value is checked first: ``ValueError`` names the first non-finite one
+        (``signal[17]``) and no sample is stepped. :class:`slidemode.DivergedError` for the
+        first sample with a non-finite output (see the module doc).
+        """
+        return _call(self._b.run, *[np.ascontiguousarray(np.asarray(a, dtype=np.float64)) for a in arrays])
 
     def __repr__(self) -> str:
         return f"<slidemode block {self.kind}: {', '.join(self.inputs)} -> {', '.join(self.fields)}>"
@@ -63,7 +90,10 @@ class Law(Block):
     reaching={"kind": "constant_rate", "gain": 2.0}, discretization="implicit_euler")``.
     The keywords are the scenario keys (``slidemode list controller.law.KIND``); a plain number
     stands for a per-channel list. Inputs: ``error``, ``error_rate``, ``reference_rate``,
-    ``reference_acceleration`` (the last two feed laws with an equivalent control)."""
+    ``reference_acceleration`` (the last two feed laws with an equivalent control).
+    Non-finite input: ``ValueError``, state unchanged; non-finite output: ``DivergedError``,
+    ``reset()`` before reuse (module doc).
+    """
 
     def __init__(self, kind: str, sample_time: float, **params):
         from . import _toml
@@ -72,7 +102,10 @@ class Law(Block):
 
 
 class Twisting(Block):
-    """``u = −(r1 sign e + r2 sign ė)``, r1 > r2 > 0."""
+    """``u = −(r1 sign e + r2 sign ė)``, r1 > r2 > 0.
+    Non-finite input: ``ValueError``, state unchanged; non-finite output: ``DivergedError``,
+    ``reset()`` before reuse (module doc).
+    """
 
     def __init__(self, r1: float, r2: float, sample_time: float):
         super().__init__(_make(_native.Block.twisting, r1, r2, sample_time))
@@ -80,7 +113,10 @@ class Twisting(Block):
 
 class SuperTwisting(Block):
     """``u = −k1 |σ|^½ sign σ + v``, ``v⁺ = v − h k2 sign σ`` (explicit; ``"implicit"``: the
-    chattering-free implicit Euler), on ``σ = error_gain e + rate_gain ė``."""
+    chattering-free implicit Euler), on ``σ = error_gain e + rate_gain ė``.
+    Non-finite input: ``ValueError``, state unchanged; non-finite output: ``DivergedError``,
+    ``reset()`` before reuse (module doc).
+    """
 
     def __init__(
         self,
@@ -108,7 +144,10 @@ class SuperTwisting(Block):
 
 class SlidingMode(Block):
     """First-order SMC ``u = −K sign(ė + c e)``; ``boundary_layer`` ``"saturation"`` or
-    ``"tanh"`` with a ``width`` smooths the relay."""
+    ``"tanh"`` with a ``width`` smooths the relay.
+    Non-finite input: ``ValueError``, state unchanged; non-finite output: ``DivergedError``,
+    ``reset()`` before reuse (module doc).
+    """
 
     def __init__(
         self,
@@ -124,7 +163,10 @@ class SlidingMode(Block):
 
 
 class Pid(Block):
-    """Discrete PID on ``(e, ė)``: ``u = −(kp e + ki ∫e + kd ė)``, optionally limited."""
+    """Discrete PID on ``(e, ė)``: ``u = −(kp e + ki ∫e + kd ė)``, optionally limited.
+    Non-finite input: ``ValueError``, state unchanged; non-finite output: ``DivergedError``,
+    ``reset()`` before reuse (module doc).
+    """
 
     def __init__(self, kp: float, ki: float, kd: float, sample_time: float, output_limit: Optional[float] = None):
         super().__init__(_make(_native.Block.pid, kp, ki, kd, sample_time, output_limit))
@@ -138,7 +180,10 @@ class Levant(Block):
     """Levant's arbitrary-order differentiator (A2, non-recursive form), orders 1 … 5;
     ``discretization`` ``"explicit"`` or ``"taylor"`` (Livne & Levant 2014).
     ``start``: ``"first_sample"`` (default without ``initial_state``: ``z0`` takes the first
-    sample, the derivatives 0) or ``"zero"``."""
+    sample, the derivatives 0) or ``"zero"``.
+    Non-finite input: ``ValueError``, state unchanged; non-finite output: ``DivergedError``,
+    ``reset()`` before reuse (module doc).
+    """
 
     def __init__(
         self,
@@ -167,7 +212,10 @@ class Levant(Block):
 class SuperTwistingDifferentiator(Block):
     """The super-twisting differentiator (A1): ``"explicit"`` or ``"implicit"`` Euler.
     ``start``: ``"first_sample"`` (default without ``initial_state``: ``z0`` takes the first
-    sample, ``z1`` 0) or ``"zero"``."""
+    sample, ``z1`` 0) or ``"zero"``.
+    Non-finite input: ``ValueError``, state unchanged; non-finite output: ``DivergedError``,
+    ``reset()`` before reuse (module doc).
+    """
 
     def __init__(
         self,
@@ -196,7 +244,10 @@ class SuperTwistingObserver(Block):
     with the nominal model ``f_n = −damping x̂2 + input_gain u`` (explicit Euler).
     ``step(measured, input)``; fields ``x1_hat``, ``x2_hat`` and internals. ``start``:
     ``"first_sample"`` (default without ``initial_state``: ``x̂1`` takes the first measurement)
-    or ``"zero"``."""
+    or ``"zero"``.
+    Non-finite input: ``ValueError``, state unchanged; non-finite output: ``DivergedError``,
+    ``reset()`` before reuse (module doc).
+    """
 
     def __init__(
         self,
@@ -224,7 +275,10 @@ class SuperTwistingObserver(Block):
 
 class ExtendedStateObserver(Block):
     """B2: the linear ESO of bandwidth ``ω0`` for ``x' = known + d``; ``step(measured, known)``
-    estimates ``x`` and the lumped disturbance ``d`` (explicit Euler)."""
+    estimates ``x`` and the lumped disturbance ``d`` (explicit Euler).
+    Non-finite input: ``ValueError``, state unchanged; non-finite output: ``DivergedError``,
+    ``reset()`` before reuse (module doc).
+    """
 
     def __init__(self, bandwidth: float, sample_time: float, initial_state: tuple[float, float] = (0.0, 0.0)):
         super().__init__(
@@ -239,7 +293,10 @@ class ExtendedStateObserver(Block):
 
 class PracticalFiniteTimeObserver(Block):
     """B3: the practical finite-time observer (seed 004) for ``x' = known + d``;
-    ``step(measured, known)`` (explicit Euler)."""
+    ``step(measured, known)`` (explicit Euler).
+    Non-finite input: ``ValueError``, state unchanged; non-finite output: ``DivergedError``,
+    ``reset()`` before reuse (module doc).
+    """
 
     def __init__(
         self,

@@ -8,8 +8,11 @@ errors ``e = y − r`` and their rates (from the plant's output rate). The rewar
 ``−(error_weight · ∫ e² dt + input_weight · u² · T)``, summed over channels; a divergence ends
 the episode (``terminated``) with ``−divergence_penalty`` added; reaching the scenario's
 ``simulation.duration`` truncates it. ``reset(options={"initial_state": [...]})`` starts from
-another state; ``initial_state_spread`` draws one uniformly within ± that much of each state's
-scenario value (relative), from the environment's seeded generator.
+another state (one finite value per plant state; any other option key is refused);
+``initial_state_spread`` draws one uniformly within ± that much of each state's scenario value
+(relative), from the environment's seeded generator. An action must have the action space's
+shape and finite values (it is then clipped to the bound); anything else raises ``ValueError``
+naming what is wrong, as do unknown or malformed reset options.
 
 :class:`GainTuningEnv` is the other form: the action is a law's gains and one step runs the
 whole scenario (``slidemode/PendulumPdTuning-v0`` tunes seed 000's PD gains).
@@ -43,6 +46,43 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 
+def _vector(name: str, value: Any, n: int, what: str) -> np.ndarray:
+    """``value`` as ``n`` finite floats, or a ``ValueError`` naming ``name`` and what is valid."""
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: needs {n} number{'s' * (n != 1)} ({what}), got {value!r}") from None
+    if a.shape != (n,):
+        raise ValueError(f"{name}: needs shape ({n},) ({what}), got shape {a.shape}: {value!r}")
+    bad = np.flatnonzero(~np.isfinite(a))
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(f"{name}[{i}]: must be finite, got {a[i]} ({what})")
+    return a
+
+
+def _options(options: Optional[Mapping[str, Any]], valid: Mapping[str, str]) -> dict:
+    """``reset``'s options checked against ``valid`` (key -> what it takes): a ``ValueError``
+    for anything but a mapping of known keys."""
+    if options is None:
+        return {}
+    if not isinstance(options, Mapping):
+        raise ValueError(f"reset(options=...): needs a dict, got {type(options).__name__}")
+    unknown = [k for k in options if k not in valid]
+    if unknown:
+        takes = "; ".join(f"{k!r} ({v})" for k, v in valid.items()) or "none (this environment takes no options)"
+        raise ValueError(f"reset(options=...): unknown option {unknown[0]!r}; valid: {takes}")
+    return dict(options)
+
+
+def _number(name: str, value: Any, minimum: float = 0.0) -> float:
+    """A finite float ``>= minimum``, or a ``ValueError`` naming ``name``."""
+    v = float(value)
+    if not (np.isfinite(v) and v >= minimum):
+        raise ValueError(f"{name}: must be a finite number >= {minimum:g}, got {value!r}")
+    return v
+
+
 class SlidemodeEnv(gymnasium.Env):
     """A scenario's plant as a Gymnasium environment (see the module doc)."""
 
@@ -71,10 +111,14 @@ class SlidemodeEnv(gymnasium.Env):
         bound = action_bound if action_bound is not None else self._session.saturation
         if bound is None:
             raise ValueError("the scenario has no actuator saturation: give action_bound")
+        bound = _number("action_bound", bound)
+        if bound == 0.0:
+            raise ValueError("action_bound: must be positive, got 0.0")
         self.control_period = float(control_period)
-        self.error_weight, self.input_weight = float(error_weight), float(input_weight)
-        self.divergence_penalty = float(divergence_penalty)
-        self.initial_state_spread = float(initial_state_spread)
+        self.error_weight = _number("error_weight", error_weight)
+        self.input_weight = _number("input_weight", input_weight)
+        self.divergence_penalty = _number("divergence_penalty", divergence_penalty)
+        self.initial_state_spread = _number("initial_state_spread", initial_state_spread)
         self.action_space = spaces.Box(-bound, bound, shape=(len(inputs),), dtype=np.float64)
         ny = len(outputs)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(3 * ny,), dtype=np.float64)
@@ -84,11 +128,17 @@ class SlidemodeEnv(gymnasium.Env):
         # A diverged state may be non-finite; the observation stays a point of the space.
         return np.nan_to_num(obs, nan=0.0, posinf=1e300, neginf=-1e300)
 
+    def _what_state(self) -> str:
+        return f"one value per plant state, {len(self._x0)}; the scenario's is {self._x0.tolist()}"
+
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        """Back to t = 0 (see the module doc); ``options`` may hold ``initial_state``."""
+        options = _options(options, {"initial_state": f"a state vector: {self._what_state()}"})
         super().reset(seed=seed)
         x0 = None
-        if options and "initial_state" in options:
-            x0 = [float(v) for v in options["initial_state"]]
+        if "initial_state" in options:
+            state = options["initial_state"]
+            x0 = [float(v) for v in _vector("initial_state", state, len(self._x0), self._what_state())]
         elif self.initial_state_spread > 0.0:
             spread = self.initial_state_spread
             x0 = list(self._x0 * (1.0 + self.np_random.uniform(-spread, spread, self._x0.shape)))
@@ -96,7 +146,9 @@ class SlidemodeEnv(gymnasium.Env):
         return self._observation(s), {"time": s["time"]}
 
     def step(self, action):
-        u = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), self.action_space.low, self.action_space.high)
+        """One control period with ``action`` (shape ``(inputs,)``, finite; clipped to the bound)."""
+        what = f"one value per plant input: {', '.join(self.input_names)}"
+        u = np.clip(_vector("action", action, len(self.input_names), what), self.action_space.low, self.action_space.high)
         s = _call(self._session.step, [float(v) for v in u])
         applied = np.asarray(s["input"])
         reward = -(
@@ -160,11 +212,15 @@ class GainTuningEnv(gymnasium.Env):
         return -(ise + self.input_weight * energy)
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        """A new episode; no options (any key is refused)."""
+        _options(options, {})
         super().reset(seed=seed)
         return np.zeros(1), {}
 
     def step(self, action):
-        values = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), self.action_space.low, self.action_space.high)
+        """One whole run with the gains ``action`` (shape ``(gains,)``, finite; clipped to the bounds)."""
+        what = f"one value per gain: {', '.join(self._keys)}"
+        values = np.clip(_vector("action", action, len(self._keys), what), self.action_space.low, self.action_space.high)
         overrides = {**self._overrides, **{k: float(v) for k, v in zip(self._keys, values)}}
         try:
             result = self._run(self._text, overrides=overrides, outputs=["metrics"])

@@ -228,7 +228,7 @@ pub fn run_c_lockstep(gml: &[f64], steps: u64, threads: usize) -> Option<Vec<CRe
     }
     // Whole vectors: the last group is padded with copies of the last run.
     let mut padded = gml.to_vec();
-    while padded.len() % 8 != 0 {
+    while !padded.len().is_multiple_of(8) {
         padded.push(*gml.last()?);
     }
     let mut out = vec![CResult::default(); padded.len()];

@@ -1,11 +1,13 @@
 //! `slidemode`: parsing and I/O only; the work is done by slidemode-sim and slidemode-plot.
 
 /// `println!` that ends the program quietly when stdout is a closed pipe
-/// (`slidemode list | head`), instead of panicking.
+/// (`slidemode list | head`), instead of panicking; control characters are escaped
+/// (`printable`).
 macro_rules! say {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
+        let line = slidemode_sim::printable::printable(&format!($($arg)*));
+        if let Err(e) = writeln!(std::io::stdout().lock(), "{line}") {
             if e.kind() == std::io::ErrorKind::BrokenPipe {
                 std::process::exit(0);
             }
@@ -26,6 +28,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use slidemode_sim::catalog::{catalog, Entry};
 use slidemode_sim::check::{check, CheckRow};
+use slidemode_sim::printable::{printable, printable_line};
 use slidemode_sim::template;
 use slidemode_sim::{Job, JobOutput, ScenarioError, ScenarioFile};
 
@@ -128,7 +131,8 @@ enum Command {
         /// Replace an existing output folder whole.
         #[arg(long)]
         force: bool,
-        /// Worker threads (default: every core); results do not depend on it.
+        /// Worker threads (default: every core; at most one per run and 4 per core); results
+        /// do not depend on it.
         #[arg(long, value_name = "N")]
         jobs: Option<usize>,
         /// Keep each run's folder (runs/NNNN: scenario.toml, timeseries.csv, metrics.json).
@@ -249,7 +253,7 @@ pub(crate) fn scenario_with_set(
         .map_err(|e| Failure::Io(format!("cannot encode the scenario: {e}")))?;
     let overridden = set
         .iter()
-        .map(|a| format!("#   --set {a}\n"))
+        .map(|a| format!("#   --set {}\n", printable_line(a)))
         .collect::<String>();
     let text = format!(
         "# {} with overrides:\n{overridden}{resolved}",
@@ -258,16 +262,18 @@ pub(crate) fn scenario_with_set(
     Ok((table, text))
 }
 
-/// A file's text; `-` reads standard input.
+/// A file's text (at most 16 MiB, UTF-8; `slidemode_sim::input`); `-` reads standard input.
 pub(crate) fn read_input(file: &Path) -> Result<String, Failure> {
-    if file == Path::new("-") {
-        let mut text = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
-            .map_err(|e| Failure::Io(format!("cannot read the scenario from stdin: {e}")))?;
-        return Ok(text);
-    }
-    std::fs::read_to_string(file)
-        .map_err(|e| Failure::Io(format!("cannot read {}: {e}", file.display())))
+    let read = if file == Path::new("-") {
+        slidemode_sim::input::read_text_from(std::io::stdin(), "standard input")
+    } else {
+        slidemode_sim::input::read_text(file)
+    };
+    // Too large, binary or not UTF-8 is a refused input (2); a failed read is I/O (1).
+    read.map_err(|e| match e {
+        slidemode_sim::input::InputError::Io(m) => Failure::Io(m),
+        slidemode_sim::input::InputError::Refused(m) => Failure::Scenario(m),
+    })
 }
 
 /// Applies `--set key.path=VALUE` overrides in order.
@@ -294,20 +300,46 @@ fn run(
     // The whole folder is staged and renamed into place: a refusal or an I/O failure leaves no
     // folder; a diverged closed loop is committed with its files up to the divergence
     // (metrics.json says so) for the user to inspect.
+    output::refuse_output_holding_inputs(out, &[file])?;
     let staging = output::Staging::new(out, force)?;
     let count = run_into_folder(file, out, staging, &text, &name, job, &mut bar, outputs)?;
     if !quiet {
-        eprintln!("wrote {count} files to {}", out.display());
+        eprintln!(
+            "wrote {count} files to {}",
+            printable(&out.display().to_string())
+        );
     }
     Ok(())
 }
 
 /// `metrics.json` of a diverged run: where it stopped, then the metrics of the samples before.
 #[derive(serde::Serialize)]
-struct DivergedMetrics<'a> {
+struct DivergedMetrics<'a, M: serde::Serialize> {
     diverged: Divergence<'a>,
     #[serde(flatten)]
-    metrics: &'a slidemode_sim::Metrics,
+    metrics: &'a M,
+}
+
+/// `metrics.json` of a run stopped by `e` (`message`): the divergence, then `metrics`.
+fn diverged_json<M: serde::Serialize>(
+    message: &str,
+    e: &slidemode_sim::DivergenceError,
+    metrics: &M,
+) -> Result<String, Failure> {
+    let doc = DivergedMetrics {
+        diverged: Divergence {
+            message: message.to_string(),
+            time: e.time,
+            step: e.step,
+            channel: &e.state,
+            value: slidemode_sim::error::number(e.value),
+        },
+        metrics,
+    };
+    let mut json = serde_json::to_string_pretty(&doc)
+        .map_err(|e| Failure::Io(format!("cannot encode metrics: {e}")))?;
+    json.push('\n');
+    Ok(json)
 }
 
 #[derive(serde::Serialize)]
@@ -382,11 +414,16 @@ fn run_into_folder(
                 }
             }
         }
-        job => {
-            let result = job.run(&mut |k, n| bar.update(k, n));
+        // A differentiation study that diverges keeps its record and metrics up to the
+        // divergence, like a closed loop.
+        Job::Differentiation(study) => {
+            let (result, stopped) =
+                study.run_keeping_partial(&mut |k, n| bar.update(k, n), &|| false);
             bar.finish();
-            let result =
-                result.map_err(|e| Failure::Diverged(format!("{}: {e}", file.display())))?;
+            if let Some(e) = stopped {
+                diverged = Some((format!("{}: {e}", file.display()), e));
+            }
+            let result = JobOutput::Differentiation(result);
             if wants(OutputKind::Timeseries) {
                 staging
                     .write("timeseries.csv", result.series().to_csv().as_bytes())
@@ -403,20 +440,10 @@ fn run_into_folder(
     if wants(OutputKind::Metrics) {
         let json = match (&diverged, &result) {
             (Some((message, e)), JobOutput::ClosedLoop(r)) => {
-                let doc = DivergedMetrics {
-                    diverged: Divergence {
-                        message: message.clone(),
-                        time: e.time,
-                        step: e.step,
-                        channel: &e.state,
-                        value: slidemode_sim::error::number(e.value),
-                    },
-                    metrics: &r.metrics,
-                };
-                let mut json = serde_json::to_string_pretty(&doc)
-                    .map_err(|e| Failure::Io(format!("cannot encode metrics: {e}")))?;
-                json.push('\n');
-                json
+                diverged_json(message, e, &r.metrics)?
+            }
+            (Some((message, e)), JobOutput::Differentiation(r)) => {
+                diverged_json(message, e, &r.metrics)?
             }
             _ => result.metrics_json(),
         };
@@ -486,6 +513,9 @@ fn study(args: StudyArgs) -> Result<(), Failure> {
         full,
     };
     // Refused before the study runs: an existing folder without --force, a held lock.
+    if let Some(folder) = folder.as_deref() {
+        output::refuse_output_holding_inputs(&out, &[folder])?;
+    }
     let mut staging = output::Staging::new(&out, force)?;
     // Progress per run on a terminal: which run, how many, the time so far.
     use std::io::IsTerminal as _;
@@ -521,7 +551,7 @@ fn study(args: StudyArgs) -> Result<(), Failure> {
         "wrote {} files ({}) to {} (report.md, report.html, claims.json) in {:.1} s",
         files.len(),
         human_bytes(bytes as f64),
-        out.display(),
+        printable(&out.display().to_string()),
         started.elapsed().as_secs_f64()
     );
     Ok(())
@@ -763,19 +793,19 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Scenario(m)) => {
-            eprintln!("error: {m}");
+            eprintln!("error: {}", printable(&m));
             ExitCode::from(2)
         }
         Err(Failure::Diverged(m)) => {
-            eprintln!("error: {m}");
+            eprintln!("error: {}", printable(&m));
             ExitCode::from(3)
         }
         Err(Failure::Violated(m)) => {
-            eprintln!("error: {m}");
+            eprintln!("error: {}", printable(&m));
             ExitCode::from(4)
         }
         Err(Failure::Io(m)) => {
-            eprintln!("error: {m}");
+            eprintln!("error: {}", printable(&m));
             ExitCode::from(1)
         }
     }

@@ -62,6 +62,27 @@ fn resolve_link(target: &Path) -> Result<PathBuf, Failure> {
     }
 }
 
+/// Refuses an output folder that is, or holds, one of the command's `inputs` (its scenario,
+/// sweep file or `--scenarios` folder): `--force` would replace it whole and delete them.
+pub fn refuse_output_holding_inputs(out: &Path, inputs: &[&Path]) -> Result<(), Failure> {
+    let Ok(out_real) = fs::canonicalize(out) else {
+        return Ok(()); // a folder that does not exist yet holds nothing
+    };
+    for input in inputs {
+        if let Ok(real) = fs::canonicalize(input) {
+            if real.starts_with(&out_real) {
+                return Err(Failure::Scenario(format!(
+                    "--out {}: holds the input {}, which writing the folder would delete; \
+                     write the results to another folder",
+                    out.display(),
+                    input.display()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Whether process `pid` is alive (Linux: `/proc/PID`; elsewhere assumed alive).
 fn alive(pid: u32) -> bool {
     if cfg!(target_os = "linux") {

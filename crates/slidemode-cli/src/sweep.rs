@@ -161,7 +161,15 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
         None => 0,
     };
     let total = sweep.spec.run_count();
+    let workers = slidemode_sim::batch::worker_threads(threads, total);
+    if threads > workers && !args.quiet {
+        eprintln!(
+            "--jobs {threads}: {workers} worker threads (at most one per run and {} per core)",
+            slidemode_sim::batch::MAX_THREADS_PER_CORE
+        );
+    }
     // Refused before any run: an existing folder without --force, a held lock.
+    crate::output::refuse_output_holding_inputs(args.out, &[args.scenario, args.sweep])?;
     let mut staging = Staging::new(args.out, args.force)?;
     let hook = Hook {
         done: AtomicU64::new(0),
@@ -233,7 +241,7 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
             } else {
                 String::new()
             },
-            args.out.display(),
+            slidemode_sim::printable::printable(&args.out.display().to_string()),
             if args.keep_runs {
                 " and a folder per run to runs/"
             } else {
@@ -241,7 +249,12 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
             }
         );
         for o in result.failures().take(5) {
-            eprintln!("  run {}: {}: {}", o.index, o.status.as_str(), o.message);
+            eprintln!(
+                "  run {}: {}: {}",
+                o.index,
+                o.status.as_str(),
+                slidemode_sim::printable::printable(&o.message)
+            );
         }
         if counts["diverged"] + counts["refused"] > 5 {
             eprintln!("  (every run's status and message: summary.csv)");

@@ -107,10 +107,7 @@ fn two_writers_never_both_succeed() {
             String::from_utf8_lossy(&a.stderr),
             String::from_utf8_lossy(&b.stderr)
         );
-        assert!(
-            codes.iter().all(|c| matches!(c, Some(0 | 1 | 2))),
-            "{codes:?}"
-        );
+        assert!(codes.iter().all(|c| matches!(c, Some(0..=2))), "{codes:?}");
         assert_eq!(names(&out), ["metrics.json"]);
     }
     let left: Vec<String> = names(&dir)

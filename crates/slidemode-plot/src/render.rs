@@ -224,11 +224,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
                 anno.label(s.label.as_str()).legend(legend);
             }
         }
-        if let Some(z) = fig
-            .zoom
-            .as_ref()
-            .filter(|z| z.panel.map_or(true, |p| p == i))
-        {
+        if let Some(z) = fig.zoom.as_ref().filter(|z| z.panel.is_none_or(|p| p == i)) {
             let window = (z.from, z.to);
             let (px, py) = chart.plotting_area().get_pixel_range();
             let (ax, ay) = area.get_pixel_range();

@@ -1,7 +1,17 @@
 //! Core blocks as Python objects: a law or a differentiator stepped sample by sample
 //! (`step`), or over whole arrays without the GIL (`run`), with its named internals.
+//!
+//! Non-finite values never pass silently. An input is checked before it reaches the block: a
+//! non-finite one raises `ValueError` naming the input (and the sample, for `run`), and the
+//! block's state stays as it was. A sample after which an output (the result or an internal:
+//! every field) is not finite raises `DivergedError` with `step` = the sample's index since the
+//! last reset, `time` = that index × `sample_time` and `state` = the field; the block keeps
+//! that sample's state and refuses every further sample with the same error until `reset()`.
+
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -22,8 +32,10 @@ use slidemode_core::observers::{
     SuperTwistingObserverParams, SuperTwistingObserverState, ViscousModel,
 };
 use slidemode_core::{DiscreteBlock, ParamError};
+use slidemode_sim::error::number;
 
-use crate::ScenarioError;
+use crate::interrupt::{interruptible, INLINE_STEPS, STOP_POLL_STEPS};
+use crate::{DivergedError, ScenarioError};
 
 /// A block behind one interface: inputs in, its diagnostics out.
 trait Steppable: Send + Sync {
@@ -209,6 +221,19 @@ where
     }
 }
 
+/// A model coefficient that no `Params` validates, refused unless finite.
+fn finite(name: &str, value: f64) -> PyResult<f64> {
+    if value.is_finite() {
+        return Ok(value);
+    }
+    let m = format!("must be a finite number, got {value}; give a real value");
+    Err(ScenarioError::new_err((
+        name.to_string(),
+        m.clone(),
+        format!("`{name}`: {m}"),
+    )))
+}
+
 fn refused(e: ParamError) -> PyErr {
     let text = format!("`{}`: {}", e.name(), e.describe());
     ScenarioError::new_err((e.name().to_string(), e.describe().to_string(), text))
@@ -227,16 +252,72 @@ fn discretization(name: &str) -> PyResult<Discretization> {
     }
 }
 
-/// A core block stepped at its sample time.
+/// A core block stepped at its sample time (non-finite values: see the module doc).
 #[pyclass(module = "slidemode._native")]
 pub struct Block {
     inner: Box<dyn Steppable>,
     kind: &'static str,
+    sample_time: f64,
+    /// Samples stepped since construction or the last reset.
+    samples: u64,
+    /// The first sample since the last reset after which an output was not finite.
+    diverged: Option<Divergence>,
+}
+
+/// Which output of which sample was not finite.
+#[derive(Debug, Clone, Copy)]
+struct Divergence {
+    sample: u64,
+    field: &'static str,
+    value: f64,
+}
+
+/// `ValueError` for the non-finite input `what` (refused before the block saw it).
+fn non_finite(what: String, value: f64, after: &str) -> PyErr {
+    PyValueError::new_err(format!("{what} must be finite, got {value}; {after}"))
 }
 
 impl Block {
-    fn new(kind: &'static str, inner: Box<dyn Steppable>) -> Self {
-        Block { inner, kind }
+    fn new(kind: &'static str, sample_time: f64, inner: Box<dyn Steppable>) -> Self {
+        Block {
+            inner,
+            kind,
+            sample_time,
+            samples: 0,
+            diverged: None,
+        }
+    }
+
+    /// `DivergedError(time, step, state, text)` for `d`; `index` is its index in `run`'s
+    /// arrays, `None` for `step` and for a block refusing samples after an earlier divergence
+    /// (`earlier`).
+    fn diverged_error(&self, d: Divergence, index: Option<usize>, earlier: bool) -> PyErr {
+        let time = d.sample as f64 * self.sample_time;
+        let at = match index {
+            Some(i) => format!("sample {} since reset, index {i} of the arrays", d.sample),
+            None => format!("sample {} since reset", d.sample),
+        };
+        let (when, then) = if earlier {
+            ("earlier, ", "reset() it before stepping it again")
+        } else {
+            ("", "it keeps that state and refuses samples until reset()")
+        };
+        let text = format!(
+            "block `{}` diverged {when}at t = {} s ({at}): output `{}` = {} is not finite; {then}",
+            self.kind,
+            number(time),
+            d.field,
+            number(d.value),
+        );
+        DivergedError::new_err((time, d.sample, d.field.to_string(), text))
+    }
+
+    /// The error of a block that diverged since the last reset.
+    fn refuse_diverged(&self) -> PyResult<()> {
+        match self.diverged {
+            Some(d) => Err(self.diverged_error(d, None, true)),
+            None => Ok(()),
+        }
     }
 }
 
@@ -257,6 +338,7 @@ impl Block {
             .map_or("law", |l| l.name);
         Ok(Block::new(
             kind,
+            sample_time,
             Box::new(AnyLaw {
                 fresh: stage.clone(),
                 stage,
@@ -273,7 +355,7 @@ impl Block {
             sample_time,
         })
         .map_err(refused)?;
-        Ok(Block::new("twisting", law(b)))
+        Ok(Block::new("twisting", sample_time, law(b)))
     }
 
     /// The super-twisting law on `σ = error_gain e + rate_gain ė`.
@@ -300,7 +382,7 @@ impl Block {
             initial_integral,
         })
         .map_err(refused)?;
-        Ok(Block::new("super_twisting", law(b)))
+        Ok(Block::new("super_twisting", sample_time, law(b)))
     }
 
     /// First-order SMC `u = −K sign(ė + c e)` (or a saturated/tanh boundary layer).
@@ -335,7 +417,7 @@ impl Block {
             sample_time,
         })
         .map_err(refused)?;
-        Ok(Block::new("sliding_mode", law(b)))
+        Ok(Block::new("sliding_mode", sample_time, law(b)))
     }
 
     /// Discrete PID on `(e, ė)`.
@@ -356,7 +438,7 @@ impl Block {
             sample_time,
         })
         .map_err(refused)?;
-        Ok(Block::new("pid", law(b)))
+        Ok(Block::new("pid", sample_time, law(b)))
     }
 
     /// Levant's arbitrary-order differentiator (A2), sampled.
@@ -414,6 +496,7 @@ impl Block {
         };
         Ok(Block::new(
             "levant",
+            sample_time,
             differentiator(b, first.then_some(prime)),
         ))
     }
@@ -446,6 +529,7 @@ impl Block {
         };
         Ok(Block::new(
             "super_twisting_differentiator",
+            sample_time,
             differentiator(b, first.then_some(prime)),
         ))
     }
@@ -475,13 +559,14 @@ impl Block {
                 initial_state: [initial_state.0, initial_state.1],
             },
             ViscousModel {
-                damping,
-                input_gain,
+                damping: finite("damping", damping)?,
+                input_gain: finite("input_gain", input_gain)?,
             },
         )
         .map_err(refused)?;
         Ok(Block::new(
             "super_twisting_observer",
+            sample_time,
             Box::new(Observer {
                 block: b,
                 h: sample_time,
@@ -507,6 +592,7 @@ impl Block {
         .map_err(refused)?;
         Ok(Block::new(
             "extended_state_observer",
+            sample_time,
             disturbance_observer(b),
         ))
     }
@@ -536,6 +622,7 @@ impl Block {
         .map_err(refused)?;
         Ok(Block::new(
             "practical_finite_time_observer",
+            sample_time,
             disturbance_observer(b),
         ))
     }
@@ -558,26 +645,48 @@ impl Block {
         self.inner.fields()
     }
 
-    /// Back to the initial state.
+    /// Back to the initial state (and sample 0; a divergence is forgotten).
     fn reset(&mut self) {
         self.inner.reset();
+        self.samples = 0;
+        self.diverged = None;
     }
 
-    /// One sample: the inputs in order; returns `{field: value}`.
+    /// One sample: the inputs in order; returns `{field: value}`. A non-finite input raises
+    /// `ValueError` (the state unchanged); a non-finite output `DivergedError`.
     #[pyo3(signature = (*values))]
     fn step<'py>(&mut self, py: Python<'py>, values: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
         let names = self.inner.inputs();
         if values.len() != names.len() {
-            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            return Err(PyTypeError::new_err(format!(
                 "step takes {} ({}), got {} values",
                 names.len(),
                 names.join(", "),
                 values.len()
             )));
         }
+        if let Some(j) = values.iter().position(|v| !v.is_finite()) {
+            let what = format!("`{}`", names[j]);
+            return Err(non_finite(
+                what,
+                values[j],
+                "the block's state is unchanged",
+            ));
+        }
+        self.refuse_diverged()?;
         let fields = self.inner.fields();
         let mut out = vec![0.0; fields.len()];
         self.inner.step(&values, &mut out);
+        self.samples += 1;
+        if let Some(j) = out.iter().position(|v| !v.is_finite()) {
+            let d = Divergence {
+                sample: self.samples - 1,
+                field: fields[j],
+                value: out[j],
+            };
+            self.diverged = Some(d);
+            return Err(self.diverged_error(d, None, false));
+        }
         let d = PyDict::new(py);
         for (f, v) in fields.iter().zip(out) {
             d.set_item(*f, v)?;
@@ -586,6 +695,10 @@ impl Block {
     }
 
     /// Every sample of equally long input arrays (without the GIL); returns `{field: array}`.
+    /// Every value is checked before the first sample (`ValueError` naming the first
+    /// non-finite one, the state unchanged); the first sample with a non-finite output raises
+    /// `DivergedError` and ends the run. Ctrl-C stops it (`KeyboardInterrupt`; the block has
+    /// then stepped the samples before it).
     #[pyo3(signature = (*arrays))]
     fn run<'py>(
         &mut self,
@@ -594,7 +707,7 @@ impl Block {
     ) -> PyResult<Bound<'py, PyDict>> {
         let names = self.inner.inputs();
         if arrays.len() != names.len() {
-            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            return Err(PyTypeError::new_err(format!(
                 "run takes {} arrays ({}), got {}",
                 names.len(),
                 names.join(", "),
@@ -607,24 +720,55 @@ impl Block {
             .collect();
         let n = columns[0].len();
         if columns.iter().any(|c| c.len() != n) {
-            return Err(pyo3::exceptions::PyValueError::new_err(
+            return Err(PyValueError::new_err(
                 "the input arrays must have the same length",
             ));
         }
+        // The earliest sample with a non-finite value, then the first such input.
+        let first = columns
+            .iter()
+            .enumerate()
+            .filter_map(|(j, c)| c.iter().position(|v| !v.is_finite()).map(|k| (k, j)))
+            .min();
+        if let Some((k, j)) = first {
+            let what = format!("`{}[{k}]`", names[j]);
+            let after = "no sample was stepped: the block's state is unchanged";
+            return Err(non_finite(what, columns[j][k], after));
+        }
+        self.refuse_diverged()?;
         let fields = self.inner.fields();
         let width = fields.len();
-        let inner = &mut self.inner;
-        let data: Vec<f64> = py.detach(|| {
+        let (inner, samples) = (&mut self.inner, &mut self.samples);
+        // The rows, and the first (sample, field) that is not finite.
+        let work = move |stop: &AtomicBool| {
             let mut data = vec![0.0; n * width];
             let mut input = vec![0.0; columns.len()];
             for k in 0..n {
+                if (k as u64).is_multiple_of(STOP_POLL_STEPS) && stop.load(Ordering::Relaxed) {
+                    break;
+                }
                 for (slot, c) in input.iter_mut().zip(&columns) {
                     *slot = c[k];
                 }
-                inner.step(&input, &mut data[k * width..(k + 1) * width]);
+                let row = &mut data[k * width..(k + 1) * width];
+                inner.step(&input, row);
+                *samples += 1;
+                if let Some(j) = row.iter().position(|v| !v.is_finite()) {
+                    return (data, Some((k, j)));
+                }
             }
-            data
-        });
+            (data, None)
+        };
+        let (data, bad) = interruptible(py, n as u64 >= INLINE_STEPS, work)?;
+        if let Some((k, j)) = bad {
+            let d = Divergence {
+                sample: self.samples - 1,
+                field: fields[j],
+                value: data[k * width + j],
+            };
+            self.diverged = Some(d);
+            return Err(self.diverged_error(d, Some(k), false));
+        }
         let d = PyDict::new(py);
         for (j, f) in fields.iter().enumerate() {
             let column: Vec<f64> = (0..n).map(|k| data[k * width + j]).collect();

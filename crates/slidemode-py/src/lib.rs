@@ -1,18 +1,24 @@
 //! `slidemode._native`: the Rust side of the Python package. Every function takes scenarios and
 //! sweeps as TOML text (the Python layer converts dicts and values), releases the GIL while the
 //! simulator works, and raises `ScenarioError` (a `ValueError`: key path, message) for a refused
-//! input and `DivergedError` (time, step, state, message) for a diverged run.
+//! input and `DivergedError` (time, step, state, message) for a diverged run or a non-finite
+//! result. Long calls (`run`, `sweep`, `sweep_chunk`, `differentiate`, `Block.run`) stop on
+//! Ctrl-C with `KeyboardInterrupt` within about 50 ms ([`interrupt`]).
 
 mod blocks;
+mod interrupt;
 mod plant;
 mod session;
+
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-use slidemode_sim::batch::{BatchOptions, NoHook};
+use slidemode_sim::batch::BatchOptions;
+use slidemode_sim::error::DivergenceKind;
 use slidemode_sim::overrides::apply_assignments;
 use slidemode_sim::recorder::TimeSeries;
 use slidemode_sim::sweep::{outcomes_from_json, outcomes_to_json, Sweep};
@@ -62,6 +68,8 @@ impl From<Failure> for PyErr {
 
 /// The scenario table with `key=VALUE` overrides applied.
 fn table(scenario: &str, sets: &[String]) -> Result<toml::Table, Failure> {
+    slidemode_sim::input::check_size(scenario, "the scenario")
+        .map_err(|m| SimScenarioError::new("", m))?;
     let mut t: toml::Table = scenario.parse().map_err(|e: toml::de::Error| {
         SimScenarioError::new(
             "",
@@ -97,18 +105,22 @@ fn run_result<'py>(
     Ok((names, units, array, metrics, resolved))
 }
 
-/// A closed loop's run: the record (empty when `series` is false) and the metrics.
+/// A closed loop's run: the record (empty when `series` is false) and the metrics; it stops
+/// when `stop` is set.
 fn run_loop(
     sim: slidemode_sim::Simulation,
     series: bool,
+    stop: &AtomicBool,
 ) -> Result<(TimeSeries, slidemode_sim::Metrics), Failure> {
-    let result = if series {
-        sim.run(&mut |_, _| {}).map(|r| (r.series, r.metrics))
-    } else {
-        sim.run_metrics(&mut |_, _| {})
-            .map(|m| (TimeSeries::new(Vec::new()), m))
+    let mut sink = interrupt::StopSink {
+        series: series.then(|| TimeSeries::new(sim.columns())),
+        stop,
     };
-    result.map_err(Failure::Diverged)
+    let metrics = sim
+        .run_into(&mut sink, &mut |_, _| {})
+        .map_err(Failure::Diverged)?;
+    let ts = sink.series.unwrap_or_else(|| TimeSeries::new(Vec::new()));
+    Ok((ts, metrics))
 }
 
 /// Runs a scenario: `(columns, units, data (rows × columns), metrics.json, resolved TOML)`.
@@ -120,22 +132,29 @@ fn run<'py>(
     sets: Vec<String>,
     series: bool,
 ) -> PyResult<RunResult<'py>> {
-    let scenario = scenario.to_string();
-    let parts: Result<(TimeSeries, String, String), Failure> = py.detach(move || {
-        let t = table(&scenario, &sets)?;
+    let built = py.detach(|| -> Result<_, Failure> {
+        let t = table(scenario, &sets)?;
         let resolved = toml::to_string(&t).map_err(|e| Failure::Other(e.to_string()))?;
-        match Job::from_table(t)? {
+        Ok((Job::from_table(t)?, resolved))
+    });
+    let (job, resolved) = built?;
+    let long = job.steps() >= interrupt::INLINE_STEPS;
+    let parts = interrupt::interruptible(py, long, |stop| -> Result<_, Failure> {
+        match job {
             Job::ClosedLoop(sim) => {
-                let (ts, metrics) = run_loop(*sim, series)?;
+                let (ts, metrics) = run_loop(*sim, series, stop)?;
                 Ok((ts, metrics.json(), resolved))
             }
-            job => {
-                let output = job.run(&mut |_, _| {}).map_err(Failure::Diverged)?;
+            Job::Differentiation(study) => {
+                let result = study
+                    .run_until(&mut |_, _| {}, &|| stop.load(Ordering::Relaxed))
+                    .map_err(Failure::Diverged)?;
+                let output = slidemode_sim::JobOutput::Differentiation(result);
                 let metrics = output.metrics_json();
                 Ok((output.series().clone(), metrics, resolved))
             }
         }
-    });
+    })?;
     let (ts, metrics, resolved) = parts?;
     run_result(py, ts, metrics, resolved)
 }
@@ -170,7 +189,9 @@ fn run_with_plant<'py>(
         .map_err(|m| Failure::Scenario(SimScenarioError::new("plant", m)))?;
     let error = pyplant.error.clone();
     let sim = slidemode_sim::build_with_plant(&s, Box::new(pyplant)).map_err(Failure::from)?;
-    let outcome = py.detach(move || run_loop(sim, series));
+    // Its plant calls Python at every stage, where a pending Ctrl-C raises `KeyboardInterrupt`
+    // (kept in `error` and re-raised below): this run needs no flag.
+    let outcome = py.detach(move || run_loop(sim, series, &AtomicBool::new(false)));
     if let Some(e) = error.lock().ok().and_then(|mut g| g.take()) {
         return Err(e);
     }
@@ -179,6 +200,8 @@ fn run_with_plant<'py>(
 }
 
 fn sweep_of(scenario: &str, sets: &[String], sweep: &str) -> Result<Sweep, Failure> {
+    slidemode_sim::input::check_size(sweep, "the sweep")
+        .map_err(|m| SimScenarioError::new("", m))?;
     let t = table(scenario, sets)?;
     Sweep::from_table(t, sweep).map_err(|(in_sweep, e)| {
         if in_sweep {
@@ -201,16 +224,18 @@ fn sweep(
     sweep: &str,
     threads: usize,
 ) -> PyResult<String> {
-    let (scenario, sweep) = (scenario.to_string(), sweep.to_string());
-    let csv: Result<String, Failure> = py.detach(move || {
-        let s = sweep_of(&scenario, &sets, &sweep)?;
+    // A sweep starts a pool of threads anyway: always on a helper thread.
+    let csv = interrupt::interruptible(py, true, |stop| -> Result<String, Failure> {
+        let s = sweep_of(scenario, &sets, sweep)?;
         let options = BatchOptions {
             threads,
             ..BatchOptions::default()
         };
-        let r = s.run(&options, &NoHook).map_err(Failure::Other)?;
+        let r = s
+            .run(&options, &interrupt::StopHook(stop))
+            .map_err(Failure::Other)?;
         Ok(r.summary_csv())
-    });
+    })?;
     Ok(csv?)
 }
 
@@ -231,18 +256,17 @@ fn sweep_chunk(
     stop: usize,
     threads: usize,
 ) -> PyResult<String> {
-    let (scenario, sweep) = (scenario.to_string(), sweep.to_string());
-    let json: Result<String, Failure> = py.detach(move || {
-        let s = sweep_of(&scenario, &sets, &sweep)?;
+    let json = interrupt::interruptible(py, true, |flag| -> Result<String, Failure> {
+        let s = sweep_of(scenario, &sets, sweep)?;
         let options = BatchOptions {
             threads,
             ..BatchOptions::default()
         };
         let outcomes = s
-            .run_range(start..stop, &options, &NoHook)
+            .run_range(start..stop, &options, &interrupt::StopHook(flag))
             .map_err(Failure::Other)?;
         Ok(outcomes_to_json(&outcomes))
-    });
+    })?;
     Ok(json?)
 }
 
@@ -262,7 +286,8 @@ fn sweep_assemble(
     Ok(s.assemble(outcomes).map_err(Failure::Other)?.summary_csv())
 }
 
-/// One differentiator over samples `y` at step `dt`: `(orders, estimates (n × orders))`.
+/// One differentiator over samples `y` at step `dt`: `(orders, estimates (n × orders))`. A
+/// non-finite estimate raises `DivergedError` at its sample (the CLI's divergence of a study).
 #[pyfunction]
 fn differentiate<'py>(
     py: Python<'py>,
@@ -275,13 +300,27 @@ fn differentiate<'py>(
         .parse()
         .map_err(|e: toml::de::Error| Failure::Other(format!("differentiator spec: {e}")))?;
     let n = samples.len();
-    let result: Result<(Vec<usize>, Vec<f64>), Failure> = py.detach(move || {
-        Ok(slidemode_sim::differentiation::differentiate_samples(
-            &spec, &samples, dt,
-        )?)
-    });
-    let (orders, data) = result?;
+    let long = n as u64 >= interrupt::INLINE_STEPS;
+    let result = interrupt::interruptible(py, long, |stop| {
+        slidemode_sim::differentiation::differentiate_samples_until(&spec, &samples, dt, &|| {
+            stop.load(Ordering::Relaxed)
+        })
+    })?;
+    let (orders, data) = result.map_err(Failure::from)?;
     let width = orders.len();
+    if let Some(i) = data.iter().position(|v| !v.is_finite()) {
+        let k = i / width.max(1);
+        return Err(Failure::Diverged(DivergenceError {
+            time: k as f64 * dt,
+            step: k as u64,
+            state: format!("estimate.d{}", orders[i % width]),
+            value: data[i],
+            bound: slidemode_sim::DEFAULT_DIVERGENCE_BOUND,
+            kind: DivergenceKind::Signal,
+            partial: None,
+        })
+        .into());
+    }
     let array = PyArray1::from_vec(py, data).reshape([n, width])?;
     Ok((orders, array))
 }

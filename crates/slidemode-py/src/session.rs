@@ -4,6 +4,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use slidemode_sim::session::{PlantSession, Step};
+use slidemode_sim::ScenarioError;
 
 use crate::Failure;
 
@@ -53,12 +54,26 @@ impl Session {
         self.inner.periods()
     }
 
+    /// Back to t = 0, from the scenario's state or `initial_state` (finite, one per state).
     #[pyo3(signature = (initial_state=None))]
     fn reset<'py>(
         &mut self,
         py: Python<'py>,
         initial_state: Option<Vec<f64>>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        // The plant session copies the state as it is: a NaN would start a diverged episode.
+        if let Some((i, v)) = initial_state
+            .iter()
+            .flatten()
+            .enumerate()
+            .find(|(_, v)| !v.is_finite())
+        {
+            let e = ScenarioError::new(
+                format!("initial_state[{i}]"),
+                format!("must be finite, got {v}"),
+            );
+            return Err(Failure::from(e).into());
+        }
         let s = self
             .inner
             .reset(initial_state.as_deref())

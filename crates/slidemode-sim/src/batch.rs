@@ -73,7 +73,7 @@ pub struct RunOutcome {
 /// How a batch runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BatchOptions {
-    /// Worker threads; 0 uses every core.
+    /// Worker threads; 0 uses every core. Capped by [`worker_threads`].
     pub threads: usize,
     /// The first this many runs keep a thinned record (e.g. for an overlay figure).
     pub record_runs: usize,
@@ -93,6 +93,17 @@ impl Default for BatchOptions {
             lockstep: true,
         }
     }
+}
+
+/// Worker threads per core at most: more only add switching (a sweep's runs are CPU-bound).
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// The worker threads a batch of `runs` runs starts for `requested` threads (0: every core):
+/// at most one per run and at most [`MAX_THREADS_PER_CORE`] per core, at least one.
+pub fn worker_threads(requested: usize, runs: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let wanted = if requested == 0 { cores } else { requested };
+    wanted.min(MAX_THREADS_PER_CORE * cores).min(runs).max(1)
 }
 
 /// A variant resolved, parsed and built, ready to run.
@@ -124,6 +135,14 @@ pub trait RunHook: Sync {
     fn done(&self, _outcome: &RunOutcome) {}
     /// Run `index` ran in a lockstep group (called before its `done`).
     fn in_lanes(&self, _index: usize) {}
+    /// Whether the batch should stop (e.g. Ctrl-C in a Python session): polled before each
+    /// run and every [`STOP_POLL_STEPS`](crate::recorder::STOP_POLL_STEPS) steps of each run;
+    /// a batch that sees `true` starts no further run and returns `Err` (a run it cut short
+    /// reaches [`Self::done`] as diverged, with the interruption as its message). Default:
+    /// never.
+    fn stop_requested(&self) -> bool {
+        false
+    }
 }
 
 /// A hook that does nothing.
@@ -137,12 +156,15 @@ pub struct Batch {
     name: String,
 }
 
-struct Both {
+/// A run's sink: its recorder and thinned record (either may be absent), polling the hook for
+/// a stop.
+struct Both<'a> {
     recorder: Option<Box<dyn RunRecorder>>,
     thinned: Option<ThinnedSeries>,
+    hook: &'a dyn RunHook,
 }
 
-impl RowSink for Both {
+impl RowSink for Both<'_> {
     fn row(&mut self, row: &[f64]) {
         if let Some(r) = self.recorder.as_mut() {
             r.row(row);
@@ -150,6 +172,9 @@ impl RowSink for Both {
         if let Some(t) = self.thinned.as_mut() {
             t.row(row);
         }
+    }
+    fn stop_requested(&self) -> bool {
+        self.hook.stop_requested()
     }
 }
 
@@ -226,10 +251,10 @@ impl Batch {
         hook: &dyn RunHook,
     ) -> Result<Vec<RunOutcome>, String> {
         let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(options.threads)
+            .num_threads(worker_threads(options.threads, variants.len()))
             .build()
             .map_err(|e| format!("cannot start the worker threads: {e}"))?;
-        Ok(pool.install(|| {
+        let outcomes = pool.install(|| {
             // Groups of consecutive variants, each tried in lockstep; a group's outcomes are
             // each variant's own, so the grouping does not change a bit. A group is about
             // twice as fast per run as a run alone, but one core runs it: with fewer groups
@@ -243,7 +268,11 @@ impl Batch {
                 .map(|(g, chunk)| self.run_group(first + g * group, chunk, options, hook))
                 .collect();
             groups.into_iter().flatten().collect()
-        }))
+        });
+        if hook.stop_requested() {
+            return Err("the batch was interrupted on request".into());
+        }
+        Ok(outcomes)
     }
 
     /// Runs consecutive variants from index `first`: in lockstep where they allow it, else
@@ -255,6 +284,10 @@ impl Batch {
         options: &BatchOptions,
         hook: &dyn RunHook,
     ) -> Vec<RunOutcome> {
+        // A stopped batch returns `Err` (`run_from`): these outcomes are never seen.
+        if hook.stop_requested() {
+            return Vec::new();
+        }
         let prepared: Vec<Result<Prepared, Box<RunOutcome>>> = chunk
             .iter()
             .enumerate()
@@ -277,7 +310,7 @@ impl Batch {
             && recorders.iter().all(Option::is_none)
             && !(0..chunk.len()).any(recorded)
         {
-            lockstep = self.run_lockstep(&prepared);
+            lockstep = self.run_lockstep(&prepared, hook);
         }
         let mut metrics = lockstep.map(Vec::into_iter);
         prepared
@@ -298,7 +331,9 @@ impl Batch {
                             record: None,
                         }
                     }
-                    (Ok(p), None) => self.run_prepared(first + i, p, recorder.take(), options),
+                    (Ok(p), None) => {
+                        self.run_prepared(first + i, p, recorder.take(), options, hook)
+                    }
                 };
                 hook.done(&outcome);
                 outcome
@@ -308,7 +343,11 @@ impl Batch {
 
     /// The metrics of the prepared variants of a group run in lockstep (padded to [`LANES`]
     /// runs with copies of the first), or `None` when they do not run in lanes.
-    fn run_lockstep(&self, prepared: &[Result<Prepared, Box<RunOutcome>>]) -> Option<Vec<Metrics>> {
+    fn run_lockstep(
+        &self,
+        prepared: &[Result<Prepared, Box<RunOutcome>>],
+        hook: &dyn RunHook,
+    ) -> Option<Vec<Metrics>> {
         let ready: Vec<&Prepared> = prepared.iter().filter_map(|p| p.as_ref().ok()).collect();
         if !ready.iter().all(|p| p.sim.is_compiled()) {
             return None;
@@ -321,7 +360,12 @@ impl Batch {
         while sims.len() < LANES {
             sims.push(crate::build(&ready[0].scenario).ok()?);
         }
-        let mut metrics = crate::lockstep::run_group(sims)?;
+        let mut polled = Both {
+            recorder: None,
+            thinned: None,
+            hook,
+        };
+        let mut metrics = crate::lockstep::run_group_polled(sims, &mut polled)?;
         metrics.truncate(ready.len());
         Some(metrics)
     }
@@ -337,7 +381,7 @@ impl Batch {
         match self.prepare(index, variant) {
             Ok(p) => {
                 let recorder = hook.start(index, &p.table, &p.sim.columns());
-                self.run_prepared(index, p, recorder, options)
+                self.run_prepared(index, p, recorder, options, hook)
             }
             Err(refused) => *refused,
         }
@@ -383,6 +427,7 @@ impl Batch {
         prepared: Prepared,
         recorder: Option<Box<dyn RunRecorder>>,
         options: &BatchOptions,
+        hook: &dyn RunHook,
     ) -> RunOutcome {
         let Prepared { scenario, sim, .. } = prepared;
         let seed = Some(scenario.seed);
@@ -391,9 +436,12 @@ impl Batch {
             recorder,
             thinned: (index < options.record_runs)
                 .then(|| ThinnedSeries::new(columns, options.record_rows)),
+            hook,
         };
         let result = sim.run_into(&mut sink, &mut |_, _| {});
-        let Both { recorder, thinned } = sink;
+        let Both {
+            recorder, thinned, ..
+        } = sink;
         let mut outcome = RunOutcome {
             index,
             seed,

@@ -1173,6 +1173,20 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
     let sim = &s.simulation;
     let dt = positive("simulation.dt", sim.dt)?;
     let steps = sim.steps(dt)?;
+    let signals: Vec<(String, &crate::signal::SignalSpec)> = (s.reference.iter().enumerate())
+        .map(|(i, r)| (format!("reference[{i}]"), r))
+        .chain(
+            s.disturbance
+                .iter()
+                .enumerate()
+                .map(|(i, d)| (format!("disturbance[{i}]"), d)),
+        )
+        .collect();
+    crate::signal::check_work(
+        &signals,
+        steps,
+        sim.max_steps.unwrap_or(crate::scenario::DEFAULT_MAX_STEPS),
+    )?;
     s.assumptions.validate()?;
     // A block that samples less often than once per run would act only at t = 0.
     for (path, ts) in [

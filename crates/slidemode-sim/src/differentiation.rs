@@ -17,7 +17,7 @@ use crate::controller::Mode;
 use crate::derivative::{DerivativeBlock, DerivativeInput};
 use crate::error::{DivergenceError, DivergenceKind, ScenarioError};
 use crate::integrator::{Integrator, OdeSystem};
-use crate::recorder::{Column, TimeSeries};
+use crate::recorder::{Column, TimeSeries, STOP_POLL_STEPS};
 use crate::scenario::{DerivativeSpec, DifferentiationScenario};
 use crate::sensor::Sensor;
 use crate::signal::{SignalSpec, MAX_DERIVATIVE};
@@ -137,6 +137,13 @@ impl DifferentiationStudy {
         let dt = positive("simulation.dt", s.simulation.dt)?;
         let steps = s.simulation.steps(dt)?;
         s.signal.validate("signal", false)?;
+        crate::signal::check_work(
+            &[("signal".to_string(), &s.signal)],
+            steps,
+            s.simulation
+                .max_steps
+                .unwrap_or(crate::scenario::DEFAULT_MAX_STEPS),
+        )?;
         let sensor = build_sensor(&s.sensor, s.seed, 1, dt)?;
         if s.differentiator.is_empty() {
             return Err(ScenarioError::new(
@@ -286,9 +293,34 @@ impl DifferentiationStudy {
 
     /// Runs the study; `progress(k, steps)` is called now and then.
     pub fn run(
-        mut self,
+        self,
         progress: &mut dyn FnMut(u64, u64),
     ) -> Result<DifferentiationResult, DivergenceError> {
+        self.run_until(progress, &|| false)
+    }
+
+    /// As [`Self::run`], polling `stop` every [`STOP_POLL_STEPS`] steps: a run that sees
+    /// `true` ends with a [`DivergenceKind::Interrupted`] error (e.g. Ctrl-C in Python).
+    pub fn run_until(
+        self,
+        progress: &mut dyn FnMut(u64, u64),
+        stop: &dyn Fn() -> bool,
+    ) -> Result<DifferentiationResult, DivergenceError> {
+        match self.run_keeping_partial(progress, stop) {
+            (result, None) => Ok(result),
+            (_, Some(e)) => Err(e),
+        }
+    }
+
+    /// As [`Self::run_until`], keeping what was computed when the run stops early: the record
+    /// up to the last finite row and the metrics of the samples before (over the window's part
+    /// that was reached), with the divergence or interruption that stopped it.
+    pub fn run_keeping_partial(
+        mut self,
+        progress: &mut dyn FnMut(u64, u64),
+        stop: &dyn Fn() -> bool,
+    ) -> (DifferentiationResult, Option<DivergenceError>) {
+        let mut stopped: Option<DivergenceError> = None;
         let mut series = TimeSeries::new(self.columns());
         let mut x = self.x0.clone();
         let estimates: Vec<Vec<(usize, usize)>> =
@@ -302,6 +334,18 @@ impl DifferentiationStudy {
         let half = 0.5 * self.dt;
         for k in 0..=self.steps {
             let t = k as f64 * self.dt;
+            if k % STOP_POLL_STEPS == 0 && stop() {
+                stopped = Some(DivergenceError {
+                    time: t,
+                    step: k,
+                    state: String::new(),
+                    value: f64::NAN,
+                    bound: DEFAULT_DIVERGENCE_BOUND,
+                    kind: DivergenceKind::Interrupted,
+                    partial: None,
+                });
+                break;
+            }
             let truth = self.signal.eval(t);
             if self.sensor.is_instant(k) {
                 self.sensor.sample(k, &[truth[0]]);
@@ -375,7 +419,7 @@ impl DifferentiationStudy {
                 );
                 row.extend_from_slice(&errors);
                 let i = row.iter().position(|v| !v.is_finite()).unwrap_or(0);
-                return Err(DivergenceError {
+                stopped = Some(DivergenceError {
                     time: t,
                     step: k,
                     state: columns[1 + i].name.clone(),
@@ -384,6 +428,7 @@ impl DifferentiationStudy {
                     kind: DivergenceKind::Signal,
                     partial: None,
                 });
+                break;
             }
             if record {
                 series.data.push(t);
@@ -418,7 +463,7 @@ impl DifferentiationStudy {
                         .iter()
                         .rev()
                         .find(|e| e.mode == Mode::Continuous && e.offset <= i);
-                    return Err(DivergenceError {
+                    stopped = Some(DivergenceError {
                         time: (k + 1) as f64 * self.dt,
                         step: k + 1,
                         state: format!(
@@ -431,10 +476,13 @@ impl DifferentiationStudy {
                         kind: DivergenceKind::State,
                         partial: None,
                     });
+                    break;
                 }
             }
         }
-        progress(self.steps, self.steps);
+        if stopped.is_none() {
+            progress(self.steps, self.steps);
+        }
         let differentiators = self
             .entries
             .iter()
@@ -465,7 +513,7 @@ impl DifferentiationStudy {
             differentiators,
             steps: self.steps,
         };
-        Ok(DifferentiationResult { series, metrics })
+        (DifferentiationResult { series, metrics }, stopped)
     }
 }
 
@@ -486,6 +534,18 @@ pub fn differentiate_samples(
     spec: &toml::Table,
     y: &[f64],
     dt: f64,
+) -> Result<(Vec<usize>, Vec<f64>), ScenarioError> {
+    differentiate_samples_until(spec, y, dt, &|| false)
+}
+
+/// As [`differentiate_samples`], polling `stop` every [`STOP_POLL_STEPS`] samples (e.g. Ctrl-C
+/// in Python): once it returns `true`, no further sample is read and the rows so far are
+/// returned (fewer than `y.len()`).
+pub fn differentiate_samples_until(
+    spec: &toml::Table,
+    y: &[f64],
+    dt: f64,
+    stop: &dyn Fn() -> bool,
 ) -> Result<(Vec<usize>, Vec<f64>), ScenarioError> {
     let dt = positive("dt", dt)?;
     if let Some(k) = y.iter().position(|v| !v.is_finite()) {
@@ -545,6 +605,9 @@ pub fn differentiate_samples(
     let mut integrator = Integrator::new(crate::scenario::IntegratorKind::Rk4, n);
     let mut out = Vec::with_capacity(y.len() * orders.len());
     for (k, &sample) in y.iter().enumerate() {
+        if k as u64 % STOP_POLL_STEPS == 0 && stop() {
+            break;
+        }
         let t = k as f64 * dt;
         let input = DerivativeInput {
             time: t,

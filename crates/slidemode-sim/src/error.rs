@@ -78,6 +78,10 @@ pub enum DivergenceKind {
     Signal,
     /// A metric (`output.q1.ise`): it overflowed although every sample was finite.
     Metric,
+    /// Not a divergence: the caller asked the run to stop
+    /// ([`RowSink::stop_requested`](crate::recorder::RowSink::stop_requested), e.g. Ctrl-C in
+    /// Python); `state` is empty and `value` NaN.
+    Interrupted,
 }
 
 /// A number in shortest round-trip form, in scientific notation when very large or small
@@ -107,6 +111,14 @@ impl fmt::Display for DivergenceError {
                 "metric",
                 "overflowed (its samples are finite but too large to sum)".to_string(),
             ),
+            DivergenceKind::Interrupted => {
+                return write!(
+                    f,
+                    "run interrupted on request at t = {} s (step {})",
+                    number(self.time),
+                    self.step
+                );
+            }
         };
         write!(
             f,

@@ -16,6 +16,7 @@ pub mod derivative_keys;
 pub mod differentiation;
 pub mod error;
 pub mod field_values;
+pub mod input;
 pub mod integrator;
 pub mod job;
 pub mod lane_blocks;
@@ -28,6 +29,7 @@ mod pipeline;
 #[cfg(test)]
 mod plant_fuzz;
 mod pre_feedback;
+pub mod printable;
 pub mod recorder;
 pub mod rng;
 pub mod scenario;

@@ -38,7 +38,7 @@ use crate::lane_blocks::{gather, lane_plant, same, Lane, LaneLaw, LANES};
 use crate::lanes::{take_divergence, Lanes};
 use crate::laws::LawInput;
 use crate::pipeline::Pipeline;
-use crate::recorder::NullSink;
+use crate::recorder::{NullSink, RowSink};
 use crate::scenario::PlantSpec;
 use crate::sensor::Sensor;
 use crate::signal::{Derivatives, SignalSpec};
@@ -49,6 +49,15 @@ use crate::time_cache::{SignalTerms, TimeCache};
 /// `None` when the group cannot run in lanes or did not stay in lockstep to the end (diverged,
 /// left lockstep, overflowed a metric): the caller then runs each alone.
 pub fn run_group(sims: Vec<Simulation>) -> Option<Vec<Metrics>> {
+    run_group_polled(sims, &mut NullSink)
+}
+
+/// As [`run_group`], polling `sink` for a stop ([`RowSink::stop_requested`]; it also gets the
+/// group's rows, which it should drop): a stopped group returns `None`.
+pub(crate) fn run_group_polled(
+    sims: Vec<Simulation>,
+    sink: &mut dyn RowSink,
+) -> Option<Vec<Metrics>> {
     if sims.len() != LANES || !sims.iter().all(|s| compilable(&s.lp)) {
         return None;
     }
@@ -64,7 +73,7 @@ pub fn run_group(sims: Vec<Simulation>) -> Option<Vec<Metrics>> {
     if take_divergence() {
         return None;
     }
-    let acc = accumulate(&mut group, &mut plan, &mut NullSink, &mut |_, _| {}).ok()?;
+    let acc = accumulate(&mut group, &mut plan, sink, &mut |_, _| {}).ok()?;
     if take_divergence() {
         return None;
     }

@@ -16,12 +16,20 @@ enum Step {
     Index(usize),
 }
 
-/// A parsed key path such as `controller.law.kp[0]`.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// A parsed key path such as `controller.law.kp[0]`. Two paths are equal when they name the
+/// same value (`kp[0]` and `kp[00]` are one path), whatever their text.
+#[derive(Debug, Clone)]
 pub struct KeyPath {
     text: String,
     steps: Vec<Step>,
 }
+
+impl PartialEq for KeyPath {
+    fn eq(&self, other: &Self) -> bool {
+        self.steps == other.steps
+    }
+}
+impl Eq for KeyPath {}
 
 impl fmt::Display for KeyPath {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -78,6 +86,17 @@ impl KeyPath {
     /// The path as written.
     pub fn as_str(&self) -> &str {
         &self.text
+    }
+
+    /// Whether `self` names `other` or a value inside it (its steps begin with `other`'s):
+    /// `plant.mass` is within `plant`, `kp[0]` within `kp` and within `kp[00]`.
+    pub fn is_within(&self, other: &KeyPath) -> bool {
+        self.steps.starts_with(&other.steps)
+    }
+
+    /// Whether setting one of the two paths changes the value the other names.
+    pub fn overlaps(&self, other: &KeyPath) -> bool {
+        self.is_within(other) || other.is_within(self)
     }
 
     /// A [`get`](Self::get) or [`set`](Self::set) failure as a scenario error at this path (the
@@ -261,18 +280,44 @@ pub fn parse_assignment(text: &str) -> Result<(KeyPath, toml::Value), String> {
     Ok((key, value))
 }
 
-/// One TOML value from its text (`1.5`, `"rk4"`, `[1, 2]`, `{ a = 1 }`).
+/// One TOML value from its text (`1.5`, `"rk4"`, `[1, 2]`, `{ a = 1 }`): exactly one value,
+/// nothing after it (a newline followed by `seed = 99` is refused, not run as a second key),
+/// and finite numbers only.
 pub fn parse_value(text: &str) -> Result<toml::Value, String> {
+    let shown = crate::printable::printable_line(text);
     let table: toml::Table = format!("v = {text}").parse().map_err(|_| {
         format!(
-            "`{text}` is not a TOML value; write numbers as 1.5, strings in quotes (\"rk4\"), \
+            "`{shown}` is not a TOML value; write numbers as 1.5, strings in quotes (\"rk4\"), \
              arrays as [1.0, 2.0], tables as {{ key = 1.0 }}"
         )
     })?;
-    table
-        .get("v")
-        .cloned()
-        .ok_or_else(|| format!("`{text}` is not a single TOML value"))
+    if table.len() != 1 || !table.contains_key("v") {
+        return Err(format!(
+            "`{shown}` is more than one TOML value (it goes on after the value, e.g. a \
+             newline and another key); give one value, e.g. 1.5 or [1.0, 2.0]"
+        ));
+    }
+    let value = table["v"].clone();
+    finite_value("", &value).map_err(|(at, v)| {
+        format!("`{shown}` holds the non-finite number {v}{at}; valid: finite numbers")
+    })?;
+    Ok(value)
+}
+
+/// Checks that every number in `value` (arrays and tables searched) is finite; the error is
+/// the place inside the value (`[1]`, `.mass`; empty for the value itself) and the number.
+pub fn finite_value(at: &str, value: &toml::Value) -> Result<(), (String, f64)> {
+    match value {
+        toml::Value::Float(v) if !v.is_finite() => Err((at.to_string(), *v)),
+        toml::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, v)| finite_value(&format!("{at}[{i}]"), v)),
+        toml::Value::Table(t) => t
+            .iter()
+            .try_for_each(|(k, v)| finite_value(&format!("{at}.{k}"), v)),
+        _ => Ok(()),
+    }
 }
 
 /// Parses and applies `key.path=VALUE` assignments (`slidemode run --set`), in order; the
@@ -282,7 +327,14 @@ pub fn apply_assignments(
     assignments: &[String],
 ) -> Result<(), crate::ScenarioError> {
     for a in assignments {
-        let (key, value) = parse_assignment(a).map_err(|m| crate::ScenarioError::new("", m))?;
+        // A malformed key has no path; a bad value is the key's error.
+        let key = a
+            .split_once('=')
+            .and_then(|(k, _)| KeyPath::parse(k.trim()).ok());
+        let (key, value) = parse_assignment(a).map_err(|m| match &key {
+            Some(k) => k.error(m),
+            None => crate::ScenarioError::new("", m),
+        })?;
         key.set(table, value).map_err(|m| key.error(m))?;
     }
     Ok(())
@@ -374,6 +426,33 @@ kp = [16.0, 4.0]
         assert!(e.contains("not a table"), "{e}");
         let e = KeyPath::parse("plant[0]").unwrap().get(&t).unwrap_err();
         assert!(e.contains("indexes a table"), "{e}");
+    }
+
+    #[test]
+    fn paths_compare_by_what_they_name() {
+        let p = |t: &str| KeyPath::parse(t).unwrap();
+        assert_eq!(p("kp[0]"), p("kp[00]"));
+        assert!(p("plant.mass").overlaps(&p("plant")));
+        assert!(p("plant").overlaps(&p("plant.mass")));
+        assert!(p("controller.law.kp[0]").overlaps(&p("controller.law.kp")));
+        assert!(!p("plant.mass").overlaps(&p("plant.massive")));
+        assert!(!p("kp[0]").overlaps(&p("kp[1]")));
+    }
+
+    #[test]
+    fn a_set_value_is_one_finite_toml_value() {
+        let e = parse_assignment("plant.mass=1.0\nseed = 99").unwrap_err();
+        assert!(
+            e.contains("more than one TOML value") && e.contains("\\n"),
+            "{e}"
+        );
+        assert!(parse_assignment("plant.mass=1.0\n[simulation]\ndt = 1.0").is_err());
+        for bad in ["nan", "inf", "-inf", "[1.0, nan]", "{ a = [inf] }"] {
+            let e = parse_assignment(&format!("plant.mass={bad}")).unwrap_err();
+            assert!(e.contains("non-finite"), "{bad}: {e}");
+        }
+        // A value may span lines (an array) and carry a comment.
+        assert!(parse_assignment("controller.law.kp=[1.0,\n 2.0] # two").is_ok());
     }
 
     #[test]

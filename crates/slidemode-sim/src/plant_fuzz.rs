@@ -34,7 +34,7 @@ fn plant_fuzz_every_plant_survives_arbitrary_values() {
     let mut rng = Rng::new(7, 0xB10C);
     for entry in std::fs::read_dir(dir).unwrap().flatten() {
         let path = entry.path();
-        if path.extension().map_or(true, |e| e != "toml") {
+        if path.extension().is_none_or(|e| e != "toml") {
             continue;
         }
         let Ok(Job::ClosedLoop(sim)) = Job::from_toml(&std::fs::read_to_string(&path).unwrap())

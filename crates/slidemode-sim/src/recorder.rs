@@ -37,7 +37,18 @@ pub trait RowSink {
     fn step_row(&mut self, row: &[f64]) {
         let _ = row;
     }
+    /// Whether the run should stop now (e.g. Ctrl-C in a Python session), polled every
+    /// [`STOP_POLL_STEPS`] steps; a run that sees `true` ends with a
+    /// [`DivergenceKind::Interrupted`](crate::DivergenceKind::Interrupted) error. Polling
+    /// changes no number of a run. Default: never.
+    fn stop_requested(&self) -> bool {
+        false
+    }
 }
+
+/// Steps between two polls of [`RowSink::stop_requested`] (a few hundred microseconds of a
+/// typical loop: a stop takes effect at once, the poll costs nothing measurable).
+pub const STOP_POLL_STEPS: u64 = 4096;
 
 /// The decimated record, and a full-resolution copy of some columns: every integration step,
 /// for measurements that must not miss what happens between recorded rows (an extremum, an

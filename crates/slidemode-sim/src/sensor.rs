@@ -103,7 +103,7 @@ impl Sensor {
             let s = self.sampling.as_mut().expect("checked above");
             let buf = &mut s.buffers[i];
             if buf.is_empty() {
-                buf.extend(std::iter::repeat(v).take(s.delay + 1));
+                buf.extend(std::iter::repeat_n(v, s.delay + 1));
             } else {
                 // Oldest out first, so the buffer never outgrows its delay (no allocation).
                 buf.pop_front();

@@ -246,7 +246,80 @@ fn coefficients_ok(path: &str, c: &[f64]) -> Result<(), ScenarioError> {
     Ok(())
 }
 
+/// The most terms the signals of one scenario may evaluate per step (every leaf of a sum, every
+/// polynomial coefficient and piece): a bound on the work of one step, far above any test
+/// signal (a Fourier series of a thousand harmonics is 1000 terms).
+pub const MAX_TERMS_PER_STEP: usize = 10_000;
+
+/// The terms a step's signals cost, in [`SignalSpec::terms`], per equivalent plain step: a
+/// step of a typical loop costs about as much as this many term evaluations.
+pub const TERMS_PER_STEP_EQUIVALENT: u64 = 32;
+
+/// Checks the work the scenario's `signals` (path, spec) add to each of `steps` steps: at
+/// most [`MAX_TERMS_PER_STEP`] terms, and `steps × (1 + terms / 32)` within `max_steps` (so
+/// `simulation.max_steps` bounds the run's work, not only its step count).
+pub fn check_work(
+    signals: &[(String, &SignalSpec)],
+    steps: u64,
+    max_steps: u64,
+) -> Result<(), ScenarioError> {
+    let mut total = 0usize;
+    for (path, s) in signals {
+        let terms = s.terms();
+        total = total.saturating_add(terms);
+        if total > MAX_TERMS_PER_STEP {
+            return Err(ScenarioError::new(
+                path.as_str(),
+                format!(
+                    "the signals evaluate {} terms per step (this one {terms}); at most \
+                     {MAX_TERMS_PER_STEP} (terms of sums, polynomial coefficients and pieces)",
+                    if total == usize::MAX {
+                        "too many".to_string()
+                    } else {
+                        total.to_string()
+                    }
+                ),
+            ));
+        }
+    }
+    let work = steps.saturating_add(steps.saturating_mul(total as u64) / TERMS_PER_STEP_EQUIVALENT);
+    if work > max_steps {
+        return Err(ScenarioError::new(
+            "simulation.duration",
+            format!(
+                "{steps} steps whose signals evaluate {total} terms each are the work of {work} \
+                 plain steps (one step ≈ {TERMS_PER_STEP_EQUIVALENT} terms), more than \
+                 simulation.max_steps = {max_steps}; shorten the run or the signals, or raise \
+                 max_steps if it is meant"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 impl SignalSpec {
+    /// The terms one evaluation costs: 1 for an elementary signal, a polynomial's coefficients,
+    /// a piecewise polynomial's pieces (searched) and longest coefficients, a sum's terms'
+    /// terms, a filter's input's plus one.
+    pub fn terms(&self) -> usize {
+        match self {
+            SignalSpec::Polynomial { coefficients } => coefficients.len().max(1),
+            SignalSpec::PiecewisePolynomial { pieces } => pieces.len().saturating_add(
+                pieces
+                    .iter()
+                    .map(|p| p.coefficients.len())
+                    .max()
+                    .unwrap_or(0),
+            ),
+            SignalSpec::Sum { terms } => terms
+                .iter()
+                .fold(0usize, |n, t| n.saturating_add(t.terms()))
+                .max(1),
+            SignalSpec::ThirdOrderFilter { input, .. } => input.terms().saturating_add(1),
+            _ => 1,
+        }
+    }
+
     /// Checks every number; `allow_filter` says whether a `third_order_filter` may stand here.
     pub fn validate(&self, path: &str, allow_filter: bool) -> Result<(), ScenarioError> {
         match self {

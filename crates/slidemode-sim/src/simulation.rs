@@ -16,7 +16,7 @@ use crate::metrics::{
     StepInfoAccumulator,
 };
 use crate::pipeline::Pipeline;
-use crate::recorder::{Column, NullSink, RowSink, TimeSeries};
+use crate::recorder::{Column, NullSink, RowSink, TimeSeries, STOP_POLL_STEPS};
 use slidemode_plants::SignalInfo;
 
 /// Everything a run produces.
@@ -385,6 +385,19 @@ impl RunPlan {
         Ok(())
     }
 
+    /// The stop a sink asked for ([`RowSink::stop_requested`]) before step `k`.
+    fn interruption(&self, k: u64) -> DivergenceError {
+        DivergenceError {
+            time: k as f64 * self.dt,
+            step: k,
+            state: String::new(),
+            value: f64::NAN,
+            bound: self.divergence_bound,
+            kind: DivergenceKind::Interrupted,
+            partial: None,
+        }
+    }
+
     /// The first non-finite recorded signal at step `k`, named by its column.
     fn signal_divergence<L: Pipeline>(&self, lp: &L, k: u64, t: f64, x: &[f64]) -> DivergenceError {
         let mut row = Vec::new();
@@ -595,6 +608,9 @@ pub(crate) fn accumulate<L: Pipeline>(
     }
     for k in 0..=plan.steps {
         let t = k as f64 * plan.dt;
+        if k % STOP_POLL_STEPS == 0 && sink.stop_requested() {
+            diverged!(plan.interruption(k), k);
+        }
         if k == 0 {
             lp.start(t, &mut x);
         }

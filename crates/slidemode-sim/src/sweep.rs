@@ -32,10 +32,14 @@ use serde::Deserialize;
 
 use crate::batch::{Batch, BatchOptions, RunHook, RunOutcome, RunStatus, Variant};
 use crate::error::ScenarioError;
-use crate::overrides::KeyPath;
+use crate::overrides::{finite_value, KeyPath};
 use crate::rng::Rng;
 use crate::scenario::{key_path, ScenarioFile};
 use crate::simulation::Metrics;
+
+/// The Gaussian draws' reach in standard deviations: `Rng::gaussian` (Box–Muller from 53-bit
+/// uniforms) never exceeds √(−2 ln 2⁻⁵³) ≈ 8.57.
+const GAUSSIAN_REACH: f64 = 9.0;
 
 /// The most runs one sweep may ask for.
 pub const MAX_RUNS: usize = 1_000_000;
@@ -240,6 +244,14 @@ impl SweepSpec {
         }
         let mut fixed = Vec::new();
         flatten_set("", &file.set, &mut fixed)?;
+        for (k, v) in &fixed {
+            finite_value("", v).map_err(|(at, x)| {
+                sweep_error(
+                    format!("set.{k}{at}"),
+                    format!("{x} is not a finite number; valid: finite values"),
+                )
+            })?;
+        }
         let mut fixed_base = base.clone();
         for (k, v) in &fixed {
             k.set(&mut fixed_base, v.clone())
@@ -282,7 +294,36 @@ impl SweepSpec {
             if let Some(j) = parameters.iter().position(|q| q.key == key) {
                 return Err(sweep_error(
                     at("key"),
-                    format!("`{key}` is swept twice (also parameter[{j}]); give each key once"),
+                    format!(
+                        "`{key}` is swept twice (also parameter[{j}], `{}`); give each key once",
+                        parameters[j].key
+                    ),
+                ));
+            }
+            // One key inside another: the later override would replace the earlier one's value
+            // (or the part of it the other names), so rows labelled by one ran the other's.
+            if let Some(j) = parameters.iter().position(|q| q.key.overlaps(&key)) {
+                let other = &parameters[j].key;
+                let (outer, inner) = if key.is_within(other) {
+                    (other, &key)
+                } else {
+                    (&key, other)
+                };
+                return Err(sweep_error(
+                    at("key"),
+                    format!(
+                        "`{key}` overlaps parameter[{j}] (`{other}`): `{inner}` lies inside \
+                         `{outer}`, so one would override the other; sweep one of them"
+                    ),
+                ));
+            }
+            if let Some((set_key, _)) = fixed.iter().find(|(k, _)| k.is_within(&key)) {
+                return Err(sweep_error(
+                    at("key"),
+                    format!(
+                        "`{key}` contains `set.{set_key}`: the swept value would replace the \
+                         fixed one; fix the value inside the swept one, or sweep `{set_key}`"
+                    ),
                 ));
             }
             let given: Vec<&str> = [
@@ -331,14 +372,34 @@ impl SweepSpec {
                     }
                     Err(m) => return Err(sweep_error(at("key"), m)),
                 };
+                if !(nominal * (1.0 + r)).is_finite() || !(nominal * (1.0 - r)).is_finite() {
+                    return Err(sweep_error(
+                        at("relative"),
+                        format!(
+                            "±{r} around `{key}` = {nominal} leaves the finite numbers; valid: \
+                             a fraction whose range stays finite"
+                        ),
+                    ));
+                }
                 Distribution::Relative {
                     fraction: r,
                     nominal,
                 }
             } else if let Some(u) = p.uniform {
                 match u[..] {
-                    [lo, hi] if lo.is_finite() && hi.is_finite() && lo < hi => {
+                    [lo, hi]
+                        if lo.is_finite() && hi.is_finite() && (hi - lo).is_finite() && lo < hi =>
+                    {
                         Distribution::Uniform(lo, hi)
+                    }
+                    [lo, hi] if lo.is_finite() && hi.is_finite() && lo < hi => {
+                        return Err(sweep_error(
+                            at("uniform"),
+                            format!(
+                                "[{lo:e}, {hi:e}] is wider than the largest finite number \
+                                 (hi − lo overflows); valid: a range whose width is finite"
+                            ),
+                        ))
                     }
                     _ => {
                         return Err(sweep_error(
@@ -360,6 +421,21 @@ impl SweepSpec {
                         format!("must be finite and > 0, got {}", n.sd),
                     ));
                 }
+                // The Gaussian draws stay within ±GAUSSIAN_REACH standard deviations.
+                let reach = GAUSSIAN_REACH * n.sd;
+                if !(reach.is_finite()
+                    && (n.mean + reach).is_finite()
+                    && (n.mean - reach).is_finite())
+                {
+                    return Err(sweep_error(
+                        at("normal"),
+                        format!(
+                            "mean {} ± {GAUSSIAN_REACH} sd ({}) leaves the finite numbers; \
+                             valid: a distribution whose draws stay finite",
+                            n.mean, n.sd
+                        ),
+                    ));
+                }
                 Distribution::Normal {
                     mean: n.mean,
                     sd: n.sd,
@@ -371,6 +447,14 @@ impl SweepSpec {
                         at("values"),
                         "a grid axis needs at least one value",
                     ));
+                }
+                for (k, v) in values.iter().enumerate() {
+                    finite_value("", v).map_err(|(inner, x)| {
+                        sweep_error(
+                            at(&format!("values[{k}]{inner}")),
+                            format!("{x} is not a finite number; valid: finite values"),
+                        )
+                    })?;
                 }
                 Distribution::Values(values)
             };

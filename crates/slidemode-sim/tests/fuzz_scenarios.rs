@@ -1,7 +1,8 @@
 //! Scenario-mutation fuzzing: every shipped scenario (examples and study folders), cut to a
 //! short run, mutated at random (special numbers, wrong types, deleted, duplicated and unknown
 //! keys, other kinds), then parsed, built and run. Nothing may panic, and a run that completes
-//! may not record or report a non-finite value (that is a divergence).
+//! may not record or report a non-finite value (that is a divergence), and no case may take
+//! longer than a wall-clock guard (a hang is a finding).
 //!
 //! Bounded for CI: `SLIDEMODE_FUZZ_CASES` mutated scenarios (default 20 000) from
 //! `SLIDEMODE_FUZZ_SEED` (default 1). `scripts/fuzz` runs long campaigns in release mode.
@@ -306,6 +307,22 @@ fn exercise(table: toml::Table) -> Option<String> {
     }
 }
 
+/// How long one case may take (parse, build, a 400-step run) before it counts as a hang; far
+/// above any case's time in a debug build.
+const CASE_GUARD: std::time::Duration = std::time::Duration::from_secs(60);
+
+/// [`exercise`] on a thread of its own, a case that outlasts [`CASE_GUARD`] being a finding.
+fn guarded(table: toml::Table) -> Option<String> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(exercise(table));
+    });
+    match rx.recv_timeout(CASE_GUARD) {
+        Ok(finding) => finding,
+        Err(_) => Some(format!("hang: the case did not end within {CASE_GUARD:?}")),
+    }
+}
+
 #[test]
 fn mutated_scenarios_never_panic_nor_report_non_finite_values() {
     let cases = env("SLIDEMODE_FUZZ_CASES", 20_000);
@@ -336,8 +353,11 @@ fn mutated_scenarios_never_panic_nor_report_non_finite_values() {
             built += 1;
         }
         let text = toml::to_string(&mutated).unwrap_or_default();
-        if let Some(f) = exercise(mutated) {
+        if let Some(f) = guarded(mutated) {
             findings.push(format!("case {case} ({}): {f}\n{text}", path.display()));
+            if f.starts_with("hang") {
+                break; // its thread still runs: report what was found so far
+            }
         }
     }
     let _ = std::panic::take_hook();

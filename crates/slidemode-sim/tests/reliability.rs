@@ -1,7 +1,7 @@
 //! Bad input is refused with its key path and a message that says what is valid; a run never
 //! writes a non-finite value as a result (issue 15's findings, one test each).
 
-use slidemode_sim::overrides::{apply, parse_assignment};
+use slidemode_sim::overrides::{apply, parse_assignment, KeyPath};
 use slidemode_sim::scenario::ScenarioFile;
 use slidemode_sim::{Job, ScenarioError};
 
@@ -13,9 +13,21 @@ fn scenario(name: &str) -> String {
     .unwrap()
 }
 
+/// The scenario with `key=VALUE` applied. `--set` refuses a non-finite number itself; a scenario
+/// file may still write `inf` or `nan`, so those are applied as the file would hold them, for
+/// the scenario's own checks to judge.
 fn with(name: &str, sets: &[&str]) -> toml::Table {
     let mut table: toml::Table = scenario(name).parse().unwrap();
-    let overrides: Vec<_> = sets.iter().map(|s| parse_assignment(s).unwrap()).collect();
+    let overrides: Vec<_> = sets
+        .iter()
+        .map(|s| {
+            parse_assignment(s).unwrap_or_else(|_| {
+                let (k, v) = s.split_once('=').unwrap();
+                let value: toml::Table = format!("v = {v}").parse().unwrap();
+                (KeyPath::parse(k).unwrap(), value["v"].clone())
+            })
+        })
+        .collect();
     apply(&mut table, &overrides).unwrap();
     table
 }

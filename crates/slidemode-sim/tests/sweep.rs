@@ -251,6 +251,36 @@ const BAD_SWEEPS: &[(&str, &str, &str)] = &[
     ("[set]\nsimulation.duration = 0.05", "set", "`metrics.final_window`"),
     ("[set]\n\"plant.mass\" = 1.0\nruns = 3", "set.runs", "move it above [set]"),
     ("runs = 3\n[set]\nseed = 4", "set.seed", "same noise seed"),
+    // Keys that overlap (one inside the other, or the same after normalising indices).
+    (
+        "[[parameter]]\nkey = \"controller.law.kp[0]\"\nvalues = [10.0, 20.0]\n[[parameter]]\nkey = \"controller.law.kp\"\nvalues = [[300.0]]",
+        "parameter[1].key",
+        "overlaps parameter[0]",
+    ),
+    (
+        "[[parameter]]\nkey = \"plant.mass\"\nvalues = [1.0]\n[[parameter]]\nkey = \"plant\"\nvalues = [{ kind = \"pendulum\" }]",
+        "parameter[1].key",
+        "`plant.mass` lies inside `plant`",
+    ),
+    (
+        "[[parameter]]\nkey = \"controller.law.kp[0]\"\nvalues = [1.0]\n[[parameter]]\nkey = \"controller.law.kp[00]\"\nvalues = [2.0]",
+        "parameter[1].key",
+        "swept twice",
+    ),
+    (
+        "[set]\n\"controller.law.kp[0]\" = 5.0\n[[parameter]]\nkey = \"controller.law.kp\"\nvalues = [[300.0]]",
+        "parameter[0].key",
+        "contains `set.controller.law.kp[0]`",
+    ),
+    // Non-finite values and ranges whose width or draws overflow.
+    ("runs = 2\n[[parameter]]\nkey = \"plant.mass\"\nuniform = [-1e308, 1e308]", "parameter[0].uniform", "overflows"),
+    ("[[parameter]]\nkey = \"plant.mass\"\nvalues = [1.0, nan]", "parameter[0].values[1]", "not a finite number"),
+    ("[[parameter]]\nkey = \"plant.mass\"\nvalues = [inf]", "parameter[0].values[0]", "not a finite number"),
+    ("[[parameter]]\nkey = \"plant.initial_state\"\nvalues = [[nan, 0.0]]", "parameter[0].values[0][0]", "not a finite number"),
+    ("[[parameter]]\nkey = \"simulation.dt\"\nvalues = [nan]", "parameter[0].values[0]", "not a finite number"),
+    ("[set]\n\"plant.mass\" = nan", "set.plant.mass", "not a finite number"),
+    ("runs = 2\n[[parameter]]\nkey = \"plant.mass\"\nnormal = { mean = 1e308, sd = 1e308 }", "parameter[0].normal", "leaves the finite numbers"),
+    ("runs = 2\n[set]\n\"controller.law.kp\" = [1e308]\n[[parameter]]\nkey = \"controller.law.kp[0]\"\nrelative = 0.9", "parameter[0].relative", "leaves the finite numbers"),
 ];
 
 #[test]

@@ -147,7 +147,7 @@ pub fn largest_change<'a>(claims: &'a [Claim], convention: &str) -> Option<(&'a 
         }
         for (x, y) in a.iter().zip(&b) {
             let r = (y - x).abs() / x.abs().max(y.abs()).max(1e-300);
-            if r > 0.0 && r.is_finite() && best.map_or(true, |(_, m)| r > m) {
+            if r > 0.0 && r.is_finite() && best.is_none_or(|(_, m)| r > m) {
                 best = Some((c.id.as_str(), r));
             }
         }

@@ -67,7 +67,7 @@ pub fn render(title: &str, markdown: &str, p: &Provenance) -> String {
             p.shipped
                 .iter()
                 .find(|(n, _)| n == name)
-                .map_or(true, |(_, t)| t != text)
+                .is_none_or(|(_, t)| t != text)
         })
         .map(|(n, _)| n.as_str())
         .collect();

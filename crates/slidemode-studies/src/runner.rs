@@ -79,13 +79,30 @@ pub fn read_folder(dir: &Path, names: &[&str]) -> Result<Vec<(String, String)>, 
                 .join(", ")
         ));
     }
+    // Every file must be the folder's own: a link that leads out of it (to /etc/passwd, to
+    // another study's copy) is refused by name, and its content never read or echoed.
+    let real_dir = std::fs::canonicalize(dir).map_err(|e| {
+        format!(
+            "--scenarios {}: cannot resolve the folder: {e}",
+            dir.display()
+        )
+    })?;
     names
         .iter()
         .map(|n| {
             let p = dir.join(format!("{n}.toml"));
-            std::fs::read_to_string(&p)
+            let real = std::fs::canonicalize(&p)
+                .map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+            if real.parent() != Some(real_dir.as_path()) {
+                return Err(format!(
+                    "--scenarios {}: {n}.toml is a link to a file outside the folder; copy the \
+                     scenario into the folder instead",
+                    dir.display()
+                ));
+            }
+            slidemode_sim::input::read_text(&p)
                 .map(|t| (n.to_string(), t))
-                .map_err(|e| format!("cannot read {}: {e}", p.display()))
+                .map_err(|e| e.to_string())
         })
         .collect()
 }

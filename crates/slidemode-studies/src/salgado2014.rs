@@ -316,7 +316,7 @@ fn pendulum(runs: &[Run], claims: &mut Vec<Claim>, final_from: f64) {
             "§4.1, Fig. 4",
             "max |e| over the final window < 1e-3 rad, and settling time SPDSTA < PDSTA",
             json!({ "spdsta_steady": ss(spdsta), "settle_spdsta": num(settle(spdsta)), "settle_pdsta": num(settle(pdsta)) }),
-            Verdict::from(ss(spdsta) < 1e-3 && settle(spdsta).is_some_and(|a| settle(pdsta).map_or(true, |b| a < b))),
+            Verdict::from(ss(spdsta) < 1e-3 && settle(spdsta).is_some_and(|a| settle(pdsta).is_none_or(|b| a < b))),
             reading.into(),
         ));
     }

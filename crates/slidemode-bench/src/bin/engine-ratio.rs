@@ -28,7 +28,7 @@ fn main() {
         );
         for case in CASES
             .iter()
-            .filter(|c| only.as_deref().map_or(true, |o| c.name == o))
+            .filter(|c| only.as_deref().is_none_or(|o| c.name == o))
         {
             let text = scenario_text(case, seconds);
             let (mut rust, mut c) = (f64::INFINITY, f64::INFINITY);
