@@ -300,8 +300,7 @@ fn run(
     // The whole folder is staged and renamed into place: a refusal or an I/O failure leaves no
     // folder; a diverged closed loop is committed with its files up to the divergence
     // (metrics.json says so) for the user to inspect.
-    output::refuse_output_holding_inputs(out, &[file])?;
-    let staging = output::Staging::new(out, force)?;
+    let staging = output::Staging::new(out, force, &[file])?;
     let count = run_into_folder(file, out, staging, &text, &name, job, &mut bar, outputs)?;
     if !quiet {
         eprintln!(
@@ -513,10 +512,8 @@ fn study(args: StudyArgs) -> Result<(), Failure> {
         full,
     };
     // Refused before the study runs: an existing folder without --force, a held lock.
-    if let Some(folder) = folder.as_deref() {
-        output::refuse_output_holding_inputs(&out, &[folder])?;
-    }
-    let mut staging = output::Staging::new(&out, force)?;
+    let inputs: Vec<&Path> = folder.as_deref().into_iter().collect();
+    let mut staging = output::Staging::new(&out, force, &inputs)?;
     // Progress per run on a terminal: which run, how many, the time so far.
     use std::io::IsTerminal as _;
     let terminal = !quiet && std::io::stderr().is_terminal();

@@ -64,7 +64,7 @@ fn resolve_link(target: &Path) -> Result<PathBuf, Failure> {
 
 /// Refuses an output folder that is, or holds, one of the command's `inputs` (its scenario,
 /// sweep file or `--scenarios` folder): `--force` would replace it whole and delete them.
-pub fn refuse_output_holding_inputs(out: &Path, inputs: &[&Path]) -> Result<(), Failure> {
+fn refuse_output_holding_inputs(out: &Path, inputs: &[&Path]) -> Result<(), Failure> {
     let Ok(out_real) = fs::canonicalize(out) else {
         return Ok(()); // a folder that does not exist yet holds nothing
     };
@@ -129,8 +129,9 @@ pub struct Staging {
 
 impl Staging {
     /// Takes the lock of `target`, cleans up dead writers' leftovers, refuses an existing
-    /// non-empty `target` unless `force`, and creates the staging folder.
-    pub fn new(target: &Path, force: bool) -> Result<Staging, Failure> {
+    /// non-empty `target` unless `force` and one that is or holds one of the command's
+    /// `inputs`, and creates the staging folder.
+    pub fn new(target: &Path, force: bool, inputs: &[&Path]) -> Result<Staging, Failure> {
         let target = resolve_link(&lexical(target))?;
         let name = target
             .file_name()
@@ -142,6 +143,7 @@ impl Staging {
                     target.display()
                 ))
             })?;
+        refuse_output_holding_inputs(&target, inputs)?;
         let parent = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
@@ -489,7 +491,7 @@ mod tests {
         let target = dir.join("t");
         fs::create_dir(&target).unwrap();
         fs::write(target.join("old.txt"), b"earlier").unwrap();
-        let mut staging = Staging::new(&target, true).unwrap();
+        let mut staging = Staging::new(&target, true, &[]).unwrap();
         staging.write("new.txt", b"new").unwrap();
         let denied = |_: &Path| Err(std::io::Error::other("denied"));
         let e = staging.commit_with(denied).unwrap_err();
@@ -510,7 +512,7 @@ mod tests {
         let real = dir.join("real");
         fs::create_dir(&real).unwrap();
         std::os::unix::fs::symlink(&real, dir.join("link")).unwrap();
-        let mut staging = Staging::new(&dir.join("link"), false).unwrap();
+        let mut staging = Staging::new(&dir.join("link"), false, &[]).unwrap();
         staging.write("a.txt", b"a").unwrap();
         staging.commit().unwrap();
         assert!(fs::symlink_metadata(dir.join("link"))
@@ -519,7 +521,7 @@ mod tests {
             .is_symlink());
         assert_eq!(names(&real), ["a.txt"]);
         std::os::unix::fs::symlink(dir.join("nowhere"), dir.join("dangling")).unwrap();
-        assert!(Staging::new(&dir.join("dangling"), false).is_err());
+        assert!(Staging::new(&dir.join("dangling"), false, &[]).is_err());
         let _ = fs::remove_dir_all(&dir);
     }
 
@@ -527,15 +529,15 @@ mod tests {
     fn a_held_lock_refuses_a_second_writer_until_released() {
         let dir = fresh("lock");
         let target = dir.join("t");
-        let first = Staging::new(&target, false).unwrap();
-        let second = Staging::new(&target, false);
+        let first = Staging::new(&target, false, &[]).unwrap();
+        let second = Staging::new(&target, false, &[]);
         assert!(
             matches!(&second, Err(Failure::Io(m)) if m.contains("another slidemode")),
             "a second writer got in"
         );
         drop(first);
         drop(second);
-        assert!(Staging::new(&target, false).is_ok());
+        assert!(Staging::new(&target, false, &[]).is_ok());
         let _ = fs::remove_dir_all(&dir);
     }
 }

@@ -169,8 +169,7 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
         );
     }
     // Refused before any run: an existing folder without --force, a held lock.
-    crate::output::refuse_output_holding_inputs(args.out, &[args.scenario, args.sweep])?;
-    let mut staging = Staging::new(args.out, args.force)?;
+    let mut staging = Staging::new(args.out, args.force, &[args.scenario, args.sweep])?;
     let hook = Hook {
         done: AtomicU64::new(0),
         in_lanes: AtomicU64::new(0),
