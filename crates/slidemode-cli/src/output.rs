@@ -288,6 +288,21 @@ impl Staging {
         write_file(&path, bytes)
     }
 
+    /// Writes a file through `write` (a large one, streamed), then syncs it.
+    pub fn write_with(
+        &mut self,
+        name: &str,
+        write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    ) -> Result<(), String> {
+        let path = self.path(name)?;
+        let fail = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+        let file = fs::File::create(&path).map_err(fail)?;
+        let mut w = BufWriter::new(file);
+        write(&mut w).map_err(fail)?;
+        let file = w.into_inner().map_err(|e| fail(e.into_error()))?;
+        file.sync_all().map_err(fail)
+    }
+
     /// Writes a figure as `STEM.png` (its encoding, or the encoder's error) and `STEM.svg`.
     pub fn figure(
         &mut self,

@@ -185,7 +185,8 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
         record_rows: OVERLAY_ROWS,
         ..BatchOptions::default()
     };
-    let result = sweep.run(&options, &hook).map_err(Failure::Io)?;
+    // Each run is reduced to its summary row as it ends: memory grows by about 200 B per run.
+    let result = sweep.run_table(&options, &hook).map_err(Failure::Io)?;
     if let Ok(mut bar) = hook.bar.lock() {
         bar.finish();
     }
@@ -193,10 +194,10 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
         return Err(Failure::Io(e));
     }
     staging
-        .write("summary.csv", result.summary_csv().as_bytes())
+        .write_with("summary.csv", |w| result.write_summary_csv(w))
         .map_err(Failure::Io)?;
     staging
-        .write("summary.json", result.summary_json().as_bytes())
+        .write_with("summary.json", |w| result.write_summary_json(w))
         .map_err(Failure::Io)?;
     staging
         .write("sweep.toml", sweep_text.as_bytes())
@@ -217,7 +218,7 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
         )
     };
     let page = crate::sweep_report::render(
-        &result.summary_json(),
+        &result,
         (&name(args.scenario), &scenario_text),
         (&name(args.sweep), &sweep_text),
         &stems,
@@ -252,7 +253,7 @@ pub fn sweep(args: Args) -> Result<(), Failure> {
                 "  run {}: {}: {}",
                 o.index,
                 o.status.as_str(),
-                slidemode_sim::printable::printable(&o.message)
+                slidemode_sim::printable::printable(o.message)
             );
         }
         if counts["diverged"] + counts["refused"] > 5 {

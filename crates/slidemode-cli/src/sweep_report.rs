@@ -4,7 +4,8 @@
 
 use std::fmt::Write;
 
-use serde_json::Value;
+use slidemode_sim::batch::RunStatus;
+use slidemode_sim::sweep_table::SweepTable;
 use slidemode_studies::html::{page, sha256, Source};
 
 /// `x` with 4 significant digits (the studies' rule, [`slidemode_studies::values::number`]).
@@ -22,42 +23,47 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
     sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo as f64)
 }
 
-/// The page. `summary` is `summary.json`; `figures` the file stems written beside it.
+/// The page, from the sweep's table (what `summary.json` holds); `figures` the file stems
+/// written beside it.
 pub fn render(
-    summary: &str,
+    table: &SweepTable,
     scenario: (&str, &str),
     sweep: (&str, &str),
     figures: &[String],
 ) -> String {
-    let v: Value = serde_json::from_str(summary).unwrap_or(Value::Null);
-    let runs = v["runs"].as_array().cloned().unwrap_or_default();
+    let spec = &table.spec;
+    let counts = table.counts();
     let mut md = String::new();
     let _ = writeln!(md, "# Sweep `{}` of `{}`\n", sweep.0, scenario.0);
-    let count = |s: &str| runs.iter().filter(|r| r["status"] == s).count();
     let _ = writeln!(
         md,
         "**{} runs** ({} grid points × {} draws): {} ok, {} diverged, {} refused. Every row is in `summary.csv` / `summary.json`.\n",
-        runs.len(),
-        v["grid_points"],
-        v["draws_per_point"],
-        count("ok"),
-        count("diverged"),
-        count("refused")
+        table.len(),
+        spec.run_count() / spec.draws(),
+        spec.draws(),
+        counts["ok"],
+        counts["diverged"],
+        counts["refused"]
     );
-    // The varied keys, with their range over the runs.
+    // The varied keys (sorted, as summary.json lists them), with their range over the runs.
     let _ = writeln!(
         md,
         "## Parameters\n\n| key | min | max | distinct values |\n|---|---|---|---|"
     );
-    let keys: Vec<String> = runs
-        .first()
-        .and_then(|r| r["parameters"].as_object())
-        .map(|o| o.keys().cloned().collect())
-        .unwrap_or_default();
-    for k in &keys {
-        let mut xs: Vec<f64> = runs
-            .iter()
-            .filter_map(|r| r["parameters"][k].as_f64())
+    let mut keys: Vec<(String, usize)> = spec
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.key.to_string(), i))
+        .collect();
+    keys.sort();
+    for (k, i) in &keys {
+        let mut xs: Vec<f64> = (0..table.len())
+            .filter_map(|run| match &table.values(run)[*i] {
+                toml::Value::Float(f) => Some(*f),
+                toml::Value::Integer(n) => Some(*n as f64),
+                _ => None,
+            })
             .collect();
         xs.sort_by(f64::total_cmp);
         let mut distinct = xs.clone();
@@ -72,22 +78,24 @@ pub fn render(
             );
         }
     }
-    // Every metric over the finished runs.
+    // Every metric over the finished runs (the first finished run's, sorted).
     let _ = writeln!(
         md,
         "\n## Metrics over the finished runs\n\n| metric | min | 5 % | median | 95 % | max | runs with a value |\n|---|---|---|---|---|---|---|"
     );
-    let names: Vec<String> = runs
-        .iter()
-        .find(|r| r["status"] == "ok")
-        .and_then(|r| r["metrics"].as_object())
-        .map(|o| o.keys().cloned().collect())
+    let ok = |run: usize| table.status(run) == RunStatus::Ok;
+    let mut names = (0..table.len())
+        .find(|&run| ok(run))
+        .map(|run| table.metric_names(run).to_vec())
         .unwrap_or_default();
+    names.sort();
     for name in &names {
-        let mut xs: Vec<f64> = runs
-            .iter()
-            .filter(|r| r["status"] == "ok")
-            .filter_map(|r| r["metrics"][name].as_f64())
+        let mut xs: Vec<f64> = table
+            .metric(name)
+            .into_iter()
+            .enumerate()
+            .filter(|(run, _)| ok(*run))
+            .filter_map(|(_, v)| v)
             .collect();
         xs.sort_by(f64::total_cmp);
         if xs.is_empty() {
@@ -108,23 +116,23 @@ pub fn render(
             xs.len()
         );
     }
-    let failures: Vec<&Value> = runs.iter().filter(|r| r["status"] != "ok").collect();
-    if !failures.is_empty() {
+    let failed = table.failures().count();
+    if failed > 0 {
         let _ = writeln!(
             md,
             "\n## Runs that did not finish\n\n| run | status | message |\n|---|---|---|"
         );
-        for r in failures.iter().take(20) {
+        for f in table.failures().take(20) {
             let _ = writeln!(
                 md,
                 "| {} | {} | {} |",
-                r["run"],
-                r["status"].as_str().unwrap_or(""),
-                r["message"].as_str().unwrap_or("").replace('|', "\\|")
+                f.index,
+                f.status.as_str(),
+                f.message.replace('|', "\\|")
             );
         }
-        if failures.len() > 20 {
-            let _ = writeln!(md, "\n({} more in `summary.csv`.)", failures.len() - 20);
+        if failed > 20 {
+            let _ = writeln!(md, "\n({} more in `summary.csv`.)", failed - 20);
         }
     }
     let _ = writeln!(md, "\n## Figures\n");

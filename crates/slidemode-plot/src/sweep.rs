@@ -2,7 +2,8 @@
 //! against a grid axis, heatmaps over two grid axes, and an overlay of the first runs' outputs.
 
 use slidemode_sim::batch::RunStatus;
-use slidemode_sim::sweep::{Distribution, SweepResult};
+use slidemode_sim::sweep::Distribution;
+use slidemode_sim::sweep_table::SweepTable;
 
 use crate::heatmap::Heatmap;
 use crate::{Figure, Panel, Series};
@@ -46,7 +47,7 @@ const HEADLINE: [&str; 4] = [
 /// Runs drawn in the overlay.
 pub const OVERLAY_RUNS: usize = 20;
 
-fn headline(result: &SweepResult) -> Vec<String> {
+fn headline(result: &SweepTable) -> Vec<String> {
     result
         .metric_columns()
         .into_iter()
@@ -55,15 +56,13 @@ fn headline(result: &SweepResult) -> Vec<String> {
 }
 
 /// The unit of a metric column, from the unit of its channel in the recorded runs.
-fn unit(result: &SweepResult, column: &str) -> String {
+fn unit(result: &SweepTable, column: &str) -> String {
     let mut parts = column.rsplitn(2, '.');
     let metric = parts.next().unwrap_or_default();
     let channel = parts.next().unwrap_or_default();
     let base = result
-        .outcomes
-        .iter()
-        .filter_map(|o| o.record.as_ref())
-        .find_map(|r| {
+        .records()
+        .find_map(|(_, _, r)| {
             r.columns
                 .iter()
                 .find(|c| c.name == channel)
@@ -87,7 +86,7 @@ fn unit(result: &SweepResult, column: &str) -> String {
     }
 }
 
-fn axis_label(result: &SweepResult, column: &str) -> String {
+fn axis_label(result: &SweepTable, column: &str) -> String {
     format!("{column} [{}]", unit(result, column))
 }
 
@@ -108,7 +107,7 @@ fn text_of(v: &toml::Value) -> String {
 }
 
 /// `(file stem, plot)` pairs.
-pub fn sweep_figures(result: &SweepResult) -> Vec<(String, Plot)> {
+pub fn sweep_figures(result: &SweepTable) -> Vec<(String, Plot)> {
     let mut out = Vec::new();
     let metrics = headline(result);
     let spec = &result.spec;
@@ -138,22 +137,16 @@ pub fn sweep_figures(result: &SweepResult) -> Vec<(String, Plot)> {
 }
 
 /// Runs of each grid point (all runs when there is no grid).
-fn grid_points(result: &SweepResult) -> Vec<(String, Vec<usize>)> {
+fn grid_points(result: &SweepTable) -> Vec<(String, Vec<usize>)> {
     let draws = result.spec.draws();
-    let points = result.outcomes.len() / draws.max(1);
+    let points = result.len() / draws.max(1);
     let grid: Vec<usize> = result.spec.grid_axes().iter().map(|(i, _)| *i).collect();
     (0..points)
         .map(|g| {
-            let first = &result.points[g * draws];
+            let first = result.values(g * draws);
             let label = grid
                 .iter()
-                .map(|&i| {
-                    format!(
-                        "{} = {}",
-                        result.spec.parameters[i].key,
-                        text_of(&first.values[i])
-                    )
-                })
+                .map(|&i| format!("{} = {}", result.spec.parameters[i].key, text_of(&first[i])))
                 .collect::<Vec<_>>()
                 .join(", ");
             (label, (g * draws..(g + 1) * draws).collect())
@@ -161,7 +154,7 @@ fn grid_points(result: &SweepResult) -> Vec<(String, Vec<usize>)> {
         .collect()
 }
 
-fn histogram(result: &SweepResult, column: &str) -> Option<Figure> {
+fn histogram(result: &SweepTable, column: &str) -> Option<Figure> {
     let values = result.metric(column);
     let all: Vec<f64> = values.iter().flatten().copied().collect();
     if all.is_empty() {
@@ -250,7 +243,7 @@ fn histogram(result: &SweepResult, column: &str) -> Option<Figure> {
     })
 }
 
-fn against_axis(result: &SweepResult, metrics: &[String]) -> Figure {
+fn against_axis(result: &SweepTable, metrics: &[String]) -> Figure {
     let spec = &result.spec;
     let (param, len) = spec.grid_axes()[0];
     let Distribution::Values(values) = &spec.parameters[param].distribution else {
@@ -322,15 +315,16 @@ fn against_axis(result: &SweepResult, metrics: &[String]) -> Figure {
     }
 }
 
-fn heatmap(result: &SweepResult, column: &str) -> Heatmap {
+fn heatmap(result: &SweepTable, column: &str) -> Heatmap {
     let spec = &result.spec;
     let axes = spec.grid_axes();
     let ((px, nx), (py, ny)) = (axes[0], axes[1]);
     let v = result.metric(column);
     let mut sums = vec![vec![(0.0, 0usize); nx]; ny];
-    for (point, value) in result.points.iter().zip(&v) {
+    for (run, value) in v.iter().enumerate() {
         if let Some(value) = value {
-            let cell = &mut sums[point.grid[1]][point.grid[0]];
+            let grid = spec.grid_of(run);
+            let cell = &mut sums[grid[1]][grid[0]];
             cell.0 += value;
             cell.1 += 1;
         }
@@ -366,12 +360,11 @@ fn heatmap(result: &SweepResult, column: &str) -> Heatmap {
     }
 }
 
-fn overlay(result: &SweepResult) -> Option<Figure> {
+fn overlay(result: &SweepTable) -> Option<Figure> {
     let recorded: Vec<_> = result
-        .outcomes
-        .iter()
-        .filter(|o| o.status != RunStatus::Refused)
-        .filter_map(|o| o.record.as_ref().map(|r| (o.index, r)))
+        .records()
+        .filter(|(_, status, _)| *status != RunStatus::Refused)
+        .map(|(index, _, r)| (index, r))
         .collect();
     let (_, first) = recorded.first()?;
     let outputs: Vec<_> = first

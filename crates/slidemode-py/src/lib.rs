@@ -232,7 +232,7 @@ fn sweep(
             ..BatchOptions::default()
         };
         let r = s
-            .run(&options, &interrupt::StopHook(stop))
+            .run_table(&options, &interrupt::StopHook(stop))
             .map_err(Failure::Other)?;
         Ok(r.summary_csv())
     })?;

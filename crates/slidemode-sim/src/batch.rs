@@ -250,6 +250,20 @@ impl Batch {
         options: &BatchOptions,
         hook: &dyn RunHook,
     ) -> Result<Vec<RunOutcome>, String> {
+        self.run_from_map(first, variants, options, hook, &|o| o)
+    }
+
+    /// As [`Batch::run_from`], each outcome passed through `keep` on its worker as soon as its
+    /// group ends (after the hook saw it), so a caller that keeps a compact form of it (a
+    /// sweep's summary row) never holds the whole outcomes of a large batch at once.
+    pub fn run_from_map<T: Send>(
+        &self,
+        first: usize,
+        variants: &[Variant],
+        options: &BatchOptions,
+        hook: &dyn RunHook,
+        keep: &(dyn Fn(RunOutcome) -> T + Sync),
+    ) -> Result<Vec<T>, String> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(worker_threads(options.threads, variants.len()))
             .build()
@@ -262,10 +276,15 @@ impl Batch {
             let threads = rayon::current_num_threads();
             let lanes = options.lockstep && variants.len() >= LANES * threads;
             let group = if lanes { LANES } else { 1 };
-            let groups: Vec<Vec<RunOutcome>> = variants
+            let groups: Vec<Vec<T>> = variants
                 .par_chunks(group)
                 .enumerate()
-                .map(|(g, chunk)| self.run_group(first + g * group, chunk, options, hook))
+                .map(|(g, chunk)| {
+                    self.run_group(first + g * group, chunk, options, hook)
+                        .into_iter()
+                        .map(keep)
+                        .collect()
+                })
                 .collect();
             groups.into_iter().flatten().collect()
         });

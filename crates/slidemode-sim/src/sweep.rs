@@ -26,7 +26,6 @@
 //! `slidemode run` of the scenario with those values.
 
 use std::collections::BTreeMap;
-use std::fmt::Write;
 
 use serde::Deserialize;
 
@@ -36,10 +35,14 @@ use crate::overrides::{finite_value, KeyPath};
 use crate::rng::Rng;
 use crate::scenario::{key_path, ScenarioFile};
 use crate::simulation::Metrics;
+use crate::sweep_table::{to_json, Compactor, SweepTable};
 
 /// The Gaussian draws' reach in standard deviations: `Rng::gaussian` (Box–Muller from 53-bit
 /// uniforms) never exceeds √(−2 ln 2⁻⁵³) ≈ 8.57.
 const GAUSSIAN_REACH: f64 = 9.0;
+
+/// Runs made and run at a time by [`Sweep::run_table`] (a multiple of the lockstep's 8 lanes).
+pub const TABLE_BLOCK: usize = 4096;
 
 /// The most runs one sweep may ask for.
 pub const MAX_RUNS: usize = 1_000_000;
@@ -563,14 +566,30 @@ impl SweepSpec {
         range.map(|run| self.point(run, &axes)).collect()
     }
 
-    fn point(&self, run: usize, axes: &[(usize, usize)]) -> SweepPoint {
-        let draws = self.draws();
-        let (mut g, draw) = (run / draws, run % draws);
+    /// The value of every parameter in run `run`, in file order (as its [`SweepPoint`]).
+    pub fn values_of(&self, run: usize) -> Vec<toml::Value> {
+        self.point(run, &self.grid_axes()).values
+    }
+
+    /// The index along each grid axis of run `run` (as its [`SweepPoint`]).
+    pub fn grid_of(&self, run: usize) -> Vec<usize> {
+        self.grid_at(run, &self.grid_axes())
+    }
+
+    /// Row-major grid indices of run `run` over `axes` (the first axis varies slowest).
+    fn grid_at(&self, run: usize, axes: &[(usize, usize)]) -> Vec<usize> {
+        let mut g = run / self.draws();
         let mut grid = vec![0; axes.len()];
         for (slot, (_, len)) in grid.iter_mut().zip(axes).rev() {
             *slot = g % len;
             g /= len;
         }
+        grid
+    }
+
+    fn point(&self, run: usize, axes: &[(usize, usize)]) -> SweepPoint {
+        let draw = run % self.draws();
+        let grid = self.grid_at(run, axes);
         let stream = if self.common_draws { draw } else { run } as u64;
         let mut rng = Rng::new(self.seed, 2 * stream);
         let seed = self
@@ -685,6 +704,36 @@ impl Sweep {
         self.batch.run_from(range.start, &variants, options, hook)
     }
 
+    /// Runs every point, keeping each run's summary row only ([`SweepTable`]): the variants
+    /// are made and run in blocks of [`TABLE_BLOCK`], each outcome reduced to its row on the
+    /// worker that ran it, so memory grows by about 200 B per run, not by the outcome's 22 KB.
+    /// The table's files are the bytes of [`Sweep::run`]'s.
+    pub fn run_table(
+        &self,
+        options: &BatchOptions,
+        hook: &dyn RunHook,
+    ) -> Result<SweepTable, String> {
+        let total = self.spec.run_count();
+        let compactor = Compactor::default();
+        let mut table = compactor.table(self.batch.name().to_string(), self.spec.clone(), total);
+        let mut start = 0;
+        while start < total {
+            let end = (start + TABLE_BLOCK).min(total);
+            let variants: Vec<Variant> = self
+                .spec
+                .points_in(start..end)
+                .into_iter()
+                .map(|p| p.variant)
+                .collect();
+            let block = self
+                .batch
+                .run_from_map(start, &variants, options, hook, &|o| compactor.keep(o))?;
+            block.into_iter().for_each(|row| table.push(row));
+            start = end;
+        }
+        Ok(compactor.finish(table))
+    }
+
     /// The result from every run's outcome (e.g. chunks gathered from a cluster), checked to
     /// be exactly the sweep's runs.
     pub fn assemble(&self, mut outcomes: Vec<RunOutcome>) -> Result<SweepResult, String> {
@@ -758,33 +807,6 @@ pub fn outcomes_from_json(text: &str) -> Result<Vec<RunOutcome>, String> {
             record: None,
         })
         .collect())
-}
-
-/// A float in shortest round-trip form (`14`, `0.0001`, `1e-12`).
-fn number(v: f64) -> String {
-    format!("{v}")
-}
-
-fn cell_text(v: &toml::Value) -> String {
-    match v {
-        toml::Value::Float(f) => number(*f),
-        toml::Value::Integer(i) => i.to_string(),
-        toml::Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
-}
-
-fn to_json(v: &toml::Value) -> serde_json::Value {
-    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
-}
-
-/// RFC 4180: quoted when it holds a comma, a quote or a line break.
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
 }
 
 /// Statistics of one metric over the runs that completed.
@@ -880,114 +902,28 @@ impl SweepResult {
         c
     }
 
-    /// `summary.csv`: `run`, a column per parameter (its key), `seed`, `status`, `message`,
-    /// then every metric. Missing values (a failed run, a band never reached) are empty cells.
-    pub fn summary_csv(&self) -> String {
-        let columns = self.metric_columns();
-        let mut s = String::from("run");
-        for p in &self.spec.parameters {
-            s.push(',');
-            s.push_str(&csv_field(p.key.as_str()));
+    /// The compact form of the result, from which its files are written ([`SweepTable`]).
+    pub fn table(&self) -> SweepTable {
+        let compactor = Compactor::default();
+        let mut table = compactor.table(
+            self.scenario.clone(),
+            self.spec.clone(),
+            self.outcomes.len(),
+        );
+        for o in &self.outcomes {
+            table.push(compactor.keep(o.clone()));
         }
-        s.push_str(",seed,status,message");
-        for c in &columns {
-            s.push(',');
-            s.push_str(&csv_field(c));
-        }
-        s.push('\n');
-        for (point, o) in self.points.iter().zip(&self.outcomes) {
-            let _ = write!(s, "{}", point.run);
-            for v in &point.values {
-                s.push(',');
-                s.push_str(&csv_field(&cell_text(v)));
-            }
-            let _ = write!(
-                s,
-                ",{},{},{}",
-                o.seed.map_or(String::new(), |v| v.to_string()),
-                o.status.as_str(),
-                csv_field(&o.message)
-            );
-            let cells: BTreeMap<String, Option<f64>> = o
-                .metrics
-                .as_ref()
-                .map(Metrics::cells)
-                .unwrap_or_default()
-                .into_iter()
-                .collect();
-            for c in &columns {
-                s.push(',');
-                if let Some(Some(v)) = cells.get(c) {
-                    if v.is_finite() {
-                        s.push_str(&number(*v));
-                    }
-                }
-            }
-            s.push('\n');
-        }
-        s
+        compactor.finish(table)
     }
 
-    /// `summary.json`: the sweep, the status counts, statistics of every metric over the
-    /// completed runs, and every run.
+    /// `summary.csv` ([`SweepTable::write_summary_csv`]).
+    pub fn summary_csv(&self) -> String {
+        self.table().summary_csv()
+    }
+
+    /// `summary.json` ([`SweepTable::write_summary_json`]).
     pub fn summary_json(&self) -> String {
-        use serde_json::{json, Map, Value};
-        let columns = self.metric_columns();
-        let mut statistics = Map::new();
-        for c in &columns {
-            let values: Vec<f64> = self.metric(c).into_iter().flatten().collect();
-            if let Some(st) = Statistics::of(&values) {
-                statistics.insert(c.clone(), serde_json::to_value(st).unwrap_or(Value::Null));
-            }
-        }
-        let runs: Vec<Value> = self
-            .points
-            .iter()
-            .zip(&self.outcomes)
-            .map(|(p, o)| {
-                let parameters: Map<String, Value> = self
-                    .spec
-                    .parameters
-                    .iter()
-                    .zip(&p.values)
-                    .map(|(q, v)| (q.key.to_string(), to_json(v)))
-                    .collect();
-                let metrics: Map<String, Value> = o
-                    .metrics
-                    .as_ref()
-                    .map(Metrics::cells)
-                    .unwrap_or_default()
-                    .into_iter()
-                    .map(|(k, v)| {
-                        (
-                            k,
-                            v.filter(|v| v.is_finite()).map_or(Value::Null, Value::from),
-                        )
-                    })
-                    .collect();
-                json!({
-                    "run": p.run,
-                    "parameters": parameters,
-                    "seed": o.seed,
-                    "status": o.status.as_str(),
-                    "message": o.message,
-                    "metrics": metrics,
-                })
-            })
-            .collect();
-        let summary = json!({
-            "scenario": self.scenario,
-            "sweep": self.spec.describe(),
-            "run_count": self.outcomes.len(),
-            "grid_points": self.spec.run_count() / self.spec.draws(),
-            "draws_per_point": self.spec.draws(),
-            "status_counts": self.counts(),
-            "statistics": statistics,
-            "runs": runs,
-        });
-        let mut text = serde_json::to_string_pretty(&summary).unwrap_or_default();
-        text.push('\n');
-        text
+        self.table().summary_json()
     }
 
     /// Runs that did not complete.
@@ -1008,13 +944,6 @@ mod tests {
         assert!((s.p05 - 1.15).abs() < 1e-12 && (s.p95 - 3.85).abs() < 1e-12);
         assert!((s.sd - (5.0f64 / 3.0).sqrt()).abs() < 1e-12);
         assert_eq!(Statistics::of(&[f64::NAN]), None);
-    }
-
-    #[test]
-    fn csv_fields_are_quoted_when_needed() {
-        assert_eq!(csv_field("a,b"), "\"a,b\"");
-        assert_eq!(csv_field("say \"x\""), "\"say \"\"x\"\"\"");
-        assert_eq!(csv_field("plain"), "plain");
     }
 
     #[test]

@@ -340,3 +340,45 @@ fn chunks_through_json_assemble_to_the_whole_sweep() {
     let partial = s.run_range(0..3, &options, &NoHook).unwrap();
     assert!(s.assemble(partial).unwrap_err().contains("24 runs"));
 }
+
+/// The streamed table (rows kept as runs end, variants made in blocks) writes the bytes of the
+/// whole result, for grids with draws and for failed variants, and reads the same metrics.
+#[test]
+fn the_streamed_table_writes_the_files_of_the_whole_result() {
+    let failing = "[[parameter]]\nkey = \"simulation.divergence_bound\"\nvalues = [1e6, 2.0]\n\
+                   [[parameter]]\nkey = \"plant.mass\"\nvalues = [1.1, -1.0]\n";
+    let options = BatchOptions {
+        threads: 2,
+        record_runs: 3,
+        record_rows: 50,
+        ..BatchOptions::default()
+    };
+    // More runs than one block of the table (TABLE_BLOCK), so that blocks join.
+    let blocks = format!(
+        "runs = {}\nseed = 5\n[set]\n\"simulation.duration\" = 0.002\n\"metrics.final_window\" = 0.001\n\
+         [[parameter]]\nkey = \"plant.mass\"\nrelative = 0.2\n",
+        slidemode_sim::sweep::TABLE_BLOCK + 13
+    );
+    for text in [GRID_AND_DRAWS, failing, blocks.as_str()] {
+        let s = Sweep::from_toml(&scenario(), text).unwrap_or_else(|(_, e)| panic!("{e}"));
+        let whole = s.run(&options, &NoHook).unwrap();
+        let table = s.run_table(&options, &NoHook).unwrap();
+        assert_eq!(table.len(), whole.outcomes.len());
+        assert_eq!(table.summary_csv(), whole.summary_csv());
+        assert_eq!(table.summary_json(), whole.summary_json());
+        assert_eq!(table.counts(), whole.counts());
+        for c in whole.metric_columns() {
+            assert_eq!(table.metric(&c), whole.metric(&c), "{c}");
+        }
+        let recorded: Vec<usize> = table.records().map(|(i, _, _)| i).collect();
+        let expected: Vec<usize> = (whole.outcomes.iter())
+            .filter(|o| o.record.is_some())
+            .map(|o| o.index)
+            .collect();
+        assert_eq!(recorded, expected);
+        for (run, p) in whole.points.iter().enumerate() {
+            assert_eq!(table.values(run), p.values);
+            assert_eq!(table.spec.grid_of(run), p.grid);
+        }
+    }
+}
