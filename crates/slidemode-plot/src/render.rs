@@ -239,11 +239,20 @@ pub(crate) fn draw<DB: DrawingBackend>(
             )?;
         }
         if frame.clipped {
+            // At the top centre, on a white box: the legend takes a corner.
             let note = format!("values beyond ±{} drawn at the edge", tick(axis::LIMIT));
-            let style = TextStyle::from((FAMILY, 13).into_font()).color(&RGBColor(160, 30, 30));
+            let half = 3 * note.chars().count() as i32 + 6;
+            let style = TextStyle::from((FAMILY, 12).into_font())
+                .color(&RGBColor(160, 30, 30))
+                .pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Top,
+                ));
             chart
                 .draw_series(std::iter::once(
-                    EmptyElement::at((x0, y1)) + Text::new(note, (6, 4), style),
+                    EmptyElement::at((0.5 * x0 + 0.5 * x1, y1))
+                        + Rectangle::new([(-half, 2), (half, 19)], WHITE.mix(0.85).filled())
+                        + Text::new(note, (0, 5), style),
                 ))
                 .map_err(err)?;
         }
