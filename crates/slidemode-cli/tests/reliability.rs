@@ -227,34 +227,30 @@ fn study_copy(dir: &Path) -> std::path::PathBuf {
     copy
 }
 
+/// `slidemode study shtessel2012 --fast --scenarios SCENARIOS --out OUT EXTRA...`.
+fn study(scenarios: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "study",
+        "shtessel2012",
+        "--fast",
+        "--scenarios",
+        path(scenarios),
+    ];
+    args.extend(["--out", path(out)]);
+    args.extend_from_slice(extra);
+    slidemode(&args)
+}
+
 #[test]
 fn a_study_never_writes_over_its_inputs_nor_follows_links_out() {
     let dir = tmp("study-inputs");
     let copy = study_copy(&dir);
     let before = std::fs::read_dir(&copy).unwrap().count();
-    let o = slidemode(&[
-        "study",
-        "shtessel2012",
-        "--scenarios",
-        path(&copy),
-        "--out",
-        path(&copy),
-        "--force",
-        "--fast",
-    ]);
+    let o = study(&copy, &copy, &["--force"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("holds the input"), "{}", stderr(&o));
     assert_eq!(std::fs::read_dir(&copy).unwrap().count(), before);
-    let o = slidemode(&[
-        "study",
-        "shtessel2012",
-        "--scenarios",
-        path(&copy),
-        "--out",
-        path(&dir),
-        "--force",
-        "--fast",
-    ]);
+    let o = study(&copy, &dir, &["--force"]);
     assert_eq!(
         o.status.code(),
         Some(2),
@@ -270,15 +266,7 @@ fn a_study_never_writes_over_its_inputs_nor_follows_links_out() {
             .unwrap();
         std::fs::remove_file(&first).unwrap();
         std::os::unix::fs::symlink("/etc/passwd", &first).unwrap();
-        let o = slidemode(&[
-            "study",
-            "shtessel2012",
-            "--scenarios",
-            path(&copy),
-            "--out",
-            path(&dir.join("out")),
-            "--fast",
-        ]);
+        let o = study(&copy, &dir.join("out"), &[]);
         assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
         assert!(stderr(&o).contains("outside the folder"), "{}", stderr(&o));
         assert!(!stderr(&o).contains("root:"), "{}", stderr(&o));

@@ -568,7 +568,8 @@ impl SweepSpec {
 
     /// The value of every parameter in run `run`, in file order (as its [`SweepPoint`]).
     pub fn values_of(&self, run: usize) -> Vec<toml::Value> {
-        self.point(run, &self.grid_axes()).values
+        let axes = self.grid_axes();
+        self.values_at(run, &self.grid_at(run, &axes))
     }
 
     /// The index along each grid axis of run `run` (as its [`SweepPoint`]).
@@ -587,17 +588,21 @@ impl SweepSpec {
         grid
     }
 
-    fn point(&self, run: usize, axes: &[(usize, usize)]) -> SweepPoint {
-        let draw = run % self.draws();
-        let grid = self.grid_at(run, axes);
-        let stream = if self.common_draws { draw } else { run } as u64;
-        let mut rng = Rng::new(self.seed, 2 * stream);
-        let seed = self
-            .runs
-            .map(|_| Rng::new(self.seed, 2 * stream + 1).next_u64() >> 1);
+    /// The random stream of run `run`'s draws: its draw index with common draws, else its own.
+    fn stream(&self, run: usize) -> u64 {
+        (if self.common_draws {
+            run % self.draws()
+        } else {
+            run
+        }) as u64
+    }
+
+    /// The parameter values of run `run` at grid indices `grid` (without building its variant,
+    /// for the summaries that list them).
+    fn values_at(&self, run: usize, grid: &[usize]) -> Vec<toml::Value> {
+        let mut rng = Rng::new(self.seed, 2 * self.stream(run));
         let mut axis = 0;
-        let values: Vec<toml::Value> = self
-            .parameters
+        self.parameters
             .iter()
             .map(|p| match &p.distribution {
                 Distribution::Values(v) => {
@@ -606,7 +611,17 @@ impl SweepSpec {
                 }
                 d => toml::Value::Float(d.draw(&mut rng)),
             })
-            .collect();
+            .collect()
+    }
+
+    fn point(&self, run: usize, axes: &[(usize, usize)]) -> SweepPoint {
+        let draw = run % self.draws();
+        let grid = self.grid_at(run, axes);
+        let stream = self.stream(run);
+        let seed = self
+            .runs
+            .map(|_| Rng::new(self.seed, 2 * stream + 1).next_u64() >> 1);
+        let values = self.values_at(run, &grid);
         let overrides = self
             .fixed
             .iter()
@@ -867,39 +882,17 @@ impl Statistics {
 impl SweepResult {
     /// Every metric column, in order of first appearance over the runs.
     pub fn metric_columns(&self) -> Vec<String> {
-        let mut seen = Vec::new();
-        for m in self.outcomes.iter().filter_map(|o| o.metrics.as_ref()) {
-            for (name, _) in m.cells() {
-                if !seen.contains(&name) {
-                    seen.push(name);
-                }
-            }
-        }
-        seen
+        self.table().metric_columns()
     }
 
     /// The value of metric column `column` for each run (`None`: not ok, or no value).
     pub fn metric(&self, column: &str) -> Vec<Option<f64>> {
-        self.outcomes
-            .iter()
-            .map(|o| {
-                o.metrics.as_ref().and_then(|m| {
-                    m.cells()
-                        .into_iter()
-                        .find(|(n, _)| n == column)
-                        .and_then(|(_, v)| v.filter(|v| v.is_finite()))
-                })
-            })
-            .collect()
+        self.table().metric(column)
     }
 
     /// How many runs ended with each status.
     pub fn counts(&self) -> BTreeMap<&'static str, usize> {
-        let mut c = BTreeMap::from([("ok", 0), ("diverged", 0), ("refused", 0)]);
-        for o in &self.outcomes {
-            *c.entry(o.status.as_str()).or_default() += 1;
-        }
-        c
+        self.table().counts()
     }
 
     /// The compact form of the result, from which its files are written ([`SweepTable`]).
