@@ -291,19 +291,57 @@ fn variants(p: &Parsed, name: &str, unit_enums: &[String]) -> String {
     out
 }
 
+/// Every `.rs` file under `dir`.
+fn collect_rust_files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            collect_rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+/// Whether a struct derives `Deserialize` (a kind's parameter struct or one of its tables).
+fn derives_deserialize(attrs: &[Attribute]) -> bool {
+    attrs.iter().any(|a| {
+        a.path().is_ident("derive")
+            && a.meta
+                .require_list()
+                .is_ok_and(|l| l.tokens.to_string().contains("Deserialize"))
+    })
+}
+
 fn main() {
     let mut parsed = Parsed {
         structs: Vec::new(),
         enums: Vec::new(),
         impls: Vec::new(),
     };
-    for file in ["src/scenario.rs", "src/signal.rs"] {
-        println!("cargo:rerun-if-changed={file}");
+    // The kinds' files: every parameter struct there gets its keys file (`generated_keys!`).
+    let mut kind_files = Vec::new();
+    collect_rust_files(std::path::Path::new("src/kinds"), &mut kind_files);
+    kind_files.sort();
+    println!("cargo:rerun-if-changed=src/kinds");
+    let mut kind_structs = Vec::new();
+    let fixed = ["src/scenario.rs", "src/signal.rs"].map(std::path::PathBuf::from);
+    for file in fixed.iter().chain(&kind_files) {
+        println!("cargo:rerun-if-changed={}", file.display());
         let text = std::fs::read_to_string(file).expect("source file");
         let ast = syn::parse_file(&text).expect("the scenario sources parse");
+        let in_kinds = file.starts_with("src/kinds");
         for item in ast.items {
             match item {
-                Item::Struct(s) => parsed.structs.push(s),
+                Item::Struct(s) => {
+                    if in_kinds && derives_deserialize(&s.attrs) {
+                        kind_structs.push(s.ident.to_string());
+                    }
+                    parsed.structs.push(s)
+                }
                 Item::Enum(e) => parsed.enums.push(e),
                 Item::Impl(i) => parsed.impls.push(i),
                 _ => {}
@@ -358,6 +396,17 @@ fn main() {
         "/// `(table, keys)` of the scenario's fixed tables.\npub const TABLE_KEYS: &[(&str, &[KeyDoc])] = &[\n{tables}];"
     );
     let dir = std::env::var("OUT_DIR").expect("OUT_DIR");
+    let keys_dir = std::path::Path::new(&dir).join("keys");
+    std::fs::create_dir_all(&keys_dir).expect("OUT_DIR/keys");
+    for name in &kind_structs {
+        let s = parsed.structure(name).expect("collected above");
+        let text = format!("&[{}]\n", parsed.struct_docs(s, &unit_enums));
+        let path = keys_dir.join(format!("{name}.rs"));
+        // Rewritten only when changed, so that an unchanged kind does not rebuild.
+        if std::fs::read_to_string(&path).ok().as_deref() != Some(text.as_str()) {
+            std::fs::write(&path, text).expect("write a keys file");
+        }
+    }
     std::fs::write(format!("{dir}/table_keys.rs"), out).expect("write table_keys.rs");
     shipped_examples(&dir);
 }

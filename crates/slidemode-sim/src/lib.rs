@@ -19,6 +19,7 @@ pub mod field_values;
 pub mod input;
 pub mod integrator;
 pub mod job;
+pub mod kinds;
 pub mod lane_blocks;
 pub mod lanes;
 pub mod laws;

@@ -11,10 +11,7 @@
 //! inside): one dynamic call per stage evaluation for every channel, where the per-channel
 //! `match` used to be.
 
-use std::any::Any;
 use std::fmt;
-
-use serde::de::{Deserialize, Deserializer, EnumAccess, VariantAccess, Visitor};
 
 use crate::catalog::KeyDoc;
 use crate::check::CheckRow;
@@ -118,18 +115,7 @@ pub enum BuiltLaw {
     Manipulator(Box<backstepping_super_twisting::HydraulicBackstepping>),
 }
 
-/// The parameters of whichever kind a scenario names.
-pub struct LawSpec(Box<dyn AnyLaw>);
-
 impl LawSpec {
-    /// The kind's name.
-    pub fn kind(&self) -> &'static str {
-        self.0.name()
-    }
-    /// The parameters, when the law is of kind `K`.
-    pub fn get<K: LawKind>(&self) -> Option<&K> {
-        self.0.as_any().downcast_ref::<K>()
-    }
     pub(crate) fn build(&self, ctx: &LawContext) -> Result<BuiltLaw, ScenarioError> {
         self.0.build(ctx)
     }
@@ -138,52 +124,20 @@ impl LawSpec {
     }
 }
 
-impl Clone for LawSpec {
-    fn clone(&self) -> Self {
-        LawSpec(self.0.clone_box())
-    }
-}
-
-impl PartialEq for LawSpec {
-    fn eq(&self, other: &Self) -> bool {
-        self.0.eq_any(other.0.as_ref())
-    }
-}
-
-impl fmt::Debug for LawSpec {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        self.0.fmt(f)
-    }
-}
-
 /// [`LawKind`] without its type, for [`LawSpec`].
 trait AnyLaw: fmt::Debug + Send + Sync {
-    fn name(&self) -> &'static str;
+    crate::kinds::registry::erased_declarations!(AnyLaw);
     fn build(&self, ctx: &LawContext) -> Result<BuiltLaw, ScenarioError>;
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>);
-    fn as_any(&self) -> &dyn Any;
-    fn clone_box(&self) -> Box<dyn AnyLaw>;
-    fn eq_any(&self, other: &dyn AnyLaw) -> bool;
 }
 
 impl<K: LawKind> AnyLaw for K {
-    fn name(&self) -> &'static str {
-        K::NAME
-    }
+    crate::kinds::registry::erased_methods!(AnyLaw);
     fn build(&self, ctx: &LawContext) -> Result<BuiltLaw, ScenarioError> {
         LawKind::build(self, ctx)
     }
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
         LawKind::conditions(self, ctx, out)
-    }
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-    fn clone_box(&self) -> Box<dyn AnyLaw> {
-        Box::new(self.clone())
-    }
-    fn eq_any(&self, other: &dyn AnyLaw) -> bool {
-        other.as_any().downcast_ref::<K>() == Some(self)
     }
 }
 
@@ -214,34 +168,23 @@ pub struct LawEntry {
     pub sampled: bool,
 }
 
-/// Declares the law modules and generates [`LAWS`] and the deserializer dispatch.
-macro_rules! registry {
-    ($($module:ident :: $kind:ident),* $(,)?) => {
-        $(pub mod $module;)*
-
-        /// Every law kind, in catalog order.
-        pub const LAWS: &[LawEntry] = &[$(LawEntry {
+/// A law's catalog row, from its [`LawKind`].
+macro_rules! law_entry {
+    ($module:ident :: $kind:ident) => {
+        LawEntry {
             name: <$module::$kind as LawKind>::NAME,
             summary: <$module::$kind as LawKind>::SUMMARY,
             keys: <$module::$kind as LawKind>::KEYS,
             nested: <$module::$kind as LawKind>::NESTED,
             setup: <$module::$kind as LawKind>::TEMPLATE_SETUP,
             sampled: <$module::$kind as LawKind>::TEMPLATE_SAMPLED,
-        }),*];
-
-        fn next_law<'de, A: VariantAccess<'de>>(
-            name: &str,
-            variant: A,
-        ) -> Result<Option<Box<dyn AnyLaw>>, A::Error> {
-            $(if name == <$module::$kind as LawKind>::NAME {
-                return Ok(Some(Box::new(variant.newtype_variant::<$module::$kind>()?)));
-            })*
-            Ok(None)
         }
     };
 }
 
-registry! {
+crate::kinds::registry::kinds! {
+    spec LawSpec: dyn AnyLaw, trait LawKind, expecting "a law table with `kind`";
+    names LAW_NAMES; entries LAWS: LawEntry = law_entry;
     pid::Pid,
     sliding_mode::SlidingMode,
     twisting::Twisting,
@@ -259,38 +202,6 @@ registry! {
     dynamic::Dynamic,
     lqr::Lqr,
     hierarchical::Hierarchical,
-}
-
-/// The names, for error messages.
-fn names() -> Vec<&'static str> {
-    LAWS.iter().map(|l| l.name).collect()
-}
-
-impl<'de> Deserialize<'de> for LawSpec {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct Tagged;
-        impl<'de> Visitor<'de> for Tagged {
-            type Value = LawSpec;
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("a law table with `kind`")
-            }
-            // The scenario parser has rewritten `{ kind = k, .. }` as `{ k = { .. } }`: an
-            // externally tagged enum, whose variant serde keeps out of the key path.
-            fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> Result<LawSpec, A::Error> {
-                let (name, variant) = data.variant::<String>()?;
-                match next_law(&name, variant)? {
-                    Some(law) => Ok(LawSpec(law)),
-                    None => Err(serde::de::Error::unknown_variant(&name, static_names())),
-                }
-            }
-        }
-        deserializer.deserialize_enum("LawSpec", static_names(), Tagged)
-    }
-}
-
-fn static_names() -> &'static [&'static str] {
-    static NAMES: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
-    NAMES.get_or_init(names)
 }
 
 /// One channel of any law outside a scenario (the Python package's `Law` block): `text` is the

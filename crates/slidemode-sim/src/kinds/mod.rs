@@ -1,0 +1,5 @@
+//! The kinds a scenario names — laws, plants, derivative sources, … — one file each, registered
+//! by one line in their family's registry ([`registry::kinds!`]). They connect the scenario
+//! language (their serde parameters and per-key docs) to the engine (the blocks they build).
+
+pub(crate) mod registry;
