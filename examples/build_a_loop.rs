@@ -4,6 +4,7 @@
 //!
 //! `cargo run -p slidemode-sim --example build_a_loop`
 
+use slidemode_sim::kinds::plants::pendulum::PendulumSpec;
 use slidemode_sim::scenario::{Scenario, ScenarioFile};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -22,9 +23,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for mass in [0.9, 1.1, 1.3] {
         let mut s = base.clone();
         s.simulation.duration = 10.0;
-        // The plant is an enum of the plant kinds; change the pendulum's mass.
-        if let slidemode_sim::scenario::PlantSpec::Pendulum { mass: m, .. } = &mut s.plant {
-            *m = mass;
+        // The plant holds whichever kind the file names; change the pendulum's mass.
+        if let Some(p) = s.plant.get_mut::<PendulumSpec>() {
+            p.mass = mass;
         }
         // `build` validates everything (the same errors as `slidemode validate`).
         let metrics = slidemode_sim::build(&s)?.run_metrics(&mut |_, _| {})?;

@@ -169,7 +169,7 @@ fn run_with_plant<'py>(
     rhs: Py<PyAny>,
     series: bool,
 ) -> PyResult<RunResult<'py>> {
-    use slidemode_sim::scenario::{PlantSpec, ScenarioFile};
+    use slidemode_sim::scenario::{ExternalPlantSpec, ScenarioFile};
     let t = table(scenario, &sets)?;
     let resolved = toml::to_string(&t).map_err(|e| Failure::Other(e.to_string()))?;
     let s = match ScenarioFile::from_table(t).map_err(Failure::from)? {
@@ -178,7 +178,7 @@ fn run_with_plant<'py>(
             return Err(Failure::Other("a plant needs a closed-loop scenario".into()).into())
         }
     };
-    let PlantSpec::External(spec) = &s.plant else {
+    let Some(spec) = s.plant.get::<ExternalPlantSpec>() else {
         return Err(Failure::Scenario(SimScenarioError::new(
             "plant.kind",
             "a callable plant needs `kind = \"external\"`",

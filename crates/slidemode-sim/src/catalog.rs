@@ -121,20 +121,25 @@ fn build_catalog() -> Vec<Entry> {
             }
         }
     }
+    // The plants after the scenario types, then the laws, then the rest.
     let split = CATALOG
         .iter()
-        .rposition(|e| e.key == "plant.kind")
+        .rposition(|e| e.key == "type")
         .map_or(0, |i| i + 1);
     let mut all = CATALOG[..split].to_vec();
+    all.extend(crate::kinds::plants::PLANTS.iter().map(|p| Entry {
+        key: "plant.kind",
+        kind: p.name,
+        summary: p.summary,
+        keys: p.keys,
+        documented: true,
+    }));
     all.extend(laws);
     all.extend_from_slice(&CATALOG[split..]);
     // The plain serde tables: keys generated from their definitions (`table_keys`).
-    use crate::table_keys::{
-        DYNAMICS_KEYS, INPUT_GAIN_KEYS, NOISE_KEYS, PLANT_KEYS, SIGNAL_KEYS, TABLE_KEYS,
-    };
+    use crate::table_keys::{DYNAMICS_KEYS, INPUT_GAIN_KEYS, NOISE_KEYS, SIGNAL_KEYS, TABLE_KEYS};
     for e in all.iter_mut() {
         let source: &[(&str, &[KeyDoc])] = match e.key {
-            "plant.kind" => PLANT_KEYS,
             "reference/disturbance/signal kind" | "reference kind" => SIGNAL_KEYS,
             "sensor.noise.kind" => NOISE_KEYS,
             "actuator.dynamics.kind" => DYNAMICS_KEYS,
@@ -186,20 +191,6 @@ fn build_catalog() -> Vec<Entry> {
 pub const CATALOG: &[Entry] = &[
     e("type", "closed_loop", "a plant in closed loop (the default)"),
     e("type", "differentiation", "open-loop study: a test signal through a sensor, several [[differentiator]]s side by side"),
-    e("plant.kind", "pendulum", "P1 damped pendulum, seed 000 (42); input torque [N m], disturbance eta [rad/s^2]"),
-    e("plant.kind", "two_link_arm", "P2 planar two-link arm, seed 000 (49)-(51); torques [N m], disturbance p(t) [N m]"),
-    e("plant.kind", "electropneumatic_actuator", "P4 electropneumatic bench, seeds 002/003: ISO 6358 valves, servo dynamics, stiction; voltage [V], force [N]"),
-    e("plant.kind", "hydraulic_manipulator", "P5 2-DOF deep-sea hydraulic manipulator, seed 004: cylinders, flow law, servo valves, end stops; valve commands, torques [N m]"),
-    e("plant.kind", "double_integrator", "P6 chain of n integrators (plants-m2), x_n' = u + d; order 1-8 (default 2), output position or full"),
-    e("plant.kind", "cart_pole", "P8 inverted pendulum on a cart (plants-m2), Gymnasium's CartPole defaults; force [N], disturbances cart force (matched) and pole torque (unmatched); output both, angle or position"),
-    e("plant.kind", "crane", "P9 single-pendulum overhead crane (plants-m2), fixed rope; force [N], disturbances trolley force (matched) and payload force (unmatched); output both, position or angle"),
-    e("plant.kind", "double_pendulum_crane", "P10 overhead crane with hook and payload (plants-m2), M(q) q'' = Q; force [N], disturbances trolley force (matched) and payload force (unmatched); output all or position"),
-    e("plant.kind", "quadrotor", "P11 quadrotor (plants-m2), '+' rotors, Z-Y-X Euler angles, z up; input wrench or thrusts, output altitude_attitude or pose; input matrix diag(m/(c phi c theta), Ixx, Iyy, Izz)"),
-    e("plant.kind", "pmsm", "P12 surface PMSM in the dq frame (plants-m2), BLY171D by default; voltages v_d, v_q [V], load torque [N m]; output currents_and_speed or d_current_and_speed"),
-    e("plant.kind", "surface_vessel", "P13 3-DOF surface vessel (Fossen), CyberShip II coefficients by default; body-frame forces [N, N, N m], outputs north, east, heading; input matrix M R(psi)^T"),
-    e("plant.kind", "state_space", "P7 linear plant x' = Ax + Bu + Ed, y = Cx + Du from matrices (rows); up to 12 states, 6 inputs/outputs/disturbances"),
-    e("plant.kind", "external", "a plant whose equations a program supplies (Python: slidemode.CallablePlant); states, inputs, outputs (state indices), disturbances, initial_state"),
-    e("plant.kind", "dc_motor_pendulum", "P3 DC motor-pendulum, seed 001 (1)-(4); input voltage [V], load Z/J [rad/s^2]"),
     e("controller.input_gain.kind", "plant", "premultiply by the plant's nominal input matrix (J, M(q), J/ku), seed 000"),
     e("controller.input_gain.kind", "constant", "premultiply each channel by a constant gain"),
     e("derivative.kind", "measured", "exact output rate from the plant state (idealized velocity sensor)"),

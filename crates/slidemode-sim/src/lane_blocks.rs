@@ -20,19 +20,13 @@ use slidemode_core::observers::{
     ViscousModel,
 };
 use slidemode_core::{ContinuousBlock, DiscreteBlock};
-use slidemode_plants::{
-    CartFriction, CartPole, CartPoleParams, Crane, CraneParams, DcMotorPendulum,
-    DcMotorPendulumParams, DoubleIntegrator, Pendulum, PendulumParams, Plant,
-};
 
-use crate::build;
 use crate::derivative::{DerivativeBlock, DerivativeSource};
 use crate::field_values::FieldValues;
 use crate::lanes::Lanes;
 #[cfg(doc)]
 use crate::laws::Channels;
 use crate::laws::{FromLawInput, LawInput};
-use crate::scenario::PlantSpec;
 
 /// Runs per lockstep group: one AVX-512 vector of `f64`.
 pub const LANES: usize = 8;
@@ -204,102 +198,6 @@ where
     fn step(&mut self, input: &LawInput<Lane>, diag: &mut [Lane]) {
         self.block.step(I::from_law_input(input)).values(diag);
     }
-}
-
-/// The plant of every run, from the runs' scenario tables through the scalar build's own
-/// parameter functions (the shortlist: DC motor–pendulum, pendulum, integrator chain,
-/// cart-pole, crane).
-pub(crate) fn lane_plant(specs: &[&PlantSpec]) -> Option<Box<dyn Plant<Lane> + Send + Sync>> {
-    /// Each run's parameters, or `None` when a run's plant is of another kind.
-    fn each<P>(specs: &[&PlantSpec], params: fn(&PlantSpec) -> Option<P>) -> Option<Vec<P>> {
-        specs.iter().map(|s| params(s)).collect()
-    }
-    macro_rules! refs {
-        ($v:expr) => {
-            $v.iter().collect::<Vec<_>>()
-        };
-    }
-    Some(match specs[0] {
-        PlantSpec::DcMotorPendulum { .. } => {
-            let ps = each(specs, build::dc_motor_pendulum_params)?;
-            let p = refs!(ps);
-            Box::new(
-                DcMotorPendulum::new(DcMotorPendulumParams {
-                    viscous_coefficient: gather(&p, |q| q.viscous_coefficient),
-                    coulomb_coefficient: gather(&p, |q| q.coulomb_coefficient),
-                    gravity_coefficient: gather(&p, |q| q.gravity_coefficient),
-                    input_gain: gather(&p, |q| q.input_gain),
-                })
-                .ok()?,
-            )
-        }
-        PlantSpec::Pendulum { .. } => {
-            let ps = each(specs, build::pendulum_params)?;
-            let p = refs!(ps);
-            Box::new(
-                Pendulum::new(PendulumParams {
-                    mass: gather(&p, |q| q.mass),
-                    length: gather(&p, |q| q.length),
-                    gravity: gather(&p, |q| q.gravity),
-                    viscous_friction: gather(&p, |q| q.viscous_friction),
-                    inertia: gather(&p, |q| q.inertia),
-                })
-                .ok()?,
-            )
-        }
-        PlantSpec::DoubleIntegrator { .. } => {
-            // Parameter-free: the same chain for every run.
-            let ps = each(specs, build::double_integrator_params)?;
-            let p = refs!(ps);
-            Box::new(DoubleIntegrator::new(same(&p, |q| *q)?).ok()?)
-        }
-        PlantSpec::CartPole { .. } => {
-            let ps = each(specs, build::cart_pole_params)?;
-            let p = refs!(ps);
-            let friction = |q: &CartPoleParams<f64>| match q.cart_friction {
-                CartFriction::None => f64::NAN,
-                CartFriction::Viscous(c) | CartFriction::CoulombBsa(c) => c,
-            };
-            same(&p, |q| std::mem::discriminant(&q.cart_friction))?;
-            Box::new(
-                CartPole::new(CartPoleParams {
-                    cart_mass: gather(&p, |q| q.cart_mass),
-                    pole_mass: gather(&p, |q| q.pole_mass),
-                    half_length: gather(&p, |q| q.half_length),
-                    pole_inertia: gather(&p, |q| q.pole_inertia),
-                    gravity: gather(&p, |q| q.gravity),
-                    cart_friction: match p[0].cart_friction {
-                        CartFriction::None => CartFriction::None,
-                        CartFriction::Viscous(_) => CartFriction::Viscous(gather(&p, friction)),
-                        CartFriction::CoulombBsa(_) => {
-                            CartFriction::CoulombBsa(gather(&p, friction))
-                        }
-                    },
-                    hinge_friction: gather(&p, |q| q.hinge_friction),
-                    output: same(&p, |q| q.output)?,
-                })
-                .ok()?,
-            )
-        }
-        PlantSpec::Crane { .. } => {
-            let ps = each(specs, build::crane_params)?;
-            let p = refs!(ps);
-            Box::new(
-                Crane::new(CraneParams {
-                    trolley_mass: gather(&p, |q| q.trolley_mass),
-                    payload_mass: gather(&p, |q| q.payload_mass),
-                    rope_length: gather(&p, |q| q.rope_length),
-                    gravity: gather(&p, |q| q.gravity),
-                    friction_level: gather(&p, |q| q.friction_level),
-                    friction_smoothing: gather(&p, |q| q.friction_smoothing),
-                    friction_quadratic: gather(&p, |q| q.friction_quadratic),
-                    output: same(&p, |q| q.output)?,
-                })
-                .ok()?,
-            )
-        }
-        _ => return None,
-    })
 }
 
 /// The blocks of each run that are variant `$pat` (binding `$b`), or `None` from the caller.

@@ -34,7 +34,7 @@ use crate::compiled::compilable;
 use crate::controller::{InputGain, Mode};
 use crate::derivative::DerivativeSource;
 use crate::integrator::{Integrator, OdeSystem};
-use crate::lane_blocks::{gather, lane_plant, same, Lane, LaneLaw, LANES};
+use crate::lane_blocks::{gather, same, Lane, LaneLaw, LANES};
 use crate::lanes::{take_divergence, Lanes};
 use crate::laws::LawInput;
 use crate::pipeline::Pipeline;
@@ -65,7 +65,7 @@ pub(crate) fn run_group_polled(
     // a Riccati iteration), must agree in every lane.
     take_divergence();
     let specs: Vec<&PlantSpec> = sims.iter().map(|s| &s.plant_spec).collect();
-    let plant = lane_plant(&specs)?;
+    let plant = PlantSpec::lanes(&specs)?;
     let (plans, loops): (Vec<RunPlan>, Vec<ClosedLoop>) =
         sims.into_iter().map(Simulation::into_plan).unzip();
     let mut group = LaneLoop::gather(&loops, plant)?;

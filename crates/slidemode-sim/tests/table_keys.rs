@@ -6,7 +6,13 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use slidemode_sim::catalog::KeyDoc;
-use slidemode_sim::table_keys::{PLANT_KEYS, SIGNAL_KEYS, TABLE_KEYS};
+use slidemode_sim::kinds::plants::PLANTS;
+use slidemode_sim::table_keys::{SIGNAL_KEYS, TABLE_KEYS};
+
+/// `(kind, keys)` of every registered plant.
+fn plant_keys() -> Vec<(&'static str, &'static [KeyDoc])> {
+    PLANTS.iter().map(|p| (p.name, p.keys)).collect()
+}
 
 fn shipped() -> Vec<PathBuf> {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -94,7 +100,7 @@ fn every_key_of_the_shipped_scenarios_is_documented() {
             &file,
             &format!("plant.{kind}"),
             plant,
-            keys_of(PLANT_KEYS, kind),
+            keys_of(&plant_keys(), kind),
             &mut seen,
         );
         for list in ["reference", "disturbance"] {
@@ -119,7 +125,7 @@ fn every_key_of_the_shipped_scenarios_is_documented() {
     assert!(checked > 50, "{checked}");
     // Each required plant key is written by every scenario of that plant (it is required).
     for (kind, n) in &kinds {
-        for d in keys_of(PLANT_KEYS, kind)
+        for d in keys_of(&plant_keys(), kind)
             .iter()
             .filter(|d| d.default.is_none())
         {
@@ -132,7 +138,7 @@ fn every_key_of_the_shipped_scenarios_is_documented() {
         }
     }
     // The documentation says something for every key.
-    for (_, docs) in PLANT_KEYS.iter().chain(TABLE_KEYS).chain(SIGNAL_KEYS) {
+    for (_, docs) in plant_keys().iter().chain(TABLE_KEYS).chain(SIGNAL_KEYS) {
         for d in *docs {
             assert!(!d.doc.is_empty() && !d.ty.is_empty(), "{d:?}");
         }

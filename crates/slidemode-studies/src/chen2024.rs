@@ -8,7 +8,7 @@ use slidemode_core::controllers::backstepping_super_twisting::HydraulicModel;
 use slidemode_plants::HydraulicManipulator;
 use slidemode_sim::laws::backstepping_super_twisting::BacksteppingSuperTwisting;
 use slidemode_sim::laws::pid::Pid;
-use slidemode_sim::scenario::PlantSpec;
+use slidemode_sim::scenario::HydraulicManipulatorSpec;
 use slidemode_sim::Scenario;
 
 use crate::claims::{Claim, Verdict};
@@ -552,10 +552,9 @@ fn nominal_theta(runs: &[Run], name: &str) -> Option<[f64; 3]> {
 
 /// The hydraulic manipulator of a run's scenario.
 fn plant_of(runs: &[Run], name: &str) -> Option<HydraulicManipulator<f64>> {
-    match Scenario::from_toml(&run(runs, name)?.text).ok()?.plant {
-        PlantSpec::HydraulicManipulator(p) => HydraulicManipulator::new(p.params().ok()?).ok(),
-        _ => None,
-    }
+    let scenario = Scenario::from_toml(&run(runs, name)?.text).ok()?;
+    let p = scenario.plant.get::<HydraulicManipulatorSpec>()?;
+    HydraulicManipulator::new(p.params().ok()?).ok()
 }
 
 fn paper_claims(runs: &[Run]) -> Vec<Claim> {

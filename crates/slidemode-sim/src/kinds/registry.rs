@@ -12,7 +12,7 @@
 ///
 /// - `pub mod module;` for each kind;
 /// - `$Spec(Box<dyn $Any>)`, the parameters of whichever kind a scenario names: `kind()`,
-///   `get::<K>()`, `Clone`, `PartialEq`, `Debug` and `Deserialize` (dispatching on `NAME`);
+///   `get::<K>()`, `get_mut::<K>()`, `Clone`, `PartialEq`, `Debug` and `Deserialize` (dispatching on `NAME`);
 /// - `$NAMES`, the names in registry order, and `$entries`, the family's catalog rows, one
 ///   `$entry!(module::Type)` per kind.
 ///
@@ -43,6 +43,10 @@ macro_rules! kinds {
             /// The parameters, when they are of kind `K`.
             pub fn get<K: $Kind>(&self) -> Option<&K> {
                 self.0.as_any().downcast_ref::<K>()
+            }
+            /// The parameters, when they are of kind `K`, to edit.
+            pub fn get_mut<K: $Kind>(&mut self) -> Option<&mut K> {
+                self.0.as_any_mut().downcast_mut::<K>()
             }
             /// The parameters of kind `K`, held as whichever kind.
             pub fn new<K: $Kind>(parameters: K) -> Self {
@@ -105,6 +109,8 @@ macro_rules! erased_declarations {
         fn name(&self) -> &'static str;
         /// The parameters, for [`std::any::Any::downcast_ref`].
         fn as_any(&self) -> &dyn std::any::Any;
+        /// The parameters, for [`std::any::Any::downcast_mut`].
+        fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
         /// A copy.
         fn clone_box(&self) -> Box<dyn $Any>;
         /// Whether `other` is the same kind with equal parameters.
@@ -121,6 +127,9 @@ macro_rules! erased_methods {
             Self::NAME
         }
         fn as_any(&self) -> &dyn std::any::Any {
+            self
+        }
+        fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
             self
         }
         fn clone_box(&self) -> Box<dyn $Any> {

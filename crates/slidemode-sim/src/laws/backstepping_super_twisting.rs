@@ -365,7 +365,7 @@ fn build(
         input_limit,
         degenerate_gain,
     } = law;
-    let PlantSpec::HydraulicManipulator(plant) = plant else {
+    let Some(plant) = plant.get::<crate::scenario::HydraulicManipulatorSpec>() else {
         return Err(ScenarioError::new(
             format!("{base}.kind"),
             "backstepping_super_twisting is seed 004's law for plant.kind = \"hydraulic_manipulator\"",

@@ -1,0 +1,100 @@
+//! `kind = "double_pendulum_crane"`: P10 (plants-m2.md), the overhead crane with a hook and a
+//! payload, `M(q) q̈ = Q` ([`slidemode_plants::DoublePendulumCrane`]).
+
+use serde::Deserialize;
+
+use super::{BoxedPlant, PlantKind};
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+use crate::kinds::registry::generated_keys;
+use slidemode_plants::{DoublePendulumCrane, DoublePendulumCraneOutput, DoublePendulumCraneParams};
+
+/// `kind = "double_pendulum_crane"`: the substitute lab-scale defaults of `plants-m2.md`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DoublePendulumCraneSpec {
+    /// `M` \[kg\].
+    pub trolley_mass: f64,
+    /// `m1` \[kg\].
+    pub hook_mass: f64,
+    /// `m2` \[kg\].
+    pub payload_mass: f64,
+    /// `l1` \[m\].
+    pub hook_rope: f64,
+    /// `l2` \[m\].
+    pub payload_rope: f64,
+    /// `g` \[m/s^2\].
+    pub gravity: f64,
+    /// `f_r0` \[N\] of `F_r = f_r0 tanh(ẋ/0.01)`.
+    pub friction_level: f64,
+    /// `d1` \[N m s\].
+    pub hook_damping: f64,
+    /// `d2` \[N m s\].
+    pub payload_damping: f64,
+    /// `all` (`y = (x, θ1, θ2)`, default) or `position`.
+    pub output: DoublePendulumCraneOutputSpec,
+    /// `(x, ẋ, θ1, θ̇1, θ2, θ̇2)` at t = 0 (default at rest).
+    pub initial_state: Vec<f64>,
+}
+
+/// What the double-pendulum crane measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DoublePendulumCraneOutputSpec {
+    /// `y = (x, θ1, θ2)`.
+    #[default]
+    All,
+    /// `y = x`.
+    Position,
+}
+
+impl Default for DoublePendulumCraneSpec {
+    fn default() -> Self {
+        let p = DoublePendulumCraneParams::<f64>::lab();
+        DoublePendulumCraneSpec {
+            trolley_mass: p.trolley_mass,
+            hook_mass: p.hook_mass,
+            payload_mass: p.payload_mass,
+            hook_rope: p.hook_rope,
+            payload_rope: p.payload_rope,
+            gravity: p.gravity,
+            friction_level: p.friction_level,
+            hook_damping: p.hook_damping,
+            payload_damping: p.payload_damping,
+            output: DoublePendulumCraneOutputSpec::All,
+            initial_state: vec![0.0; 6],
+        }
+    }
+}
+
+impl PlantKind for DoublePendulumCraneSpec {
+    const NAME: &'static str = "double_pendulum_crane";
+    const SUMMARY: &'static str = "P10 overhead crane with hook and payload (plants-m2), M(q) q'' = Q; force [N], disturbances trolley force (matched) and payload force (unmatched); output all or position";
+    const KEYS: &'static [KeyDoc] = generated_keys!(DoublePendulumCraneSpec);
+
+    fn build(&self) -> Result<BoxedPlant, ScenarioError> {
+        let c = self;
+        Ok(Box::new(
+            DoublePendulumCrane::new(DoublePendulumCraneParams {
+                trolley_mass: c.trolley_mass,
+                hook_mass: c.hook_mass,
+                payload_mass: c.payload_mass,
+                hook_rope: c.hook_rope,
+                payload_rope: c.payload_rope,
+                gravity: c.gravity,
+                friction_level: c.friction_level,
+                hook_damping: c.hook_damping,
+                payload_damping: c.payload_damping,
+                output: match c.output {
+                    DoublePendulumCraneOutputSpec::All => DoublePendulumCraneOutput::All,
+                    DoublePendulumCraneOutputSpec::Position => DoublePendulumCraneOutput::Position,
+                },
+            })
+            .map_err(super::on_plant)?,
+        ))
+    }
+
+    fn initial_state(&self) -> &[f64] {
+        &self.initial_state
+    }
+}

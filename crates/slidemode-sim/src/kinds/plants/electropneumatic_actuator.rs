@@ -1,0 +1,136 @@
+//! `kind = "electropneumatic_actuator"`: P4, seeds 002 §3 / 003 §3.1, the electropneumatic bench
+//! (ISO 6358 valves, servodistributor dynamics, stiction; [`slidemode_plants::ElectropneumaticActuator`]).
+
+use serde::Deserialize;
+
+use super::{BoxedPlant, PlantKind};
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+use crate::kinds::registry::generated_keys;
+use slidemode_plants::ElectropneumaticActuator;
+
+/// `[plant] kind = "electropneumatic_actuator"`: every parameter of spec P4, named.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ElectropneumaticSpec {
+    /// Piston area `S` \[m^2\].
+    pub area: f64,
+    /// Half stroke \[m\].
+    pub half_stroke: f64,
+    /// Dead volume per chamber \[m^3\].
+    pub dead_volume: f64,
+    /// `r` \[J/(kg K)\].
+    pub gas_constant: f64,
+    /// `T` \[K\].
+    pub temperature: f64,
+    /// `k`.
+    pub polytropic_index: f64,
+    /// Supply (absolute) \[Pa\].
+    pub supply_pressure: f64,
+    /// Exhaust (absolute) \[Pa\].
+    pub exhaust_pressure: f64,
+    /// `M` \[kg\].
+    pub mass: f64,
+    /// `bv` \[N s/m\].
+    pub viscous_friction: f64,
+    /// ISO 6358 `C_max` \[m^3/(s Pa)\].
+    pub conductance: f64,
+    /// ISO 6358 `b`.
+    pub critical_ratio: f64,
+    /// ISO 6358 `ρ0` \[kg/m^3\].
+    pub reference_density: f64,
+    /// ISO 6358 `T0` \[K\].
+    pub reference_temperature: f64,
+    /// Full-scale command \[V\].
+    pub command_range: f64,
+    /// Coulomb friction \[N\].
+    pub coulomb: f64,
+    /// Stiction \[N\].
+    pub stiction: f64,
+    /// Stribeck velocity \[m/s\].
+    pub stribeck_velocity: f64,
+    /// Stick band \[m/s\].
+    pub stick_band: f64,
+    /// Servodistributor `ωn` \[rad/s\].
+    pub valve_frequency: f64,
+    /// Servodistributor `ζ`.
+    pub valve_damping: f64,
+    /// What the pressure rates and the piston force read inside an integration stage:
+    /// `clamped` (default) or `raw` pressures (the flows always read them clamped).
+    #[serde(default)]
+    pub stage_pressures: Option<StagePressuresSpec>,
+    /// `(p_P, p_N, v, y, x_v, x_v')` at t = 0.
+    pub initial_state: Vec<f64>,
+}
+
+/// `plant.stage_pressures` of the electropneumatic actuator (see
+/// [`slidemode_plants::StagePressures`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StagePressuresSpec {
+    /// Clamped to `[p_e, p_s]` (default).
+    Clamped,
+    /// The stage's raw pressures.
+    Raw,
+}
+
+impl ElectropneumaticSpec {
+    /// The physical parameters (shared by the plant and its control model).
+    pub fn params(&self) -> slidemode_plants::PneumaticParams<f64> {
+        slidemode_plants::PneumaticParams {
+            area: self.area,
+            half_stroke: self.half_stroke,
+            dead_volume: self.dead_volume,
+            gas_constant: self.gas_constant,
+            temperature: self.temperature,
+            polytropic_index: self.polytropic_index,
+            supply_pressure: self.supply_pressure,
+            exhaust_pressure: self.exhaust_pressure,
+            mass: self.mass,
+            viscous_friction: self.viscous_friction,
+            conductance: self.conductance,
+            critical_ratio: self.critical_ratio,
+            reference_density: self.reference_density,
+            reference_temperature: self.reference_temperature,
+            command_range: self.command_range,
+        }
+    }
+
+    /// The friction parameters.
+    pub fn friction(&self) -> slidemode_plants::FrictionParams<f64> {
+        slidemode_plants::FrictionParams {
+            coulomb: self.coulomb,
+            stiction: self.stiction,
+            stribeck_velocity: self.stribeck_velocity,
+            stick_band: self.stick_band,
+        }
+    }
+}
+
+impl PlantKind for ElectropneumaticSpec {
+    const NAME: &'static str = "electropneumatic_actuator";
+    const SUMMARY: &'static str = "P4 electropneumatic bench, seeds 002/003: ISO 6358 valves, servo dynamics, stiction; voltage [V], force [N]";
+    const KEYS: &'static [KeyDoc] = generated_keys!(ElectropneumaticSpec);
+
+    fn build(&self) -> Result<BoxedPlant, ScenarioError> {
+        Ok(Box::new(
+            ElectropneumaticActuator::new(
+                self.params(),
+                self.friction(),
+                self.valve_frequency,
+                self.valve_damping,
+            )
+            .map_err(super::on_plant)?
+            .with_stage_pressures(match self.stage_pressures {
+                None | Some(StagePressuresSpec::Clamped) => {
+                    slidemode_plants::StagePressures::Clamped
+                }
+                Some(StagePressuresSpec::Raw) => slidemode_plants::StagePressures::Raw,
+            }),
+        ))
+    }
+
+    fn initial_state(&self) -> &[f64] {
+        &self.initial_state
+    }
+}

@@ -1,0 +1,138 @@
+//! `kind = "hydraulic_manipulator"`: P5, seed 004 (1), (4)–(10), the 2-DOF deep-sea hydraulic
+//! manipulator (cylinders, flow law, servo valves, end stops;
+//! [`slidemode_plants::HydraulicManipulator`]).
+
+use serde::Deserialize;
+
+use super::{BoxedPlant, PlantKind};
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+use crate::kinds::registry::generated_keys;
+use slidemode_plants::HydraulicManipulator;
+
+/// `[plant] kind = "hydraulic_manipulator"`: every parameter of spec P5, named.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydraulicManipulatorSpec {
+    /// `m1, m2` \[kg\].
+    pub link_mass: [f64; 2],
+    /// `l1, l2` \[m\].
+    pub link_length: [f64; 2],
+    /// Added inertia / link inertia about its joint.
+    pub added_inertia_fraction: f64,
+    /// `cd` \[N m s^2/rad^2\].
+    pub drag_coefficient: f64,
+    /// `g` \[m/s^2\].
+    pub gravity: f64,
+    /// `Fc` \[N m\].
+    pub coulomb_friction: f64,
+    /// `b` \[N m s/rad\].
+    pub viscous_friction: f64,
+    /// `A` \[m^2\].
+    pub piston_area: f64,
+    /// `V01 = V02` \[m^3\].
+    pub chamber_volume: f64,
+    /// The lever `y = ra q`: `ra` \[m/rad\] (give this or `slider_crank`).
+    #[serde(default)]
+    pub lever_arm: Option<f64>,
+    /// A slider–crank linkage instead of the lever.
+    #[serde(default)]
+    pub slider_crank: Option<SliderCrankSpec>,
+    /// Half stroke \[m\] (end stops).
+    pub half_stroke: f64,
+    /// `Ps` \[Pa\].
+    pub supply_pressure: f64,
+    /// `Pr` \[Pa\].
+    pub return_pressure: f64,
+    /// `βe` \[Pa\].
+    pub bulk_modulus: f64,
+    /// `kq` \[m^3/(s sqrt(Pa))\].
+    pub flow_gain: f64,
+    /// Spool travel in command units (flow saturates beyond it).
+    pub valve_range: f64,
+    /// Internal leakage `Cl` \[m^3/(s Pa)\] from chamber 1 to 2; absent: 0 (seed 004's assumption).
+    #[serde(default)]
+    pub internal_leakage: Option<f64>,
+    /// Valve `ωv` \[rad/s\].
+    pub valve_frequency: f64,
+    /// Valve `ζv`.
+    pub valve_damping: f64,
+    /// `(q1, q2, q1', q2', P1_1, P1_2, P2_1, P2_2, xv1, xv2, xv1', xv2')` at t = 0.
+    pub initial_state: Vec<f64>,
+}
+
+/// `plant.slider_crank`: `y(q) = L(q) − L(0)`, `L = sqrt(a² + b² − 2ab cos(q + q0))`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SliderCrankSpec {
+    /// `a` \[m\]: joint to the cylinder's pivot.
+    pub base: f64,
+    /// `b` \[m\]: joint to the rod's attachment on the link.
+    pub crank: f64,
+    /// `q0` \[rad\]: the angle between them at q = 0, in (0, π).
+    pub offset: f64,
+}
+
+impl HydraulicManipulatorSpec {
+    /// The physical parameters; exactly one of `lever_arm` and `slider_crank` must be given.
+    pub fn params(
+        &self,
+    ) -> Result<slidemode_plants::HydraulicManipulatorParams<f64>, ScenarioError> {
+        use slidemode_plants::Linkage;
+        let linkage = match (self.lever_arm, self.slider_crank) {
+            (Some(arm), None) => Linkage::Lever { arm },
+            (None, Some(c)) => Linkage::SliderCrank {
+                base: c.base,
+                crank: c.crank,
+                offset: c.offset,
+            },
+            (Some(_), Some(_)) => {
+                return Err(ScenarioError::new(
+                    "plant.slider_crank",
+                    "give either lever_arm or slider_crank, not both",
+                ))
+            }
+            (None, None) => return Err(ScenarioError::new(
+                "plant.lever_arm",
+                "missing: give lever_arm (y = ra q) or a slider_crank = { base, crank, offset }",
+            )),
+        };
+        Ok(slidemode_plants::HydraulicManipulatorParams {
+            link_mass: self.link_mass,
+            link_length: self.link_length,
+            added_inertia_fraction: self.added_inertia_fraction,
+            drag_coefficient: self.drag_coefficient,
+            gravity: self.gravity,
+            coulomb_friction: self.coulomb_friction,
+            viscous_friction: self.viscous_friction,
+            piston_area: self.piston_area,
+            chamber_volume: self.chamber_volume,
+            linkage,
+            half_stroke: self.half_stroke,
+            supply_pressure: self.supply_pressure,
+            return_pressure: self.return_pressure,
+            bulk_modulus: self.bulk_modulus,
+            flow_gain: self.flow_gain,
+            valve_range: self.valve_range,
+            internal_leakage: self.internal_leakage.unwrap_or(0.0),
+            valve_frequency: self.valve_frequency,
+            valve_damping: self.valve_damping,
+        })
+    }
+}
+
+impl PlantKind for HydraulicManipulatorSpec {
+    const NAME: &'static str = "hydraulic_manipulator";
+    const SUMMARY: &'static str = "P5 2-DOF deep-sea hydraulic manipulator, seed 004: cylinders, flow law, servo valves, end stops; valve commands, torques [N m]";
+    const KEYS: &'static [KeyDoc] = generated_keys!(HydraulicManipulatorSpec);
+
+    fn build(&self) -> Result<BoxedPlant, ScenarioError> {
+        Ok(Box::new(
+            HydraulicManipulator::new(self.params()?).map_err(super::on_plant)?,
+        ))
+    }
+
+    fn initial_state(&self) -> &[f64] {
+        &self.initial_state
+    }
+}

@@ -1,0 +1,224 @@
+//! The plants a scenario can name (`[plant] kind = "..."`), one file each.
+//!
+//! A plant kind is a parameter struct (serde, `deny_unknown_fields`) that implements
+//! [`PlantKind`]: its name, one-line summary and per-key documentation (generated from the
+//! struct's fields and doc comments, [`generated_keys!`](crate::kinds::registry)), its builder
+//! into a [`Plant`] and, for the plants the lockstep runs in lanes, the same plant over
+//! [`Lane`]s from the same parameter function. The `kinds!` list below is the one line a new
+//! kind adds; it generates the module declaration, the catalog rows and the deserializer
+//! dispatch. The model itself lives in `slidemode-plants`. See `docs/how-to-add-a-kind.md`.
+
+use std::fmt;
+
+use slidemode_core::ParamError;
+use slidemode_plants::Plant;
+
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+use crate::lane_blocks::Lane;
+
+/// A built plant, shareable between threads.
+pub type BoxedPlant = Box<dyn Plant<f64> + Send + Sync>;
+
+/// The same plant for every run of a lockstep group.
+pub type LanePlant = Box<dyn Plant<Lane> + Send + Sync>;
+
+/// A plant a program supplies for a `kind = "external"` scenario (see
+/// [`crate::build_with_plant`]).
+pub type ExternalPlant = BoxedPlant;
+
+/// What a plant kind declares; implemented by its parameter struct.
+pub trait PlantKind:
+    serde::de::DeserializeOwned + Clone + PartialEq + fmt::Debug + Send + Sync + 'static
+{
+    /// The `kind` value, e.g. `pendulum`.
+    const NAME: &'static str;
+    /// One line: what it is, its signals and its source.
+    const SUMMARY: &'static str;
+    /// Every key of the table besides `kind`.
+    const KEYS: &'static [KeyDoc];
+
+    /// The plant, its parameters validated (errors name `plant.KEY`).
+    fn build(&self) -> Result<BoxedPlant, ScenarioError>;
+
+    /// `plant.initial_state` as written (its length and values are checked against the
+    /// built plant's states by the caller).
+    fn initial_state(&self) -> &[f64];
+
+    /// A plant a program supplies in place of [`PlantKind::build`], checked against the
+    /// table (only `external` takes one).
+    fn supplied(&self, plant: ExternalPlant) -> Result<BoxedPlant, ScenarioError> {
+        let _ = plant;
+        Err(ScenarioError::new(
+            "plant.kind",
+            "a plant was supplied, so the scenario's [plant] must be `kind = \"external\"`",
+        ))
+    }
+
+    /// Why the plant's output rate is undefined (a feedthrough), for `derivative.kind =
+    /// "measured"`; `None` (the default) when it is defined.
+    fn output_rate_undefined(&self) -> Option<&'static str> {
+        None
+    }
+
+    /// The plant of every run of a lockstep group (lane `j` from `each[j]`), for the kinds
+    /// whose model is generic over its scalar; `None` (the default) when the kind is not run
+    /// in lanes or the runs differ in more than numbers.
+    fn lanes(each: &[&Self]) -> Option<LanePlant> {
+        let _ = each;
+        None
+    }
+}
+
+/// [`PlantKind`] without its type, for [`PlantSpec`].
+trait AnyPlant: fmt::Debug + Send + Sync {
+    crate::kinds::registry::erased_declarations!(AnyPlant);
+    fn build(&self) -> Result<BoxedPlant, ScenarioError>;
+    fn initial_state(&self) -> &[f64];
+    fn supplied(&self, plant: ExternalPlant) -> Result<BoxedPlant, ScenarioError>;
+    fn output_rate_undefined(&self) -> Option<&'static str>;
+    fn lanes(&self, each: &[&PlantSpec]) -> Option<LanePlant>;
+}
+
+impl<K: PlantKind> AnyPlant for K {
+    crate::kinds::registry::erased_methods!(AnyPlant);
+    fn build(&self) -> Result<BoxedPlant, ScenarioError> {
+        PlantKind::build(self)
+    }
+    fn initial_state(&self) -> &[f64] {
+        PlantKind::initial_state(self)
+    }
+    fn supplied(&self, plant: ExternalPlant) -> Result<BoxedPlant, ScenarioError> {
+        PlantKind::supplied(self, plant)
+    }
+    fn output_rate_undefined(&self) -> Option<&'static str> {
+        PlantKind::output_rate_undefined(self)
+    }
+    fn lanes(&self, each: &[&PlantSpec]) -> Option<LanePlant> {
+        let each: Vec<&K> = each.iter().map(|s| s.get::<K>()).collect::<Option<_>>()?;
+        K::lanes(&each)
+    }
+}
+
+/// One catalog line per plant kind, with its keys.
+#[derive(Debug, Clone, Copy)]
+pub struct PlantEntry {
+    /// The `kind` value.
+    pub name: &'static str,
+    /// One line.
+    pub summary: &'static str,
+    /// Its keys.
+    pub keys: &'static [KeyDoc],
+}
+
+/// A plant's catalog row, from its [`PlantKind`].
+macro_rules! plant_entry {
+    ($module:ident :: $kind:ident) => {
+        PlantEntry {
+            name: <$module::$kind as PlantKind>::NAME,
+            summary: <$module::$kind as PlantKind>::SUMMARY,
+            keys: <$module::$kind as PlantKind>::KEYS,
+        }
+    };
+}
+
+crate::kinds::registry::kinds! {
+    spec PlantSpec: dyn AnyPlant, trait PlantKind, expecting "a plant table with `kind`";
+    names PLANT_NAMES; entries PLANTS: PlantEntry = plant_entry;
+    pendulum::PendulumSpec,
+    two_link_arm::TwoLinkArmSpec,
+    electropneumatic_actuator::ElectropneumaticSpec,
+    hydraulic_manipulator::HydraulicManipulatorSpec,
+    double_integrator::DoubleIntegratorSpec,
+    cart_pole::CartPoleSpec,
+    crane::CraneSpec,
+    double_pendulum_crane::DoublePendulumCraneSpec,
+    quadrotor::QuadrotorSpec,
+    pmsm::PmsmSpec,
+    surface_vessel::SurfaceVesselSpec,
+    state_space::StateSpaceSpec,
+    external::ExternalPlantSpec,
+    dc_motor_pendulum::DcMotorPendulumSpec,
+}
+
+impl PlantSpec {
+    /// The plant and its initial state, checked: `supplied` is the plant a program gives for
+    /// an `external` table (refused for every other kind).
+    pub fn build(
+        &self,
+        supplied: Option<ExternalPlant>,
+    ) -> Result<(BoxedPlant, Vec<f64>), ScenarioError> {
+        let plant = match supplied {
+            None => self.0.build()?,
+            Some(p) => self.0.supplied(p)?,
+        };
+        let x0 = self.0.initial_state();
+        let names: Vec<&str> = plant.states().iter().map(|s| s.name).collect();
+        if x0.len() != names.len() {
+            return Err(ScenarioError::new(
+                "plant.initial_state",
+                format!(
+                    "must have {} entries ({}), got {}",
+                    names.len(),
+                    names.join(", "),
+                    x0.len()
+                ),
+            ));
+        }
+        for (i, v) in x0.iter().enumerate() {
+            finite(&format!("plant.initial_state[{i}]"), *v)?;
+        }
+        Ok((plant, x0.to_vec()))
+    }
+
+    /// See [`PlantKind::output_rate_undefined`].
+    pub fn output_rate_undefined(&self) -> Option<&'static str> {
+        self.0.output_rate_undefined()
+    }
+
+    /// The plant of every run of a lockstep group (see [`PlantKind::lanes`]); `None` when the
+    /// runs' plants are of different kinds or the kind is not run in lanes.
+    pub(crate) fn lanes(each: &[&PlantSpec]) -> Option<LanePlant> {
+        each.first()?.0.lanes(each)
+    }
+}
+
+// ---- helpers the plant files share ----
+
+/// A constructor's error on a key of the plant table: `plant.NAME`.
+pub(crate) fn on_plant(e: ParamError) -> ScenarioError {
+    ScenarioError::from_param("plant", e)
+}
+
+/// `v`, when finite.
+pub(crate) fn finite(path: &str, v: f64) -> Result<f64, ScenarioError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ScenarioError::new(
+            path,
+            format!("must be a finite number, got {v}"),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_plant_kind_has_a_documented_catalog_row_and_a_unique_name() {
+        let mut seen = std::collections::BTreeSet::new();
+        for p in PLANTS {
+            assert!(seen.insert(p.name), "{} is registered twice", p.name);
+            assert!(!p.summary.is_empty(), "{} has no summary", p.name);
+            assert!(!p.keys.is_empty(), "{} documents no key", p.name);
+            let row = crate::catalog::catalog()
+                .iter()
+                .find(|e| e.key == "plant.kind" && e.kind == p.name)
+                .unwrap_or_else(|| panic!("{} is not in the catalog", p.name));
+            assert!(row.documented && row.keys == p.keys, "{}", p.name);
+        }
+        assert_eq!(PLANT_NAMES.len(), PLANTS.len());
+    }
+}

@@ -1,0 +1,97 @@
+//! `kind = "pmsm"`: P12 (plants-m2.md), the surface permanent-magnet synchronous motor in the dq
+//! frame, the BLY171D motor by default ([`slidemode_plants::Pmsm`]).
+
+use serde::Deserialize;
+
+use super::{BoxedPlant, PlantKind};
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+use crate::kinds::registry::generated_keys;
+use slidemode_plants::{Pmsm, PmsmOutput, PmsmParams};
+
+/// `kind = "pmsm"`: every parameter defaults to the BLY171D motor of `plants-m2.md`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PmsmSpec {
+    /// `p`.
+    pub pole_pairs: f64,
+    /// `R_s` \[Ω\].
+    pub resistance: f64,
+    /// `L_d` \[H\].
+    pub inductance_d: f64,
+    /// `L_q` \[H\].
+    pub inductance_q: f64,
+    /// `ψ_f` \[Wb\].
+    pub flux: f64,
+    /// `J` \[kg m^2\].
+    pub inertia: f64,
+    /// `B` \[N m s\].
+    pub friction: f64,
+    /// Adds the rotor angle `θ_m` as a fourth state.
+    pub with_angle: bool,
+    /// `currents_and_speed` (`y = (i_d, i_q, ω_m)`, default) or `d_current_and_speed`
+    /// (`y = (i_d, ω_m)`, one output per voltage for per-channel laws).
+    pub output: PmsmOutputSpec,
+    /// `(i_d, i_q, ω_m[, θ_m])` at t = 0 (default at rest).
+    pub initial_state: Vec<f64>,
+}
+
+/// What the drive measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum PmsmOutputSpec {
+    /// `y = (i_d, i_q, ω_m)`.
+    #[default]
+    CurrentsAndSpeed,
+    /// `y = (i_d, ω_m)`.
+    DCurrentAndSpeed,
+}
+
+impl Default for PmsmSpec {
+    fn default() -> Self {
+        let p = slidemode_plants::PmsmParams::<f64>::bly171d();
+        PmsmSpec {
+            pole_pairs: p.pole_pairs,
+            resistance: p.resistance,
+            inductance_d: p.inductance_d,
+            inductance_q: p.inductance_q,
+            flux: p.flux,
+            inertia: p.inertia,
+            friction: p.friction,
+            with_angle: false,
+            output: PmsmOutputSpec::CurrentsAndSpeed,
+            initial_state: vec![0.0; 3],
+        }
+    }
+}
+
+impl PlantKind for PmsmSpec {
+    const NAME: &'static str = "pmsm";
+    const SUMMARY: &'static str = "P12 surface PMSM in the dq frame (plants-m2), BLY171D by default; voltages v_d, v_q [V], load torque [N m]; output currents_and_speed or d_current_and_speed";
+    const KEYS: &'static [KeyDoc] = generated_keys!(PmsmSpec);
+
+    fn build(&self) -> Result<BoxedPlant, ScenarioError> {
+        let m = self;
+        Ok(Box::new(
+            Pmsm::new(PmsmParams {
+                pole_pairs: m.pole_pairs,
+                resistance: m.resistance,
+                inductance_d: m.inductance_d,
+                inductance_q: m.inductance_q,
+                flux: m.flux,
+                inertia: m.inertia,
+                friction: m.friction,
+                with_angle: m.with_angle,
+                output: match m.output {
+                    PmsmOutputSpec::CurrentsAndSpeed => PmsmOutput::CurrentsAndSpeed,
+                    PmsmOutputSpec::DCurrentAndSpeed => PmsmOutput::DCurrentAndSpeed,
+                },
+            })
+            .map_err(super::on_plant)?,
+        ))
+    }
+
+    fn initial_state(&self) -> &[f64] {
+        &self.initial_state
+    }
+}

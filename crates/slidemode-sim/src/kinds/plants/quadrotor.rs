@@ -1,0 +1,114 @@
+//! `kind = "quadrotor"`: P11 (plants-m2.md), the quadrotor with '+' rotors, Z-Y-X Euler angles
+//! and z up, Luukkonen's parameters by default ([`slidemode_plants::Quadrotor`]).
+
+use serde::Deserialize;
+
+use super::{BoxedPlant, PlantKind};
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+use crate::kinds::registry::generated_keys;
+use slidemode_plants::{QuadInput, QuadOutput, Quadrotor, QuadrotorParams};
+
+/// `kind = "quadrotor"`: every parameter defaults to `plants-m2.md`'s (Luukkonen 2011).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct QuadrotorSpec {
+    /// `m` \[kg\].
+    pub mass: f64,
+    /// `l` \[m\].
+    pub arm: f64,
+    /// `Ixx` \[kg m^2\].
+    pub inertia_xx: f64,
+    /// `Iyy` \[kg m^2\].
+    pub inertia_yy: f64,
+    /// `Izz` \[kg m^2\].
+    pub inertia_zz: f64,
+    /// `c_τ = k_m/k_f` \[m\].
+    pub torque_ratio: f64,
+    /// Per-rotor thrust limit `f_max` \[N\] (default none).
+    pub thrust_limit: Option<f64>,
+    /// `g` \[m/s^2\].
+    pub gravity: f64,
+    /// `wrench` (`(T, τx, τy, τz)`, default) or `thrusts` (`f1 … f4`).
+    pub input: QuadInputSpec,
+    /// `altitude_attitude` (`(z, φ, θ, ψ)`, default) or `pose` (`(x, y, z, φ, θ, ψ)`).
+    pub output: QuadOutputSpec,
+    /// The 12 states at t = 0 (default at rest at the origin).
+    pub initial_state: Vec<f64>,
+}
+
+/// The quadrotor's inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum QuadInputSpec {
+    /// `(T, τx, τy, τz)`.
+    #[default]
+    Wrench,
+    /// `f1 … f4`.
+    Thrusts,
+}
+
+/// The quadrotor's outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum QuadOutputSpec {
+    /// `(z, φ, θ, ψ)`.
+    #[default]
+    AltitudeAttitude,
+    /// `(x, y, z, φ, θ, ψ)`.
+    Pose,
+}
+
+impl Default for QuadrotorSpec {
+    fn default() -> Self {
+        let p = slidemode_plants::QuadrotorParams::<f64>::luukkonen();
+        QuadrotorSpec {
+            mass: p.mass,
+            arm: p.arm,
+            inertia_xx: p.inertia_xx,
+            inertia_yy: p.inertia_yy,
+            inertia_zz: p.inertia_zz,
+            torque_ratio: p.torque_ratio,
+            thrust_limit: None,
+            gravity: p.gravity,
+            input: QuadInputSpec::Wrench,
+            output: QuadOutputSpec::AltitudeAttitude,
+            initial_state: vec![0.0; 12],
+        }
+    }
+}
+
+impl PlantKind for QuadrotorSpec {
+    const NAME: &'static str = "quadrotor";
+    const SUMMARY: &'static str = "P11 quadrotor (plants-m2), '+' rotors, Z-Y-X Euler angles, z up; input wrench or thrusts, output altitude_attitude or pose; input matrix diag(m/(c phi c theta), Ixx, Iyy, Izz)";
+    const KEYS: &'static [KeyDoc] = generated_keys!(QuadrotorSpec);
+
+    fn build(&self) -> Result<BoxedPlant, ScenarioError> {
+        let q = self;
+        Ok(Box::new(
+            Quadrotor::new(QuadrotorParams {
+                mass: q.mass,
+                arm: q.arm,
+                inertia_xx: q.inertia_xx,
+                inertia_yy: q.inertia_yy,
+                inertia_zz: q.inertia_zz,
+                torque_ratio: q.torque_ratio,
+                thrust_limit: q.thrust_limit,
+                gravity: q.gravity,
+                input: match q.input {
+                    QuadInputSpec::Wrench => QuadInput::Wrench,
+                    QuadInputSpec::Thrusts => QuadInput::Thrusts,
+                },
+                output: match q.output {
+                    QuadOutputSpec::AltitudeAttitude => QuadOutput::AltitudeAttitude,
+                    QuadOutputSpec::Pose => QuadOutput::Pose,
+                },
+            })
+            .map_err(super::on_plant)?,
+        ))
+    }
+
+    fn initial_state(&self) -> &[f64] {
+        &self.initial_state
+    }
+}

@@ -1,0 +1,128 @@
+//! `kind = "state_space"`: P7, the linear plant `ẋ = A x + B u + E d`, `y = C x + D u` from its
+//! matrices, given as arrays of rows ([`slidemode_plants::StateSpace`]).
+
+use serde::Deserialize;
+
+use super::{BoxedPlant, PlantKind};
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+use crate::kinds::registry::generated_keys;
+use slidemode_plants::{StateSpace, StateSpaceParams};
+
+/// `[plant] kind = "state_space"`: P7, `ẋ = A x + B u + E d`, `y = C x + D u`; matrices as
+/// arrays of rows.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateSpaceSpec {
+    /// `A`, n × n.
+    pub a: Vec<Vec<f64>>,
+    /// `B`, n × m.
+    pub b: Vec<Vec<f64>>,
+    /// `E`, n × q (default `B`: matched).
+    #[serde(default)]
+    pub e: Option<Vec<Vec<f64>>>,
+    /// `C`, p × n.
+    pub c: Vec<Vec<f64>>,
+    /// `D`, p × m (default zero).
+    #[serde(default)]
+    pub d: Option<Vec<Vec<f64>>>,
+    /// `x(0)`, n entries.
+    pub initial_state: Vec<f64>,
+}
+
+/// A matrix given as rows, flattened row-major after checking its shape: `rows` rows (when
+/// known) of `cols` entries each (when known); returns `(entries, rows, cols)`.
+fn matrix(
+    key: &str,
+    rows_of: &[Vec<f64>],
+    rows: Option<usize>,
+    cols: Option<usize>,
+    shape: &str,
+) -> Result<(Vec<f64>, usize, usize), ScenarioError> {
+    let path = format!("plant.{key}");
+    if rows_of.is_empty() {
+        return Err(ScenarioError::new(
+            &path,
+            format!("needs at least one row ({shape})"),
+        ));
+    }
+    if let Some(r) = rows.filter(|r| *r != rows_of.len()) {
+        return Err(ScenarioError::new(
+            &path,
+            format!("has {} rows; {shape} needs {r}", rows_of.len()),
+        ));
+    }
+    let width = cols.unwrap_or(rows_of[0].len());
+    let mut flat = Vec::with_capacity(rows_of.len() * width);
+    for (i, row) in rows_of.iter().enumerate() {
+        if row.len() != width {
+            return Err(ScenarioError::new(
+                format!("{path}[{i}]"),
+                format!("has {} entries; {shape} needs {width} per row", row.len()),
+            ));
+        }
+        for (j, v) in row.iter().enumerate() {
+            super::finite(&format!("{path}[{i}][{j}]"), *v)?;
+        }
+        flat.extend_from_slice(row);
+    }
+    Ok((flat, rows_of.len(), width))
+}
+
+fn state_space(
+    a: &[Vec<f64>],
+    b: &[Vec<f64>],
+    e: Option<&[Vec<f64>]>,
+    c: &[Vec<f64>],
+    d: Option<&[Vec<f64>]>,
+) -> Result<StateSpace<f64>, ScenarioError> {
+    let (a, n, _) = matrix("a", a, None, Some(a.len()), "A (n × n)")?;
+    let (b, _, m) = matrix("b", b, Some(n), None, "B (n × m)")?;
+    let e = e
+        .map(|e| matrix("e", e, Some(n), None, "E (n × q)"))
+        .transpose()?;
+    let (c, p, _) = matrix("c", c, None, Some(n), "C (p × n)")?;
+    let d = d
+        .map(|d| matrix("d", d, Some(p), Some(m), "D (p × m)"))
+        .transpose()?;
+    StateSpace::new(StateSpaceParams {
+        a: &a,
+        b: &b,
+        e: e.as_ref().map(|(v, _, _)| v.as_slice()),
+        c: &c,
+        d: d.as_ref().map(|(v, _, _)| v.as_slice()),
+        states: n,
+        inputs: m,
+        outputs: p,
+        disturbances: e.as_ref().map_or(m, |(_, _, q)| *q),
+    })
+    .map_err(super::on_plant)
+}
+
+impl PlantKind for StateSpaceSpec {
+    const NAME: &'static str = "state_space";
+    const SUMMARY: &'static str = "P7 linear plant x' = Ax + Bu + Ed, y = Cx + Du from matrices (rows); up to 12 states, 6 inputs/outputs/disturbances";
+    const KEYS: &'static [KeyDoc] = generated_keys!(StateSpaceSpec);
+
+    fn build(&self) -> Result<BoxedPlant, ScenarioError> {
+        Ok(Box::new(state_space(
+            &self.a,
+            &self.b,
+            self.e.as_deref(),
+            &self.c,
+            self.d.as_deref(),
+        )?))
+    }
+
+    fn initial_state(&self) -> &[f64] {
+        &self.initial_state
+    }
+
+    fn output_rate_undefined(&self) -> Option<&'static str> {
+        let feedthrough = self.d.iter().flatten().flatten().any(|v| *v != 0.0);
+        feedthrough.then_some(
+            "`measured` reads the plant's output rate, which a feedthrough D ≠ 0 leaves \
+             undefined (it needs u'); use a differentiator (backward_difference, levant, ...)",
+        )
+    }
+}

@@ -1,0 +1,61 @@
+//! `kind = "two_link_arm"`: P2, seed 000 (49)–(51), the planar two-link arm
+//! `M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + p(t)` ([`slidemode_plants::TwoLinkArm`]).
+
+use serde::Deserialize;
+
+use super::{BoxedPlant, PlantKind};
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+use crate::kinds::registry::generated_keys;
+use slidemode_plants::{TwoLinkArm, TwoLinkArmParams};
+
+/// `[plant] kind = "two_link_arm"`: P2, seed 000 (49)–(51).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TwoLinkArmSpec {
+    /// `m1` \[kg\].
+    pub mass1: f64,
+    /// `m2` \[kg\].
+    pub mass2: f64,
+    /// `Iz1` \[kg m^2\].
+    pub inertia1: f64,
+    /// `Iz2` \[kg m^2\].
+    pub inertia2: f64,
+    /// `l1` \[m\].
+    pub length1: f64,
+    /// `r1` \[m\].
+    pub com1: f64,
+    /// `r2` \[m\].
+    pub com2: f64,
+    /// `g` \[m/s^2\].
+    pub gravity: f64,
+    /// `(q1, q2, q1', q2')` at t = 0.
+    pub initial_state: Vec<f64>,
+}
+
+impl PlantKind for TwoLinkArmSpec {
+    const NAME: &'static str = "two_link_arm";
+    const SUMMARY: &'static str =
+        "P2 planar two-link arm, seed 000 (49)-(51); torques [N m], disturbance p(t) [N m]";
+    const KEYS: &'static [KeyDoc] = generated_keys!(TwoLinkArmSpec);
+
+    fn build(&self) -> Result<BoxedPlant, ScenarioError> {
+        Ok(Box::new(
+            TwoLinkArm::new(TwoLinkArmParams {
+                mass1: self.mass1,
+                mass2: self.mass2,
+                inertia1: self.inertia1,
+                inertia2: self.inertia2,
+                length1: self.length1,
+                com1: self.com1,
+                com2: self.com2,
+                gravity: self.gravity,
+            })
+            .map_err(super::on_plant)?,
+        ))
+    }
+
+    fn initial_state(&self) -> &[f64] {
+        &self.initial_state
+    }
+}
