@@ -1,4 +1,7 @@
 //! Scenario → [`Simulation`]: every value, rate and dimension is checked here, before step 0.
+//!
+//! Length: one builder per scenario table, with an arm per plant and derivative source kind in
+//! `build_plant` and `derivative_start`; those arms leave for kinds/ in the move.
 
 use std::collections::VecDeque;
 

@@ -1,5 +1,8 @@
 //! Sweeps: grids and Monte-Carlo draws over any scenario values, as a [`Batch`] of variants.
 //!
+//! Length: the sweep file, its spec (grids and draws by key path), the runs and their statistics;
+//! split when it moves to runs/.
+//!
 //! A sweep file (`SWEEP.toml`) names parameters by key path, each either a grid axis
 //! (`values = [..]`) or a random draw (`relative = 0.2`: uniform within ±20 % of the scenario's
 //! value; `uniform = [lo, hi]`; `normal = { mean = .., sd = .. }`):
