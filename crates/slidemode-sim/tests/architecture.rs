@@ -361,7 +361,7 @@ fn parts_import_downwards_without_cycles_and_files_stay_short() {
         .flat_map(|((segs, ..), s)| {
             s.test_mods
                 .iter()
-                .map(|m| [&segs[..], &[m.clone()]].concat())
+                .map(|m| [&segs[..], std::slice::from_ref(m)].concat())
         })
         .collect();
     let counted = |m: &[String]| !m.is_empty() && !test_only.iter().any(|t| m.starts_with(t));
