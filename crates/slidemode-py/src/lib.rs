@@ -18,7 +18,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 use slidemode_sim::batch::BatchOptions;
-use slidemode_sim::error::DivergenceKind;
+use slidemode_sim::divergence::DivergenceKind;
 use slidemode_sim::overrides::apply_assignments;
 use slidemode_sim::recorder::TimeSeries;
 use slidemode_sim::sweep::{outcomes_from_json, outcomes_to_json, Sweep};

@@ -820,7 +820,7 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
         second_derivative: derivative.provides_second_derivative(),
     };
     let controller = match c.law.build(&ctx)? {
-        BuiltLaw::Manipulator(stage) => {
+        BuiltLaw::MeasuredState(stage) => {
             for (key, given) in [
                 ("controller.input_gain", c.input_gain.is_some()),
                 ("controller.pre_feedback", c.pre_feedback.is_some()),
@@ -840,7 +840,7 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
             let ts = c
                 .sample_time
                 .expect("checked by the backstepping_super_twisting builder");
-            Controller::hydraulic(*stage, steps_of("controller.sample_time", ts, dt)?, nu)
+            Controller::measured_state(stage, steps_of("controller.sample_time", ts, dt)?, nu)
         }
         BuiltLaw::Whole(law) => {
             law.check_plant(plant.as_ref())?;
@@ -960,13 +960,13 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
     lp.pre_feedback = pre_feedback;
     // The channel laws and derivative sources read r, r', r'' (LawInput); the pneumatic
     // pre-feedback and C9 read higher derivatives.
-    let reads_jerk = lp.pre_feedback.is_some() || lp.controller.hydraulic.is_some();
+    let reads_jerk = lp.pre_feedback.is_some() || lp.controller.state_law.is_some();
     lp.set_reference_order(if reads_jerk { MAX_DERIVATIVE } else { 2 });
     let x0 = lp.initial_state(&x0, &reference_x0);
     let state_names = state_names(&lp);
     Ok(Simulation {
         name: s.name.clone(),
-        integrator: Integrator::new(sim.integrator, x0.len()),
+        integrator: Integrator::new(sim.integrator.into(), x0.len()),
         x0,
         lp,
         dt,
@@ -975,7 +975,7 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
         divergence_bound,
         state_names,
         metrics,
-        plant_spec: s.plant.clone(),
+        plant_lanes: std::sync::Arc::new(s.plant.clone()),
     })
 }
 

@@ -21,7 +21,7 @@ use crate::actuator::Actuator;
 use crate::closed_loop::{ClosedLoop, Layout, ReferenceChannel};
 use crate::controller::{Controller, InputGain, Mode};
 use crate::derivative::DerivativeSource;
-use crate::error::DivergenceError;
+use crate::divergence::DivergenceError;
 use crate::integrator::OdeSystem;
 use crate::laws::LawStage;
 use crate::pipeline::Pipeline;
@@ -69,7 +69,7 @@ pub(crate) fn compilable(lp: &ClosedLoop) -> bool {
         && matches!(lp.references.as_slice(), [ReferenceChannel::Signal(_)])
         && lp.pre_feedback.is_none()
         && c.laws.is_some()
-        && c.hydraulic.is_none()
+        && c.state_law.is_none()
         && c.whole.is_none()
         && c.compensation.is_none()
         && lp.actuator.dynamics.is_none()

@@ -8,8 +8,7 @@
 use slidemode_core::diagnostics::Field;
 use slidemode_plants::Plant;
 
-use crate::laws::backstepping_super_twisting::HydraulicBackstepping;
-use crate::laws::{LawStage, WholePlantLaw};
+use crate::law_stage::{LawStage, MeasuredStateLaw, WholePlantLaw};
 use crate::signal::Derivatives;
 
 /// How `ν` becomes `u_c`.
@@ -31,10 +30,10 @@ pub(crate) enum Mode {
 /// The controller stage: per-channel laws, or one law for the whole manipulator (C9).
 #[derive(Debug, Clone)]
 pub(crate) struct Controller {
-    /// `None` when `hydraulic` is set.
+    /// `None` when `state_law` or `whole` is set.
     pub laws: Option<Box<dyn LawStage>>,
-    /// Seed 004's C9, sampled only.
-    pub hydraulic: Option<Box<HydraulicBackstepping>>,
+    /// A law on the measured plant state (seed 004's C9), sampled only.
+    pub state_law: Option<Box<dyn MeasuredStateLaw>>,
     /// A law on the whole plant (hierarchical SMC), continuous or sampled.
     pub whole: Option<Box<dyn WholePlantLaw>>,
     /// `ë` per channel where the derivative source estimates it (set by the loop), else zeros.
@@ -74,7 +73,7 @@ impl Controller {
         Controller {
             laws: Some(laws),
             width,
-            hydraulic: None,
+            state_law: None,
             whole: None,
             compensation: None,
             second: vec![0.0; n],
@@ -88,13 +87,13 @@ impl Controller {
         }
     }
 
-    /// C9 for the whole manipulator: sampled, no input gain.
-    pub fn hydraulic(law: HydraulicBackstepping, period_steps: u64, inputs: usize) -> Self {
-        let width = HydraulicBackstepping::fields().len();
+    /// A law on the measured plant state (C9): sampled, no input gain.
+    pub fn measured_state(law: Box<dyn MeasuredStateLaw>, period_steps: u64, inputs: usize) -> Self {
+        let width = law.fields().len();
         Controller {
             laws: None,
             width,
-            hydraulic: Some(Box::new(law)),
+            state_law: Some(law),
             whole: None,
             compensation: None,
             second: vec![0.0; inputs],
@@ -115,7 +114,7 @@ impl Controller {
         Controller {
             laws: None,
             width,
-            hydraulic: None,
+            state_law: None,
             whole: Some(law),
             compensation: None,
             second: vec![0.0; outputs],
@@ -131,10 +130,11 @@ impl Controller {
 
     /// The diagnostics of each channel.
     pub fn fields(&self) -> &'static [Field] {
-        match (&self.laws, &self.whole) {
-            (Some(laws), _) => laws.fields(),
-            (None, Some(whole)) => whole.fields(),
-            (None, None) => HydraulicBackstepping::fields(),
+        match (&self.laws, &self.whole, &self.state_law) {
+            (Some(laws), _, _) => laws.fields(),
+            (None, Some(whole), _) => whole.fields(),
+            (None, None, Some(law)) => law.fields(),
+            (None, None, None) => &[],
         }
     }
 
@@ -266,7 +266,7 @@ impl Controller {
         if !self.is_instant(k) {
             return;
         }
-        if let Some(h) = &mut self.hydraulic {
+        if let Some(h) = &mut self.state_law {
             h.step(y_m, measured, r, &mut self.held_u, &mut self.held_diag);
             return;
         }

@@ -15,7 +15,8 @@ use serde::Serialize;
 use crate::build::{build_derivative_block, build_sensor, positive, DEFAULT_DIVERGENCE_BOUND};
 use crate::controller::Mode;
 use crate::derivative::{DerivativeBlock, DerivativeInput};
-use crate::error::{DivergenceError, DivergenceKind, ScenarioError};
+use crate::divergence::{DivergenceError, DivergenceKind};
+use crate::error::ScenarioError;
 use crate::integrator::{Integrator, OdeSystem};
 use crate::recorder::{Column, TimeSeries, STOP_POLL_STEPS};
 use crate::scenario::{DerivativeSpec, DifferentiationScenario};
@@ -229,7 +230,7 @@ impl DifferentiationStudy {
             signal: s.signal.clone(),
             unit: s.unit.clone().unwrap_or_else(|| "-".to_string()),
             sensor,
-            integrator: Integrator::new(s.simulation.integrator, offset),
+            integrator: Integrator::new(s.simulation.integrator.into(), offset),
             x0,
             entries,
             dt,
@@ -602,7 +603,7 @@ pub fn differentiate_samples_until(
     if let (true, Some(first)) = (built.first_sample, y.first()) {
         block.start_on_sample(mode, *first, &mut x);
     }
-    let mut integrator = Integrator::new(crate::scenario::IntegratorKind::Rk4, n);
+    let mut integrator = Integrator::new(crate::integrator::Method::Rk4, n);
     let mut out = Vec::with_capacity(y.len() * orders.len());
     for (k, &sample) in y.iter().enumerate() {
         if k as u64 % STOP_POLL_STEPS == 0 && stop() {

@@ -1,4 +1,5 @@
-//! Errors of the simulator: bad scenarios (with the key path) and divergence (with time and state).
+//! Errors of a scenario the simulator refuses (with the key path), and the number format of every
+//! message (a run that stops early is `crate::divergence`).
 
 use std::fmt;
 
@@ -48,42 +49,6 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
-/// A run that stopped because a state left the admissible region or a signal of the loop
-/// became non-finite.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DivergenceError {
-    /// Time of the first bad value \[s\].
-    pub time: f64,
-    /// Integration step index at that time.
-    pub step: u64,
-    /// Which state (e.g. `plant.omega`) or recorded signal (a `timeseries.csv` column such as
-    /// `input.voltage` or `controller.theta.alpha`).
-    pub state: String,
-    /// Its value (non-finite, or a state beyond the bound).
-    pub value: f64,
-    /// The configured bound `simulation.divergence_bound`.
-    pub bound: f64,
-    /// What `state` names: a state, a recorded signal, or a metric.
-    pub kind: DivergenceKind,
-    /// The metrics of the samples before the divergence (closed loops).
-    pub partial: Option<Box<crate::simulation::Metrics>>,
-}
-
-/// What left the admissible region.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DivergenceKind {
-    /// A state: non-finite, or beyond `simulation.divergence_bound`.
-    State,
-    /// A recorded signal (a `timeseries.csv` column): non-finite.
-    Signal,
-    /// A metric (`output.q1.ise`): it overflowed although every sample was finite.
-    Metric,
-    /// Not a divergence: the caller asked the run to stop
-    /// ([`RowSink::stop_requested`](crate::recorder::RowSink::stop_requested), e.g. Ctrl-C in
-    /// Python); `state` is empty and `value` NaN.
-    Interrupted,
-}
-
 /// A number in shortest round-trip form, in scientific notation when very large or small
 /// (`1e110`, not 111 digits).
 pub fn number(v: f64) -> String {
@@ -94,44 +59,6 @@ pub fn number(v: f64) -> String {
         format!("{v}")
     }
 }
-
-impl fmt::Display for DivergenceError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let (what, why) = match self.kind {
-            DivergenceKind::State if self.value.is_finite() => (
-                "state",
-                format!(
-                    "exceeded simulation.divergence_bound = {}",
-                    number(self.bound)
-                ),
-            ),
-            DivergenceKind::State => ("state", "became non-finite".to_string()),
-            DivergenceKind::Signal => ("signal", "became non-finite".to_string()),
-            DivergenceKind::Metric => (
-                "metric",
-                "overflowed (its samples are finite but too large to sum)".to_string(),
-            ),
-            DivergenceKind::Interrupted => {
-                return write!(
-                    f,
-                    "run interrupted on request at t = {} s (step {})",
-                    number(self.time),
-                    self.step
-                );
-            }
-        };
-        write!(
-            f,
-            "simulation diverged at t = {} s (step {}): {what} `{}` = {} {why}",
-            number(self.time),
-            self.step,
-            self.state,
-            number(self.value)
-        )
-    }
-}
-
-impl std::error::Error for DivergenceError {}
 
 #[cfg(test)]
 mod tests {
@@ -144,20 +71,5 @@ mod tests {
         assert_eq!(number(0.0001), "0.0001");
         assert_eq!(number(1.61), "1.61");
         assert_eq!(number(f64::INFINITY), "inf");
-        let e = DivergenceError {
-            time: 1.5,
-            step: 15,
-            state: "plant.omega".into(),
-            value: 1e110,
-            bound: 1e6,
-            kind: DivergenceKind::State,
-            partial: None,
-        };
-        let text = e.to_string();
-        assert!(
-            text.contains("= 1e110 exceeded simulation.divergence_bound = 1e6"),
-            "{text}"
-        );
-        assert!(text.len() < 150, "{text}");
     }
 }

@@ -1,7 +1,14 @@
 //! Fixed-step integrators: classic RK4 and explicit Euler. Time is always `k · dt`, never an
 //! accumulated sum, so step `k` starts at exactly the same time in every run.
 
-use crate::scenario::IntegratorKind;
+/// The integration method (`simulation.integrator` of a scenario).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Classic fourth-order Runge–Kutta.
+    Rk4,
+    /// Explicit (forward) Euler.
+    Euler,
+}
 
 /// A system `x' = f(t, x)` (the closed loop). `&mut self` lets it reuse scratch buffers.
 pub trait OdeSystem {
@@ -12,14 +19,14 @@ pub trait OdeSystem {
 /// A fixed-step integrator with preallocated stage buffers.
 #[derive(Debug, Clone)]
 pub struct Integrator {
-    kind: IntegratorKind,
+    kind: Method,
     k: [Vec<f64>; 4],
     tmp: Vec<f64>,
 }
 
 impl Integrator {
     /// For a state of dimension `n`.
-    pub fn new(kind: IntegratorKind, n: usize) -> Self {
+    pub fn new(kind: Method, n: usize) -> Self {
         Integrator {
             kind,
             k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
@@ -28,7 +35,7 @@ impl Integrator {
     }
 
     /// The method.
-    pub fn kind(&self) -> IntegratorKind {
+    pub fn kind(&self) -> Method {
         self.kind
     }
 
@@ -37,13 +44,13 @@ impl Integrator {
         let [k1, k2, k3, k4] = &mut self.k;
         let tmp = &mut self.tmp;
         match self.kind {
-            IntegratorKind::Euler => {
+            Method::Euler => {
                 sys.rhs(t, x, k1);
                 for (xi, ki) in x.iter_mut().zip(k1.iter()) {
                     *xi += dt * ki;
                 }
             }
-            IntegratorKind::Rk4 => {
+            Method::Rk4 => {
                 let half = 0.5 * dt;
                 sys.rhs(t, x, k1);
                 for i in 0..x.len() {
@@ -78,7 +85,7 @@ mod tests {
         }
     }
 
-    fn error_at_one(kind: IntegratorKind, dt: f64) -> f64 {
+    fn error_at_one(kind: Method, dt: f64) -> f64 {
         let mut integ = Integrator::new(kind, 1);
         let mut x = [1.0];
         let n = (1.0 / dt).round() as u64;
@@ -91,10 +98,10 @@ mod tests {
     #[test]
     fn convergence_orders() {
         // Halving dt divides the error by 2^p: p = 4 for RK4, 1 for Euler.
-        let r4 = error_at_one(IntegratorKind::Rk4, 0.02) / error_at_one(IntegratorKind::Rk4, 0.01);
+        let r4 = error_at_one(Method::Rk4, 0.02) / error_at_one(Method::Rk4, 0.01);
         assert!((r4 - 16.0).abs() < 0.5, "RK4 ratio {r4}");
         let r1 =
-            error_at_one(IntegratorKind::Euler, 0.002) / error_at_one(IntegratorKind::Euler, 0.001);
+            error_at_one(Method::Euler, 0.002) / error_at_one(Method::Euler, 0.001);
         assert!((r1 - 2.0).abs() < 0.01, "Euler ratio {r1}");
     }
 }

@@ -1,7 +1,8 @@
 //! Any scenario file as one runnable job: a closed loop or a differentiation study.
 
 use crate::differentiation::{DifferentiationResult, DifferentiationStudy};
-use crate::error::{DivergenceError, ScenarioError};
+use crate::divergence::DivergenceError;
+use crate::error::ScenarioError;
 use crate::recorder::TimeSeries;
 use crate::scenario::ScenarioFile;
 use crate::simulation::{Simulation, SimulationResult};

@@ -34,6 +34,20 @@ pub const LANES: usize = 8;
 /// A value of every run of a group.
 pub type Lane = Lanes<LANES>;
 
+/// The same plant for every run of a lockstep group.
+pub type LanePlant = Box<dyn slidemode_plants::Plant<Lane> + Send + Sync>;
+
+/// What builds a lockstep group's plant from its runs: the plant kind's parameters, which each
+/// run's [`Simulation`](crate::simulation::Simulation) keeps (the engine knows them only
+/// through this).
+pub trait PlantLanes: Send + Sync {
+    /// The plant of every run of the group (`each[j]` for lane `j`, `self` among them); `None`
+    /// when the kind is not run in lanes or the runs differ in more than numbers.
+    fn lanes(&self, each: &[&dyn PlantLanes]) -> Option<LanePlant>;
+    /// The parameters, for downcasting the other runs'.
+    fn as_any(&self) -> &dyn std::any::Any;
+}
+
 /// Lane `j` is `f(each[j])`.
 pub(crate) fn gather<S: ?Sized>(each: &[&S], f: impl Fn(&S) -> f64) -> Lane {
     Lanes(core::array::from_fn(|j| f(each[j])))

@@ -34,12 +34,11 @@ use crate::compiled::compilable;
 use crate::controller::{InputGain, Mode};
 use crate::derivative::DerivativeSource;
 use crate::integrator::{Integrator, OdeSystem};
-use crate::lane_blocks::{gather, same, Lane, LaneLaw, LANES};
+use crate::lane_blocks::{gather, same, Lane, LaneLaw, PlantLanes, LANES};
 use crate::lanes::{take_divergence, Lanes};
 use crate::laws::LawInput;
 use crate::pipeline::Pipeline;
 use crate::recorder::{NullSink, RowSink};
-use crate::scenario::PlantSpec;
 use crate::sensor::Sensor;
 use crate::signal::{Derivatives, SignalSpec};
 use crate::simulation::{accumulate, Metrics, RunPlan, Simulation};
@@ -64,8 +63,8 @@ pub(crate) fn run_group_polled(
     // Decisions from here on, the gathered blocks' constructors included (parameter checks,
     // a Riccati iteration), must agree in every lane.
     take_divergence();
-    let specs: Vec<&PlantSpec> = sims.iter().map(|s| &s.plant_spec).collect();
-    let plant = PlantSpec::lanes(&specs)?;
+    let each: Vec<&dyn PlantLanes> = sims.iter().map(|s| &*s.plant_lanes).collect();
+    let plant = each[0].lanes(&each)?;
     let (plans, loops): (Vec<RunPlan>, Vec<ClosedLoop>) =
         sims.into_iter().map(Simulation::into_plan).unzip();
     let mut group = LaneLoop::gather(&loops, plant)?;

@@ -228,6 +228,15 @@ pub enum IntegratorKind {
     Euler,
 }
 
+impl From<IntegratorKind> for crate::integrator::Method {
+    fn from(kind: IntegratorKind) -> Self {
+        match kind {
+            IntegratorKind::Rk4 => crate::integrator::Method::Rk4,
+            IntegratorKind::Euler => crate::integrator::Method::Euler,
+        }
+    }
+}
+
 /// `[sensor]`: `y_m = delay(hold(quantize(y + noise)))`.
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields)]

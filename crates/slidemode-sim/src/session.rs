@@ -102,7 +102,7 @@ impl PlantSession {
         let disturbances = disturbance_signals(s, plant.as_ref())?;
         let nu = plant.inputs().len();
         Ok(PlantSession {
-            integrator: Integrator::new(s.simulation.integrator, x0.len()),
+            integrator: Integrator::new(s.simulation.integrator.into(), x0.len()),
             references: s.reference.clone(),
             disturbances,
             x: x0.clone(),

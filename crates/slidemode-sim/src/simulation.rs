@@ -9,7 +9,7 @@ use serde::Serialize;
 use slidemode_core::diagnostics::Quantity;
 
 use crate::closed_loop::ClosedLoop;
-use crate::error::{DivergenceError, DivergenceKind};
+use crate::divergence::{DivergenceError, DivergenceKind};
 use crate::integrator::Integrator;
 use crate::metrics::{
     ControlAccumulator, ControlMetrics, ErrorAccumulator, ErrorMetrics, MetricsSettings, StepInfo,
@@ -105,8 +105,8 @@ pub struct Simulation {
     pub(crate) divergence_bound: f64,
     pub(crate) state_names: Vec<String>,
     pub(crate) metrics: MetricsSettings,
-    /// The plant's scenario table, from which the lockstep builds its lanes' plant.
-    pub(crate) plant_spec: crate::scenario::PlantSpec,
+    /// The plant's parameters, from which the lockstep builds its lanes' plant.
+    pub(crate) plant_lanes: std::sync::Arc<dyn crate::lane_blocks::PlantLanes>,
 }
 
 impl Simulation {

@@ -17,7 +17,7 @@ use serde::Deserialize;
 use slidemode_core::analysis::conditions::{backstepping_conditions, pfto_exponent_condition};
 use slidemode_core::analysis::gains::super_twisting_differentiator_conditions;
 
-use super::{BuiltLaw, CheckContext, LawContext, LawKind};
+use super::{BuiltLaw, CheckContext, LawContext, LawKind, MeasuredStateLaw};
 use crate::catalog::KeyDoc;
 use crate::check::{missing, row, CheckRow};
 use crate::error::ScenarioError;
@@ -245,7 +245,7 @@ impl LawKind for BacksteppingSuperTwisting {
                 "backstepping_super_twisting is seed 004's law for the whole hydraulic manipulator: it needs that plant",
             ));
         };
-        Ok(BuiltLaw::Manipulator(Box::new(build(self, plant, sample_time)?)))
+        Ok(BuiltLaw::MeasuredState(Box::new(build(self, plant, sample_time)?)))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
@@ -289,16 +289,16 @@ impl LawKind for BacksteppingSuperTwisting {
     }
 }
 
-impl HydraulicBackstepping {
+impl MeasuredStateLaw for HydraulicBackstepping {
     /// The per-joint diagnostics.
-    pub fn fields() -> &'static [Field] {
+    fn fields(&self) -> &'static [Field] {
         BacksteppingOutput::<f64>::FIELDS
     }
 
     /// One sample: `y_m` the measured angles, `pressures` `(P1_1, P1_2, P2_1, P2_2)`, `r` the
     /// reference per joint; writes the valve commands into `u` and the diagnostics (joint-major,
     /// [`Self::fields`] each) into `diag`.
-    pub fn step(
+    fn step(
         &mut self,
         y_m: &[f64],
         pressures: &[f64],
@@ -313,11 +313,15 @@ impl HydraulicBackstepping {
             reference: [[r[0][0], r[0][1], r[0][2]], [r[1][0], r[1][1], r[1][2]]],
         };
         let out = self.law.step(input);
-        let w = Self::fields().len();
+        let w = BacksteppingOutput::<f64>::FIELDS.len();
         for (i, o) in out.iter().enumerate() {
             u[i] = o.u;
             o.write(&mut diag[i * w..(i + 1) * w]);
         }
+    }
+
+    fn clone_box(&self) -> Box<dyn MeasuredStateLaw> {
+        Box::new(self.clone())
     }
 }
 

@@ -5,7 +5,7 @@
 //! `slidemode new KIND` turns into a template), its builder into the loop and its `slidemode
 //! check` conditions. The `registry!` list below is the one line a new kind adds; it generates
 //! the module declaration, the catalog and the deserializer dispatch. See
-//! `docs/how-to-add-an-algorithm.md`.
+//! `docs/how-to-add-a-kind.md`.
 //!
 //! The loop holds the built law as one [`LawStage`] (all channels of one law type, monomorphic
 //! inside): one dynamic call per stage evaluation for every channel, where the per-channel
@@ -18,9 +18,9 @@ use crate::check::CheckRow;
 use crate::error::ScenarioError;
 use crate::scenario::{AssumptionsSpec, DiscretizationSpec, PlantSpec};
 
-mod stage;
-
-pub use stage::{Channels, DiscreteChannels, FromLawInput, LawInput, LawStage};
+pub use crate::law_stage::{
+    Channels, DiscreteChannels, FromLawInput, LawInput, LawStage, MeasuredStateLaw, WholePlantLaw,
+};
 
 /// What a law kind declares; implemented by its parameter struct.
 pub trait LawKind:
@@ -74,45 +74,14 @@ pub struct CheckContext<'a> {
     pub initial_errors: Option<&'a [(f64, f64)]>,
 }
 
-/// A law on the whole plant (every output to every input), static, evaluated at every stage
-/// (continuous) or at the controller's instants (sampled).
-pub trait WholePlantLaw: fmt::Debug + Send + Sync {
-    /// The diagnostics recorded per output channel.
-    fn fields(&self) -> &'static [slidemode_core::diagnostics::Field];
-    /// Refuses a plant the law is not written for.
-    fn check_plant(&self, plant: &dyn slidemode_plants::Plant<f64>) -> Result<(), ScenarioError>;
-    /// `u` and the diagnostics (`outputs × fields().len()`) at `t` from the errors `e`, their
-    /// rates `d`, the references `r`, the measurement `y_m` and the plant's own model.
-    #[allow(clippy::too_many_arguments)]
-    fn evaluate(
-        &self,
-        t: f64,
-        e: &[f64],
-        d: &[f64],
-        r: &[crate::signal::Derivatives],
-        y_m: &[f64],
-        plant: &dyn slidemode_plants::Plant<f64>,
-        u: &mut [f64],
-        diag: &mut [f64],
-    );
-    /// A copy.
-    fn clone_box(&self) -> Box<dyn WholePlantLaw>;
-}
-
-impl Clone for Box<dyn WholePlantLaw> {
-    fn clone(&self) -> Self {
-        self.clone_box()
-    }
-}
-
 /// A built law.
 pub enum BuiltLaw {
     /// One law per channel.
     Channels(Box<dyn LawStage>),
     /// One law for the whole plant.
     Whole(Box<dyn WholePlantLaw>),
-    /// C9: one law for the whole manipulator, sampled.
-    Manipulator(Box<backstepping_super_twisting::HydraulicBackstepping>),
+    /// A sampled law on the measured plant state (C9: the whole manipulator).
+    MeasuredState(Box<dyn MeasuredStateLaw>),
 }
 
 impl LawSpec {
@@ -271,7 +240,7 @@ pub fn single_channel(text: &str, sample_time: f64) -> Result<Box<dyn LawStage>,
     }
     match w.controller.law.build(&ctx).map_err(strip)? {
         BuiltLaw::Channels(stage) => Ok(stage),
-        BuiltLaw::Manipulator(_) | BuiltLaw::Whole(_) => Err(ScenarioError::new(
+        BuiltLaw::MeasuredState(_) | BuiltLaw::Whole(_) => Err(ScenarioError::new(
             "kind",
             "this law acts on a whole plant, not on one channel",
         )),

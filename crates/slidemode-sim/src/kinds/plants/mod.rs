@@ -15,13 +15,12 @@ use slidemode_plants::Plant;
 
 use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
-use crate::lane_blocks::Lane;
+use crate::lane_blocks::PlantLanes;
 
 /// A built plant, shareable between threads.
 pub type BoxedPlant = Box<dyn Plant<f64> + Send + Sync>;
 
-/// The same plant for every run of a lockstep group.
-pub type LanePlant = Box<dyn Plant<Lane> + Send + Sync>;
+pub use crate::lane_blocks::LanePlant;
 
 /// A plant a program supplies for a `kind = "external"` scenario (see
 /// [`crate::build_with_plant`]).
@@ -176,10 +175,19 @@ impl PlantSpec {
         self.0.output_rate_undefined()
     }
 
-    /// The plant of every run of a lockstep group (see [`PlantKind::lanes`]); `None` when the
-    /// runs' plants are of different kinds or the kind is not run in lanes.
-    pub(crate) fn lanes(each: &[&PlantSpec]) -> Option<LanePlant> {
-        each.first()?.0.lanes(each)
+}
+
+impl PlantLanes for PlantSpec {
+    /// See [`PlantKind::lanes`]; `None` when the runs' plants are of different kinds.
+    fn lanes(&self, each: &[&dyn PlantLanes]) -> Option<LanePlant> {
+        let specs: Vec<&PlantSpec> = each
+            .iter()
+            .map(|p| p.as_any().downcast_ref::<PlantSpec>())
+            .collect::<Option<_>>()?;
+        self.0.lanes(&specs)
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }
 

@@ -1,6 +1,7 @@
-//! A law on every channel, as one stage of the loop: [`LawStage`] and its two adapters for the
-//! core's blocks, [`Channels`] (continuous and discrete forms) and [`DiscreteChannels`]
-//! (discrete by design).
+//! The controller law as the loop holds it: on every channel, [`LawStage`] and its two adapters
+//! for the core's blocks, [`Channels`] (continuous and discrete forms) and [`DiscreteChannels`]
+//! (discrete by design); on the whole plant, [`WholePlantLaw`]; on the measured plant state,
+//! [`MeasuredStateLaw`]. The law kinds (`crate::laws`) build them.
 
 use std::any::Any;
 use std::fmt;
@@ -127,7 +128,7 @@ pub trait LawStage: fmt::Debug + Send + Sync {
     fn run_single(
         self: Box<Self>,
         run: crate::compiled::CompiledRun<'_>,
-    ) -> Result<crate::Metrics, crate::error::DivergenceError>;
+    ) -> Result<crate::Metrics, crate::divergence::DivergenceError>;
 }
 
 impl Clone for Box<dyn LawStage> {
@@ -302,7 +303,7 @@ where
     fn run_single(
         self: Box<Self>,
         run: crate::compiled::CompiledRun<'_>,
-    ) -> Result<crate::Metrics, crate::error::DivergenceError> {
+    ) -> Result<crate::Metrics, crate::divergence::DivergenceError> {
         crate::compiled::run_with(*self, run)
     }
 }
@@ -378,7 +379,64 @@ where
     fn run_single(
         self: Box<Self>,
         run: crate::compiled::CompiledRun<'_>,
-    ) -> Result<crate::Metrics, crate::error::DivergenceError> {
+    ) -> Result<crate::Metrics, crate::divergence::DivergenceError> {
         crate::compiled::run_with(*self, run)
+    }
+}
+
+/// A law on the whole plant (every output to every input), static, evaluated at every stage
+/// (continuous) or at the controller's instants (sampled).
+pub trait WholePlantLaw: fmt::Debug + Send + Sync {
+    /// The diagnostics recorded per output channel.
+    fn fields(&self) -> &'static [slidemode_core::diagnostics::Field];
+    /// Refuses a plant the law is not written for.
+    fn check_plant(&self, plant: &dyn slidemode_plants::Plant<f64>) -> Result<(), crate::error::ScenarioError>;
+    /// `u` and the diagnostics (`outputs × fields().len()`) at `t` from the errors `e`, their
+    /// rates `d`, the references `r`, the measurement `y_m` and the plant's own model.
+    #[allow(clippy::too_many_arguments)]
+    fn evaluate(
+        &self,
+        t: f64,
+        e: &[f64],
+        d: &[f64],
+        r: &[Derivatives],
+        y_m: &[f64],
+        plant: &dyn slidemode_plants::Plant<f64>,
+        u: &mut [f64],
+        diag: &mut [f64],
+    );
+    /// A copy.
+    fn clone_box(&self) -> Box<dyn WholePlantLaw>;
+}
+
+impl Clone for Box<dyn WholePlantLaw> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// A sampled law that reads the measured plant state besides the outputs (C9 reads the chamber
+/// pressures) and writes every input itself (no input gain).
+pub trait MeasuredStateLaw: fmt::Debug + Send + Sync {
+    /// The diagnostics recorded per output channel.
+    fn fields(&self) -> &'static [Field];
+    /// One sample: `y_m` the measured outputs, `state` the measured plant state, `r` the
+    /// reference per output; writes the inputs into `u` and the diagnostics (channel-major,
+    /// [`Self::fields`] each) into `diag`.
+    fn step(
+        &mut self,
+        y_m: &[f64],
+        state: &[f64],
+        r: &[Derivatives],
+        u: &mut [f64],
+        diag: &mut [f64],
+    );
+    /// A copy.
+    fn clone_box(&self) -> Box<dyn MeasuredStateLaw>;
+}
+
+impl Clone for Box<dyn MeasuredStateLaw> {
+    fn clone(&self) -> Self {
+        self.clone_box()
     }
 }
