@@ -328,7 +328,13 @@ fn main() {
     kind_files.sort();
     println!("cargo:rerun-if-changed=src/kinds");
     let mut kind_structs = Vec::new();
-    let fixed = ["src/scenario.rs", "src/signal.rs"].map(std::path::PathBuf::from);
+    let fixed = [
+        "src/scenario.rs",
+        "src/signal.rs",
+        "src/conditions.rs",
+        "src/discretization.rs",
+    ]
+    .map(std::path::PathBuf::from);
     for file in fixed.iter().chain(&kind_files) {
         println!("cargo:rerun-if-changed={}", file.display());
         let text = std::fs::read_to_string(file).expect("source file");

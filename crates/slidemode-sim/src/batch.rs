@@ -17,8 +17,9 @@ use serde::Serialize;
 use crate::error::ScenarioError;
 use crate::lane_blocks::LANES;
 use crate::overrides::KeyPath;
+use crate::parse::parse_table;
 use crate::recorder::{Column, RowSink, ThinnedSeries, TimeSeries};
-use crate::scenario::{parse_table, ScenarioFile};
+use crate::scenario::ScenarioFile;
 use crate::simulation::Metrics;
 
 /// How one run of a batch ended.

@@ -1,5 +1,7 @@
 //! Everything a scenario can name, with one line each (`slidemode list`).
 
+pub use crate::keys::KeyDoc;
+
 /// One nameable kind.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Entry {
@@ -13,67 +15,6 @@ pub struct Entry {
     pub keys: &'static [KeyDoc],
     /// Whether `keys` is its documentation (false: not documented per key yet).
     pub documented: bool,
-}
-
-/// One key of a kind's table: what `slidemode list KIND` prints and `slidemode new KIND` writes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct KeyDoc {
-    /// The key, e.g. `k1`.
-    pub name: &'static str,
-    /// Its TOML type, e.g. `number`, `list` (one number per plant output), `string`.
-    pub ty: &'static str,
-    /// SI unit, ASCII (`-` for dimensionless; `depends` where it follows the plant's units).
-    pub unit: &'static str,
-    /// `None`: required; `Some(v)`: the default, as TOML or in words.
-    pub default: Option<&'static str>,
-    /// Admissible values, e.g. `> 0`, `(0, 1)`, `explicit_euler | implicit_euler`.
-    pub range: &'static str,
-    /// One line: the symbol and its role, with its source.
-    pub doc: &'static str,
-    /// A valid TOML value for a template (`slidemode new`).
-    pub example: &'static str,
-}
-
-impl KeyDoc {
-    /// A key the table must give.
-    pub const fn required(
-        name: &'static str,
-        ty: &'static str,
-        unit: &'static str,
-        range: &'static str,
-        doc: &'static str,
-        example: &'static str,
-    ) -> Self {
-        KeyDoc {
-            name,
-            ty,
-            unit,
-            default: None,
-            range,
-            doc,
-            example,
-        }
-    }
-    /// A key with a default.
-    pub const fn optional(
-        name: &'static str,
-        ty: &'static str,
-        unit: &'static str,
-        default: &'static str,
-        range: &'static str,
-        doc: &'static str,
-        example: &'static str,
-    ) -> Self {
-        KeyDoc {
-            name,
-            ty,
-            unit,
-            default: Some(default),
-            range,
-            doc,
-            example,
-        }
-    }
 }
 
 const fn e(key: &'static str, kind: &'static str, summary: &'static str) -> Entry {

@@ -3,7 +3,6 @@
 //!
 //! A condition whose bound is not stated is listed as not checkable, with the key to add.
 
-use serde::Serialize;
 use slidemode_core::analysis::gains::{
     super_twisting_differentiator_conditions, super_twisting_differentiator_gains,
     super_twisting_observer_conditions,
@@ -12,96 +11,8 @@ use slidemode_core::analysis::Condition;
 
 use crate::scenario::{AssumptionsSpec, DerivativeSpec, Scenario, ScenarioFile};
 
-/// One row of the report.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct CheckRow {
-    /// The scenario key of the block, e.g. `controller.law`, `derivative`.
-    pub block: String,
-    /// The condition's identifier.
-    pub id: String,
-    /// The inequality in words, with its source.
-    pub inequality: String,
-    /// `holds`, `violated`, `not_checkable` or `value` (a computed quantity, such as a bound).
-    pub verdict: String,
-    /// Left-hand side.
-    pub lhs: Option<f64>,
-    /// Right-hand side.
-    pub rhs: Option<f64>,
-    /// `lhs − rhs`.
-    pub margin: Option<f64>,
-    /// What is missing, or what a value means.
-    pub note: String,
-    /// `sufficient` (the result follows when it holds; violated, it may still follow),
-    /// `necessary` (violated, the result cannot follow), `assumption` (a bound the design
-    /// assumed, compared with the scenario's actual signal) or `value`.
-    pub kind: String,
-}
-
-/// Whether condition `id` is necessary or sufficient for the result it guards (the gain rules
-/// of Levant, Davila–Fridman–Levant, Gao–Hung and the papers' theorems are sufficient).
-pub fn kind_of(id: &str) -> &'static str {
-    match id {
-        // α K_m > C: otherwise the disturbance can hold σ away from 0 (Levant 2003/2005).
-        "hosm_alpha" => "necessary",
-        // q h < 1: otherwise the discrete reaching law overshoots σ = 0 every sample.
-        "discrete_reaching_qh" => "necessary",
-        "signal_bound" => "assumption",
-        _ => "sufficient",
-    }
-}
-
-pub(crate) fn row(block: &str, c: &Condition, note: impl Into<String>) -> CheckRow {
-    let mut note = note.into();
-    if !c.rhs.is_finite() {
-        note.push_str("; the bound is undefined here (the square root of a negative number), so it cannot hold");
-    }
-    CheckRow {
-        block: block.to_string(),
-        id: c.id.to_string(),
-        inequality: c.inequality.to_string(),
-        verdict: if c.holds { "holds" } else { "violated" }.to_string(),
-        lhs: Some(c.lhs).filter(|v| v.is_finite()),
-        rhs: Some(c.rhs).filter(|v| v.is_finite()),
-        margin: Some(c.margin).filter(|v| v.is_finite()),
-        note,
-        kind: kind_of(c.id).to_string(),
-    }
-}
-
-/// A computed quantity (a bound, a gain) rather than an inequality.
-pub(crate) fn value_row(
-    block: &str,
-    id: &str,
-    what: &str,
-    value: f64,
-    note: impl Into<String>,
-) -> CheckRow {
-    CheckRow {
-        block: block.to_string(),
-        id: id.to_string(),
-        inequality: what.to_string(),
-        verdict: "value".to_string(),
-        lhs: None,
-        rhs: Some(value).filter(|v| v.is_finite()),
-        margin: None,
-        note: note.into(),
-        kind: "value".to_string(),
-    }
-}
-
-pub(crate) fn missing(block: &str, id: &str, inequality: &str, keys: &str) -> CheckRow {
-    CheckRow {
-        block: block.to_string(),
-        id: id.to_string(),
-        inequality: inequality.to_string(),
-        verdict: "not_checkable".to_string(),
-        lhs: None,
-        rhs: None,
-        margin: None,
-        note: format!("state {keys} in [assumptions]"),
-        kind: kind_of(id).to_string(),
-    }
-}
+pub use crate::conditions::{kind_of, CheckRow};
+pub(crate) use crate::conditions::{missing, row};
 
 fn derivative_rows(
     block: &str,

@@ -88,7 +88,11 @@ impl Controller {
     }
 
     /// A law on the measured plant state (C9): sampled, no input gain.
-    pub fn measured_state(law: Box<dyn MeasuredStateLaw>, period_steps: u64, inputs: usize) -> Self {
+    pub fn measured_state(
+        law: Box<dyn MeasuredStateLaw>,
+        period_steps: u64,
+        inputs: usize,
+    ) -> Self {
         let width = law.fields().len();
         Controller {
             laws: None,

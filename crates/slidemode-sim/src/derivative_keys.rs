@@ -1,7 +1,7 @@
 //! The keys of each `[derivative]` kind, for `slidemode list derivative.KIND` (the tables are
 //! `scenario::DerivativeSpec`; a test checks every name here against it).
 
-use crate::catalog::KeyDoc;
+use crate::keys::KeyDoc;
 
 const START: KeyDoc = KeyDoc::optional(
     "start",

@@ -566,7 +566,7 @@ pub fn differentiate_samples_until(
     };
     let mut table = toml::Table::new();
     table.insert("block".into(), toml::Value::Table(spec.clone()));
-    let one: OneDifferentiator = crate::scenario::deserialize_table(table).map_err(unprefixed)?;
+    let one: OneDifferentiator = crate::parse::deserialize_table(table).map_err(unprefixed)?;
     let refused = |what: &str| {
         ScenarioError::new(
             "kind",

@@ -100,8 +100,7 @@ mod tests {
         // Halving dt divides the error by 2^p: p = 4 for RK4, 1 for Euler.
         let r4 = error_at_one(Method::Rk4, 0.02) / error_at_one(Method::Rk4, 0.01);
         assert!((r4 - 16.0).abs() < 0.5, "RK4 ratio {r4}");
-        let r1 =
-            error_at_one(Method::Euler, 0.002) / error_at_one(Method::Euler, 0.001);
+        let r1 = error_at_one(Method::Euler, 0.002) / error_at_one(Method::Euler, 0.001);
         assert!((r1 - 2.0).abs() < 0.01, "Euler ratio {r1}");
     }
 }

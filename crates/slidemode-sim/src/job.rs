@@ -27,7 +27,7 @@ pub enum JobOutput {
 impl Job {
     /// Parses and validates any scenario file.
     pub fn from_toml(text: &str) -> Result<Job, ScenarioError> {
-        Job::from_table(crate::scenario::parse_table(text)?)
+        Job::from_table(crate::parse::parse_table(text)?)
     }
 
     /// Validates a parsed scenario table (e.g. one with overrides applied).

@@ -390,7 +390,10 @@ pub trait WholePlantLaw: fmt::Debug + Send + Sync {
     /// The diagnostics recorded per output channel.
     fn fields(&self) -> &'static [slidemode_core::diagnostics::Field];
     /// Refuses a plant the law is not written for.
-    fn check_plant(&self, plant: &dyn slidemode_plants::Plant<f64>) -> Result<(), crate::error::ScenarioError>;
+    fn check_plant(
+        &self,
+        plant: &dyn slidemode_plants::Plant<f64>,
+    ) -> Result<(), crate::error::ScenarioError>;
     /// `u` and the diagnostics (`outputs × fields().len()`) at `t` from the errors `e`, their
     /// rates `d`, the references `r`, the measurement `y_m` and the plant's own model.
     #[allow(clippy::too_many_arguments)]

@@ -7,10 +7,10 @@
 //! checks syntax and types ([`Scenario::from_toml`]); [`crate::build`] checks values and
 //! dimensions. Both report the key path. See `scenarios/*.toml` for complete examples.
 
-use std::collections::BTreeMap;
-
 use serde::Deserialize;
 
+pub use crate::conditions::AssumptionsSpec;
+pub use crate::discretization::DiscretizationSpec;
 use crate::error::ScenarioError;
 pub use crate::kinds::plants::cart_pole::{CartFrictionSpec, CartPoleOutputSpec};
 pub use crate::kinds::plants::crane::CraneOutputSpec;
@@ -27,6 +27,7 @@ pub use crate::kinds::plants::pmsm::{PmsmOutputSpec, PmsmSpec};
 pub use crate::kinds::plants::quadrotor::{QuadInputSpec, QuadOutputSpec, QuadrotorSpec};
 pub use crate::kinds::plants::surface_vessel::SurfaceVesselSpec;
 pub use crate::kinds::plants::PlantSpec;
+pub(crate) use crate::parse::{deserialize_table, parse_table};
 use crate::signal::SignalSpec;
 
 /// The schema version this build reads.
@@ -74,93 +75,6 @@ pub struct Scenario {
     /// Bounds the gain conditions need (`slidemode check`); never used by the simulation.
     #[serde(default)]
     pub assumptions: AssumptionsSpec,
-}
-
-/// `[assumptions]`: the bounds a designer assumed, which the gain conditions are checked against.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AssumptionsSpec {
-    /// Bound on the differentiated signal's highest derivative (`L` of A1: `|f''| ≤ L`).
-    #[serde(default)]
-    pub lipschitz: Option<f64>,
-    /// Bound on the matched disturbance: `|w| ≤ d0` (B1, C8's r), `|c| ≤ C` (C3).
-    #[serde(default)]
-    pub disturbance_bound: Option<f64>,
-    /// C8's uncertainty bound `r` (`|w| ≤ r`); default `disturbance_bound`.
-    #[serde(default)]
-    pub uncertainty_bound: Option<f64>,
-    /// Bound on the disturbance's rate `|δ'| ≤ C` (C4).
-    #[serde(default)]
-    pub disturbance_rate_bound: Option<f64>,
-    /// `φ_m`: smallest input gain of the sliding dynamics (C3), default 1 (exact input gain).
-    #[serde(default)]
-    pub input_gain_min: Option<f64>,
-    /// `φ_M`: largest input gain (C3), default 1.
-    #[serde(default)]
-    pub input_gain_max: Option<f64>,
-    /// `p ∈ (0, 1)` of the B1 gain rule.
-    #[serde(default)]
-    pub observer_p: Option<f64>,
-}
-
-impl AssumptionsSpec {
-    /// Checks every bound like any other scenario value: finite, non-negative bounds, `p` in
-    /// (0, 1), input-gain bounds positive with min ≤ max.
-    pub fn validate(&self) -> Result<(), ScenarioError> {
-        let at = |k: &str| format!("assumptions.{k}");
-        let num = crate::error::number;
-        for (key, v) in [
-            ("lipschitz", self.lipschitz),
-            ("disturbance_bound", self.disturbance_bound),
-            ("uncertainty_bound", self.uncertainty_bound),
-            ("disturbance_rate_bound", self.disturbance_rate_bound),
-        ] {
-            if let Some(v) = v {
-                if !(v.is_finite() && v >= 0.0) {
-                    return Err(ScenarioError::new(
-                        at(key),
-                        format!("a bound must be a finite number ≥ 0, got {}", num(v)),
-                    ));
-                }
-            }
-        }
-        for (key, v) in [
-            ("input_gain_min", self.input_gain_min),
-            ("input_gain_max", self.input_gain_max),
-        ] {
-            if let Some(v) = v {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(ScenarioError::new(
-                        at(key),
-                        format!("an input-gain bound must be finite and > 0, got {}", num(v)),
-                    ));
-                }
-            }
-        }
-        let (lo, hi) = (
-            self.input_gain_min.unwrap_or(1.0),
-            self.input_gain_max.unwrap_or(1.0),
-        );
-        if lo > hi {
-            return Err(ScenarioError::new(
-                at("input_gain_min"),
-                format!(
-                    "{} is above input_gain_max = {} (an omitted bound is 1); valid: min ≤ max",
-                    num(lo),
-                    num(hi)
-                ),
-            ));
-        }
-        if let Some(p) = self.observer_p {
-            if !(p > 0.0 && p < 1.0) {
-                return Err(ScenarioError::new(
-                    at("observer_p"),
-                    format!("must lie in (0, 1) (the B1 gain rule's p), got {}", num(p)),
-                ));
-            }
-        }
-        Ok(())
-    }
 }
 
 /// `[simulation]`.
@@ -440,29 +354,6 @@ pub enum SuperTwistingEstimate {
     Z0Rate,
 }
 
-/// Named discretizations (spec A3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum DiscretizationSpec {
-    /// Explicit Euler.
-    ExplicitEuler,
-    /// Implicit Euler (A1's closed form).
-    ImplicitEuler,
-    /// Taylor-augmented explicit (A2).
-    TaylorAugmented,
-}
-
-impl From<DiscretizationSpec> for slidemode_core::discretization::Discretization {
-    fn from(d: DiscretizationSpec) -> Self {
-        use slidemode_core::discretization::Discretization as D;
-        match d {
-            DiscretizationSpec::ExplicitEuler => D::ExplicitEuler,
-            DiscretizationSpec::ImplicitEuler => D::ImplicitEuler,
-            DiscretizationSpec::TaylorAugmented => D::TaylorAugmented,
-        }
-    }
-}
-
 /// `[controller]`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -700,120 +591,6 @@ pub enum ScenarioFile {
     Differentiation(Box<DifferentiationScenario>),
 }
 
-/// Parses TOML text into a table (syntax only).
-pub(crate) fn parse_table(text: &str) -> Result<toml::Table, ScenarioError> {
-    text.parse().map_err(|e: toml::de::Error| {
-        ScenarioError::new(
-            "",
-            format!("TOML syntax error: {}", e.to_string().trim_end()),
-        )
-    })
-}
-
-/// Deserializes a table with key paths in every error (see [`retag`]).
-pub(crate) fn deserialize_table<T: serde::de::DeserializeOwned>(
-    table: toml::Table,
-) -> Result<T, ScenarioError> {
-    shape_errors(&table)?;
-    let mut tables = BTreeMap::new();
-    let value = retag(toml::Value::Table(table), String::new(), &mut tables);
-    serde_path_to_error::deserialize(value).map_err(|err| {
-        let mut path = key_path(err.path());
-        let raw = err.into_inner().to_string();
-        // toml appends "in `key`" lines; the path already says where.
-        let mut message = raw.split("\nin `").next().unwrap_or_default().trim_end().to_string();
-        let enum_error =
-            message.starts_with("unknown variant") || message.contains("wanted exactly 1 element");
-        match tables.get(&path) {
-            Some(true) if enum_error => path.push_str(".kind"),
-            Some(false) if enum_error => {
-                let valid = message.split_once("expected").map_or("", |(_, v)| v).trim().to_string();
-                message = if valid.is_empty() {
-                    "missing `kind`: this table is a tagged choice; `slidemode list` shows the kinds".into()
-                } else {
-                    format!("missing `kind`: this table is a tagged choice; valid kinds: {valid}")
-                };
-            }
-            _ => {}
-        }
-        ScenarioError::new(path, message)
-    })
-}
-
-/// The top-level tables a scenario holds once (`[simulation]`) and the arrays of tables it
-/// holds as lists (`[[reference]]`).
-const SINGLE_TABLES: [&str; 10] = [
-    "simulation",
-    "plant",
-    "sensor",
-    "derivative",
-    "controller",
-    "actuator",
-    "metrics",
-    "output",
-    "assumptions",
-    "signal",
-];
-const TABLE_LISTS: [&str; 3] = ["reference", "disturbance", "differentiator"];
-
-/// Errors serde would word poorly: a table written as an array of tables or the other way
-/// round, and a `kind` that is not a string.
-fn shape_errors(table: &toml::Table) -> Result<(), ScenarioError> {
-    for (key, value) in table {
-        match value {
-            toml::Value::Array(a)
-                if SINGLE_TABLES.contains(&key.as_str()) && a.iter().all(|v| v.is_table()) =>
-            {
-                return Err(ScenarioError::new(
-                    key.as_str(),
-                    format!("is an array of tables ([[{key}]]); a scenario has one [{key}] table"),
-                ))
-            }
-            toml::Value::Table(_) if TABLE_LISTS.contains(&key.as_str()) => {
-                return Err(ScenarioError::new(
-                    key.as_str(),
-                    format!("is a single table ([{key}]); write [[{key}]], one per channel"),
-                ))
-            }
-            _ => {}
-        }
-    }
-    fn kinds(value: &toml::Value, path: &str) -> Result<(), ScenarioError> {
-        match value {
-            toml::Value::Table(t) => {
-                if let Some(k) = t.get("kind").filter(|k| !k.is_str()) {
-                    let at = if path.is_empty() {
-                        "kind".to_string()
-                    } else {
-                        format!("{path}.kind")
-                    };
-                    return Err(ScenarioError::new(
-                        at,
-                        format!("must be a string naming the kind (e.g. kind = \"pid\"), got {k}; `slidemode list` shows the kinds"),
-                    ));
-                }
-                for (k, v) in t {
-                    let p = if path.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{path}.{k}")
-                    };
-                    kinds(v, &p)?;
-                }
-                Ok(())
-            }
-            toml::Value::Array(items) => {
-                for (i, v) in items.iter().enumerate() {
-                    kinds(v, &format!("{path}[{i}]"))?;
-                }
-                Ok(())
-            }
-            _ => Ok(()),
-        }
-    }
-    kinds(&toml::Value::Table(table.clone()), "")
-}
-
 fn check_schema(version: u32) -> Result<(), ScenarioError> {
     if version == SCHEMA_VERSION {
         Ok(())
@@ -916,74 +693,6 @@ impl Scenario {
             )),
         }
     }
-}
-
-/// Rewrites every table `{ kind = "k", rest... }` as `{ k = { rest... } }`.
-///
-/// Scenario files write tagged choices internally tagged (`kind = "pid"`), which reads well;
-/// serde's internally tagged enums buffer their content and lose the key path of any error
-/// inside. Externally tagged enums keep it, so the text is retagged before deserializing and
-/// the variant segment is dropped from error paths ([`key_path`]).
-fn retag(value: toml::Value, path: String, tables: &mut BTreeMap<String, bool>) -> toml::Value {
-    match value {
-        toml::Value::Table(table) => {
-            let join = |k: &str| {
-                if path.is_empty() {
-                    k.to_string()
-                } else {
-                    format!("{path}.{k}")
-                }
-            };
-            let mut table: toml::Table = table
-                .into_iter()
-                .map(|(k, v)| (k.clone(), retag(v, join(&k), tables)))
-                .collect();
-            match table.remove("kind") {
-                Some(toml::Value::String(kind)) => {
-                    tables.insert(path, true);
-                    let mut outer = toml::Table::new();
-                    outer.insert(kind, toml::Value::Table(table));
-                    toml::Value::Table(outer)
-                }
-                Some(other) => {
-                    tables.insert(path, true);
-                    table.insert("kind".to_string(), other);
-                    toml::Value::Table(table)
-                }
-                None => {
-                    tables.insert(path, false);
-                    toml::Value::Table(table)
-                }
-            }
-        }
-        toml::Value::Array(items) => toml::Value::Array(
-            items
-                .into_iter()
-                .enumerate()
-                .map(|(i, v)| retag(v, format!("{path}[{i}]"), tables))
-                .collect(),
-        ),
-        other => other,
-    }
-}
-
-/// `controller.law.kp[1]`: map keys joined by dots, indices in brackets, variants left out.
-pub(crate) fn key_path(path: &serde_path_to_error::Path) -> String {
-    use serde_path_to_error::Segment;
-    let mut out = String::new();
-    for segment in path.iter() {
-        match segment {
-            Segment::Seq { index } => out.push_str(&format!("[{index}]")),
-            Segment::Map { key } => {
-                if !out.is_empty() {
-                    out.push('.');
-                }
-                out.push_str(key);
-            }
-            Segment::Enum { .. } | Segment::Unknown => {}
-        }
-    }
-    out
 }
 
 #[cfg(test)]

@@ -35,8 +35,9 @@ use serde::Deserialize;
 use crate::batch::{Batch, BatchOptions, RunHook, RunOutcome, RunStatus, Variant};
 use crate::error::ScenarioError;
 use crate::overrides::{finite_value, KeyPath};
+use crate::parse::key_path;
 use crate::rng::Rng;
-use crate::scenario::{key_path, ScenarioFile};
+use crate::scenario::ScenarioFile;
 use crate::simulation::Metrics;
 use crate::sweep_table::{to_json, Compactor, SweepTable};
 
@@ -687,7 +688,7 @@ impl Sweep {
     /// Reads the base scenario (validated and built once) and the sweep file; the error says
     /// whether it is the sweep file's (`true`) or the scenario's.
     pub fn from_toml(scenario: &str, sweep: &str) -> Result<Sweep, (bool, ScenarioError)> {
-        let base = crate::scenario::parse_table(scenario).map_err(|e| (false, e))?;
+        let base = crate::parse::parse_table(scenario).map_err(|e| (false, e))?;
         Sweep::from_table(base, sweep)
     }
 

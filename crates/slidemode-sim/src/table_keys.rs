@@ -3,6 +3,6 @@
 //! `scenario.rs` and `signal.rs` (types, required or default, unit, doc); a test checks every
 //! table against a shipped scenario.
 
-use crate::catalog::KeyDoc;
+use crate::keys::KeyDoc;
 
 include!(concat!(env!("OUT_DIR"), "/table_keys.rs"));

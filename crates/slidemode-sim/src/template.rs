@@ -10,34 +10,7 @@ use std::fmt::Write;
 use crate::catalog::{catalog, Entry, KeyDoc};
 use crate::laws::LAWS;
 
-/// The closed loop a law template sits in by default: the benchmark double integrator tracking
-/// `sin t` under a matched `0.5 sin 2t`, measured velocity, continuous controller.
-pub const DOUBLE_INTEGRATOR_SETUP: &str = r#"[simulation]
-integrator = "rk4"   # rk4 | euler
-dt = 1e-4            # [s]
-duration = 10.0      # [s]
-
-[plant]
-kind = "double_integrator"   # x'' = u + d (plants-m2 P6); `slidemode list plant.kind` for others
-order = 2
-initial_state = [0.5, 0.0]
-
-[[disturbance]]
-kind = "sine"        # matched, |d| <= 0.5, |d'| <= 1
-amplitude = 0.5
-angular_frequency = 2.0
-
-[[reference]]
-kind = "sine"
-amplitude = 1.0
-angular_frequency = 1.0
-
-[derivative]
-kind = "measured"    # ideal velocity; or backward_difference, super_twisting, levant, ...
-
-[controller]
-# sample_time = 1e-3   # sampled-data controller with ZOH (then set discretization where asked)
-"#;
+pub use crate::laws::DOUBLE_INTEGRATOR_SETUP;
 
 /// The commented controller period of [`DOUBLE_INTEGRATOR_SETUP`].
 const SAMPLE_TIME_LINE: &str =

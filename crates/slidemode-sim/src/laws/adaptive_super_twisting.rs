@@ -10,8 +10,8 @@ use slidemode_core::ParamError;
 
 use super::super_twisting::{surface, SURFACE_KEYS};
 use super::{on_channel, on_law, BuiltLaw, Channels, LawContext, LawKind};
-use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 
 /// `[controller.law] kind = "adaptive_super_twisting"`; one tuning for every channel.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -45,14 +45,64 @@ impl LawKind for AdaptiveSuperTwisting {
     const SUMMARY: &'static str =
         "C5 adaptive-gain super-twisting (Shtessel 2012), detector or Corollary 1";
     const KEYS: &'static [KeyDoc] = &[
-        KeyDoc::required("epsilon", "number", "-", "> 0", "epsilon of beta = 2 epsilon alpha (seed 002 (16))", "1.0"),
-        KeyDoc::required("gamma1", "number", "-", "> 0", "gamma1 of the gain law (seed 002 (17))", "2.0"),
-        KeyDoc::required("omega1", "number", "-", "> 0", "omega1 of the gain law (seed 002 (17))", "200.0"),
-        KeyDoc::required("alpha_min", "number", "input/sqrt(sigma unit)", "> 0", "floor alpha_m of the adapted gain", "0.01"),
+        KeyDoc::required(
+            "epsilon",
+            "number",
+            "-",
+            "> 0",
+            "epsilon of beta = 2 epsilon alpha (seed 002 (16))",
+            "1.0",
+        ),
+        KeyDoc::required(
+            "gamma1",
+            "number",
+            "-",
+            "> 0",
+            "gamma1 of the gain law (seed 002 (17))",
+            "2.0",
+        ),
+        KeyDoc::required(
+            "omega1",
+            "number",
+            "-",
+            "> 0",
+            "omega1 of the gain law (seed 002 (17))",
+            "200.0",
+        ),
+        KeyDoc::required(
+            "alpha_min",
+            "number",
+            "input/sqrt(sigma unit)",
+            "> 0",
+            "floor alpha_m of the adapted gain",
+            "0.01",
+        ),
         KeyDoc::required("eta", "number", "-", "> 0", "eta of the gain law", "0.01"),
-        KeyDoc::required("mu", "number", "sigma unit", ">= 0", "band mu of the real-sliding detector |sigma| <= mu", "0.7"),
-        KeyDoc::required("alpha_initial", "number", "input/sqrt(sigma unit)", ">= alpha_min", "alpha(0)", "0.01"),
-        KeyDoc::optional("detector", "boolean", "-", "true", "true | false", "false: Corollary 1 (the gain law without the band detector)", "true"),
+        KeyDoc::required(
+            "mu",
+            "number",
+            "sigma unit",
+            ">= 0",
+            "band mu of the real-sliding detector |sigma| <= mu",
+            "0.7",
+        ),
+        KeyDoc::required(
+            "alpha_initial",
+            "number",
+            "input/sqrt(sigma unit)",
+            ">= alpha_min",
+            "alpha(0)",
+            "0.01",
+        ),
+        KeyDoc::optional(
+            "detector",
+            "boolean",
+            "-",
+            "true",
+            "true | false",
+            "false: Corollary 1 (the gain law without the band detector)",
+            "true",
+        ),
         SURFACE_KEYS[0],
         SURFACE_KEYS[1],
     ];

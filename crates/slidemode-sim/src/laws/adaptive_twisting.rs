@@ -9,9 +9,9 @@ use slidemode_core::controllers::{
 };
 
 use super::{on_channel, on_law, BuiltLaw, CheckContext, DiscreteChannels, LawContext, LawKind};
-use crate::catalog::KeyDoc;
-use crate::check::{row, CheckRow};
+use crate::conditions::{row, CheckRow};
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 
 /// `[controller.law] kind = "adaptive_twisting"`; one tuning for every channel; `s = e`,
 /// `ṡ = ė`.
@@ -56,16 +56,66 @@ impl LawKind for AdaptiveTwisting {
     const SUMMARY: &'static str =
         "C6 adaptive twisting (Taleb 2013): detector, gradual law, leap; discrete at tau";
     const KEYS: &'static [KeyDoc] = &[
-        KeyDoc::required("window", "integer", "samples", "1..=64", "N_T, the window of the sliding detector (seed 003)", "10"),
+        KeyDoc::required(
+            "window",
+            "integer",
+            "samples",
+            "1..=64",
+            "N_T, the window of the sliding detector (seed 003)",
+            "10",
+        ),
         KeyDoc::required("mu", "number", "-", "> 0", "detector constant mu", "50.0"),
-        KeyDoc::required("lambda", "number", "1/s", "> 0", "lambda of the gradual gain law", "20.0"),
-        KeyDoc::required("lambda_m", "number", "input/s", "> 0", "lambda_m of the gradual gain law", "20.0"),
-        KeyDoc::required("q", "number", "-", "> 1", "leap factor q (slidemode check: the q condition)", "8.0"),
+        KeyDoc::required(
+            "lambda",
+            "number",
+            "1/s",
+            "> 0",
+            "lambda of the gradual gain law",
+            "20.0",
+        ),
+        KeyDoc::required(
+            "lambda_m",
+            "number",
+            "input/s",
+            "> 0",
+            "lambda_m of the gradual gain law",
+            "20.0",
+        ),
+        KeyDoc::required(
+            "q",
+            "number",
+            "-",
+            "> 1",
+            "leap factor q (slidemode check: the q condition)",
+            "8.0",
+        ),
         KeyDoc::required("k_m", "number", "input", "> k_mm", "K_m", "50.0"),
-        KeyDoc::required("k_mm", "number", "input", "> 0", "K_mm, the gain floor", "1.0"),
-        KeyDoc::required("beta", "number", "-", "[0.5, 1)", "beta of the gradual law", "0.6666666666666666"),
+        KeyDoc::required(
+            "k_mm",
+            "number",
+            "input",
+            "> 0",
+            "K_mm, the gain floor",
+            "1.0",
+        ),
+        KeyDoc::required(
+            "beta",
+            "number",
+            "-",
+            "[0.5, 1)",
+            "beta of the gradual law",
+            "0.6666666666666666",
+        ),
         KeyDoc::required("k_initial", "number", "input", "> 0", "K(0)", "1.0"),
-        KeyDoc::optional("rate_sign", "string", "-", "\"rate\"", "rate | difference", "second relay: sign(ds) (seed 003 (5)) or sign(s_i - s_i-1) (12)", "\"rate\""),
+        KeyDoc::optional(
+            "rate_sign",
+            "string",
+            "-",
+            "\"rate\"",
+            "rate | difference",
+            "second relay: sign(ds) (seed 003 (5)) or sign(s_i - s_i-1) (12)",
+            "\"rate\"",
+        ),
     ];
 
     const TEMPLATE_SAMPLED: bool = true;

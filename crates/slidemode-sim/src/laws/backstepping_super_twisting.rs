@@ -5,8 +5,7 @@
 
 use slidemode_core::controllers::backstepping_super_twisting::{
     BacksteppingInput, BacksteppingJointParams, BacksteppingOutput, BacksteppingParams,
-    DegenerateGain,
-    BacksteppingSuperTwisting as CoreLaw, Compensation, HydraulicModel, PftoGains,
+    BacksteppingSuperTwisting as CoreLaw, Compensation, DegenerateGain, HydraulicModel, PftoGains,
 };
 use slidemode_core::diagnostics::{Diagnostics, Field};
 use slidemode_core::discretization::Discretization;
@@ -18,10 +17,11 @@ use slidemode_core::analysis::conditions::{backstepping_conditions, pfto_exponen
 use slidemode_core::analysis::gains::super_twisting_differentiator_conditions;
 
 use super::{BuiltLaw, CheckContext, LawContext, LawKind, MeasuredStateLaw};
-use crate::catalog::KeyDoc;
-use crate::check::{missing, row, CheckRow};
+use crate::conditions::{missing, row, CheckRow};
+use crate::discretization::DiscretizationSpec;
 use crate::error::ScenarioError;
-use crate::scenario::{DiscretizationSpec, PlantSpec};
+use crate::keys::KeyDoc;
+use crate::kinds::plants::PlantSpec;
 use crate::signal::Derivatives;
 
 /// `[controller.law] kind = "backstepping_super_twisting"`: C9 (seed 004) for the hydraulic
@@ -195,7 +195,12 @@ saturation = 10.0   # the servo valve's command range
 sample_time = 5e-3   # C9 is sampled only (the paper's 5 ms)
 "#;
 
-const fn list(name: &'static str, unit: &'static str, doc: &'static str, example: &'static str) -> KeyDoc {
+const fn list(
+    name: &'static str,
+    unit: &'static str,
+    doc: &'static str,
+    example: &'static str,
+) -> KeyDoc {
     KeyDoc::required(name, "list", unit, "> 0", doc, example)
 }
 
@@ -245,19 +250,33 @@ impl LawKind for BacksteppingSuperTwisting {
                 "backstepping_super_twisting is seed 004's law for the whole hydraulic manipulator: it needs that plant",
             ));
         };
-        Ok(BuiltLaw::MeasuredState(Box::new(build(self, plant, sample_time)?)))
+        Ok(BuiltLaw::MeasuredState(Box::new(build(
+            self,
+            plant,
+            sample_time,
+        )?)))
     }
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
         let block = "controller.law";
         let c9 = self;
         let explicit = c9.sliding_discretization == DiscretizationSpec::ExplicitEuler;
-        for i in 0..c9.k1.len().min(c9.a1.len()).min(c9.k11.len()).min(c9.k21.len()) {
+        for i in 0..c9
+            .k1
+            .len()
+            .min(c9.a1.len())
+            .min(c9.k11.len())
+            .min(c9.k21.len())
+        {
             let b = format!("{block}[{i}]");
             let h = ctx.sample_time.unwrap_or(f64::NAN);
             let [lambda, outer, inner] =
                 backstepping_conditions(c9.k1[i], c9.a1[i], c9.k11[i], c9.k21[i], h);
-            out.push(row(&b, &lambda, format!("k1 = {}, a1 = {}", c9.k1[i], c9.a1[i])));
+            out.push(row(
+                &b,
+                &lambda,
+                format!("k1 = {}, a1 = {}", c9.k1[i], c9.a1[i]),
+            ));
             if explicit {
                 for c in [outer, inner] {
                     out.push(row(&b, &c, format!("h = {h} s (controller.sample_time)")));
@@ -268,7 +287,11 @@ impl LawKind for BacksteppingSuperTwisting {
             match (l1, l2, ctx.assumptions.lipschitz) {
                 (Some(k1), Some(k2), Some(l)) => {
                     for c in super_twisting_differentiator_conditions(k1, k2, l) {
-                        out.push(row(&b, &c, format!("the law's A1: l1 = {k1}, l2 = {k2}, L = {l}")));
+                        out.push(row(
+                            &b,
+                            &c,
+                            format!("the law's A1: l1 = {k1}, l2 = {k2}, L = {l}"),
+                        ));
                     }
                 }
                 _ => out.push(missing(
@@ -369,7 +392,9 @@ fn build(
         input_limit,
         degenerate_gain,
     } = law;
-    let Some(plant) = plant.get::<crate::scenario::HydraulicManipulatorSpec>() else {
+    let Some(plant) =
+        plant.get::<crate::kinds::plants::hydraulic_manipulator::HydraulicManipulatorSpec>()
+    else {
         return Err(ScenarioError::new(
             format!("{base}.kind"),
             "backstepping_super_twisting is seed 004's law for plant.kind = \"hydraulic_manipulator\"",

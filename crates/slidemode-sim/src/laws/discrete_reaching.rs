@@ -4,12 +4,16 @@
 
 use serde::Deserialize;
 use slidemode_core::analysis::Condition;
-use slidemode_core::controllers::discrete_reaching::{DiscreteReaching as Block, DiscreteReachingParams};
+use slidemode_core::controllers::discrete_reaching::{
+    DiscreteReaching as Block, DiscreteReachingParams,
+};
 
-use super::{on_channel, per_channel, BuiltLaw, CheckContext, DiscreteChannels, LawContext, LawKind};
-use crate::catalog::KeyDoc;
-use crate::check::{row, value_row, CheckRow};
+use super::{
+    on_channel, per_channel, BuiltLaw, CheckContext, DiscreteChannels, LawContext, LawKind,
+};
+use crate::conditions::{row, value_row, CheckRow};
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, LaneDiscrete, LaneLaw};
 
 /// `[controller.law] kind = "discrete_reaching"`.
@@ -28,9 +32,30 @@ impl LawKind for DiscreteReaching {
     const NAME: &'static str = "discrete_reaching";
     const SUMMARY: &'static str = "H4 discrete-time reaching law s+ - s = -q h s - eps h sign(s) on the ZOH double integrator (Gao-Wang-Homaifa 1995); sampled only; nu is an acceleration";
     const KEYS: &'static [KeyDoc] = &[
-        KeyDoc::required("q", "list", "1/s", "> 0, q h < 1", "q, the exponential part", "[10.0]"),
-        KeyDoc::required("epsilon", "list", "output unit/s^2", "> 0", "eps, the switching part; band eps h / (1 - q h)", "[1.0]"),
-        KeyDoc::required("lambda", "list", "1/s", "> 0", "lambda of s = lambda e + de", "[2.0]"),
+        KeyDoc::required(
+            "q",
+            "list",
+            "1/s",
+            "> 0, q h < 1",
+            "q, the exponential part",
+            "[10.0]",
+        ),
+        KeyDoc::required(
+            "epsilon",
+            "list",
+            "output unit/s^2",
+            "> 0",
+            "eps, the switching part; band eps h / (1 - q h)",
+            "[1.0]",
+        ),
+        KeyDoc::required(
+            "lambda",
+            "list",
+            "1/s",
+            "> 0",
+            "lambda of s = lambda e + de",
+            "[2.0]",
+        ),
     ];
     const TEMPLATE_SAMPLED: bool = true;
 
@@ -41,8 +66,13 @@ impl LawKind for DiscreteReaching {
         let lambda = per_channel("lambda", &self.lambda, n)?;
         let blocks = (0..n)
             .map(|i| {
-                Block::new(DiscreteReachingParams { q: q[i], epsilon: eps[i], lambda: lambda[i], sample_time: ctx.sample_time })
-                    .map_err(on_channel(i))
+                Block::new(DiscreteReachingParams {
+                    q: q[i],
+                    epsilon: eps[i],
+                    lambda: lambda[i],
+                    sample_time: ctx.sample_time,
+                })
+                .map_err(on_channel(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(BuiltLaw::Channels(Box::new(
@@ -56,8 +86,23 @@ impl LawKind for DiscreteReaching {
         };
         for (i, (q, eps)) in self.q.iter().zip(&self.epsilon).enumerate() {
             let b = format!("controller.law[{i}]");
-            out.push(row(&b, &Condition::greater("discrete_reaching_qh", "1 > q h (Gao-Wang-Homaifa 1995)", 1.0, q * h), format!("h = {h} s")));
-            out.push(value_row(&b, "discrete_reaching_band", "quasi-sliding band |s| <= eps h / (1 - q h), without disturbance", eps * h / (1.0 - q * h), format!("2-cycle +-{:.6e}", eps * h / (2.0 - q * h))));
+            out.push(row(
+                &b,
+                &Condition::greater(
+                    "discrete_reaching_qh",
+                    "1 > q h (Gao-Wang-Homaifa 1995)",
+                    1.0,
+                    q * h,
+                ),
+                format!("h = {h} s"),
+            ));
+            out.push(value_row(
+                &b,
+                "discrete_reaching_band",
+                "quasi-sliding band |s| <= eps h / (1 - q h), without disturbance",
+                eps * h / (1.0 - q * h),
+                format!("2-cycle +-{:.6e}", eps * h / (2.0 - q * h)),
+            ));
         }
     }
 }

@@ -5,12 +5,14 @@ use serde::Deserialize;
 use slidemode_core::analysis::Condition;
 use slidemode_core::controllers::dynamic_smc::{DynamicSmc as Block, DynamicSmcParams};
 
-use super::{discretization, on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind};
-use crate::catalog::KeyDoc;
-use crate::check::{missing, row, CheckRow};
+use super::{
+    discretization, on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind,
+};
+use crate::conditions::{missing, row, CheckRow};
+use crate::discretization::DiscretizationSpec;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
-use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "dynamic"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -60,9 +62,31 @@ impl LawKind for Dynamic {
     const NAME: &'static str = "dynamic";
     const SUMMARY: &'static str = "H5 dynamic SMC u' = -W sign(de + lambda e) + r'' - lambda de (Sira-Ramirez 1993), relative degree one; u continuous";
     const KEYS: &'static [KeyDoc] = &[
-        KeyDoc::required("lambda", "list", "1/s", "> 0", "lambda of s = de + lambda e", "[2.0]"),
-        KeyDoc::required("w", "list", "output unit/s^2", "> sup |d'| (slidemode check)", "W, the switching gain on u'", "[3.0]"),
-        KeyDoc::optional("discretization", "string", "-", "required with controller.sample_time", "explicit_euler | implicit_euler", "the sampled sign(s): explicit, or R1's implicit -W sat(s/(h W))", "\"implicit_euler\""),
+        KeyDoc::required(
+            "lambda",
+            "list",
+            "1/s",
+            "> 0",
+            "lambda of s = de + lambda e",
+            "[2.0]",
+        ),
+        KeyDoc::required(
+            "w",
+            "list",
+            "output unit/s^2",
+            "> sup |d'| (slidemode check)",
+            "W, the switching gain on u'",
+            "[3.0]",
+        ),
+        KeyDoc::optional(
+            "discretization",
+            "string",
+            "-",
+            "required with controller.sample_time",
+            "explicit_euler | implicit_euler",
+            "the sampled sign(s): explicit, or R1's implicit -W sat(s/(h W))",
+            "\"implicit_euler\"",
+        ),
     ];
     const TEMPLATE_SETUP: &'static str = FIRST_ORDER_SETUP;
 
@@ -70,11 +94,18 @@ impl LawKind for Dynamic {
         let n = ctx.channels;
         let lambda = per_channel("lambda", &self.lambda, n)?;
         let w = per_channel("w", &self.w, n)?;
-        let discretization = discretization(ctx, self.discretization, "explicit_euler, implicit_euler")?;
+        let discretization =
+            discretization(ctx, self.discretization, "explicit_euler, implicit_euler")?;
         let blocks = (0..n)
             .map(|i| {
-                Block::new(DynamicSmcParams { lambda: lambda[i], w: w[i], sample_time: ctx.sample_time, discretization, initial_input: 0.0 })
-                    .map_err(on_channel(i))
+                Block::new(DynamicSmcParams {
+                    lambda: lambda[i],
+                    w: w[i],
+                    sample_time: ctx.sample_time,
+                    discretization,
+                    initial_input: 0.0,
+                })
+                .map_err(on_channel(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(BuiltLaw::Channels(Box::new(
@@ -86,11 +117,25 @@ impl LawKind for Dynamic {
         match ctx.assumptions.disturbance_rate_bound {
             Some(c) => {
                 for (i, w) in self.w.iter().enumerate() {
-                    let cond = Condition::greater("dynamic_w", "W > sup |d'| (Sira-Ramirez 1993; s' = -W sign s + d')", *w, c);
-                    out.push(row(&format!("controller.law[{i}]"), &cond, format!("|d'| <= {c}")));
+                    let cond = Condition::greater(
+                        "dynamic_w",
+                        "W > sup |d'| (Sira-Ramirez 1993; s' = -W sign s + d')",
+                        *w,
+                        c,
+                    );
+                    out.push(row(
+                        &format!("controller.law[{i}]"),
+                        &cond,
+                        format!("|d'| <= {c}"),
+                    ));
                 }
             }
-            None => out.push(missing("controller.law", "dynamic_w", "W > sup |d'|", "disturbance_rate_bound")),
+            None => out.push(missing(
+                "controller.law",
+                "dynamic_w",
+                "W > sup |d'|",
+                "disturbance_rate_bound",
+            )),
         }
     }
 }

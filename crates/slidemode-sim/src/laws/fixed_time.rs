@@ -3,16 +3,20 @@
 
 use serde::Deserialize;
 use slidemode_core::analysis::Condition;
-use slidemode_core::controllers::fixed_time::{fixed_time_bounds, FixedTime as Block, FixedTimeParams};
+use slidemode_core::controllers::fixed_time::{
+    fixed_time_bounds, FixedTime as Block, FixedTimeParams,
+};
 use slidemode_core::controllers::smc::Reaching;
 
 use super::super_twisting::{lane_surface, surface, SURFACE_KEYS};
-use super::{discretization, on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind};
-use crate::catalog::KeyDoc;
-use crate::check::{missing, row, value_row, CheckRow};
+use super::{
+    discretization, on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind,
+};
+use crate::conditions::{missing, row, value_row, CheckRow};
+use crate::discretization::DiscretizationSpec;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
-use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "fixed_time"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -58,7 +62,10 @@ pub enum Variant {
 
 fn needed(name: &str, v: &Option<Vec<f64>>, variant: &str) -> Result<Vec<f64>, ScenarioError> {
     v.clone().ok_or_else(|| {
-        ScenarioError::new(format!("controller.law.{name}"), format!("needed with variant = \"{variant}\""))
+        ScenarioError::new(
+            format!("controller.law.{name}"),
+            format!("needed with variant = \"{variant}\""),
+        )
     })
 }
 
@@ -88,7 +95,13 @@ impl FixedTime {
                     None => vec![0.0; n],
                 };
                 Ok((0..n)
-                    .map(|i| Reaching::FixedTime { k1: k1[i], k2: k2[i], p: p[i], q: q[i], gain: gain[i] })
+                    .map(|i| Reaching::FixedTime {
+                        k1: k1[i],
+                        k2: k2[i],
+                        p: p[i],
+                        q: q[i],
+                        gain: gain[i],
+                    })
                     .collect())
             }
             Variant::UniformSuperTwisting => {
@@ -103,7 +116,11 @@ impl FixedTime {
                 let mu = needed("mu", &self.mu, "uniform_super_twisting")?;
                 let mu = per_channel("mu", &mu, n)?;
                 Ok((0..n)
-                    .map(|i| Reaching::UniformSuperTwisting { k1: k1[i], k2: k2[i], mu: mu[i] })
+                    .map(|i| Reaching::UniformSuperTwisting {
+                        k1: k1[i],
+                        k2: k2[i],
+                        mu: mu[i],
+                    })
                     .collect())
             }
         }
@@ -114,22 +131,83 @@ impl LawKind for FixedTime {
     const NAME: &'static str = "fixed_time";
     const SUMMARY: &'static str = "H3 fixed-time u = -k1 sig(s)^p - k2 sig(s)^q - eps sign(s) (Polyakov 2012; settling bound in slidemode check) or the uniform super-twisting (Cruz-Zavala-Moreno-Fridman 2011)";
     const KEYS: &'static [KeyDoc] = &[
-        KeyDoc::optional("variant", "string", "-", "\"polyakov\"", "polyakov | uniform_super_twisting", "which fixed-time law", "\"polyakov\""),
-        KeyDoc::required("k1", "list", "sigma unit^(1-p)/s", "> 0", "k1 (of sig^p, or of phi1)", "[2.0]"),
-        KeyDoc::required("k2", "list", "sigma unit^(1-q)/s", "> 0", "k2 (of sig^q, or of phi2)", "[2.0]"),
-        KeyDoc::required("p", "list", "-", "(0, 1); polyakov only", "p, the finite-time exponent", "[0.5]"),
-        KeyDoc::required("q", "list", "-", "> 1; polyakov only", "q, the fixed-time exponent", "[1.5]"),
-        KeyDoc::optional("gain", "list", "sigma unit/s", "[0.0]", ">= 0, > sup |delta|; polyakov only", "eps, the robust relay part", "[4.0]"),
-        KeyDoc::optional("mu", "list", "1/sigma unit", "needed with uniform_super_twisting", ">= 0", "mu of phi1 = sig^1/2 + mu sig^3/2 (0: C4 with k2/2)", "[1.0]"),
+        KeyDoc::optional(
+            "variant",
+            "string",
+            "-",
+            "\"polyakov\"",
+            "polyakov | uniform_super_twisting",
+            "which fixed-time law",
+            "\"polyakov\"",
+        ),
+        KeyDoc::required(
+            "k1",
+            "list",
+            "sigma unit^(1-p)/s",
+            "> 0",
+            "k1 (of sig^p, or of phi1)",
+            "[2.0]",
+        ),
+        KeyDoc::required(
+            "k2",
+            "list",
+            "sigma unit^(1-q)/s",
+            "> 0",
+            "k2 (of sig^q, or of phi2)",
+            "[2.0]",
+        ),
+        KeyDoc::required(
+            "p",
+            "list",
+            "-",
+            "(0, 1); polyakov only",
+            "p, the finite-time exponent",
+            "[0.5]",
+        ),
+        KeyDoc::required(
+            "q",
+            "list",
+            "-",
+            "> 1; polyakov only",
+            "q, the fixed-time exponent",
+            "[1.5]",
+        ),
+        KeyDoc::optional(
+            "gain",
+            "list",
+            "sigma unit/s",
+            "[0.0]",
+            ">= 0, > sup |delta|; polyakov only",
+            "eps, the robust relay part",
+            "[4.0]",
+        ),
+        KeyDoc::optional(
+            "mu",
+            "list",
+            "1/sigma unit",
+            "needed with uniform_super_twisting",
+            ">= 0",
+            "mu of phi1 = sig^1/2 + mu sig^3/2 (0: C4 with k2/2)",
+            "[1.0]",
+        ),
         SURFACE_KEYS[0],
         SURFACE_KEYS[1],
-        KeyDoc::optional("discretization", "string", "-", "required with controller.sample_time", "explicit_euler | implicit_euler (polyakov: the split-exact step)", "the sampled form", "\"implicit_euler\""),
+        KeyDoc::optional(
+            "discretization",
+            "string",
+            "-",
+            "required with controller.sample_time",
+            "explicit_euler | implicit_euler (polyakov: the split-exact step)",
+            "the sampled form",
+            "\"implicit_euler\"",
+        ),
     ];
 
     fn build(&self, ctx: &LawContext) -> Result<BuiltLaw, ScenarioError> {
         let n = ctx.channels;
         let laws = self.laws(n)?;
-        let discretization = discretization(ctx, self.discretization, "explicit_euler, implicit_euler")?;
+        let discretization =
+            discretization(ctx, self.discretization, "explicit_euler, implicit_euler")?;
         let blocks = (0..n)
             .map(|i| {
                 Block::new(FixedTimeParams {
@@ -140,7 +218,10 @@ impl LawKind for FixedTime {
                 })
                 .map_err(|e| {
                     if e.name() == "discretization" {
-                        ScenarioError::new("controller.law.discretization", e.describe().to_string())
+                        ScenarioError::new(
+                            "controller.law.discretization",
+                            e.describe().to_string(),
+                        )
                     } else {
                         on_channel(i)(e)
                     }
@@ -165,19 +246,36 @@ impl LawKind for FixedTime {
                     out.push(value_row(&b, "fixed_time_bound", "settling time of sigma' = -k1 sig^p - k2 sig^q <= 1/(k1(1-p)) + 1/(k2(q-1)) for every sigma0 (Polyakov 2012, Lemma 1) [s]", polyakov, format!("T_max = {polyakov:.6} s")));
                     out.push(value_row(&b, "fixed_time_least_bound", "least uniform bound Gamma(m_p) Gamma(m_q) / (k1 (q - p)) (k1/k2)^m_p (Aldana-Lopez et al. 2019) [s]", least, format!("T* = {least:.6} s")));
                     match ctx.assumptions.disturbance_bound {
-                        Some(d) => out.push(row(&b, &Condition::greater("fixed_time_gain", "eps > sup |delta| keeps the bound under sigma' = u + delta", gain, d), format!("|delta| <= {d}"))),
-                        None => out.push(missing(&b, "fixed_time_gain", "eps > sup |delta|", "disturbance_bound")),
+                        Some(d) => out.push(row(
+                            &b,
+                            &Condition::greater(
+                                "fixed_time_gain",
+                                "eps > sup |delta| keeps the bound under sigma' = u + delta",
+                                gain,
+                                d,
+                            ),
+                            format!("|delta| <= {d}"),
+                        )),
+                        None => out.push(missing(
+                            &b,
+                            "fixed_time_gain",
+                            "eps > sup |delta|",
+                            "disturbance_bound",
+                        )),
                     }
                 }
                 _ => out.push(CheckRow {
                     block: b,
                     id: "uniform_sta_gains".into(),
-                    inequality: "the gain set and settling bound of Cruz-Zavala, Moreno & Fridman 2011".into(),
+                    inequality:
+                        "the gain set and settling bound of Cruz-Zavala, Moreno & Fridman 2011"
+                            .into(),
                     verdict: "not_checkable".into(),
                     lhs: None,
                     rhs: None,
                     margin: None,
-                    note: "not verified against the paper here (spec H3 [unverified]); not checked".into(),
+                    note: "not verified against the paper here (spec H3 [unverified]); not checked"
+                        .into(),
                     kind: "sufficient".into(),
                 }),
             }

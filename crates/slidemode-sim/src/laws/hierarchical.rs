@@ -17,8 +17,8 @@ use slidemode_core::diagnostics::{Field, Quantity};
 use slidemode_plants::Plant;
 
 use super::{on_law, BuiltLaw, LawContext, LawKind, WholePlantLaw};
-use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::signal::Derivatives;
 
 /// `[controller.law] kind = "hierarchical"`: one law for the whole plant (scalars).
@@ -87,13 +87,64 @@ impl LawKind for Hierarchical {
     const NAME: &'static str = "hierarchical";
     const SUMMARY: &'static str = "S10 hierarchical SMC for two subsystems on one input: aggregated S = alpha (c1 e_A + de_A) + (c2 e_B + de_B) (Wang-Yi-Zhao-Liu 2004), incremental or combining; crane, cart-pole with output = both";
     const KEYS: &'static [KeyDoc] = &[
-        KeyDoc::optional("variant", "string", "-", "\"aggregated\"", "aggregated | incremental | combining (the last two derived, not read from the paper)", "the layer structure; c1, c2, alpha follow it (core hierarchical module doc)", "\"aggregated\""),
-        KeyDoc::required("c1", "number", "1/s", "> 0", "c1 of s1 = c1 e_A + de_A (the first output)", "1.0"),
-        KeyDoc::required("c2", "number", "1/s", "> 0", "c2 of s2 = c2 e_B + de_B (the second output)", "12.0"),
-        KeyDoc::required("alpha", "number", "-", "!= 0, sign keeping alpha b1 + b2 away from 0", "alpha of S = alpha s1 + s2", "-3.0"),
-        KeyDoc::required("kappa", "number", "1/s", ">= 0", "kappa of S' = -kappa S - eta sign S", "2.0"),
-        KeyDoc::required("eta", "number", "output B unit/s^2", "> 0", "eta, the switching gain on S", "0.5"),
-        KeyDoc::optional("denominator_floor", "number", "-", "1e-9", "> 0", "|alpha b1 + b2| below which u = 0 (the singularity, flagged)", "1e-9"),
+        KeyDoc::optional(
+            "variant",
+            "string",
+            "-",
+            "\"aggregated\"",
+            "aggregated | incremental | combining (the last two derived, not read from the paper)",
+            "the layer structure; c1, c2, alpha follow it (core hierarchical module doc)",
+            "\"aggregated\"",
+        ),
+        KeyDoc::required(
+            "c1",
+            "number",
+            "1/s",
+            "> 0",
+            "c1 of s1 = c1 e_A + de_A (the first output)",
+            "1.0",
+        ),
+        KeyDoc::required(
+            "c2",
+            "number",
+            "1/s",
+            "> 0",
+            "c2 of s2 = c2 e_B + de_B (the second output)",
+            "12.0",
+        ),
+        KeyDoc::required(
+            "alpha",
+            "number",
+            "-",
+            "!= 0, sign keeping alpha b1 + b2 away from 0",
+            "alpha of S = alpha s1 + s2",
+            "-3.0",
+        ),
+        KeyDoc::required(
+            "kappa",
+            "number",
+            "1/s",
+            ">= 0",
+            "kappa of S' = -kappa S - eta sign S",
+            "2.0",
+        ),
+        KeyDoc::required(
+            "eta",
+            "number",
+            "output B unit/s^2",
+            "> 0",
+            "eta, the switching gain on S",
+            "0.5",
+        ),
+        KeyDoc::optional(
+            "denominator_floor",
+            "number",
+            "-",
+            "1e-9",
+            "> 0",
+            "|alpha b1 + b2| below which u = 0 (the singularity, flagged)",
+            "1e-9",
+        ),
     ];
     const TEMPLATE_SETUP: &'static str = CRANE_SETUP;
 

@@ -13,10 +13,12 @@
 
 use std::fmt;
 
-use crate::catalog::KeyDoc;
-use crate::check::CheckRow;
+use crate::conditions::AssumptionsSpec;
+use crate::conditions::CheckRow;
+use crate::discretization::DiscretizationSpec;
 use crate::error::ScenarioError;
-use crate::scenario::{AssumptionsSpec, DiscretizationSpec, PlantSpec};
+use crate::keys::KeyDoc;
+use crate::kinds::plants::PlantSpec;
 
 pub use crate::law_stage::{
     Channels, DiscreteChannels, FromLawInput, LawInput, LawStage, MeasuredStateLaw, WholePlantLaw,
@@ -36,7 +38,7 @@ pub trait LawKind:
     const NESTED: &'static [Nested] = &[];
     /// The scenario `slidemode new` puts the law in, without `[controller.law]` (ends in the
     /// `[controller]` table).
-    const TEMPLATE_SETUP: &'static str = crate::template::DOUBLE_INTEGRATOR_SETUP;
+    const TEMPLATE_SETUP: &'static str = DOUBLE_INTEGRATOR_SETUP;
     /// Whether the template samples the controller (laws that are discrete by design).
     const TEMPLATE_SAMPLED: bool = false;
 
@@ -48,6 +50,35 @@ pub trait LawKind:
         let _ = (ctx, out);
     }
 }
+
+/// The closed loop a law template sits in by default: the benchmark double integrator tracking
+/// `sin t` under a matched `0.5 sin 2t`, measured velocity, continuous controller.
+pub const DOUBLE_INTEGRATOR_SETUP: &str = r#"[simulation]
+integrator = "rk4"   # rk4 | euler
+dt = 1e-4            # [s]
+duration = 10.0      # [s]
+
+[plant]
+kind = "double_integrator"   # x'' = u + d (plants-m2 P6); `slidemode list plant.kind` for others
+order = 2
+initial_state = [0.5, 0.0]
+
+[[disturbance]]
+kind = "sine"        # matched, |d| <= 0.5, |d'| <= 1
+amplitude = 0.5
+angular_frequency = 2.0
+
+[[reference]]
+kind = "sine"
+amplitude = 1.0
+angular_frequency = 1.0
+
+[derivative]
+kind = "measured"    # ideal velocity; or backward_difference, super_twisting, levant, ...
+
+[controller]
+# sample_time = 1e-3   # sampled-data controller with ZOH (then set discretization where asked)
+"#;
 
 /// What a builder may read besides its own parameters.
 pub struct LawContext<'a> {
@@ -191,7 +222,7 @@ pub fn single_channel(text: &str, sample_time: f64) -> Result<Box<dyn LawStage>,
         };
         ScenarioError::new(path, e.message)
     };
-    let mut table = crate::scenario::parse_table(text)?;
+    let mut table = crate::parse::parse_table(text)?;
     let kind = table
         .get("kind")
         .and_then(|k| k.as_str())
@@ -224,7 +255,7 @@ pub fn single_channel(text: &str, sample_time: f64) -> Result<Box<dyn LawStage>,
     struct Wrapper {
         controller: Controller,
     }
-    let w: Wrapper = crate::scenario::deserialize_table(wrapper).map_err(strip)?;
+    let w: Wrapper = crate::parse::deserialize_table(wrapper).map_err(strip)?;
     let ctx = LawContext {
         channels: 1,
         sample_time,

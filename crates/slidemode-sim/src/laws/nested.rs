@@ -8,10 +8,12 @@ use slidemode_core::controllers::hosm::{
     default_betas, default_q, Nested as Block, NestedParams, MAX_HOSM_ORDER,
 };
 
-use super::{on_channel, on_law, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind};
-use crate::catalog::KeyDoc;
-use crate::check::{missing, row, CheckRow};
+use super::{
+    on_channel, on_law, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind,
+};
+use crate::conditions::{missing, row, CheckRow};
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "nested"`.
@@ -33,9 +35,32 @@ pub struct Nested {
 
 /// The keys both HOSM laws share.
 pub(crate) const HOSM_KEYS: [KeyDoc; 3] = [
-    KeyDoc::optional("order", "integer", "-", "2", "1 | 2 | 3 (3 reads e'' from a Levant derivative source of order >= 2)", "r, the relative degree of sigma = e", "2"),
-    KeyDoc::required("alpha", "list", "input", "> 0, alpha K_m > C (slidemode check)", "alpha, the control magnitude, per channel", "[4.0]"),
-    KeyDoc::optional("betas", "list", "-", "Levant's: r=2 [1], r=3 [1, 2], r=4 [0.5, 1, 3]", "> 0, r - 1 entries", "beta_1 .. beta_{r-1}, shared by every channel", "[1.0]"),
+    KeyDoc::optional(
+        "order",
+        "integer",
+        "-",
+        "2",
+        "1 | 2 | 3 (3 reads e'' from a Levant derivative source of order >= 2)",
+        "r, the relative degree of sigma = e",
+        "2",
+    ),
+    KeyDoc::required(
+        "alpha",
+        "list",
+        "input",
+        "> 0, alpha K_m > C (slidemode check)",
+        "alpha, the control magnitude, per channel",
+        "[4.0]",
+    ),
+    KeyDoc::optional(
+        "betas",
+        "list",
+        "-",
+        "Levant's: r=2 [1], r=3 [1, 2], r=4 [0.5, 1, 3]",
+        "> 0, r - 1 entries",
+        "beta_1 .. beta_{r-1}, shared by every channel",
+        "[1.0]",
+    ),
 ];
 
 /// The order (refusing what the loop cannot feed) and the β.
@@ -61,7 +86,11 @@ pub(crate) fn hosm_order(
         if v.len() != r - 1 {
             return Err(ScenarioError::new(
                 "controller.law.betas",
-                format!("must have r - 1 = {} entries for order {r}, got {}", r - 1, v.len()),
+                format!(
+                    "must have r - 1 = {} entries for order {r}, got {}",
+                    r - 1,
+                    v.len()
+                ),
             ));
         }
         b[..v.len()].copy_from_slice(v);
@@ -111,7 +140,15 @@ impl LawKind for Nested {
         HOSM_KEYS[0],
         HOSM_KEYS[1],
         HOSM_KEYS[2],
-        KeyDoc::optional("q", "number", "-", "the lcm of 1..r (2, 6, 12)", "> 0", "q of the nested terms N_i", "2.0"),
+        KeyDoc::optional(
+            "q",
+            "number",
+            "-",
+            "the lcm of 1..r (2, 6, 12)",
+            "> 0",
+            "q of the nested terms N_i",
+            "2.0",
+        ),
     ];
 
     fn build(&self, ctx: &LawContext) -> Result<BuiltLaw, ScenarioError> {
@@ -128,7 +165,13 @@ impl LawKind for Nested {
                     q,
                     sample_time: ctx.sample_time,
                 })
-                .map_err(|e| if e.name() == "alpha" { on_channel(i)(e) } else { on_law(e) })
+                .map_err(|e| {
+                    if e.name() == "alpha" {
+                        on_channel(i)(e)
+                    } else {
+                        on_law(e)
+                    }
+                })
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(BuiltLaw::Channels(Box::new(
@@ -138,7 +181,11 @@ impl LawKind for Nested {
 
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
         let r = self.order.unwrap_or(2);
-        let beta = self.betas.as_ref().and_then(|b| b.first().copied()).unwrap_or(1.0);
+        let beta = self
+            .betas
+            .as_ref()
+            .and_then(|b| b.first().copied())
+            .unwrap_or(1.0);
         hosm_rows(&self.alpha, ctx, out, |al, km, c| {
             (r == 2).then(|| {
                 Condition::greater(

@@ -9,14 +9,13 @@ use slidemode_core::controllers::{
 };
 
 use super::{
-    discretization, on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext,
-    LawKind,
+    discretization, on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind,
 };
-use crate::catalog::KeyDoc;
-use crate::check::{missing, row, CheckRow};
+use crate::conditions::{missing, row, CheckRow};
+use crate::discretization::DiscretizationSpec;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
-use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "pd_uncertainty_estimator"`; `u` is an acceleration.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -57,14 +56,72 @@ impl LawKind for PdUncertaintyEstimator {
     const SUMMARY: &'static str =
         "C8 PD + smooth uncertainty estimator (Aguilar-Ibanez 2012), printed or Lemma-1 sign";
     const KEYS: &'static [KeyDoc] = &[
-        KeyDoc::required("kp", "list", "1/s^2", "> 0", "kp of the PD part, per channel (seed 001 (21))", "[16.0]"),
-        KeyDoc::required("kd", "list", "1/s", "> 0", "kd of the PD part, per channel", "[8.4]"),
-        KeyDoc::required("f0", "list", "1/s", ">= 0", "f0, the nominal viscous term of the plant model", "[0.1]"),
-        KeyDoc::required("tanh_slope", "list", "1/(output unit/s)", "> 0", "L, the slope of tanh(L s) in the estimator", "[40.0]"),
-        KeyDoc::required("km", "list", "-", "> 0", "KM of the estimator gain (Lemma 1: KM > L b r^2)", "[12000.0]"),
-        KeyDoc::required("k", "list", "output unit/s^2", "> 0", "k = b r, the estimator amplitude", "[61.28]"),
-        KeyDoc::optional("sign", "string", "-", "\"printed\"", "printed | lemma1", "the sign of the sech^2 term: as printed in (24)/(26) or as Lemma 1 derives", "\"printed\""),
-        KeyDoc::optional("discretization", "string", "-", "required with controller.sample_time", "explicit_euler | implicit_euler", "the sampled form of the estimator (implicit_euler is unconditionally stable)", "\"implicit_euler\""),
+        KeyDoc::required(
+            "kp",
+            "list",
+            "1/s^2",
+            "> 0",
+            "kp of the PD part, per channel (seed 001 (21))",
+            "[16.0]",
+        ),
+        KeyDoc::required(
+            "kd",
+            "list",
+            "1/s",
+            "> 0",
+            "kd of the PD part, per channel",
+            "[8.4]",
+        ),
+        KeyDoc::required(
+            "f0",
+            "list",
+            "1/s",
+            ">= 0",
+            "f0, the nominal viscous term of the plant model",
+            "[0.1]",
+        ),
+        KeyDoc::required(
+            "tanh_slope",
+            "list",
+            "1/(output unit/s)",
+            "> 0",
+            "L, the slope of tanh(L s) in the estimator",
+            "[40.0]",
+        ),
+        KeyDoc::required(
+            "km",
+            "list",
+            "-",
+            "> 0",
+            "KM of the estimator gain (Lemma 1: KM > L b r^2)",
+            "[12000.0]",
+        ),
+        KeyDoc::required(
+            "k",
+            "list",
+            "output unit/s^2",
+            "> 0",
+            "k = b r, the estimator amplitude",
+            "[61.28]",
+        ),
+        KeyDoc::optional(
+            "sign",
+            "string",
+            "-",
+            "\"printed\"",
+            "printed | lemma1",
+            "the sign of the sech^2 term: as printed in (24)/(26) or as Lemma 1 derives",
+            "\"printed\"",
+        ),
+        KeyDoc::optional(
+            "discretization",
+            "string",
+            "-",
+            "required with controller.sample_time",
+            "explicit_euler | implicit_euler",
+            "the sampled form of the estimator (implicit_euler is unconditionally stable)",
+            "\"implicit_euler\"",
+        ),
     ];
 
     fn build(&self, ctx: &LawContext) -> Result<BuiltLaw, ScenarioError> {

@@ -5,8 +5,8 @@ use serde::Deserialize;
 use slidemode_core::controllers::{Pid as PidBlock, PidParams};
 
 use super::{on_channel, per_channel, BuiltLaw, Channels, LawContext, LawKind};
-use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "pid"`.
@@ -29,17 +29,51 @@ impl LawKind for Pid {
     const NAME: &'static str = "pid";
     const SUMMARY: &'static str = "C1 PID u = -kp e - kd de - ki int(e), clamping anti-windup";
     const KEYS: &'static [KeyDoc] = &[
-        KeyDoc::required("kp", "list", "input/output", "finite", "proportional gain kp, per channel", "[4.0]"),
-        KeyDoc::optional("ki", "list", "input/(output s)", "no integral action", "finite", "integral gain ki, per channel", "[1.0]"),
-        KeyDoc::required("kd", "list", "input s/output", "finite", "derivative gain kd, per channel", "[2.0]"),
-        KeyDoc::optional("output_limit", "list", "input", "no limit", "> 0", "symmetric limit |u| <= output_limit; the integral is clamped while saturated", "[10.0]"),
+        KeyDoc::required(
+            "kp",
+            "list",
+            "input/output",
+            "finite",
+            "proportional gain kp, per channel",
+            "[4.0]",
+        ),
+        KeyDoc::optional(
+            "ki",
+            "list",
+            "input/(output s)",
+            "no integral action",
+            "finite",
+            "integral gain ki, per channel",
+            "[1.0]",
+        ),
+        KeyDoc::required(
+            "kd",
+            "list",
+            "input s/output",
+            "finite",
+            "derivative gain kd, per channel",
+            "[2.0]",
+        ),
+        KeyDoc::optional(
+            "output_limit",
+            "list",
+            "input",
+            "no limit",
+            "> 0",
+            "symmetric limit |u| <= output_limit; the integral is clamped while saturated",
+            "[10.0]",
+        ),
     ];
 
     fn build(&self, ctx: &LawContext) -> Result<BuiltLaw, ScenarioError> {
         let n = ctx.channels;
         let kp = per_channel("kp", &self.kp, n)?;
         let kd = per_channel("kd", &self.kd, n)?;
-        let ki = self.ki.as_deref().map(|v| per_channel("ki", v, n)).transpose()?;
+        let ki = self
+            .ki
+            .as_deref()
+            .map(|v| per_channel("ki", v, n))
+            .transpose()?;
         let limit = self
             .output_limit
             .as_deref()

@@ -6,9 +6,9 @@ use slidemode_core::controllers::hosm::{QuasiContinuous as Block, QuasiContinuou
 
 use super::nested::{hosm_order, hosm_rows, HOSM_KEYS};
 use super::{on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind};
-use crate::catalog::KeyDoc;
-use crate::check::CheckRow;
+use crate::conditions::CheckRow;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "quasi_continuous"`.
@@ -42,7 +42,13 @@ impl LawKind for QuasiContinuous {
                     betas,
                     sample_time: ctx.sample_time,
                 })
-                .map_err(|e| if e.name() == "alpha" { on_channel(i)(e) } else { super::on_law(e) })
+                .map_err(|e| {
+                    if e.name() == "alpha" {
+                        on_channel(i)(e)
+                    } else {
+                        super::on_law(e)
+                    }
+                })
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(BuiltLaw::Channels(Box::new(

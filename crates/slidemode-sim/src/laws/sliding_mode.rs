@@ -6,8 +6,8 @@ use slidemode_core::controllers::{BoundaryLayer, SlidingModeController, SlidingM
 use slidemode_core::ParamError;
 
 use super::{on_channel, per_channel, BuiltLaw, Channels, LawContext, LawKind};
-use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, same, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "sliding_mode"`.

@@ -6,8 +6,8 @@ use slidemode_core::controllers::{SlidingPd as Block, SlidingPdParams};
 
 use super::super_twisting::{lane_surface, surface, SURFACE_KEYS};
 use super::{on_channel, per_channel, BuiltLaw, Channels, LawContext, LawKind};
-use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "sliding_pd"`.
@@ -31,9 +31,30 @@ impl LawKind for SlidingPd {
     const SUMMARY: &'static str =
         "C7 u = -(kp e + kd de + k_sign sign(c1 e + c2 de)): SPDSTA with the A1 derivative";
     const KEYS: &'static [KeyDoc] = &[
-        KeyDoc::required("kp", "list", "input/output", "finite", "k1, proportional gain, per channel (seed 000 (44))", "[30.0]"),
-        KeyDoc::required("kd", "list", "input s/output", "finite", "k2, derivative gain, per channel", "[5.0]"),
-        KeyDoc::required("k_sign", "list", "input", ">= 0", "k3, gain of the relay on the sliding variable, per channel", "[0.5]"),
+        KeyDoc::required(
+            "kp",
+            "list",
+            "input/output",
+            "finite",
+            "k1, proportional gain, per channel (seed 000 (44))",
+            "[30.0]",
+        ),
+        KeyDoc::required(
+            "kd",
+            "list",
+            "input s/output",
+            "finite",
+            "k2, derivative gain, per channel",
+            "[5.0]",
+        ),
+        KeyDoc::required(
+            "k_sign",
+            "list",
+            "input",
+            ">= 0",
+            "k3, gain of the relay on the sliding variable, per channel",
+            "[0.5]",
+        ),
         SURFACE_KEYS[0],
         SURFACE_KEYS[1],
     ];

@@ -19,12 +19,12 @@ use slidemode_core::ParamError;
 use super::{
     discretization, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind, Nested,
 };
-use crate::check::{missing, row, value_row, CheckRow};
-use slidemode_core::analysis::Condition;
-use crate::catalog::KeyDoc;
+use crate::conditions::{missing, row, value_row, CheckRow};
+use crate::discretization::DiscretizationSpec;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, gather_enum, same, Lane, LaneChannel, LaneLaw};
-use crate::scenario::DiscretizationSpec;
+use slidemode_core::analysis::Condition;
 
 /// `[controller.law] kind = "smc"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -104,13 +104,38 @@ pub enum SurfaceSpec {
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 #[allow(missing_docs)] // the keys are documented in `REACHING_KEYS` and the core's `Reaching`
 pub enum ReachingSpec {
-    ConstantRate { gain: Vec<f64> },
-    Exponential { gain: Vec<f64>, rate: Vec<f64> },
-    PowerRate { gain: Vec<f64>, exponent: Vec<f64> },
-    Saturation { gain: Vec<f64>, width: Vec<f64> },
-    SuperTwisting { k1: Vec<f64>, k2: Vec<f64> },
-    FixedTime { k1: Vec<f64>, k2: Vec<f64>, p: Vec<f64>, q: Vec<f64>, #[serde(default)] gain: Option<Vec<f64>> },
-    UniformSuperTwisting { k1: Vec<f64>, k2: Vec<f64>, mu: Vec<f64> },
+    ConstantRate {
+        gain: Vec<f64>,
+    },
+    Exponential {
+        gain: Vec<f64>,
+        rate: Vec<f64>,
+    },
+    PowerRate {
+        gain: Vec<f64>,
+        exponent: Vec<f64>,
+    },
+    Saturation {
+        gain: Vec<f64>,
+        width: Vec<f64>,
+    },
+    SuperTwisting {
+        k1: Vec<f64>,
+        k2: Vec<f64>,
+    },
+    FixedTime {
+        k1: Vec<f64>,
+        k2: Vec<f64>,
+        p: Vec<f64>,
+        q: Vec<f64>,
+        #[serde(default)]
+        gain: Option<Vec<f64>>,
+    },
+    UniformSuperTwisting {
+        k1: Vec<f64>,
+        k2: Vec<f64>,
+        mu: Vec<f64>,
+    },
 }
 
 /// Default `e_min` of the terminal and predefined-time surfaces (spec S3).
@@ -136,7 +161,11 @@ impl Lists<'_> {
 
 impl SurfaceSpec {
     fn channel(&self, n: usize, i: usize) -> Result<Surface<f64>, ScenarioError> {
-        let l = Lists { table: "surface", n, i };
+        let l = Lists {
+            table: "surface",
+            n,
+            i,
+        };
         Ok(match self {
             SurfaceSpec::Linear { lambda } => Surface::Linear {
                 lambda: l.get("lambda", lambda)?,
@@ -203,7 +232,11 @@ impl SurfaceSpec {
 
 impl ReachingSpec {
     fn channel(&self, n: usize, i: usize) -> Result<Reaching<f64>, ScenarioError> {
-        let l = Lists { table: "reaching", n, i };
+        let l = Lists {
+            table: "reaching",
+            n,
+            i,
+        };
         Ok(match self {
             ReachingSpec::ConstantRate { gain } => Reaching::ConstantRate {
                 gain: l.get("gain", gain)?,
@@ -277,11 +310,18 @@ impl LawKind for Smc {
     /// when it gets there is not known before the run).
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
         let n = match &self.reaching {
-            ReachingSpec::ConstantRate { gain } | ReachingSpec::Exponential { gain, .. } | ReachingSpec::Saturation { gain, .. } | ReachingSpec::PowerRate { gain, .. } => gain.len(),
-            ReachingSpec::SuperTwisting { k1, .. } | ReachingSpec::FixedTime { k1, .. } | ReachingSpec::UniformSuperTwisting { k1, .. } => k1.len(),
+            ReachingSpec::ConstantRate { gain }
+            | ReachingSpec::Exponential { gain, .. }
+            | ReachingSpec::Saturation { gain, .. }
+            | ReachingSpec::PowerRate { gain, .. } => gain.len(),
+            ReachingSpec::SuperTwisting { k1, .. }
+            | ReachingSpec::FixedTime { k1, .. }
+            | ReachingSpec::UniformSuperTwisting { k1, .. } => k1.len(),
         };
         for i in 0..n {
-            let (Ok(surface), Ok(reaching)) = (self.surface.channel(n, i), self.reaching.channel(n, i)) else {
+            let (Ok(surface), Ok(reaching)) =
+                (self.surface.channel(n, i), self.reaching.channel(n, i))
+            else {
                 return;
             };
             let b = format!("controller.law[{i}]");
@@ -294,17 +334,45 @@ impl LawKind for Smc {
             });
             match (switching_gain(&reaching), ctx.assumptions.disturbance_bound) {
                 (Some(eps), Some(delta)) => {
-                    let cond = Condition::greater("smc_reaching_gain", "eps > sup |c_v delta| (Gao-Hung 1993; spec §0)", eps, delta);
+                    let cond = Condition::greater(
+                        "smc_reaching_gain",
+                        "eps > sup |c_v delta| (Gao-Hung 1993; spec §0)",
+                        eps,
+                        delta,
+                    );
                     out.push(row(&b, &cond, format!("Delta = {delta}")));
-                    if let (Some(s0), Some((t, formula)), true) = (sigma0, reaching_time(&reaching, sigma0.unwrap_or(0.0), delta), eps > delta) {
-                        out.push(value_row(&b, "smc_reaching_time", &format!("reaching time bound {formula} [s]"), t, format!("sigma(0) = {s0:.6e} from the loop's start")));
+                    if let (Some(s0), Some((t, formula)), true) = (
+                        sigma0,
+                        reaching_time(&reaching, sigma0.unwrap_or(0.0), delta),
+                        eps > delta,
+                    ) {
+                        out.push(value_row(
+                            &b,
+                            "smc_reaching_time",
+                            &format!("reaching time bound {formula} [s]"),
+                            t,
+                            format!("sigma(0) = {s0:.6e} from the loop's start"),
+                        ));
                     }
                 }
-                (Some(_), None) => out.push(missing(&b, "smc_reaching_gain", "eps > sup |c_v delta| and the reaching time", "disturbance_bound (Delta, on |c_v delta|)")),
+                (Some(_), None) => out.push(missing(
+                    &b,
+                    "smc_reaching_gain",
+                    "eps > sup |c_v delta| and the reaching time",
+                    "disturbance_bound (Delta, on |c_v delta|)",
+                )),
                 _ => {}
             }
-            if let (Some((e, _)), Some((t, formula))) = (start, start.and_then(|(e, _)| sliding_time(&surface, e))) {
-                out.push(value_row(&b, "smc_sliding_time", &format!("time to e = 0 on the surface, {formula} [s]"), t, format!("from |e(0)| = {:.6e}", e.abs())));
+            if let (Some((e, _)), Some((t, formula))) =
+                (start, start.and_then(|(e, _)| sliding_time(&surface, e)))
+            {
+                out.push(value_row(
+                    &b,
+                    "smc_sliding_time",
+                    &format!("time to e = 0 on the surface, {formula} [s]"),
+                    t,
+                    format!("from |e(0)| = {:.6e}", e.abs()),
+                ));
             }
         }
     }
@@ -376,11 +444,15 @@ fn sliding_time(surface: &Surface<f64>, e: f64) -> Option<(f64, &'static str)> {
             e.powf(1.0 - 1.0 / gamma) / (beta.powf(1.0 / gamma) * (1.0 - 1.0 / gamma)),
             "|e|^(1-1/gamma) / (beta^(1/gamma) (1 - 1/gamma)) (Feng-Yu-Man 2002)",
         )),
-        Surface::FastTerminal { alpha, beta, gamma, .. } => Some((
+        Surface::FastTerminal {
+            alpha, beta, gamma, ..
+        } => Some((
             ((alpha * e.powf(1.0 - gamma) + beta) / beta).ln() / (alpha * (1.0 - gamma)),
             "ln((alpha |e|^(1-gamma) + beta)/beta) / (alpha (1 - gamma)) (Yu-Man 2002)",
         )),
-        Surface::PredefinedTime { settling_time, p, .. } => Some((
+        Surface::PredefinedTime {
+            settling_time, p, ..
+        } => Some((
             settling_time * (1.0 - (-e.powf(p)).exp()),
             "Tc (1 - exp(-|e|^p)) < Tc for every e (Sanchez-Torres et al. 2018)",
         )),

@@ -9,14 +9,13 @@ use slidemode_core::controllers::{
 };
 
 use super::{
-    discretization, on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext,
-    LawKind,
+    discretization, on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind,
 };
-use crate::catalog::KeyDoc;
-use crate::check::{missing, row, CheckRow};
+use crate::conditions::{missing, row, CheckRow};
+use crate::discretization::DiscretizationSpec;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, same, Lane, LaneChannel, LaneLaw};
-use crate::scenario::DiscretizationSpec;
 
 /// `[controller.law] kind = "super_twisting"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -37,8 +36,22 @@ pub struct SuperTwisting {
 
 /// The shared keys of a law on `σ = error_gain e + rate_gain ė`.
 pub(crate) const SURFACE_KEYS: [KeyDoc; 2] = [
-    KeyDoc::required("error_gain", "list", "1/s (rate_gain 1)", "finite, not both 0", "weight of e in sigma = error_gain e + rate_gain de, per channel", "[2.0]"),
-    KeyDoc::required("rate_gain", "list", "-", "finite, not both 0", "weight of de in sigma, per channel (0 for a relative-degree-one loop)", "[1.0]"),
+    KeyDoc::required(
+        "error_gain",
+        "list",
+        "1/s (rate_gain 1)",
+        "finite, not both 0",
+        "weight of e in sigma = error_gain e + rate_gain de, per channel",
+        "[2.0]",
+    ),
+    KeyDoc::required(
+        "rate_gain",
+        "list",
+        "-",
+        "finite, not both 0",
+        "weight of de in sigma, per channel (0 for a relative-degree-one loop)",
+        "[1.0]",
+    ),
 ];
 
 /// `σ` of channel `i` from the two per-channel lists.

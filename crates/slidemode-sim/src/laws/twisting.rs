@@ -6,9 +6,9 @@ use slidemode_core::analysis::conditions::twisting_conditions;
 use slidemode_core::controllers::{Twisting as TwistingBlock, TwistingParams};
 
 use super::{on_channel, per_channel, BuiltLaw, Channels, CheckContext, LawContext, LawKind};
-use crate::catalog::KeyDoc;
-use crate::check::{missing, row, CheckRow};
+use crate::conditions::{missing, row, CheckRow};
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::{gather, LaneChannel, LaneLaw};
 
 /// `[controller.law] kind = "twisting"`.
@@ -25,8 +25,22 @@ impl LawKind for Twisting {
     const NAME: &'static str = "twisting";
     const SUMMARY: &'static str = "C3 twisting u = -r1 sign(e) - r2 sign(de), r1 > r2 > 0";
     const KEYS: &'static [KeyDoc] = &[
-        KeyDoc::required("r1", "list", "input", "> r2", "gain of sign(e), per channel (Levant 1993)", "[7.0]"),
-        KeyDoc::required("r2", "list", "input", "> 0", "gain of sign(de), per channel", "[5.0]"),
+        KeyDoc::required(
+            "r1",
+            "list",
+            "input",
+            "> r2",
+            "gain of sign(e), per channel (Levant 1993)",
+            "[7.0]",
+        ),
+        KeyDoc::required(
+            "r2",
+            "list",
+            "input",
+            "> 0",
+            "gain of sign(de), per channel",
+            "[5.0]",
+        ),
     ];
 
     fn build(&self, ctx: &LawContext) -> Result<BuiltLaw, ScenarioError> {
@@ -51,7 +65,10 @@ impl LawKind for Twisting {
     fn conditions(&self, ctx: &CheckContext, out: &mut Vec<CheckRow>) {
         let block = "controller.law";
         let a = ctx.assumptions;
-        let (phi_m, phi_max) = (a.input_gain_min.unwrap_or(1.0), a.input_gain_max.unwrap_or(1.0));
+        let (phi_m, phi_max) = (
+            a.input_gain_min.unwrap_or(1.0),
+            a.input_gain_max.unwrap_or(1.0),
+        );
         match a.disturbance_bound {
             Some(c) => {
                 for (i, (r1, r2)) in self.r1.iter().zip(&self.r2).enumerate() {

@@ -5,8 +5,8 @@ use serde::Deserialize;
 
 use super::LanePlant;
 use super::{BoxedPlant, PlantKind};
-use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
 use crate::lane_blocks::{gather, same};
 use slidemode_plants::{CartFriction, CartPole, CartPoleOutput, CartPoleParams};

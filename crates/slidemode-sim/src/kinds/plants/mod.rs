@@ -13,8 +13,8 @@ use std::fmt;
 use slidemode_core::ParamError;
 use slidemode_plants::Plant;
 
-use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::lane_blocks::PlantLanes;
 
 /// A built plant, shareable between threads.
@@ -174,7 +174,6 @@ impl PlantSpec {
     pub fn output_rate_undefined(&self) -> Option<&'static str> {
         self.0.output_rate_undefined()
     }
-
 }
 
 impl PlantLanes for PlantSpec {
