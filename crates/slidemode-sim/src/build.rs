@@ -15,7 +15,7 @@ use slidemode_core::observers::{
     SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel,
 };
 use slidemode_core::ParamError;
-use slidemode_plants::{Plant, PneumaticControlModel, PneumaticParams};
+use slidemode_plants::Plant;
 
 use crate::actuator::{Actuator, Dynamics};
 use crate::closed_loop::{ClosedLoop, ReferenceChannel};
@@ -25,7 +25,6 @@ use crate::error::ScenarioError;
 use crate::integrator::Integrator;
 use crate::laws::BuiltLaw;
 use crate::metrics::MetricsSettings;
-use crate::pre_feedback::{AccelerationSource, PreFeedback, SlidingVariable};
 use crate::rng::Rng;
 use crate::scenario::*;
 use crate::sensor::{Noise, NoiseKind, Sampling, Sensor};
@@ -75,10 +74,6 @@ pub(crate) fn steps_of(path: &str, period: f64, dt: f64) -> Result<u64, Scenario
         ));
     }
     Ok(n as u64)
-}
-
-fn param(section: &str) -> impl Fn(ParamError) -> ScenarioError + '_ {
-    move |e| ScenarioError::from_param(section, e)
 }
 
 fn per_channel<'a>(path: &str, values: &'a [f64], n: usize) -> Result<&'a [f64], ScenarioError> {
@@ -578,87 +573,6 @@ pub(crate) fn build_derivative_block(
     }))
 }
 
-fn build_pre_feedback(
-    spec: &PreFeedbackSpec,
-    plant: &PlantSpec,
-    has_input_gain: bool,
-    sample_time: Option<f64>,
-) -> Result<PreFeedback, ScenarioError> {
-    let path = "controller.pre_feedback";
-    if has_input_gain {
-        return Err(err(
-            path,
-            "a pre-feedback replaces controller.input_gain: give one or the other",
-        ));
-    }
-    let PreFeedbackSpec::Pneumatic {
-        sliding_variable,
-        mass_factor,
-        viscous_friction_factor,
-        flow_gain_factor,
-        polytropic_index,
-        acceleration,
-    } = spec;
-    let Some(plant) = plant.get::<ElectropneumaticSpec>() else {
-        return Err(err(
-            path,
-            "the pneumatic pre-feedback needs plant.kind = \"electropneumatic_actuator\"",
-        ));
-    };
-    let factor = |key: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
-        match v {
-            None => Ok(1.0),
-            Some(f) => positive(&format!("{path}.{key}"), f),
-        }
-    };
-    let base = plant.params();
-    let params = PneumaticParams {
-        polytropic_index: polytropic_index.unwrap_or(base.polytropic_index),
-        mass: base.mass * factor("mass_factor", *mass_factor)?,
-        viscous_friction: base.viscous_friction
-            * factor("viscous_friction_factor", *viscous_friction_factor)?,
-        conductance: base.conductance * factor("flow_gain_factor", *flow_gain_factor)?,
-        ..base
-    };
-    let model = PneumaticControlModel::new(params).map_err(param(path))?;
-    let variable = match sliding_variable {
-        SlidingVariableSpec::Shtessel2012 {
-            xi,
-            natural_frequency,
-        } => SlidingVariable::Shtessel2012 {
-            xi: positive(&format!("{path}.sliding_variable.xi"), *xi)?,
-            wn: positive(
-                &format!("{path}.sliding_variable.natural_frequency"),
-                *natural_frequency,
-            )?,
-        },
-        SlidingVariableSpec::Taleb2013 { slope } => SlidingVariable::Taleb2013 {
-            rho: positive(&format!("{path}.sliding_variable.slope"), *slope)?,
-        },
-    };
-    let acceleration = match (acceleration, sample_time) {
-        (None | Some(AccelerationSpec::ControlModel), _) => AccelerationSource::ControlModel,
-        (Some(AccelerationSpec::VelocityDifference), Some(h)) => {
-            AccelerationSource::VelocityDifference { sample_time: h }
-        }
-        (Some(AccelerationSpec::VelocityDifference), None) => {
-            return Err(err(
-                format!("{path}.acceleration"),
-                "velocity_difference differences the velocity at the controller's samples: \
-                 give controller.sample_time, or use control_model",
-            ))
-        }
-    };
-    Ok(PreFeedback {
-        model,
-        variable,
-        acceleration,
-        velocity_memory: None,
-        measured_acceleration: 0.0,
-        last: [0.0; 4],
-    })
-}
-
 /// One signal per plant disturbance channel: the scenario's `[[disturbance]]` tables, checked,
 /// or zero for every channel when there are none.
 pub(crate) fn disturbance_signals(
@@ -940,12 +854,14 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
 
     let pre_feedback = match &c.pre_feedback {
         None => None,
-        Some(spec) => Some(build_pre_feedback(
-            spec,
-            &s.plant,
-            c.input_gain.is_some(),
-            c.sample_time,
-        )?),
+        Some(spec) => Some(
+            crate::kinds::plants::electropneumatic_pre_feedback::pre_feedback(
+                spec,
+                &s.plant,
+                c.input_gain.is_some(),
+                c.sample_time,
+            )?,
+        ),
     };
     let mut lp = ClosedLoop::new(
         plant,

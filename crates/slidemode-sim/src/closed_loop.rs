@@ -24,7 +24,7 @@ use crate::actuator::Actuator;
 use crate::controller::Controller;
 use crate::derivative::DerivativeSource;
 use crate::integrator::OdeSystem;
-use crate::pre_feedback::PreFeedback;
+use crate::pre_feedback::PreFeedbackStage;
 use crate::sensor::Sensor;
 use crate::signal::{Derivatives, SignalSpec, MAX_DERIVATIVE};
 use crate::time_cache::TimeCache;
@@ -131,7 +131,7 @@ pub(crate) struct ClosedLoop {
     pub controller: Controller,
     pub actuator: Actuator,
     /// The pneumatic pre-feedback, when the scenario names one.
-    pub pre_feedback: Option<PreFeedback>,
+    pub pre_feedback: Option<Box<dyn PreFeedbackStage>>,
     pub layout: Layout,
     pub sig: Signals,
     /// Highest reference derivative any stage reads (see [`ClosedLoop::set_reference_order`]).
@@ -495,7 +495,7 @@ impl crate::pipeline::Pipeline for ClosedLoop {
         out.extend_from_slice(self.derivative.diagnostics());
         out.extend_from_slice(&self.controller.held_diag);
         if let Some(pf) = &self.pre_feedback {
-            out.extend_from_slice(&pf.last);
+            out.extend_from_slice(pf.record());
         }
         out.extend_from_slice(&sig.w);
     }
@@ -527,7 +527,7 @@ impl crate::pipeline::Pipeline for ClosedLoop {
             acc += r[0] * 0.0;
         }
         if let Some(pf) = &self.pre_feedback {
-            for v in &pf.last {
+            for v in pf.record() {
                 acc += v * 0.0;
             }
         }

@@ -21,6 +21,9 @@ pub use crate::kinds::plants::double_pendulum_crane::{
 pub use crate::kinds::plants::electropneumatic_actuator::{
     ElectropneumaticSpec, StagePressuresSpec,
 };
+pub use crate::kinds::plants::electropneumatic_pre_feedback::{
+    AccelerationSpec, PreFeedbackSpec, SlidingVariableSpec,
+};
 pub use crate::kinds::plants::external::ExternalPlantSpec;
 pub use crate::kinds::plants::hydraulic_manipulator::{HydraulicManipulatorSpec, SliderCrankSpec};
 pub use crate::kinds::plants::pmsm::{PmsmOutputSpec, PmsmSpec};
@@ -375,62 +378,6 @@ pub struct ControllerSpec {
     /// The pneumatic papers' pre-feedback through a control model; absent means none.
     #[serde(default)]
     pub pre_feedback: Option<PreFeedbackSpec>,
-}
-
-/// `[controller.pre_feedback]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum PreFeedbackSpec {
-    /// The electropneumatic control model (spec P4), built from the plant's parameters with
-    /// stated mismatch factors; the law sees the sliding variable, `u = b0⁻¹(−a0 + ν)`.
-    Pneumatic {
-        /// Seed 002's σ or seed 003's s.
-        sliding_variable: SlidingVariableSpec,
-        /// Model mass = plant mass × factor (default 1).
-        #[serde(default)]
-        mass_factor: Option<f64>,
-        /// Model viscous friction = plant's × factor (default 1).
-        #[serde(default)]
-        viscous_friction_factor: Option<f64>,
-        /// Model conductance = plant's × factor (default 1).
-        #[serde(default)]
-        flow_gain_factor: Option<f64>,
-        /// The model's polytropic index (default the plant's).
-        #[serde(default)]
-        polytropic_index: Option<f64>,
-        /// Where the acceleration comes from (default `control_model`).
-        #[serde(default)]
-        acceleration: Option<AccelerationSpec>,
-    },
-}
-
-/// The acceleration the pneumatic pre-feedback uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum AccelerationSpec {
-    /// `(A(p_P − p_N) − b_v v)/M` of the control model (blind to the external force).
-    ControlModel,
-    /// Backward difference of the measured velocity at the controller's sample time (needs
-    /// `controller.sample_time`).
-    VelocityDifference,
-}
-
-/// The sliding variable of the pneumatic pre-feedback.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum SlidingVariableSpec {
-    /// Seed 002 (59): `σ = ë + 2ξωn ė + ωn² e`.
-    Shtessel2012 {
-        /// `ξ`.
-        xi: f64,
-        /// `ωn` \[rad/s\].
-        natural_frequency: f64,
-    },
-    /// Seed 003 (22): `s = ė + ρ e`.
-    Taleb2013 {
-        /// `ρ` \[1/s\].
-        slope: f64,
-    },
 }
 
 /// How the channel laws `ν` become the plant input `u`.

@@ -211,13 +211,8 @@ impl Simulation {
                 });
             }
         }
-        if self.lp.pre_feedback.is_some() {
-            for (name, unit) in [
-                ("sliding_variable", "-"),
-                ("sliding_rate", "-"),
-                ("a0", "-"),
-                ("b0", "-"),
-            ] {
+        if let Some(pf) = &self.lp.pre_feedback {
+            for (name, unit) in pf.columns() {
                 cols.push(col(format!("pre_feedback.{name}"), unit));
             }
         }

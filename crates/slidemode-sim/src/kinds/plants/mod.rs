@@ -121,6 +121,8 @@ macro_rules! plant_entry {
     };
 }
 
+pub mod electropneumatic_pre_feedback;
+
 crate::kinds::registry::kinds! {
     spec PlantSpec: dyn AnyPlant, trait PlantKind, expecting "a plant table with `kind`";
     names PLANT_NAMES; entries PLANTS: PlantEntry = plant_entry;
