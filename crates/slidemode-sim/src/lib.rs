@@ -47,6 +47,7 @@ mod short_copy;
 pub mod signal;
 pub mod simulation;
 pub mod sweep;
+pub mod sweep_spec;
 pub mod sweep_table;
 pub mod table_keys;
 pub mod template;
