@@ -46,6 +46,7 @@ pub mod session;
 mod short_copy;
 pub mod signal;
 pub mod simulation;
+pub mod statistics;
 pub mod sweep;
 pub mod sweep_spec;
 pub mod sweep_table;

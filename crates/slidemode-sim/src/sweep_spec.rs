@@ -10,7 +10,6 @@ use crate::overrides::{finite_value, KeyPath};
 use crate::parse::key_path;
 use crate::rng::Rng;
 use crate::scenario::ScenarioFile;
-use crate::sweep_table::to_json;
 
 /// The Gaussian draws' reach in standard deviations: `Rng::gaussian` (Box–Muller from 53-bit
 /// uniforms) never exceeds √(−2 ln 2⁻⁵³) ≈ 8.57.
@@ -628,4 +627,9 @@ impl SweepSpec {
             }).collect::<Vec<_>>(),
         })
     }
+}
+
+/// A TOML value as JSON (a value TOML holds always converts).
+pub(crate) fn to_json(v: &toml::Value) -> serde_json::Value {
+    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
 }

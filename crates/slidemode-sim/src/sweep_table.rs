@@ -18,7 +18,8 @@ use serde::{Serialize, Serializer};
 
 use crate::batch::{RunOutcome, RunStatus};
 use crate::recorder::TimeSeries;
-use crate::sweep::{Statistics, SweepSpec};
+use crate::statistics::Statistics;
+use crate::sweep_spec::{to_json, SweepSpec};
 
 /// One run, compact, as a worker makes it (the table then stores it in columns).
 #[derive(Debug, Clone, PartialEq)]
@@ -174,11 +175,6 @@ fn cell_text(v: &toml::Value) -> String {
         toml::Value::String(s) => s.clone(),
         other => other.to_string(),
     }
-}
-
-/// A TOML value as JSON (a value TOML holds always converts).
-pub(crate) fn to_json(v: &toml::Value) -> serde_json::Value {
-    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
 }
 
 impl SweepTable {
