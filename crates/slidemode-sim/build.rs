@@ -1,7 +1,7 @@
 //! Generates the per-key documentation of the scenario tables that are plain serde types (plants,
-//! signals, sensor noise, actuator dynamics and the fixed tables) from their definitions and doc
-//! comments in `src/scenario.rs` and `src/signal.rs`, so that `slidemode list KIND` documents
-//! every key from the one source of truth. (Laws and derivative sources carry hand-written
+//! signals, the fixed tables and the kinds' parameter structs) from their definitions and doc
+//! comments in `src/scenario.rs`, `src/signal.rs` and `src/kinds/`, so that `slidemode list
+//! KIND` documents every key from the one source of truth. (Laws and derivative sources carry hand-written
 //! `KeyDoc`s with ranges and examples.)
 //!
 //! Per field: the name (serde's `rename`), a TOML type from the Rust type, required unless it
@@ -361,9 +361,6 @@ fn main() {
     for (constant, enumeration) in [
         ("PLANT_KEYS", "PlantSpec"),
         ("SIGNAL_KEYS", "SignalSpec"),
-        ("NOISE_KEYS", "NoiseSpec"),
-        ("DYNAMICS_KEYS", "DynamicsSpec"),
-        ("INPUT_GAIN_KEYS", "InputGainSpec"),
     ] {
         let _ = writeln!(
             out,

@@ -22,18 +22,20 @@ use slidemode_plants::{
     TwoLinkArm, TwoLinkArmParams, VesselParams,
 };
 
-use crate::actuator::{Actuator, Dynamics};
+use crate::actuator::Actuator;
 use crate::closed_loop::{ClosedLoop, ReferenceChannel};
 use crate::controller::{Controller, InputGain, Mode};
 use crate::derivative::{DerivativeBlock, DerivativeSource};
 use crate::error::ScenarioError;
 use crate::integrator::Integrator;
+use crate::kinds::input_gains::InputGainContext;
+use crate::kinds::noise::BuiltNoise;
 use crate::laws::BuiltLaw;
 use crate::metrics::MetricsSettings;
 use crate::pre_feedback::{AccelerationSource, PreFeedback, SlidingVariable};
 use crate::rng::Rng;
 use crate::scenario::*;
-use crate::sensor::{Noise, NoiseKind, Sampling, Sensor};
+use crate::sensor::{Noise, Sampling, Sensor};
 use crate::signal::{SignalSpec, MAX_DERIVATIVE};
 use crate::simulation::Simulation;
 
@@ -44,7 +46,7 @@ fn err(path: impl Into<String>, message: impl Into<String>) -> ScenarioError {
     ScenarioError::new(path, message)
 }
 
-fn finite(path: &str, v: f64) -> Result<f64, ScenarioError> {
+pub(crate) fn finite(path: &str, v: f64) -> Result<f64, ScenarioError> {
     if v.is_finite() {
         Ok(v)
     } else {
@@ -86,7 +88,7 @@ fn param(section: &str) -> impl Fn(ParamError) -> ScenarioError + '_ {
     move |e| ScenarioError::from_param(section, e)
 }
 
-fn per_channel<'a>(path: &str, values: &'a [f64], n: usize) -> Result<&'a [f64], ScenarioError> {
+pub(crate) fn per_channel<'a>(path: &str, values: &'a [f64], n: usize) -> Result<&'a [f64], ScenarioError> {
     if values.len() != n {
         return Err(err(
             path,
@@ -510,22 +512,10 @@ pub(crate) fn build_sensor(
     let noise = match &spec.noise {
         None => None,
         Some(n) => {
-            let (kind, period) = match n {
-                NoiseSpec::Uniform {
-                    amplitude,
-                    sample_time,
-                } => (
-                    NoiseKind::Uniform(nonneg("sensor.noise.amplitude", *amplitude)?),
-                    *sample_time,
-                ),
-                NoiseSpec::Gaussian {
-                    std_dev,
-                    sample_time,
-                } => (
-                    NoiseKind::Gaussian(nonneg("sensor.noise.std_dev", *std_dev)?),
-                    *sample_time,
-                ),
-            };
+            let BuiltNoise {
+                distribution: kind,
+                sample_time: period,
+            } = n.build()?;
             // Noise is redrawn with its sensor's samples unless it has its own period.
             let period = period.or(spec.sample_time).ok_or_else(|| {
                 err(
@@ -569,7 +559,7 @@ pub(crate) fn build_sensor(
     })
 }
 
-fn nonneg(path: &str, v: f64) -> Result<f64, ScenarioError> {
+pub(crate) fn nonneg(path: &str, v: f64) -> Result<f64, ScenarioError> {
     finite(path, v)?;
     if v >= 0.0 {
         Ok(v)
@@ -587,16 +577,7 @@ fn build_actuator(spec: &ActuatorSpec, nu: usize, dt: f64) -> Result<Actuator, S
     }
     let dynamics = match &spec.dynamics {
         None => None,
-        Some(DynamicsSpec::FirstOrder { time_constant }) => Some(Dynamics::FirstOrder {
-            time_constant: positive("actuator.dynamics.time_constant", *time_constant)?,
-        }),
-        Some(DynamicsSpec::SecondOrder {
-            natural_frequency,
-            damping,
-        }) => Some(Dynamics::SecondOrder {
-            natural_frequency: positive("actuator.dynamics.natural_frequency", *natural_frequency)?,
-            damping: positive("actuator.dynamics.damping", *damping)?,
-        }),
+        Some(d) => Some(d.build()?.0),
     };
     Ok(Actuator {
         saturation: spec.saturation,
@@ -1354,23 +1335,13 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
             }
             let gain = match &c.input_gain {
                 None => InputGain::Identity,
-                Some(InputGainSpec::Constant { values }) => {
-                    let v = per_channel("controller.input_gain.values", values, ny)?;
-                    for (i, g) in v.iter().enumerate() {
-                        finite(&format!("controller.input_gain.values[{i}]"), *g)?;
-                    }
-                    InputGain::Diagonal(v.to_vec())
-                }
-                Some(InputGainSpec::Plant {}) => {
-                    let mut probe = vec![0.0; nu * ny];
-                    let y0 = vec![0.0; ny];
-                    if !plant.input_matrix(&y0, &mut probe) {
-                        return Err(err(
-                            "controller.input_gain",
-                            "this plant has no nominal input matrix; use kind = \"constant\"",
-                        ));
-                    }
-                    InputGain::Plant
+                Some(g) => {
+                    let ctx = InputGainContext {
+                        plant: plant.as_ref(),
+                        channels: ny,
+                        inputs: nu,
+                    };
+                    g.build(&ctx)?.0
                 }
             };
             let mut controller = Controller::new(laws, ny, mode, gain, nu);

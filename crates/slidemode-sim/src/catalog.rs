@@ -87,7 +87,8 @@ const fn e(key: &'static str, kind: &'static str, summary: &'static str) -> Entr
 }
 
 /// Every nameable kind, grouped by key: [`CATALOG`] with the registered laws
-/// ([`crate::laws::LAWS`]) after the plants.
+/// ([`crate::laws::LAWS`]) and input gains after the plants, and the registered sensor noise
+/// and actuator dynamics ([`crate::kinds`]) before the integrators.
 pub fn catalog() -> &'static [Entry] {
     static ALL: std::sync::OnceLock<Vec<Entry>> = std::sync::OnceLock::new();
     ALL.get_or_init(build_catalog)
@@ -127,18 +128,24 @@ fn build_catalog() -> Vec<Entry> {
         .map_or(0, |i| i + 1);
     let mut all = CATALOG[..split].to_vec();
     all.extend(laws);
+    all.extend_from_slice(crate::kinds::input_gains::INPUT_GAINS);
     all.extend_from_slice(&CATALOG[split..]);
+    // The measurement and actuation stages' kinds, before the integrators.
+    let stages = all
+        .iter()
+        .position(|e| e.key == "simulation.integrator")
+        .unwrap_or(all.len());
+    all.splice(
+        stages..stages,
+        [crate::kinds::noise::NOISES, crate::kinds::actuator_dynamics::DYNAMICS]
+            .concat(),
+    );
     // The plain serde tables: keys generated from their definitions (`table_keys`).
-    use crate::table_keys::{
-        DYNAMICS_KEYS, INPUT_GAIN_KEYS, NOISE_KEYS, PLANT_KEYS, SIGNAL_KEYS, TABLE_KEYS,
-    };
+    use crate::table_keys::{PLANT_KEYS, SIGNAL_KEYS, TABLE_KEYS};
     for e in all.iter_mut() {
         let source: &[(&str, &[KeyDoc])] = match e.key {
             "plant.kind" => PLANT_KEYS,
             "reference/disturbance/signal kind" | "reference kind" => SIGNAL_KEYS,
-            "sensor.noise.kind" => NOISE_KEYS,
-            "actuator.dynamics.kind" => DYNAMICS_KEYS,
-            "controller.input_gain.kind" => INPUT_GAIN_KEYS,
             _ => continue,
         };
         if let Some((_, keys)) = source.iter().find(|(k, _)| *k == e.kind) {
@@ -200,8 +207,6 @@ pub const CATALOG: &[Entry] = &[
     e("plant.kind", "state_space", "P7 linear plant x' = Ax + Bu + Ed, y = Cx + Du from matrices (rows); up to 12 states, 6 inputs/outputs/disturbances"),
     e("plant.kind", "external", "a plant whose equations a program supplies (Python: slidemode.CallablePlant); states, inputs, outputs (state indices), disturbances, initial_state"),
     e("plant.kind", "dc_motor_pendulum", "P3 DC motor-pendulum, seed 001 (1)-(4); input voltage [V], load Z/J [rad/s^2]"),
-    e("controller.input_gain.kind", "plant", "premultiply by the plant's nominal input matrix (J, M(q), J/ku), seed 000"),
-    e("controller.input_gain.kind", "constant", "premultiply each channel by a constant gain"),
     e("derivative.kind", "measured", "exact output rate from the plant state (idealized velocity sensor)"),
     e("derivative.kind", "backward_difference", "A4 backward difference d_k = (e_k - e_{k-1})/Ts, held (seed 000's Euler derivation)"),
     e("derivative.kind", "filtered_derivative", "A4 filtered derivative s/(tau s + 1); continuous, or Tustin with sample_time"),
@@ -223,10 +228,6 @@ pub const CATALOG: &[Entry] = &[
     e("reference/disturbance/signal kind", "piecewise_polynomial", "polynomial pieces in local time t - start"),
     e("reference/disturbance/signal kind", "sum", "sum of signals"),
     e("reference kind", "third_order_filter", "xr''' + 3a xr'' + 3a^2 xr' + a^3 xr = a^3 rho(t), aguilar2012 section 2"),
-    e("sensor.noise.kind", "uniform", "uniform noise in [-amplitude, amplitude), held at its sample time, seeded"),
-    e("sensor.noise.kind", "gaussian", "Gaussian noise with std_dev, held at its sample time, seeded"),
-    e("actuator.dynamics.kind", "first_order", "1/(tau s + 1)"),
-    e("actuator.dynamics.kind", "second_order", "wn^2/(s^2 + 2 zeta wn s + wn^2)"),
     e("simulation.integrator", "rk4", "classic fourth-order Runge-Kutta (the papers' convention)"),
     e("simulation.integrator", "euler", "explicit Euler"),
     e("assumptions", "disturbance_bound", "|w| <= d0 (B1) or |c| <= C (C3), for slidemode check"),

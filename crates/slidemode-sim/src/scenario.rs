@@ -966,27 +966,7 @@ pub struct SensorSpec {
     pub delay_samples: u32,
 }
 
-/// Sensor noise.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum NoiseSpec {
-    /// Uniform in `[−amplitude, amplitude)`.
-    Uniform {
-        /// \[output unit\].
-        amplitude: f64,
-        /// A new value every `sample_time` \[s\] (default: the sensor's `sample_time`).
-        #[serde(default)]
-        sample_time: Option<f64>,
-    },
-    /// Zero-mean Gaussian.
-    Gaussian {
-        /// Standard deviation \[output unit\].
-        std_dev: f64,
-        /// A new value every `sample_time` \[s\] (default: the sensor's `sample_time`).
-        #[serde(default)]
-        sample_time: Option<f64>,
-    },
-}
+pub use crate::kinds::noise::NoiseSpec;
 
 /// `[derivative]`: the error-rate source. Differentiators act on the measured error; the
 /// observer acts on the measurement and the plant input. Without `sample_time` a block runs in
@@ -1253,19 +1233,7 @@ pub enum SlidingVariableSpec {
     },
 }
 
-/// How the channel laws `ν` become the plant input `u`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum InputGainSpec {
-    /// `u_i = values_i ν_i`.
-    Constant {
-        /// One gain per channel.
-        values: Vec<f64>,
-    },
-    /// `u = B(y_m) ν` with the plant's nominal input matrix (J, M(q), J/ku): seed 000's "−J(...)"
-    /// and "M(q)(...)".
-    Plant {},
-}
+pub use crate::kinds::input_gains::InputGainSpec;
 
 /// `[actuator]`: `u_a = dynamics(rate_limit(saturate(u_c)))`.
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
@@ -1282,23 +1250,7 @@ pub struct ActuatorSpec {
     pub dynamics: Option<DynamicsSpec>,
 }
 
-/// Actuator dynamics.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum DynamicsSpec {
-    /// `1/(τ s + 1)`.
-    FirstOrder {
-        /// `τ` \[s\].
-        time_constant: f64,
-    },
-    /// `ωn²/(s² + 2ζωn s + ωn²)`.
-    SecondOrder {
-        /// `ωn` \[rad/s\].
-        natural_frequency: f64,
-        /// `ζ` \[-\].
-        damping: f64,
-    },
-}
+pub use crate::kinds::actuator_dynamics::DynamicsSpec;
 
 /// `[metrics]`.
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]

@@ -2,4 +2,7 @@
 //! by one line in their family's registry ([`registry::kinds!`]). They connect the scenario
 //! language (their serde parameters and per-key docs) to the engine (the blocks they build).
 
+pub mod actuator_dynamics;
+pub mod input_gains;
+pub mod noise;
 pub(crate) mod registry;

@@ -1,0 +1,29 @@
+//! `kind = "first_order"`: the lag `1/(τ s + 1)`.
+
+use serde::Deserialize;
+
+use super::{ActuatorDynamicsKind, BuiltDynamics};
+use crate::actuator::Dynamics;
+use crate::build::positive;
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+
+/// `[actuator] dynamics = { kind = "first_order" }`: `1/(τ s + 1)`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FirstOrderDynamics {
+    /// `τ` \[s\].
+    pub time_constant: f64,
+}
+
+impl ActuatorDynamicsKind for FirstOrderDynamics {
+    const NAME: &'static str = "first_order";
+    const SUMMARY: &'static str = "1/(tau s + 1)";
+    const KEYS: &'static [KeyDoc] = crate::kinds::registry::generated_keys!(FirstOrderDynamics);
+
+    fn build(&self) -> Result<BuiltDynamics, ScenarioError> {
+        Ok(BuiltDynamics(Dynamics::FirstOrder {
+            time_constant: positive("actuator.dynamics.time_constant", self.time_constant)?,
+        }))
+    }
+}

@@ -1,0 +1,35 @@
+//! `kind = "second_order"`: `ωn²/(s² + 2ζωn s + ωn²)`.
+
+use serde::Deserialize;
+
+use super::{ActuatorDynamicsKind, BuiltDynamics};
+use crate::actuator::Dynamics;
+use crate::build::positive;
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+
+/// `[actuator] dynamics = { kind = "second_order" }`: `ωn²/(s² + 2ζωn s + ωn²)`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SecondOrderDynamics {
+    /// `ωn` \[rad/s\].
+    pub natural_frequency: f64,
+    /// `ζ` \[-\].
+    pub damping: f64,
+}
+
+impl ActuatorDynamicsKind for SecondOrderDynamics {
+    const NAME: &'static str = "second_order";
+    const SUMMARY: &'static str = "wn^2/(s^2 + 2 zeta wn s + wn^2)";
+    const KEYS: &'static [KeyDoc] = crate::kinds::registry::generated_keys!(SecondOrderDynamics);
+
+    fn build(&self) -> Result<BuiltDynamics, ScenarioError> {
+        Ok(BuiltDynamics(Dynamics::SecondOrder {
+            natural_frequency: positive(
+                "actuator.dynamics.natural_frequency",
+                self.natural_frequency,
+            )?,
+            damping: positive("actuator.dynamics.damping", self.damping)?,
+        }))
+    }
+}

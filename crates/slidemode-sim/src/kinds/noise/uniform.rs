@@ -1,0 +1,34 @@
+//! `kind = "uniform"`: noise uniform in `[−amplitude, amplitude)`.
+
+use serde::Deserialize;
+
+use super::{BuiltNoise, SensorNoiseKind};
+use crate::build::nonneg;
+use crate::catalog::KeyDoc;
+use crate::error::ScenarioError;
+use crate::sensor::NoiseKind;
+
+/// `[sensor] noise = { kind = "uniform" }`: uniform in `[−amplitude, amplitude)`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UniformNoise {
+    /// \[output unit\].
+    pub amplitude: f64,
+    /// A new value every `sample_time` \[s\] (default: the sensor's `sample_time`).
+    #[serde(default)]
+    pub sample_time: Option<f64>,
+}
+
+impl SensorNoiseKind for UniformNoise {
+    const NAME: &'static str = "uniform";
+    const SUMMARY: &'static str =
+        "uniform noise in [-amplitude, amplitude), held at its sample time, seeded";
+    const KEYS: &'static [KeyDoc] = crate::kinds::registry::generated_keys!(UniformNoise);
+
+    fn build(&self) -> Result<BuiltNoise, ScenarioError> {
+        Ok(BuiltNoise {
+            distribution: NoiseKind::Uniform(nonneg("sensor.noise.amplitude", self.amplitude)?),
+            sample_time: self.sample_time,
+        })
+    }
+}
