@@ -128,7 +128,7 @@ fn build_catalog() -> Vec<Entry> {
         .map_or(0, |i| i + 1);
     let mut all = CATALOG[..split].to_vec();
     all.extend(laws);
-    all.extend_from_slice(crate::kinds::input_gains::INPUT_GAINS);
+    all.extend_from_slice(&crate::kinds::input_gains::LISTED);
     all.extend_from_slice(&CATALOG[split..]);
     // The measurement and actuation stages' kinds, before the integrators.
     let stages = all

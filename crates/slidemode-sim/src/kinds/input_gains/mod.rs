@@ -74,9 +74,13 @@ crate::kinds::registry::kinds! {
     spec InputGainSpec: dyn AnyInputGain, trait InputGainKind,
         expecting "an input gain table with `kind`";
     names INPUT_GAIN_NAMES; entries INPUT_GAINS: Entry = input_gain_entry;
-    plant::PlantInputGain,
     constant::ConstantInputGain,
+    plant::PlantInputGain,
 }
+
+/// The catalog rows in `slidemode list`'s order, the plant's matrix first. (The registry keeps
+/// the order in which serde's errors name the kinds: `constant` or `plant`.)
+pub const LISTED: [Entry; 2] = [INPUT_GAINS[1], INPUT_GAINS[0]];
 
 #[cfg(test)]
 mod tests {
