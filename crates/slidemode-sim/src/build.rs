@@ -88,7 +88,11 @@ fn param(section: &str) -> impl Fn(ParamError) -> ScenarioError + '_ {
     move |e| ScenarioError::from_param(section, e)
 }
 
-pub(crate) fn per_channel<'a>(path: &str, values: &'a [f64], n: usize) -> Result<&'a [f64], ScenarioError> {
+pub(crate) fn per_channel<'a>(
+    path: &str,
+    values: &'a [f64],
+    n: usize,
+) -> Result<&'a [f64], ScenarioError> {
     if values.len() != n {
         return Err(err(
             path,

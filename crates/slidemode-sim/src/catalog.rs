@@ -137,8 +137,11 @@ fn build_catalog() -> Vec<Entry> {
         .unwrap_or(all.len());
     all.splice(
         stages..stages,
-        [crate::kinds::noise::NOISES, crate::kinds::actuator_dynamics::DYNAMICS]
-            .concat(),
+        [
+            crate::kinds::noise::NOISES,
+            crate::kinds::actuator_dynamics::DYNAMICS,
+        ]
+        .concat(),
     );
     // The plain serde tables: keys generated from their definitions (`table_keys`).
     use crate::table_keys::{PLANT_KEYS, SIGNAL_KEYS, TABLE_KEYS};

@@ -94,8 +94,14 @@ mod tests {
                 .find(|e| e.key == "controller.input_gain.kind" && e.kind == *name)
                 .unwrap_or_else(|| panic!("no catalog row for input gain {name}"));
             assert!(row.documented, "{name}: keys undocumented");
-            assert_eq!(row.keys, INPUT_GAINS.iter().find(|e| e.kind == *name).unwrap().keys);
-            assert!(row.keys.iter().all(|k| !k.doc.is_empty()), "{name}: a key without a doc");
+            assert_eq!(
+                row.keys,
+                INPUT_GAINS.iter().find(|e| e.kind == *name).unwrap().keys
+            );
+            assert!(
+                row.keys.iter().all(|k| !k.doc.is_empty()),
+                "{name}: a key without a doc"
+            );
         }
     }
 }

@@ -79,8 +79,14 @@ mod tests {
                 .iter()
                 .find(|e| e.key == "sensor.noise.kind" && e.kind == *name)
                 .unwrap_or_else(|| panic!("no catalog row for noise kind {name}"));
-            assert!(row.documented && !row.keys.is_empty(), "{name}: keys undocumented");
-            assert!(row.keys.iter().all(|k| !k.doc.is_empty()), "{name}: a key without a doc");
+            assert!(
+                row.documented && !row.keys.is_empty(),
+                "{name}: keys undocumented"
+            );
+            assert!(
+                row.keys.iter().all(|k| !k.doc.is_empty()),
+                "{name}: a key without a doc"
+            );
         }
     }
 }
