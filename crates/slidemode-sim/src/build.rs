@@ -32,67 +32,13 @@ use crate::scenario::*;
 use crate::sensor::{Noise, Sampling, Sensor};
 use crate::signal::{SignalSpec, MAX_DERIVATIVE};
 use crate::simulation::Simulation;
+pub(crate) use crate::values::{finite, nonneg, positive, steps_of};
 
 /// Default `simulation.divergence_bound`.
 pub const DEFAULT_DIVERGENCE_BOUND: f64 = 1e6;
 
 fn err(path: impl Into<String>, message: impl Into<String>) -> ScenarioError {
     ScenarioError::new(path, message)
-}
-
-pub(crate) fn finite(path: &str, v: f64) -> Result<f64, ScenarioError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(err(path, format!("must be a finite number, got {v}")))
-    }
-}
-
-pub(crate) fn positive(path: &str, v: f64) -> Result<f64, ScenarioError> {
-    finite(path, v)?;
-    if v > 0.0 {
-        Ok(v)
-    } else {
-        Err(err(path, format!("must be positive (> 0), got {v}")))
-    }
-}
-
-/// `period` as a whole number of steps of `dt`.
-pub(crate) fn steps_of(path: &str, period: f64, dt: f64) -> Result<u64, ScenarioError> {
-    positive(path, period)?;
-    let n = (period / dt).round();
-    if n < 1.0 || (n * dt - period).abs() > 1e-9 * period {
-        let lower = (period / dt).floor().max(1.0);
-        return Err(err(
-            path,
-            format!(
-                "{} s is not an integer multiple of simulation.dt = {} s; \
-                 valid: k·dt, e.g. {} or {}",
-                crate::error::number(period),
-                crate::error::number(dt),
-                crate::error::number(lower * dt),
-                crate::error::number((lower + 1.0) * dt)
-            ),
-        ));
-    }
-    Ok(n as u64)
-}
-
-pub(crate) fn per_channel<'a>(
-    path: &str,
-    values: &'a [f64],
-    n: usize,
-) -> Result<&'a [f64], ScenarioError> {
-    if values.len() != n {
-        return Err(err(
-            path,
-            format!(
-                "must have {n} entries (one per plant output), got {}",
-                values.len()
-            ),
-        ));
-    }
-    Ok(values)
 }
 
 struct BuiltPlant {
@@ -164,15 +110,6 @@ pub(crate) fn build_sensor(
         quantization: spec.quantization,
         sampling,
     })
-}
-
-pub(crate) fn nonneg(path: &str, v: f64) -> Result<f64, ScenarioError> {
-    finite(path, v)?;
-    if v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(err(path, format!("must be non-negative (>= 0), got {v}")))
-    }
 }
 
 fn build_actuator(spec: &ActuatorSpec, nu: usize, dt: f64) -> Result<Actuator, ScenarioError> {

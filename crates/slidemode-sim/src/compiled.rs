@@ -4,7 +4,7 @@
 //! vectors over channels, a `dyn` call into the law stage, options for the parts a loop may
 //! have. Most loops of this field have one output and one input, a stateless reference, no
 //! pre-feedback and an actuator without dynamics or rate limit. For those, the law stage picks
-//! its own concrete type once per run ([`LawStage::run_single`](crate::laws::LawStage)), and
+//! its own concrete type once per run ([`LawStage::run_single`](crate::law_stage::LawStage)), and
 //! the loop below is generic over it: the law's block inlines into the loop, the signals are
 //! scalars, and the run loop (`run_loop`) is the same code as the general pipeline's.
 //!
@@ -23,7 +23,7 @@ use crate::controller::{Controller, InputGain, Mode};
 use crate::derivative::DerivativeSource;
 use crate::divergence::DivergenceError;
 use crate::integrator::OdeSystem;
-use crate::laws::LawStage;
+use crate::law_stage::LawStage;
 use crate::pipeline::Pipeline;
 use crate::recorder::RowSink;
 use crate::sensor::Sensor;

@@ -25,8 +25,8 @@ use crate::derivative::{DerivativeBlock, DerivativeSource};
 use crate::field_values::FieldValues;
 use crate::lanes::Lanes;
 #[cfg(doc)]
-use crate::laws::Channels;
-use crate::laws::{FromLawInput, LawInput};
+use crate::law_stage::Channels;
+use crate::law_stage::{FromLawInput, LawInput};
 
 /// Runs per lockstep group: one AVX-512 vector of `f64`.
 pub const LANES: usize = 8;
@@ -89,7 +89,7 @@ macro_rules! gather_enum {
 pub(crate) use gather_enum;
 
 /// A channel law for every run of a group (continuous or sampled), the lanes' twin of
-/// [`LawStage`](crate::laws::LawStage) on one channel.
+/// [`LawStage`](crate::law_stage::LawStage) on one channel.
 pub trait LaneLaw: Send + Sync {
     /// Diagnostics per run (`fields().len()` of the scalar law); field 0 is `ν`.
     fn width(&self) -> usize;
@@ -170,7 +170,7 @@ where
 }
 
 /// A block that is discrete by design over lanes as a [`LaneLaw`] (the twin of
-/// [`DiscreteChannels`](crate::laws::DiscreteChannels)): sampled mode only.
+/// [`DiscreteChannels`](crate::law_stage::DiscreteChannels)): sampled mode only.
 pub struct LaneDiscrete<B> {
     block: B,
 }

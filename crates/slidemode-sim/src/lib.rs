@@ -53,6 +53,7 @@ pub mod sweep_table;
 pub mod table_keys;
 pub mod template;
 mod time_cache;
+mod values;
 
 pub use build::{build, build_with_plant, ExternalPlant, DEFAULT_DIVERGENCE_BOUND};
 pub use divergence::{DivergenceError, DivergenceKind};

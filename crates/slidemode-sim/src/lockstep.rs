@@ -36,7 +36,7 @@ use crate::derivative::DerivativeSource;
 use crate::integrator::{Integrator, OdeSystem};
 use crate::lane_blocks::{gather, same, Lane, LaneLaw, PlantLanes, LANES};
 use crate::lanes::{take_divergence, Lanes};
-use crate::laws::LawInput;
+use crate::law_stage::LawInput;
 use crate::pipeline::Pipeline;
 use crate::recorder::{NullSink, RowSink};
 use crate::sensor::Sensor;

@@ -130,7 +130,7 @@ impl SimulationSpec {
                 ),
             ));
         }
-        crate::build::steps_of("simulation.duration", self.duration, dt)
+        crate::values::steps_of("simulation.duration", self.duration, dt)
     }
 }
 

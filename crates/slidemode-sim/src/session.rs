@@ -6,11 +6,12 @@
 
 use slidemode_plants::Plant;
 
-use crate::build::{build_plant_for_session, disturbance_signals, positive, steps_of};
+use crate::build::{build_plant_for_session, disturbance_signals};
 use crate::error::ScenarioError;
 use crate::integrator::{Integrator, OdeSystem};
 use crate::scenario::{Scenario, ScenarioFile};
 use crate::signal::SignalSpec;
+use crate::values::{positive, steps_of};
 
 /// What one control period produced.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,7 +4,7 @@ use serde::Deserialize;
 
 use super::{ActuatorDynamicsKind, BuiltDynamics};
 use crate::actuator::Dynamics;
-use crate::build::positive;
+use crate::values::positive;
 use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
 

@@ -3,7 +3,7 @@
 use serde::Deserialize;
 
 use super::{BuiltInputGain, InputGainContext, InputGainKind};
-use crate::build::{finite, per_channel};
+use crate::values::{finite, per_channel};
 use crate::catalog::KeyDoc;
 use crate::controller::InputGain;
 use crate::error::ScenarioError;

@@ -3,7 +3,7 @@
 use serde::Deserialize;
 
 use super::{BuiltNoise, SensorNoiseKind};
-use crate::build::nonneg;
+use crate::values::nonneg;
 use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
 use crate::sensor::NoiseKind;

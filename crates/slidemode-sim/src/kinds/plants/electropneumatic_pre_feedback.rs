@@ -104,7 +104,7 @@ pub(crate) fn pre_feedback(
     let factor = |key: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
         match v {
             None => Ok(1.0),
-            Some(f) => crate::build::positive(&format!("{path}.{key}"), f),
+            Some(f) => crate::values::positive(&format!("{path}.{key}"), f),
         }
     };
     let base = plant.params();
@@ -123,14 +123,14 @@ pub(crate) fn pre_feedback(
             xi,
             natural_frequency,
         } => SlidingVariable::Shtessel2012 {
-            xi: crate::build::positive(&format!("{path}.sliding_variable.xi"), *xi)?,
-            wn: crate::build::positive(
+            xi: crate::values::positive(&format!("{path}.sliding_variable.xi"), *xi)?,
+            wn: crate::values::positive(
                 &format!("{path}.sliding_variable.natural_frequency"),
                 *natural_frequency,
             )?,
         },
         SlidingVariableSpec::Taleb2013 { slope } => SlidingVariable::Taleb2013 {
-            rho: crate::build::positive(&format!("{path}.sliding_variable.slope"), *slope)?,
+            rho: crate::values::positive(&format!("{path}.sliding_variable.slope"), *slope)?,
         },
     };
     let acceleration = match (acceleration, sample_time) {
