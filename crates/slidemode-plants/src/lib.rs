@@ -17,6 +17,7 @@ pub mod quadrotor;
 pub mod state_space;
 pub mod surface_vessel;
 pub mod two_link_arm;
+pub mod van_der_pol;
 
 pub use cart_pole::{CartFriction, CartPole, CartPoleOutput, CartPoleParams};
 pub use crane::{Crane, CraneOutput, CraneParams};
@@ -37,6 +38,7 @@ pub use quadrotor::{QuadInput, QuadOutput, Quadrotor, QuadrotorParams};
 pub use state_space::{StateSpace, StateSpaceParams};
 pub use surface_vessel::{SurfaceVessel, VesselParams};
 pub use two_link_arm::{TwoLinkArm, TwoLinkArmParams};
+pub use van_der_pol::{VanDerPol, VanDerPolParams};
 
 #[cfg(test)]
 mod test_support {
