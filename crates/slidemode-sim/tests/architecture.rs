@@ -22,6 +22,10 @@ const RULES: &[(&str, &[&str])] = &[
     ("scenario", &["kinds", "language", "engine"]),
     ("runs", &["scenario", "kinds", "language", "engine"]),
 ];
+/// Modules every part may import besides its rules: the language's error type and number
+/// format, which the engine's own messages use (a divergence names its time and value; a signal
+/// validates its parameters with key paths). Nothing else of the language reaches the engine.
+const SHARED: &[&str] = &["language::error"];
 /// Files directly in `src/` (lib.rs too) belong to no part yet: their imports are not checked.
 const FLAT: &str = "(flat)";
 /// A longer file needs `Length: <reason>` in its first 5 lines.
@@ -416,7 +420,9 @@ fn parts_import_downwards_without_cycles_and_files_stay_short() {
             if pm == FLAT || pd == FLAT {
                 continue;
             }
-            if !RULES.iter().any(|r| r.0 == pm && r.1.contains(&pd)) {
+            if !SHARED.contains(&d.as_str())
+                && !RULES.iter().any(|r| r.0 == pm && r.1.contains(&pd))
+            {
                 if !allowed.contains(&edge) {
                     failures.push(format!(
                         "{m} ({pm}) imports {d} ({pd}): {pm} may not import {pd}"
