@@ -2,15 +2,6 @@
 
 use std::collections::VecDeque;
 
-use slidemode_core::differentiators::{
-    BackwardDifference, FilteredDerivative, LevantDifferentiator, LevantDifferentiatorParams,
-    SuperTwistingDifferentiator, SuperTwistingDifferentiatorParams,
-};
-use slidemode_core::discretization::Discretization;
-use slidemode_core::observers::{
-    DisturbanceEstimator, DisturbanceEstimatorParams, HighGainObserver, HighGainObserverParams,
-    SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel,
-};
 use slidemode_core::ParamError;
 use slidemode_plants::{
     CartFriction, CartPole, CartPoleOutput, CartPoleParams, Crane, CraneOutput, CraneParams,
@@ -25,7 +16,7 @@ use slidemode_plants::{
 use crate::actuator::{Actuator, Dynamics};
 use crate::closed_loop::{ClosedLoop, ReferenceChannel};
 use crate::controller::{Controller, InputGain, Mode};
-use crate::derivative::{DerivativeBlock, DerivativeSource};
+use crate::derivative::DerivativeSource;
 use crate::error::ScenarioError;
 use crate::integrator::Integrator;
 use crate::laws::BuiltLaw;
@@ -44,7 +35,7 @@ fn err(path: impl Into<String>, message: impl Into<String>) -> ScenarioError {
     ScenarioError::new(path, message)
 }
 
-fn finite(path: &str, v: f64) -> Result<f64, ScenarioError> {
+pub(crate) fn finite(path: &str, v: f64) -> Result<f64, ScenarioError> {
     if v.is_finite() {
         Ok(v)
     } else {
@@ -569,7 +560,7 @@ pub(crate) fn build_sensor(
     })
 }
 
-fn nonneg(path: &str, v: f64) -> Result<f64, ScenarioError> {
+pub(crate) fn nonneg(path: &str, v: f64) -> Result<f64, ScenarioError> {
     finite(path, v)?;
     if v >= 0.0 {
         Ok(v)
@@ -664,310 +655,6 @@ fn build_metrics(
         final_window,
         chattering_cutoff,
     })
-}
-
-/// A derivative block as a scenario configures it.
-#[derive(Debug, Clone)]
-pub(crate) struct BuiltDerivative {
-    pub block: DerivativeBlock,
-    /// Continuous or sampled.
-    pub mode: Mode,
-    /// `start = "first_sample"`: the loop sets the signal's estimate to the first sample at
-    /// `t = 0` ([`DerivativeBlock::start_on_sample`]).
-    pub first_sample: bool,
-}
-
-/// The start of channel `channel` of `channels`: `(initial state of `len` entries, whether it
-/// is set from the first sample)`. `start` and `initial_state` exclude each other.
-fn derivative_start(
-    path: &str,
-    start: Option<DerivativeStart>,
-    initial_state: Option<&InitialStateSpec>,
-    len: usize,
-    names: &str,
-    (channel, channels): (usize, usize),
-) -> Result<(Vec<f64>, bool), ScenarioError> {
-    let check = |key: String, v: &[f64]| -> Result<Vec<f64>, ScenarioError> {
-        if v.len() != len {
-            return Err(err(
-                key,
-                format!("must have {len} entries ({names}), got {}", v.len()),
-            ));
-        }
-        v.iter()
-            .enumerate()
-            .map(|(i, z)| finite(&format!("{key}[{i}]"), *z))
-            .collect()
-    };
-    match (start, initial_state) {
-        (Some(_), Some(_)) => Err(err(
-            format!("{path}.start"),
-            "give `start` or `initial_state`, not both: `initial_state` is an explicit start",
-        )),
-        (None | Some(DerivativeStart::FirstSample), None) => Ok((vec![0.0; len], true)),
-        (Some(DerivativeStart::Zero), None) => Ok((vec![0.0; len], false)),
-        (None, Some(InitialStateSpec::Every(v))) => {
-            Ok((check(format!("{path}.initial_state"), v)?, false))
-        }
-        (None, Some(InitialStateSpec::PerChannel(lists))) => {
-            if lists.len() != channels {
-                return Err(err(
-                    format!("{path}.initial_state"),
-                    format!(
-                        "one list per channel: {channels} expected (one per plant output), got {}; \
-                         or one list of {len} numbers for every channel",
-                        lists.len()
-                    ),
-                ));
-            }
-            for (i, v) in lists.iter().enumerate() {
-                check(format!("{path}.initial_state[{i}]"), v)?;
-            }
-            Ok((lists[channel].clone(), false))
-        }
-    }
-}
-
-/// One derivative block from its spec at `path` (e.g. `derivative`, `differentiator[2]`) for
-/// channel `channel` of `channels`, and whether it runs continuously or sampled; `None` for the
-/// ideal `measured` source.
-pub(crate) fn build_derivative_block(
-    spec: &DerivativeSpec,
-    path: &str,
-    dt: f64,
-    channel: (usize, usize),
-) -> Result<Option<BuiltDerivative>, ScenarioError> {
-    let at = |key: &str| format!("{path}.{key}");
-    let mut first_sample = false;
-    let in_section = |e: ParamError| ScenarioError::from_param(path, e);
-    // Continuous blocks get dt as their (unused) nominal sample time.
-    let timing = |sample_time: Option<f64>| -> Result<(Mode, f64), ScenarioError> {
-        match sample_time {
-            None => Ok((Mode::Continuous, dt)),
-            Some(ts) => Ok((
-                Mode::Sampled {
-                    period_steps: steps_of(&at("sample_time"), ts, dt)?,
-                },
-                ts,
-            )),
-        }
-    };
-    let discretization =
-        |sample_time: Option<f64>, d: Option<DiscretizationSpec>, valid: &str| match (
-            sample_time,
-            d,
-        ) {
-            (Some(_), Some(d)) => Ok(Discretization::from(d)),
-            (Some(_), None) => Err(err(
-                at("discretization"),
-                format!("needed with sample_time; valid: {valid}"),
-            )),
-            (None, Some(_)) => Err(err(
-                at("discretization"),
-                "applies only with sample_time: without it the block runs in continuous time, \
-                 integrated with the plant",
-            )),
-            (None, None) => Ok(Discretization::ExplicitEuler),
-        };
-    let block = match spec {
-        DerivativeSpec::Measured {} => return Ok(None),
-        DerivativeSpec::BackwardDifference { sample_time } => {
-            let (mode, ts) = timing(Some(*sample_time))?;
-            (
-                DerivativeBlock::Backward(BackwardDifference::new(ts).map_err(in_section)?),
-                mode,
-            )
-        }
-        DerivativeSpec::FilteredDerivative {
-            time_constant,
-            sample_time,
-            start,
-        } => {
-            let (mode, ts) = timing(*sample_time)?;
-            if sample_time.is_some() && start.is_some() {
-                return Err(err(
-                    at("start"),
-                    "applies to the continuous form only: the sampled (Tustin) form primes itself \
-                     on the first sample (d_0 = 0)",
-                ));
-            }
-            first_sample = *start != Some(DerivativeStart::Zero) && sample_time.is_none();
-            (
-                DerivativeBlock::Filtered(
-                    FilteredDerivative::new(*time_constant, ts, 0.0).map_err(in_section)?,
-                ),
-                mode,
-            )
-        }
-        DerivativeSpec::SuperTwisting {
-            k1,
-            k2,
-            lipschitz,
-            estimate,
-            sample_time,
-            discretization: d,
-            start,
-            initial_state,
-        } => {
-            let (mode, ts) = timing(*sample_time)?;
-            let disc = discretization(*sample_time, *d, "explicit_euler, implicit_euler")?;
-            let (x0, first) =
-                derivative_start(path, *start, initial_state.as_ref(), 2, "z0, z1", channel)?;
-            first_sample = first;
-            let initial_state = [x0[0], x0[1]];
-            let block =
-                match (k1, k2, lipschitz) {
-                    (Some(k1), Some(k2), None) => {
-                        SuperTwistingDifferentiator::new(SuperTwistingDifferentiatorParams {
-                            k1: *k1,
-                            k2: *k2,
-                            sample_time: ts,
-                            discretization: disc,
-                            initial_state,
-                        })
-                    }
-                    (None, None, Some(l)) => {
-                        SuperTwistingDifferentiator::from_lipschitz(*l, ts, disc, initial_state)
-                    }
-                    _ => return Err(err(
-                        path,
-                        "give either both gains `k1` and `k2`, or a Lipschitz bound `lipschitz` \
-                         (k1 = 1.5 L^(1/2), k2 = 1.1 L), not both",
-                    )),
-                }
-                .map_err(in_section)?;
-            let use_z0_rate = *estimate == Some(SuperTwistingEstimate::Z0Rate);
-            (DerivativeBlock::SuperTwisting { block, use_z0_rate }, mode)
-        }
-        DerivativeSpec::Levant {
-            order,
-            lipschitz,
-            sample_time,
-            discretization: d,
-            start,
-            initial_state,
-        } => {
-            let (mode, ts) = timing(*sample_time)?;
-            let disc = discretization(*sample_time, *d, "explicit_euler, taylor_augmented")?;
-            let mut x0 = [0.0; 6];
-            // An order outside 1..=5 is refused by the block below; size the start within it.
-            let len = (*order).clamp(1, 5) + 1;
-            let (given, first) = derivative_start(
-                path,
-                *start,
-                initial_state.as_ref(),
-                len,
-                &format!("order + 1: z0 … z{}", len - 1),
-                channel,
-            )?;
-            first_sample = first;
-            x0[..len].copy_from_slice(&given);
-            let block = LevantDifferentiator::new(LevantDifferentiatorParams {
-                order: *order,
-                lipschitz: *lipschitz,
-                lambdas: None,
-                sample_time: ts,
-                discretization: disc,
-                initial_state: x0,
-            })
-            .map_err(in_section)?;
-            (DerivativeBlock::Levant(block), mode)
-        }
-        DerivativeSpec::SuperTwistingObserver {
-            a1,
-            a2,
-            damping,
-            input_gain,
-            sample_time,
-            start,
-            initial_state,
-        } => {
-            let (mode, ts) = timing(*sample_time)?;
-            let model = ViscousModel {
-                damping: nonneg(&at("damping"), *damping)?,
-                input_gain: finite(&at("input_gain"), *input_gain)?,
-            };
-            let (x0, first) = derivative_start(
-                path,
-                *start,
-                initial_state.as_ref(),
-                2,
-                "x1-hat, x2-hat",
-                channel,
-            )?;
-            first_sample = first;
-            let block = SuperTwistingObserver::new(
-                SuperTwistingObserverParams {
-                    a1: *a1,
-                    a2: *a2,
-                    sample_time: ts,
-                    discretization: Discretization::ExplicitEuler,
-                    initial_state: [x0[0], x0[1]],
-                },
-                model,
-            )
-            .map_err(in_section)?;
-            (DerivativeBlock::Observer(block), mode)
-        }
-        DerivativeSpec::HighGainObserver {
-            epsilon,
-            alpha,
-            input_gain,
-            estimate_limit,
-            sample_time,
-            start,
-            initial_state,
-        } => {
-            let (mode, ts) = timing(*sample_time)?;
-            let (x0, first) = derivative_start(
-                path,
-                *start,
-                initial_state.as_ref(),
-                2,
-                "x1-hat, x2-hat",
-                channel,
-            )?;
-            first_sample = first;
-            let block = HighGainObserver::new(HighGainObserverParams {
-                epsilon: *epsilon,
-                alpha: alpha.unwrap_or([2.0, 1.0]),
-                input_gain: input_gain.unwrap_or(0.0),
-                estimate_limit: estimate_limit.unwrap_or(f64::INFINITY),
-                sample_time: ts,
-                initial_state: [x0[0], x0[1]],
-            })
-            .map_err(in_section)?;
-            (DerivativeBlock::HighGain(block), mode)
-        }
-        DerivativeSpec::DisturbanceObserver {
-            bandwidth,
-            damping,
-            input_gain,
-            sample_time,
-        } => {
-            let (mode, ts) = timing(*sample_time)?;
-            let model = ViscousModel {
-                damping: nonneg(&at("damping"), damping.unwrap_or(0.0))?,
-                input_gain: finite(&at("input_gain"), *input_gain)?,
-            };
-            let block = DisturbanceEstimator::new(
-                DisturbanceEstimatorParams {
-                    bandwidth: *bandwidth,
-                    sample_time: ts,
-                    initial_state: 0.0,
-                },
-                model,
-            )
-            .map_err(in_section)?;
-            (DerivativeBlock::Disturbance(block), mode)
-        }
-    };
-    let (block, mode) = block;
-    Ok(Some(BuiltDerivative {
-        block,
-        mode,
-        first_sample,
-    }))
 }
 
 fn build_pre_feedback(
@@ -1213,7 +900,7 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
     let BuiltPlant { plant, x0 } = build_plant(&s.plant, external)?;
     if let PlantSpec::StateSpace { d: Some(d), .. } = &s.plant {
         let feedthrough = d.iter().flatten().any(|v| *v != 0.0);
-        if feedthrough && matches!(s.derivative, DerivativeSpec::Measured {}) {
+        if feedthrough && s.derivative.exact_rate() {
             return Err(err(
                 "derivative.kind",
                 "`measured` reads the plant's output rate, which a feedthrough D ≠ 0 leaves \
@@ -1261,13 +948,13 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
     let sensor = build_sensor(&s.sensor, s.seed, ny, dt)?;
 
     let derivative = match &s.derivative {
-        DerivativeSpec::Measured {} => DerivativeSource::Measured,
+        spec if spec.exact_rate() => DerivativeSource::Measured,
         spec => {
             let mut blocks = Vec::with_capacity(ny);
             for i in 0..ny {
                 blocks.push(
-                    build_derivative_block(spec, "derivative", dt, (i, ny))?
-                        .expect("`measured` is handled above"),
+                    spec.build("derivative", dt, (i, ny))?
+                        .expect("the exact rate is handled above"),
                 );
             }
             DerivativeSource::blocks(blocks)
@@ -1287,10 +974,7 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
             for (key, given) in [
                 ("controller.input_gain", c.input_gain.is_some()),
                 ("controller.pre_feedback", c.pre_feedback.is_some()),
-                (
-                    "derivative",
-                    !matches!(s.derivative, DerivativeSpec::Measured {}),
-                ),
+                ("derivative", !s.derivative.exact_rate()),
             ] {
                 if given {
                     return Err(err(
@@ -1375,7 +1059,7 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
             };
             let mut controller = Controller::new(laws, ny, mode, gain, nu);
             if c.disturbance_compensation.unwrap_or(false) {
-                if !matches!(s.derivative, DerivativeSpec::DisturbanceObserver { .. }) {
+                if !s.derivative.estimates_disturbance() {
                     return Err(err(
                     "controller.disturbance_compensation",
                     "needs derivative.kind = \"disturbance_observer\" (the estimate d-hat it subtracts)",

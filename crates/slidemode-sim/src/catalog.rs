@@ -87,7 +87,8 @@ const fn e(key: &'static str, kind: &'static str, summary: &'static str) -> Entr
 }
 
 /// Every nameable kind, grouped by key: [`CATALOG`] with the registered laws
-/// ([`crate::laws::LAWS`]) after the plants.
+/// ([`crate::laws::LAWS`]) after the plants and the registered derivative sources
+/// ([`crate::kinds::derivatives::DERIVATIVES`]) before their discretizations.
 pub fn catalog() -> &'static [Entry] {
     static ALL: std::sync::OnceLock<Vec<Entry>> = std::sync::OnceLock::new();
     ALL.get_or_init(build_catalog)
@@ -128,6 +129,19 @@ fn build_catalog() -> Vec<Entry> {
     let mut all = CATALOG[..split].to_vec();
     all.extend(laws);
     all.extend_from_slice(&CATALOG[split..]);
+    // The registered derivative sources, before their discretizations.
+    let derivatives = crate::kinds::derivatives::DERIVATIVES.iter().map(|d| Entry {
+        key: "derivative.kind",
+        kind: d.name,
+        summary: d.summary,
+        keys: d.keys,
+        documented: true,
+    });
+    let at = all
+        .iter()
+        .position(|e| e.key == "derivative.discretization")
+        .unwrap_or(all.len());
+    all.splice(at..at, derivatives);
     // The plain serde tables: keys generated from their definitions (`table_keys`).
     use crate::table_keys::{
         DYNAMICS_KEYS, INPUT_GAIN_KEYS, NOISE_KEYS, PLANT_KEYS, SIGNAL_KEYS, TABLE_KEYS,
@@ -169,19 +183,10 @@ fn build_catalog() -> Vec<Entry> {
             documented: true,
         });
     }
-    for e in all.iter_mut().filter(|e| e.key == "derivative.kind") {
-        if let Some((_, keys)) = crate::derivative_keys::DERIVATIVE_KEYS
-            .iter()
-            .find(|(k, _)| *k == e.kind)
-        {
-            e.keys = keys;
-            e.documented = true;
-        }
-    }
     all
 }
 
-/// The kinds besides the laws, grouped by key (see [`catalog`]).
+/// The kinds besides the laws and the derivative sources, grouped by key (see [`catalog`]).
 #[rustfmt::skip]
 pub const CATALOG: &[Entry] = &[
     e("type", "closed_loop", "a plant in closed loop (the default)"),
@@ -202,14 +207,6 @@ pub const CATALOG: &[Entry] = &[
     e("plant.kind", "dc_motor_pendulum", "P3 DC motor-pendulum, seed 001 (1)-(4); input voltage [V], load Z/J [rad/s^2]"),
     e("controller.input_gain.kind", "plant", "premultiply by the plant's nominal input matrix (J, M(q), J/ku), seed 000"),
     e("controller.input_gain.kind", "constant", "premultiply each channel by a constant gain"),
-    e("derivative.kind", "measured", "exact output rate from the plant state (idealized velocity sensor)"),
-    e("derivative.kind", "backward_difference", "A4 backward difference d_k = (e_k - e_{k-1})/Ts, held (seed 000's Euler derivation)"),
-    e("derivative.kind", "filtered_derivative", "A4 filtered derivative s/(tau s + 1); continuous, or Tustin with sample_time"),
-    e("derivative.kind", "super_twisting", "A1 super-twisting differentiator (Levant 1998); k1, k2 or lipschitz; estimate z1 or z0_rate"),
-    e("derivative.kind", "levant", "A2 arbitrary-order Levant differentiator, order 1..5, published lambdas"),
-    e("derivative.kind", "super_twisting_observer", "B1 super-twisting observer (DFL 2005, seed 001 (12)), model -f0 x2 + b u; acts on y"),
-    e("derivative.kind", "disturbance_observer", "O1 nonlinear disturbance observer (Chen et al. 2000) on the output rate, model x'' = -damping x' + input_gain u: bandwidth; the rate passes through, d-hat feeds controller.disturbance_compensation"),
-    e("derivative.kind", "high_gain_observer", "O2 high-gain observer (Khalil-Praly 2014) on y, model x2' = b u: epsilon, alpha (2, 1), input_gain, estimate_limit (the peaking remedy); continuous or Tustin"),
     e("derivative.discretization", "explicit_euler", "x+ = x + h f(x): chatters numerically at the sample rate"),
     e("derivative.discretization", "implicit_euler", "A1 closed-form implicit Euler (set-valued sign): chattering-free"),
     e("derivative.discretization", "taylor_augmented", "A2 explicit with Taylor terms (Livne & Levant 2014): keeps continuous accuracy"),

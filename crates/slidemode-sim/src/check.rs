@@ -4,10 +4,6 @@
 //! A condition whose bound is not stated is listed as not checkable, with the key to add.
 
 use serde::Serialize;
-use slidemode_core::analysis::gains::{
-    super_twisting_differentiator_conditions, super_twisting_differentiator_gains,
-    super_twisting_observer_conditions,
-};
 use slidemode_core::analysis::Condition;
 
 use crate::scenario::{AssumptionsSpec, DerivativeSpec, Scenario, ScenarioFile};
@@ -103,61 +99,6 @@ pub(crate) fn missing(block: &str, id: &str, inequality: &str, keys: &str) -> Ch
     }
 }
 
-fn derivative_rows(
-    block: &str,
-    spec: &DerivativeSpec,
-    a: &AssumptionsSpec,
-    out: &mut Vec<CheckRow>,
-) {
-    match spec {
-        DerivativeSpec::SuperTwisting {
-            k1, k2, lipschitz, ..
-        } => {
-            let (k1, k2, bound) = match (k1, k2, lipschitz) {
-                (_, _, Some(l)) => {
-                    let (k1, k2) = super_twisting_differentiator_gains(*l);
-                    (k1, k2, a.lipschitz.or(Some(*l)))
-                }
-                (Some(k1), Some(k2), None) => (*k1, *k2, a.lipschitz),
-                _ => return,
-            };
-            match bound {
-                Some(l) => {
-                    for c in super_twisting_differentiator_conditions(k1, k2, l) {
-                        out.push(row(block, &c, format!("k1 = {k1}, k2 = {k2}, L = {l}")));
-                    }
-                }
-                None => out.push(missing(
-                    block,
-                    "levant1998",
-                    "A1 gains against |f''| <= L (Levant 1998)",
-                    "lipschitz",
-                )),
-            }
-        }
-        DerivativeSpec::SuperTwistingObserver { a1, a2, .. } => {
-            match (a.disturbance_bound, a.observer_p) {
-                (Some(d0), Some(p)) => {
-                    for c in super_twisting_observer_conditions(*a1, *a2, d0, p) {
-                        out.push(row(
-                            block,
-                            &c,
-                            format!("a1 = {a1}, a2 = {a2}, d0 = {d0}, p = {p}"),
-                        ));
-                    }
-                }
-                _ => out.push(missing(
-                    block,
-                    "dfl2005",
-                    "B1 gains against |w| <= d0 (Davila-Fridman-Levant 2005, seed 001 Lemma 2)",
-                    "disturbance_bound and observer_p",
-                )),
-            }
-        }
-        _ => {}
-    }
-}
-
 /// The report for any scenario file.
 pub fn check(file: &ScenarioFile) -> Vec<CheckRow> {
     let mut out = Vec::new();
@@ -167,7 +108,7 @@ pub fn check(file: &ScenarioFile) -> Vec<CheckRow> {
             let none = AssumptionsSpec::default();
             for (i, d) in s.differentiator.iter().enumerate() {
                 let block = format!("differentiator[{i}] ({})", d.label);
-                derivative_rows(&block, &d.spec, &none, &mut out);
+                d.spec.conditions(&block, &none, &mut out);
                 signal_bound_row(&block, &d.spec, s, &mut out);
             }
         }
@@ -183,14 +124,8 @@ fn signal_bound_row(
     s: &crate::scenario::DifferentiationScenario,
     out: &mut Vec<CheckRow>,
 ) {
-    let (order, assumed) = match spec {
-        DerivativeSpec::SuperTwisting {
-            lipschitz: Some(l), ..
-        } => (2, *l),
-        DerivativeSpec::Levant {
-            order, lipschitz, ..
-        } => (order + 1, *lipschitz),
-        _ => return,
+    let Some((order, assumed)) = spec.signal_bound() else {
+        return;
     };
     if order > crate::signal::MAX_DERIVATIVE {
         out.push(CheckRow {
@@ -228,7 +163,7 @@ fn signal_bound_row(
 }
 
 fn check_closed_loop(s: &Scenario, out: &mut Vec<CheckRow>) {
-    derivative_rows("derivative", &s.derivative, &s.assumptions, out);
+    s.derivative.conditions("derivative", &s.assumptions, out);
     // The loop's first errors, for the bounds that depend on the start (a scenario that does
     // not build has none).
     let initial = crate::build(s).ok().map(|sim| sim.initial_errors());

@@ -283,29 +283,32 @@ pub(crate) enum DerivativeSource<T: Real = f64> {
     /// `ė = ẏ − ṙ` from the plant state: an ideal velocity sensor (an idealization).
     Measured,
     /// One block per channel; `held` holds each channel's diagnostics (`width` each);
-    /// `first_sample[i]`: channel i starts on its first sample.
+    /// `first_sample[i]`: channel i starts on its first sample; `lanes`: the kind's lane form.
     Blocks {
         blocks: Vec<DerivativeBlock<T>>,
         mode: Mode,
         held: Vec<T>,
         width: usize,
         first_sample: Vec<bool>,
+        lanes: Option<crate::kinds::derivatives::LaneBuilder>,
     },
 }
 
 impl DerivativeSource {
     /// One block per channel (all of one kind and mode).
-    pub fn blocks(built: Vec<crate::build::BuiltDerivative>) -> Self {
+    pub fn blocks(built: Vec<crate::kinds::derivatives::BuiltDerivative>) -> Self {
         let width = built[0].block.fields().len();
         let held = vec![0.0; width * built.len()];
         let mode = built[0].mode;
         let first_sample = built.iter().map(|b| b.first_sample).collect();
+        let lanes = built[0].lanes;
         DerivativeSource::Blocks {
             blocks: built.into_iter().map(|b| b.block).collect(),
             mode,
             held,
             width,
             first_sample,
+            lanes,
         }
     }
 }

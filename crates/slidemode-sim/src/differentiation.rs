@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use crate::build::{build_derivative_block, build_sensor, positive, DEFAULT_DIVERGENCE_BOUND};
+use crate::build::{build_sensor, positive, DEFAULT_DIVERGENCE_BOUND};
 use crate::controller::Mode;
 use crate::derivative::{DerivativeBlock, DerivativeInput};
 use crate::error::{DivergenceError, DivergenceKind, ScenarioError};
@@ -155,25 +155,19 @@ impl DifferentiationStudy {
         let mut offset = 0;
         for (i, d) in s.differentiator.iter().enumerate() {
             let path = format!("differentiator[{i}]");
-            let sample_time = match &d.spec {
-                DerivativeSpec::Measured {}
-                | DerivativeSpec::SuperTwistingObserver { .. }
-                | DerivativeSpec::HighGainObserver { .. }
-                | DerivativeSpec::DisturbanceObserver { .. } => {
-                    return Err(ScenarioError::new(
-                        format!("{path}.kind"),
-                        "a differentiation study compares differentiators on a signal; `measured` and \
-                         the observers (`super_twisting_observer`, `high_gain_observer`, `disturbance_observer`) need a plant: \
-                         use them in a closed-loop scenario",
-                    ))
-                }
-                DerivativeSpec::BackwardDifference { sample_time } => Some(*sample_time),
-                DerivativeSpec::FilteredDerivative { sample_time, .. }
-                | DerivativeSpec::SuperTwisting { sample_time, .. }
-                | DerivativeSpec::Levant { sample_time, .. } => *sample_time,
-            };
-            let built = build_derivative_block(&d.spec, &path, dt, (0, 1))?
-                .expect("measured refused above");
+            if d.spec.needs_plant() {
+                return Err(ScenarioError::new(
+                    format!("{path}.kind"),
+                    "a differentiation study compares differentiators on a signal; `measured` and \
+                     the observers (`super_twisting_observer`, `high_gain_observer`, `disturbance_observer`) need a plant: \
+                     use them in a closed-loop scenario",
+                ));
+            }
+            let sample_time = d.spec.sample_time();
+            let built = d
+                .spec
+                .build(&path, dt, (0, 1))?
+                .expect("the exact rate needs a plant: refused above");
             let (block, mode) = (built.block, built.mode);
             let width = block.fields().len();
             let n = if mode == Mode::Continuous {
@@ -575,17 +569,14 @@ pub fn differentiate_samples_until(
             ),
         )
     };
-    match one.block {
-        DerivativeSpec::SuperTwistingObserver { .. } => {
-            return Err(refused("super_twisting_observer"))
-        }
-        DerivativeSpec::HighGainObserver { .. } => return Err(refused("high_gain_observer")),
-        DerivativeSpec::DisturbanceObserver { .. } => return Err(refused("disturbance_observer")),
-        _ => {}
+    if one.block.needs_plant() {
+        return Err(refused(one.block.kind()));
     }
-    let built = build_derivative_block(&one.block, "block", dt, (0, 1))
+    let built = one
+        .block
+        .build("block", dt, (0, 1))
         .map_err(unprefixed)?
-        .ok_or_else(|| refused("measured"))?;
+        .expect("the exact rate needs a plant: refused above");
     let (mut block, mode) = (built.block, built.mode);
     let estimates = block.estimates();
     let orders: Vec<usize> = estimates.iter().map(|(o, _)| *o).collect();

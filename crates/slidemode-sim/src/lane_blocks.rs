@@ -6,19 +6,11 @@
 //! they would use: numeric parameters become lanes, everything else (a sign convention, a
 //! discretization, a start rule) must be the same in every run, or the group is not run in
 //! lanes. Which blocks can be gathered is a shortlist that grows block by block: the plant
-//! kinds in `lane_plant`, the derivative blocks in `DerivativeBlock::gather`, and the
-//! laws whose build calls [`Channels::with_lanes`].
+//! kinds in `lane_plant`, the derivative kinds whose build calls `BuiltDerivative::with_lanes`,
+//! and the laws whose build calls [`Channels::with_lanes`].
 
 use num_traits::Zero;
 use slidemode_core::diagnostics::Diagnostics;
-use slidemode_core::differentiators::{
-    BackwardDifference, LevantDifferentiator, LevantDifferentiatorParams,
-    SuperTwistingDifferentiator, SuperTwistingDifferentiatorParams,
-};
-use slidemode_core::observers::{
-    HighGainObserver, HighGainObserverParams, SuperTwistingObserver, SuperTwistingObserverParams,
-    ViscousModel,
-};
 use slidemode_core::{ContinuousBlock, DiscreteBlock};
 use slidemode_plants::{
     CartFriction, CartPole, CartPoleParams, Crane, CraneParams, DcMotorPendulum,
@@ -314,6 +306,7 @@ macro_rules! each_of {
             .collect::<Option<Vec<_>>>()?
     };
 }
+pub(crate) use each_of;
 
 impl DerivativeSource<Lane> {
     /// The derivative source of every run (one channel), when each is on the shortlist and
@@ -327,124 +320,32 @@ impl DerivativeSource<Lane> {
             mode,
             width,
             first_sample,
+            lanes,
             ..
-        } => (blocks, *mode, *width, first_sample));
+        } => (blocks, *mode, *width, first_sample, *lanes));
         let parts: Vec<_> = parts
             .into_iter()
             .map(
-                |(blocks, mode, width, first)| match (blocks.as_slice(), first.as_slice()) {
-                    ([b], [f]) => Some((b, mode, width, *f)),
+                |(blocks, mode, width, first, lanes)| match (blocks.as_slice(), first.as_slice()) {
+                    ([b], [f]) => Some((b, mode, width, *f, lanes)),
                     _ => None,
                 },
             )
             .collect::<Option<_>>()?;
         let each_part: Vec<_> = parts.iter().collect();
-        let (mode, width, first_sample) = same(&each_part, |(_, m, w, f)| (*m, *w, *f))?;
+        let (mode, width, first_sample) = same(&each_part, |(_, m, w, f, _)| (*m, *w, *f))?;
         let blocks: Vec<&DerivativeBlock> = parts.iter().map(|(b, ..)| *b).collect();
+        // The blocks are of one kind (the first run's lane form checks each block's variant).
+        same(&blocks, std::mem::discriminant)?;
+        let lanes = parts[0].4?;
         Some(DerivativeSource::Blocks {
-            blocks: vec![DerivativeBlock::gather(&blocks)?],
+            blocks: vec![lanes(&blocks)?],
             mode,
             // As the scalar source before its first sample.
             held: vec![Lane::zero(); width],
             width,
             first_sample: vec![first_sample],
+            lanes: None,
         })
-    }
-}
-
-impl DerivativeBlock<Lane> {
-    /// The block of every run (the shortlist: backward difference, super-twisting and Levant
-    /// differentiators, super-twisting and high-gain observers), fresh as the runs' built
-    /// blocks are.
-    fn gather(each: &[&DerivativeBlock]) -> Option<Self> {
-        same(each, std::mem::discriminant)?;
-        match each[0] {
-            DerivativeBlock::Backward(_) => {
-                let bs = each_of!(each, DerivativeBlock::Backward(b) => b);
-                let h = gather(&bs, DiscreteBlock::sample_time);
-                Some(DerivativeBlock::Backward(BackwardDifference::new(h).ok()?))
-            }
-            DerivativeBlock::SuperTwisting { .. } => {
-                let bs = each_of!(each, DerivativeBlock::SuperTwisting { block, use_z0_rate } => (block, *use_z0_rate));
-                let blocks: Vec<&SuperTwistingDifferentiator<f64>> =
-                    bs.iter().map(|(b, _)| *b).collect();
-                let flags: Vec<&bool> = bs.iter().map(|(_, f)| f).collect();
-                let p = |f: fn(&SuperTwistingDifferentiatorParams<f64>) -> f64| {
-                    gather(&blocks, |b| f(b.params()))
-                };
-                let block = SuperTwistingDifferentiator::new(SuperTwistingDifferentiatorParams {
-                    k1: p(|q| q.k1),
-                    k2: p(|q| q.k2),
-                    sample_time: p(|q| q.sample_time),
-                    discretization: same(&blocks, |b| b.params().discretization)?,
-                    initial_state: [p(|q| q.initial_state[0]), p(|q| q.initial_state[1])],
-                })
-                .ok()?;
-                Some(DerivativeBlock::SuperTwisting {
-                    block,
-                    use_z0_rate: same(&flags, |f| *f)?,
-                })
-            }
-            DerivativeBlock::Levant(_) => {
-                let bs = each_of!(each, DerivativeBlock::Levant(b) => b);
-                let p = |f: &dyn Fn(&LevantDifferentiatorParams<f64>) -> f64| {
-                    gather(&bs, |b| f(b.params()))
-                };
-                let lambdas = match same(&bs, |b| b.params().lambdas.is_some())? {
-                    true => Some(core::array::from_fn(|i| {
-                        p(&|q| q.lambdas.map_or(f64::NAN, |l| l[i]))
-                    })),
-                    false => None,
-                };
-                let block = LevantDifferentiator::new(LevantDifferentiatorParams {
-                    order: same(&bs, |b| b.params().order)?,
-                    lipschitz: p(&|q| q.lipschitz),
-                    lambdas,
-                    sample_time: p(&|q| q.sample_time),
-                    discretization: same(&bs, |b| b.params().discretization)?,
-                    initial_state: core::array::from_fn(|i| p(&|q| q.initial_state[i])),
-                })
-                .ok()?;
-                Some(DerivativeBlock::Levant(block))
-            }
-            DerivativeBlock::Observer(_) => {
-                let bs = each_of!(each, DerivativeBlock::Observer(b) => b);
-                let p = |f: fn(&SuperTwistingObserverParams<f64>) -> f64| {
-                    gather(&bs, |b| f(b.params()))
-                };
-                let block = SuperTwistingObserver::new(
-                    SuperTwistingObserverParams {
-                        a1: p(|q| q.a1),
-                        a2: p(|q| q.a2),
-                        sample_time: p(|q| q.sample_time),
-                        discretization: same(&bs, |b| b.params().discretization)?,
-                        initial_state: [p(|q| q.initial_state[0]), p(|q| q.initial_state[1])],
-                    },
-                    ViscousModel {
-                        damping: gather(&bs, |b| b.model().damping),
-                        input_gain: gather(&bs, |b| b.model().input_gain),
-                    },
-                )
-                .ok()?;
-                Some(DerivativeBlock::Observer(block))
-            }
-            DerivativeBlock::HighGain(_) => {
-                let bs = each_of!(each, DerivativeBlock::HighGain(b) => b);
-                let p = |f: &dyn Fn(&HighGainObserverParams<f64>) -> f64| {
-                    gather(&bs, |b| f(b.params()))
-                };
-                let block = HighGainObserver::new(HighGainObserverParams {
-                    epsilon: p(&|q| q.epsilon),
-                    alpha: [p(&|q| q.alpha[0]), p(&|q| q.alpha[1])],
-                    input_gain: p(&|q| q.input_gain),
-                    estimate_limit: p(&|q| q.estimate_limit),
-                    sample_time: p(&|q| q.sample_time),
-                    initial_state: [p(&|q| q.initial_state[0]), p(&|q| q.initial_state[1])],
-                })
-                .ok()?;
-                Some(DerivativeBlock::HighGain(block))
-            }
-            _ => None,
-        }
     }
 }

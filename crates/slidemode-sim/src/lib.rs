@@ -12,7 +12,6 @@ mod closed_loop;
 pub mod compiled;
 mod controller;
 mod derivative;
-pub mod derivative_keys;
 pub mod differentiation;
 pub mod error;
 pub mod field_values;

@@ -9,6 +9,9 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 use crate::error::ScenarioError;
+/// `[derivative]`: the error-rate source, one of the registered derivative kinds
+/// ([`crate::kinds::derivatives`]).
+pub use crate::kinds::derivatives::DerivativeSpec;
 use crate::signal::SignalSpec;
 
 /// The schema version this build reads.
@@ -985,135 +988,6 @@ pub enum NoiseSpec {
         /// A new value every `sample_time` \[s\] (default: the sensor's `sample_time`).
         #[serde(default)]
         sample_time: Option<f64>,
-    },
-}
-
-/// `[derivative]`: the error-rate source. Differentiators act on the measured error; the
-/// observer acts on the measurement and the plant input. Without `sample_time` a block runs in
-/// continuous time (integrated with the plant); with it, it is sampled and held.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum DerivativeSpec {
-    /// The plant's exact output rate minus the reference rate (an idealization: no sensor).
-    Measured {},
-    /// A4 backward difference at `sample_time`, held between samples.
-    BackwardDifference {
-        /// \[s\].
-        sample_time: f64,
-    },
-    /// A4 filtered derivative `s/(τ s + 1)`; Tustin when sampled.
-    FilteredDerivative {
-        /// `τ` \[s\].
-        time_constant: f64,
-        /// \[s\]; absent: continuous.
-        #[serde(default)]
-        sample_time: Option<f64>,
-        /// Continuous form: the filter state at rest on the first sample (default) or at zero.
-        #[serde(default)]
-        start: Option<DerivativeStart>,
-    },
-    /// A1 super-twisting differentiator: gains `k1, k2`, or `lipschitz` for Levant's rule.
-    SuperTwisting {
-        /// `k1` (with `k2`).
-        #[serde(default)]
-        k1: Option<f64>,
-        /// `k2` (with `k1`).
-        #[serde(default)]
-        k2: Option<f64>,
-        /// `L ≥ |f''|` (instead of `k1, k2`).
-        #[serde(default)]
-        lipschitz: Option<f64>,
-        /// `z1` (Levant's, default) or `z0_rate` (seed 000's `d = z0'`).
-        #[serde(default)]
-        estimate: Option<SuperTwistingEstimate>,
-        /// \[s\]; absent: continuous.
-        #[serde(default)]
-        sample_time: Option<f64>,
-        /// Needed with `sample_time`: `explicit_euler` or `implicit_euler`.
-        #[serde(default)]
-        discretization: Option<DiscretizationSpec>,
-        /// How the state starts (default: on the first sample).
-        #[serde(default)]
-        start: Option<DerivativeStart>,
-        /// `(z0, z1)` at t = 0, for every channel or one list per channel (instead of `start`).
-        #[serde(default)]
-        initial_state: Option<InitialStateSpec>,
-    },
-    /// A2 arbitrary-order Levant differentiator; its `z1` is the rate.
-    Levant {
-        /// `n`, 1 … 5.
-        order: usize,
-        /// `L ≥ |f^(n+1)|`.
-        lipschitz: f64,
-        /// \[s\]; absent: continuous.
-        #[serde(default)]
-        sample_time: Option<f64>,
-        /// Needed with `sample_time`: `explicit_euler` or `taylor_augmented`.
-        #[serde(default)]
-        discretization: Option<DiscretizationSpec>,
-        /// How the state starts (default: on the first sample).
-        #[serde(default)]
-        start: Option<DerivativeStart>,
-        /// `z_0 … z_n` at t = 0, for every channel or one list per channel (instead of `start`).
-        #[serde(default)]
-        initial_state: Option<InitialStateSpec>,
-    },
-    /// B1 super-twisting observer with the nominal model `f_n = −damping x̂2 + input_gain u`.
-    SuperTwistingObserver {
-        /// `a1`.
-        a1: f64,
-        /// `a2`.
-        a2: f64,
-        /// `f0` \[1/s\].
-        damping: f64,
-        /// `b`: output acceleration per unit of plant input.
-        input_gain: f64,
-        /// \[s\]; absent: continuous. Sampled: explicit Euler.
-        #[serde(default)]
-        sample_time: Option<f64>,
-        /// How the state starts (default: on the first sample; seed 001 §4.1: `zero`, the origin).
-        #[serde(default)]
-        start: Option<DerivativeStart>,
-        /// `(x̂1, x̂2)` at t = 0, for every channel or one list per channel (instead of `start`).
-        #[serde(default)]
-        initial_state: Option<InitialStateSpec>,
-    },
-    /// O1 nonlinear disturbance observer (Chen et al. 2000) on the plant's output rate, model
-    /// `ẍ = −damping ẋ + input_gain u`; `ė` is the rate it reads (an ideal velocity sensor).
-    DisturbanceObserver {
-        /// `l` \[1/s\].
-        bandwidth: f64,
-        /// The nominal model's viscous term \[1/s\] (default 0).
-        #[serde(default)]
-        damping: Option<f64>,
-        /// `b̂`: output acceleration per unit of plant input.
-        input_gain: f64,
-        /// \[s\]; absent: continuous. Sampled: the exact-exponential form.
-        #[serde(default)]
-        sample_time: Option<f64>,
-    },
-    /// O2 high-gain observer (Khalil & Praly 2014) on the measurement, model `x2' = b u`.
-    HighGainObserver {
-        /// `ε` \[s\].
-        epsilon: f64,
-        /// `(α1, α2)`; default (2, 1).
-        #[serde(default)]
-        alpha: Option<[f64; 2]>,
-        /// `b`: output acceleration per unit of plant input (0: no model).
-        #[serde(default)]
-        input_gain: Option<f64>,
-        /// `M` of the saturated rate the controller reads (the peaking remedy); absent: none.
-        #[serde(default)]
-        estimate_limit: Option<f64>,
-        /// \[s\]; absent: continuous. Sampled: Tustin.
-        #[serde(default)]
-        sample_time: Option<f64>,
-        /// How the state starts (default: on the first sample).
-        #[serde(default)]
-        start: Option<DerivativeStart>,
-        /// `(x̂1, x̂2)` at t = 0, for every channel or one list per channel (instead of `start`).
-        #[serde(default)]
-        initial_state: Option<InitialStateSpec>,
     },
 }
 

@@ -92,7 +92,7 @@ fn names_select_kinds_and_ambiguity_is_explained() {
 
 #[test]
 fn documented_derivative_keys_exist_and_the_required_ones_are_required() {
-    use slidemode_sim::derivative_keys::DERIVATIVE_KEYS;
+    use slidemode_sim::kinds::derivatives::DERIVATIVES;
     use slidemode_sim::Scenario;
     let base = std::fs::read_to_string(format!(
         "{}/../../scenarios/pendulum_pd.toml",
@@ -108,7 +108,8 @@ fn documented_derivative_keys_exist_and_the_required_ones_are_required() {
         }
         Scenario::from_toml(&base.replace(old, &table))
     };
-    for (kind, keys) in DERIVATIVE_KEYS {
+    for d in DERIVATIVES {
+        let (kind, keys) = (d.name, d.keys);
         let required: Vec<(&str, &str)> = keys
             .iter()
             .filter(|k| k.default.is_none())
@@ -135,7 +136,7 @@ fn documented_derivative_keys_exist_and_the_required_ones_are_required() {
         // Every derivative kind of the catalog is documented.
         assert!(catalog()
             .iter()
-            .any(|e| e.key == "derivative.kind" && e.kind == *kind && e.documented));
+            .any(|e| e.key == "derivative.kind" && e.kind == kind && e.documented));
     }
     assert!(catalog()
         .iter()

@@ -2,4 +2,5 @@
 //! by one line in their family's registry ([`registry::kinds!`]). They connect the scenario
 //! language (their serde parameters and per-key docs) to the engine (the blocks they build).
 
+pub mod derivatives;
 pub(crate) mod registry;
