@@ -130,13 +130,15 @@ fn build_catalog() -> Vec<Entry> {
     all.extend(laws);
     all.extend_from_slice(&CATALOG[split..]);
     // The registered derivative sources, before their discretizations.
-    let derivatives = crate::kinds::derivatives::DERIVATIVES.iter().map(|d| Entry {
-        key: "derivative.kind",
-        kind: d.name,
-        summary: d.summary,
-        keys: d.keys,
-        documented: true,
-    });
+    let derivatives = crate::kinds::derivatives::DERIVATIVES
+        .iter()
+        .map(|d| Entry {
+            key: "derivative.kind",
+            kind: d.name,
+            summary: d.summary,
+            keys: d.keys,
+            documented: true,
+        });
     let at = all
         .iter()
         .position(|e| e.key == "derivative.discretization")

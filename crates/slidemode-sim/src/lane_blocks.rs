@@ -325,12 +325,12 @@ impl DerivativeSource<Lane> {
         } => (blocks, *mode, *width, first_sample, *lanes));
         let parts: Vec<_> = parts
             .into_iter()
-            .map(
-                |(blocks, mode, width, first, lanes)| match (blocks.as_slice(), first.as_slice()) {
+            .map(|(blocks, mode, width, first, lanes)| {
+                match (blocks.as_slice(), first.as_slice()) {
                     ([b], [f]) => Some((b, mode, width, *f, lanes)),
                     _ => None,
-                },
-            )
+                }
+            })
             .collect::<Option<_>>()?;
         let each_part: Vec<_> = parts.iter().collect();
         let (mode, width, first_sample) = same(&each_part, |(_, m, w, f, _)| (*m, *w, *f))?;

@@ -383,7 +383,11 @@ mod tests {
             assert_eq!(row.keys, entry.keys, "{name}");
             assert_eq!(row.summary, entry.summary, "{name}");
             for k in entry.keys {
-                assert!(!k.doc.is_empty() && !k.example.is_empty(), "{name}.{}", k.name);
+                assert!(
+                    !k.doc.is_empty() && !k.example.is_empty(),
+                    "{name}.{}",
+                    k.name
+                );
             }
             let spec: DerivativeSpec = toml::Value::Table(minimal(entry))
                 .try_into()
@@ -396,7 +400,11 @@ mod tests {
             let spec: DerivativeSpec = toml::Value::Table(minimal(entry)).try_into().unwrap();
             match spec.build("derivative", 1e-3, (0, 1)) {
                 Ok(built) => assert_eq!(built.is_none(), spec.exact_rate(), "{}", entry.name),
-                Err(e) => assert!(!spec.exact_rate() && entry.keys.iter().all(|k| k.default.is_some()), "{}: {e}", entry.name),
+                Err(e) => assert!(
+                    !spec.exact_rate() && entry.keys.iter().all(|k| k.default.is_some()),
+                    "{}: {e}",
+                    entry.name
+                ),
             }
         }
     }
