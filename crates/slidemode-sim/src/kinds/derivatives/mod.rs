@@ -8,7 +8,8 @@
 //! list below is the one line a new kind adds.
 //!
 //! The built block is one [`DerivativeBlock`] per channel (the runtime enum in
-//! `crate::derivative`); a kind only configures it.
+//! `crate::derivative`, which the loop steps without a dynamic call); a kind configures one of
+//! its variants, and a kind with a new block adds its variant there.
 
 use std::fmt;
 
