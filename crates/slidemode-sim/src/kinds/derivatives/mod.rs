@@ -7,7 +7,7 @@
 //! (for the kinds on the lockstep shortlist) and its `slidemode check` conditions. The `kinds!`
 //! list below is the one line a new kind adds.
 //!
-//! The built block is one [`DerivativeBlock`] per channel (the runtime enum in
+//! The built block is one `DerivativeBlock` per channel (the runtime enum in
 //! `crate::derivative`, which the loop steps without a dynamic call); a kind configures one of
 //! its variants, and a kind with a new block adds its variant there.
 
