@@ -1,21 +1,6 @@
 //! Everything a scenario can name, with one line each (`slidemode list`).
 
-pub use crate::keys::KeyDoc;
-
-/// One nameable kind.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Entry {
-    /// The scenario key that selects it, e.g. `plant.kind`.
-    pub key: &'static str,
-    /// The value, e.g. `pendulum`.
-    pub kind: &'static str,
-    /// What it is, with its source.
-    pub summary: &'static str,
-    /// Its keys.
-    pub keys: &'static [KeyDoc],
-    /// Whether `keys` is its documentation (false: not documented per key yet).
-    pub documented: bool,
-}
+pub use crate::keys::{Entry, KeyDoc};
 
 const fn e(key: &'static str, kind: &'static str, summary: &'static str) -> Entry {
     Entry {
@@ -28,8 +13,9 @@ const fn e(key: &'static str, kind: &'static str, summary: &'static str) -> Entr
 }
 
 /// Every nameable kind, grouped by key: [`CATALOG`] with the registered laws
-/// ([`crate::laws::LAWS`]) and input gains after the plants, and the registered sensor noise
-/// and actuator dynamics ([`crate::kinds`]) before the integrators.
+/// ([`crate::laws::LAWS`]) and input gains after the plants, the registered derivative sources
+/// ([`crate::kinds::derivatives::DERIVATIVES`]) before their discretizations, and the registered
+/// sensor noise and actuator dynamics ([`crate::kinds`]) before the integrators.
 pub fn catalog() -> &'static [Entry] {
     static ALL: std::sync::OnceLock<Vec<Entry>> = std::sync::OnceLock::new();
     ALL.get_or_init(build_catalog)
@@ -79,6 +65,21 @@ fn build_catalog() -> Vec<Entry> {
     all.extend(laws);
     all.extend_from_slice(&crate::kinds::input_gains::LISTED);
     all.extend_from_slice(&CATALOG[split..]);
+    // The registered derivative sources, before their discretizations.
+    let derivatives = crate::kinds::derivatives::DERIVATIVES
+        .iter()
+        .map(|d| Entry {
+            key: "derivative.kind",
+            kind: d.name,
+            summary: d.summary,
+            keys: d.keys,
+            documented: true,
+        });
+    let at = all
+        .iter()
+        .position(|e| e.key == "derivative.discretization")
+        .unwrap_or(all.len());
+    all.splice(at..at, derivatives);
     // The measurement and actuation stages' kinds, before the integrators.
     let stages = all
         .iter()
@@ -127,31 +128,14 @@ fn build_catalog() -> Vec<Entry> {
             documented: true,
         });
     }
-    for e in all.iter_mut().filter(|e| e.key == "derivative.kind") {
-        if let Some((_, keys)) = crate::derivative_keys::DERIVATIVE_KEYS
-            .iter()
-            .find(|(k, _)| *k == e.kind)
-        {
-            e.keys = keys;
-            e.documented = true;
-        }
-    }
     all
 }
 
-/// The kinds besides the laws, grouped by key (see [`catalog`]).
+/// The kinds besides the laws and the derivative sources, grouped by key (see [`catalog`]).
 #[rustfmt::skip]
 pub const CATALOG: &[Entry] = &[
     e("type", "closed_loop", "a plant in closed loop (the default)"),
     e("type", "differentiation", "open-loop study: a test signal through a sensor, several [[differentiator]]s side by side"),
-    e("derivative.kind", "measured", "exact output rate from the plant state (idealized velocity sensor)"),
-    e("derivative.kind", "backward_difference", "A4 backward difference d_k = (e_k - e_{k-1})/Ts, held (seed 000's Euler derivation)"),
-    e("derivative.kind", "filtered_derivative", "A4 filtered derivative s/(tau s + 1); continuous, or Tustin with sample_time"),
-    e("derivative.kind", "super_twisting", "A1 super-twisting differentiator (Levant 1998); k1, k2 or lipschitz; estimate z1 or z0_rate"),
-    e("derivative.kind", "levant", "A2 arbitrary-order Levant differentiator, order 1..5, published lambdas"),
-    e("derivative.kind", "super_twisting_observer", "B1 super-twisting observer (DFL 2005, seed 001 (12)), model -f0 x2 + b u; acts on y"),
-    e("derivative.kind", "disturbance_observer", "O1 nonlinear disturbance observer (Chen et al. 2000) on the output rate, model x'' = -damping x' + input_gain u: bandwidth; the rate passes through, d-hat feeds controller.disturbance_compensation"),
-    e("derivative.kind", "high_gain_observer", "O2 high-gain observer (Khalil-Praly 2014) on y, model x2' = b u: epsilon, alpha (2, 1), input_gain, estimate_limit (the peaking remedy); continuous or Tustin"),
     e("derivative.discretization", "explicit_euler", "x+ = x + h f(x): chatters numerically at the sample rate"),
     e("derivative.discretization", "implicit_euler", "A1 closed-form implicit Euler (set-valued sign): chattering-free"),
     e("derivative.discretization", "taylor_augmented", "A2 explicit with Taylor terms (Livne & Levant 2014): keeps continuous accuracy"),

@@ -20,6 +20,7 @@ use slidemode_core::{ContinuousBlock, DiscreteBlock, Real};
 
 use crate::controller::Mode;
 use crate::field_values::FieldValues;
+use crate::lane_blocks::Lane;
 use crate::signal::Derivatives;
 
 /// What a derivative block reads at an instant (`T`: `f64`, or the lanes of a lockstep group).
@@ -283,29 +284,32 @@ pub(crate) enum DerivativeSource<T: Real = f64> {
     /// `ė = ẏ − ṙ` from the plant state: an ideal velocity sensor (an idealization).
     Measured,
     /// One block per channel; `held` holds each channel's diagnostics (`width` each);
-    /// `first_sample[i]`: channel i starts on its first sample.
+    /// `first_sample[i]`: channel i starts on its first sample; `lanes`: the kind's lane form.
     Blocks {
         blocks: Vec<DerivativeBlock<T>>,
         mode: Mode,
         held: Vec<T>,
         width: usize,
         first_sample: Vec<bool>,
+        lanes: Option<LaneBuilder>,
     },
 }
 
 impl DerivativeSource {
     /// One block per channel (all of one kind and mode).
-    pub fn blocks(built: Vec<crate::build::BuiltDerivative>) -> Self {
+    pub fn blocks(built: Vec<BuiltDerivative>) -> Self {
         let width = built[0].block.fields().len();
         let held = vec![0.0; width * built.len()];
         let mode = built[0].mode;
         let first_sample = built.iter().map(|b| b.first_sample).collect();
+        let lanes = built[0].lanes;
         DerivativeSource::Blocks {
             blocks: built.into_iter().map(|b| b.block).collect(),
             mode,
             held,
             width,
             first_sample,
+            lanes,
         }
     }
 }
@@ -575,6 +579,51 @@ impl<T: Real> DerivativeSource<T> {
                 let input = Self::input(b, t, i, e, y_m, u, y_rate);
                 b.step(&input, &mut held[i * *width..(i + 1) * *width]);
             }
+        }
+    }
+}
+
+/// Builds the block of every run of a lockstep group from one built block of each run (`None`
+/// when a run's block is of another kind or the runs differ in more than numbers).
+pub(crate) type LaneBuilder = fn(&[&DerivativeBlock]) -> Option<DerivativeBlock<Lane>>;
+
+/// One channel's block as a scenario configures it.
+#[derive(Debug, Clone)]
+pub struct BuiltDerivative {
+    pub(crate) block: DerivativeBlock,
+    /// Continuous or sampled.
+    pub(crate) mode: Mode,
+    /// `start = "first_sample"`: the loop sets the signal's estimate to the first sample at
+    /// `t = 0` ([`DerivativeBlock::start_on_sample`]).
+    pub(crate) first_sample: bool,
+    /// Its lane form, for the kinds on the lockstep shortlist.
+    pub(crate) lanes: Option<LaneBuilder>,
+}
+
+impl BuiltDerivative {
+    /// A block that does not start on the first sample and has no lane form.
+    pub(crate) fn new(block: DerivativeBlock, mode: Mode) -> Self {
+        BuiltDerivative {
+            block,
+            mode,
+            first_sample: false,
+            lanes: None,
+        }
+    }
+
+    /// Whether the state starts from the first sample.
+    pub(crate) fn first_sample(self, first_sample: bool) -> Self {
+        BuiltDerivative {
+            first_sample,
+            ..self
+        }
+    }
+
+    /// With a lane form: a single-channel loop with this block can run in a lockstep group.
+    pub(crate) fn with_lanes(self, lanes: LaneBuilder) -> Self {
+        BuiltDerivative {
+            lanes: Some(lanes),
+            ..self
         }
     }
 }

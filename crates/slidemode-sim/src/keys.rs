@@ -1,5 +1,5 @@
-//! The documentation of one key of a scenario table: what `slidemode list KIND` prints and
-//! `slidemode new KIND` writes. Every kind declares its keys with it.
+//! The documentation of a kind and of each key of its table: what `slidemode list KIND` prints
+//! and `slidemode new KIND` writes. Every kind declares itself with them.
 
 /// One key of a kind's table: what `slidemode list KIND` prints and `slidemode new KIND` writes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,4 +60,19 @@ impl KeyDoc {
             example,
         }
     }
+}
+
+/// One nameable kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Entry {
+    /// The scenario key that selects it, e.g. `plant.kind`.
+    pub key: &'static str,
+    /// The value, e.g. `pendulum`.
+    pub kind: &'static str,
+    /// What it is, with its source.
+    pub summary: &'static str,
+    /// Its keys.
+    pub keys: &'static [KeyDoc],
+    /// Whether `keys` is its documentation (false: not documented per key yet).
+    pub documented: bool,
 }

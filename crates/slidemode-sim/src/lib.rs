@@ -13,7 +13,6 @@ pub mod compiled;
 pub mod conditions;
 mod controller;
 mod derivative;
-pub mod derivative_keys;
 pub mod differentiation;
 pub mod discretization;
 pub mod divergence;

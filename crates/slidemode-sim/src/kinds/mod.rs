@@ -3,6 +3,7 @@
 //! language (their serde parameters and per-key docs) to the engine (the blocks they build).
 
 pub mod actuator_dynamics;
+pub mod derivatives;
 pub mod input_gains;
 pub mod noise;
 pub mod plants;

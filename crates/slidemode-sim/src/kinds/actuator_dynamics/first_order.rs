@@ -4,9 +4,9 @@ use serde::Deserialize;
 
 use super::{ActuatorDynamicsKind, BuiltDynamics};
 use crate::actuator::Dynamics;
-use crate::values::positive;
-use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
+use crate::values::positive;
 
 /// `[actuator] dynamics = { kind = "first_order" }`: `1/(τ s + 1)`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

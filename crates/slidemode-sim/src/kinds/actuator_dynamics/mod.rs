@@ -5,8 +5,8 @@
 use std::fmt;
 
 use crate::actuator::Dynamics;
-use crate::catalog::{Entry, KeyDoc};
 use crate::error::ScenarioError;
+use crate::keys::{Entry, KeyDoc};
 
 /// What an actuator-dynamics kind declares; implemented by its parameter struct.
 pub trait ActuatorDynamicsKind:

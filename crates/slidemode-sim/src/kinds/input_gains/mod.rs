@@ -6,9 +6,9 @@ use std::fmt;
 
 use slidemode_plants::Plant;
 
-use crate::catalog::{Entry, KeyDoc};
 use crate::controller::InputGain;
 use crate::error::ScenarioError;
+use crate::keys::{Entry, KeyDoc};
 
 /// What an input-gain kind declares; implemented by its parameter struct.
 pub trait InputGainKind:

@@ -3,10 +3,10 @@
 use serde::Deserialize;
 
 use super::{BuiltNoise, SensorNoiseKind};
-use crate::values::nonneg;
-use crate::catalog::KeyDoc;
 use crate::error::ScenarioError;
+use crate::keys::KeyDoc;
 use crate::sensor::NoiseKind;
+use crate::values::nonneg;
 
 /// `[sensor] noise = { kind = "gaussian" }`: zero-mean Gaussian.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

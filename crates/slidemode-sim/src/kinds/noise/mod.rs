@@ -4,8 +4,8 @@
 
 use std::fmt;
 
-use crate::catalog::{Entry, KeyDoc};
 use crate::error::ScenarioError;
+use crate::keys::{Entry, KeyDoc};
 use crate::sensor::NoiseKind;
 
 /// What a noise kind declares; implemented by its parameter struct.
