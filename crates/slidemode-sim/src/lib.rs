@@ -2,64 +2,29 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-mod actuator;
-pub mod batch;
-mod build;
-pub mod catalog;
-pub mod chattering;
-pub mod check;
-mod closed_loop;
-pub mod compiled;
-pub mod conditions;
-mod controller;
-mod derivative;
-pub mod differentiation;
-pub mod discretization;
-pub mod divergence;
-pub mod error;
-pub mod field_values;
-pub mod input;
-pub mod integrator;
-pub mod job;
-pub mod keys;
+pub mod engine;
 pub mod kinds;
-pub mod lane_blocks;
-pub mod lanes;
-pub mod law_stage;
-pub mod laws;
-pub mod lockstep;
-pub mod metrics;
-pub mod overrides;
-mod parse;
-mod pipeline;
-#[cfg(test)]
-mod plant_fuzz;
-mod pre_feedback;
-pub mod printable;
-pub mod recorder;
-pub mod rng;
+pub mod language;
+pub mod runs;
 pub mod scenario;
-pub mod schema;
-mod sensor;
-pub mod session;
-mod short_copy;
-pub mod signal;
-pub mod simulation;
-pub mod statistics;
-pub mod sweep;
-pub mod sweep_spec;
-pub mod sweep_table;
-pub mod table_keys;
-pub mod template;
-mod time_cache;
-mod values;
 
-pub use build::{build, build_with_plant, ExternalPlant, DEFAULT_DIVERGENCE_BOUND};
-pub use divergence::{DivergenceError, DivergenceKind};
-pub use error::ScenarioError;
-pub use job::{Job, JobOutput};
+// Every public module at its path before the parts (`slidemode_sim::batch`, ...).
+pub use engine::{
+    chattering, compiled, divergence, field_values, integrator, lane_blocks, lanes, law_stage,
+    lockstep, metrics, recorder, rng, signal, simulation,
+};
+pub use kinds::laws;
+pub use kinds::{conditions, discretization};
+pub use language::{error, input, keys, overrides, printable};
+pub use runs::{batch, differentiation, job, session, statistics, sweep, sweep_spec, sweep_table};
+pub use scenario::{catalog, check, schema, table_keys, template};
+
+pub use engine::divergence::{DivergenceError, DivergenceKind};
+pub use engine::simulation::{Metrics, Simulation, SimulationResult};
+pub use language::error::ScenarioError;
+pub use runs::job::{Job, JobOutput};
+pub use scenario::build::{build, build_with_plant, ExternalPlant, DEFAULT_DIVERGENCE_BOUND};
 pub use scenario::{Scenario, ScenarioFile};
-pub use simulation::{Metrics, Simulation, SimulationResult};
 
 /// Parses, validates and builds a scenario from TOML text.
 pub fn load(text: &str) -> Result<Simulation, ScenarioError> {

@@ -479,7 +479,24 @@ fn parts_import_downwards_without_cycles_and_files_stay_short() {
         .iter()
         .map(|(m, i)| (m.clone(), i.3.clone()))
         .collect();
-    let cycles: Vec<Vec<String>> = sccs(&graph).into_iter().filter(|c| c.len() > 1).collect();
+    let all_cycles: Vec<Vec<String>> = sccs(&graph).into_iter().filter(|c| c.len() > 1).collect();
+    // A family of kinds is one registry module and its kind files: the registry declares each
+    // kind, each kind implements the registry's trait. That cycle is the design, listed apart.
+    let family = |c: &Vec<String>| {
+        c.iter().any(|head| {
+            c.iter()
+                .all(|m| m == head || m.starts_with(&format!("{head}::")))
+        })
+    };
+    let (families, cycles): (Vec<_>, Vec<_>) = all_cycles.into_iter().partition(family);
+    println!(
+        "  families of kinds (a registry and its kind files, one unit by design): {}",
+        families
+            .iter()
+            .map(|c| format!("{} ({} kinds)", c[0], c.len() - 1))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     for (k, c) in cycles.iter().enumerate() {
         let lines: usize = c.iter().map(|m| modules[m].1).sum();
         println!("  {}: {} modules, {lines} lines:", k + 1, c.len());

@@ -3,10 +3,10 @@
 use serde::Deserialize;
 
 use super::{ActuatorDynamicsKind, BuiltDynamics};
-use crate::actuator::Dynamics;
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
-use crate::values::positive;
+use crate::engine::actuator::Dynamics;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
+use crate::language::values::positive;
 
 /// `[actuator] dynamics = { kind = "first_order" }`: `1/(τ s + 1)`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

@@ -1,12 +1,12 @@
 //! The actuator dynamics a scenario can name (`[actuator] dynamics = { kind = "..." }`), one
 //! file each: its parameters, summary, per-key docs and the dynamics it builds (unit DC gain;
-//! see [`crate::laws`] for the pattern).
+//! see [`crate::kinds::laws`] for the pattern).
 
 use std::fmt;
 
-use crate::actuator::Dynamics;
-use crate::error::ScenarioError;
-use crate::keys::{Entry, KeyDoc};
+use crate::engine::actuator::Dynamics;
+use crate::language::error::ScenarioError;
+use crate::language::keys::{Entry, KeyDoc};
 
 /// What an actuator-dynamics kind declares; implemented by its parameter struct.
 pub trait ActuatorDynamicsKind:
@@ -73,7 +73,7 @@ mod tests {
     #[test]
     fn every_dynamics_kind_has_a_catalog_row_with_documented_keys() {
         for name in DYNAMICS_NAMES {
-            let row = crate::catalog::catalog()
+            let row = crate::scenario::catalog::catalog()
                 .iter()
                 .find(|e| e.key == "actuator.dynamics.kind" && e.kind == *name)
                 .unwrap_or_else(|| panic!("no catalog row for actuator dynamics {name}"));

@@ -6,10 +6,10 @@ use slidemode_core::differentiators::BackwardDifference as BackwardDifferenceBlo
 use slidemode_core::DiscreteBlock;
 
 use super::{BuiltDerivative, DerivativeContext, DerivativeKind};
-use crate::derivative::DerivativeBlock;
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
-use crate::lane_blocks::{each_of, gather, Lane};
+use crate::engine::derivative::DerivativeBlock;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
+use crate::engine::lane_blocks::{each_of, gather, Lane};
 
 /// A4 backward difference at `sample_time`, held between samples.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

@@ -5,10 +5,10 @@ use serde::Deserialize;
 use slidemode_core::observers::{DisturbanceEstimator, DisturbanceEstimatorParams, ViscousModel};
 
 use super::{BuiltDerivative, DerivativeContext, DerivativeKind};
-use crate::derivative::DerivativeBlock;
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
-use crate::values::{finite, nonneg};
+use crate::engine::derivative::DerivativeBlock;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
+use crate::language::values::{finite, nonneg};
 
 /// O1 nonlinear disturbance observer (Chen et al. 2000) on the plant's output rate, model
 /// `ẍ = −damping ẋ + input_gain u`; `ė` is the rate it reads (an ideal velocity sensor).

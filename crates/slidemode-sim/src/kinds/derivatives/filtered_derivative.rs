@@ -6,9 +6,9 @@ use slidemode_core::differentiators::FilteredDerivative as FilteredDerivativeBlo
 
 use super::DerivativeStart;
 use super::{BuiltDerivative, DerivativeContext, DerivativeKind, SAMPLE_TIME};
-use crate::derivative::DerivativeBlock;
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
+use crate::engine::derivative::DerivativeBlock;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
 
 /// A4 filtered derivative `s/(τ s + 1)`; Tustin when sampled.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

@@ -3,8 +3,8 @@
 use serde::Deserialize;
 
 use super::{BuiltDerivative, DerivativeContext, DerivativeKind};
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
 
 /// The plant's exact output rate minus the reference rate (an idealization: no sensor).
 #[derive(Debug, Clone, PartialEq, Deserialize)]

@@ -8,7 +8,7 @@
 //! list below is the one line a new kind adds.
 //!
 //! The built block is one `DerivativeBlock` per channel (the runtime enum in
-//! `crate::derivative`, which the loop steps without a dynamic call); a kind configures one of
+//! `crate::engine::derivative`, which the loop steps without a dynamic call); a kind configures one of
 //! its variants, and a kind with a new block adds its variant there.
 
 use std::fmt;
@@ -18,13 +18,13 @@ use serde::Deserialize;
 use slidemode_core::discretization::Discretization;
 use slidemode_core::ParamError;
 
-use crate::conditions::AssumptionsSpec;
-use crate::conditions::CheckRow;
-use crate::controller::Mode;
-use crate::discretization::DiscretizationSpec;
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
-use crate::values::{finite, steps_of};
+use crate::engine::controller::Mode;
+use crate::kinds::conditions::AssumptionsSpec;
+use crate::kinds::conditions::CheckRow;
+use crate::kinds::discretization::DiscretizationSpec;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
+use crate::language::values::{finite, steps_of};
 
 /// What a derivative kind declares; implemented by its parameter struct.
 pub trait DerivativeKind:
@@ -208,7 +208,7 @@ pub enum SuperTwistingEstimate {
     Z0Rate,
 }
 
-pub use crate::derivative::BuiltDerivative;
+pub use crate::engine::derivative::BuiltDerivative;
 
 impl DerivativeSpec {
     /// The block of channel `channel` of the table at `path`; `None` for the exact rate.
@@ -368,7 +368,7 @@ mod tests {
         assert_eq!(DERIVATIVES.len(), DERIVATIVE_NAMES.len());
         for (entry, name) in DERIVATIVES.iter().zip(DERIVATIVE_NAMES) {
             assert_eq!(entry.name, *name);
-            let row = crate::catalog::catalog()
+            let row = crate::scenario::catalog::catalog()
                 .iter()
                 .find(|e| e.key == "derivative.kind" && e.kind == entry.name)
                 .unwrap_or_else(|| panic!("{name}: no catalog row"));

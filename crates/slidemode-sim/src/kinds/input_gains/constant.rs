@@ -3,10 +3,10 @@
 use serde::Deserialize;
 
 use super::{BuiltInputGain, InputGainContext, InputGainKind};
-use crate::controller::InputGain;
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
-use crate::values::{finite, per_channel};
+use crate::engine::controller::InputGain;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
+use crate::language::values::{finite, per_channel};
 
 /// `[controller] input_gain = { kind = "constant" }`: `u_i = values_i ν_i`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

@@ -1,14 +1,14 @@
 //! The input gains a scenario can name (`[controller] input_gain = { kind = "..." }`): how the
-//! per-channel laws' `ν` become the plant input `u`, one file each (see [`crate::laws`] for the
+//! per-channel laws' `ν` become the plant input `u`, one file each (see [`crate::kinds::laws`] for the
 //! pattern).
 
 use std::fmt;
 
 use slidemode_plants::Plant;
 
-use crate::controller::InputGain;
-use crate::error::ScenarioError;
-use crate::keys::{Entry, KeyDoc};
+use crate::engine::controller::InputGain;
+use crate::language::error::ScenarioError;
+use crate::language::keys::{Entry, KeyDoc};
 
 /// What an input-gain kind declares; implemented by its parameter struct.
 pub trait InputGainKind:
@@ -89,7 +89,7 @@ mod tests {
     #[test]
     fn every_input_gain_kind_has_a_catalog_row_with_documented_keys() {
         for name in INPUT_GAIN_NAMES {
-            let row = crate::catalog::catalog()
+            let row = crate::scenario::catalog::catalog()
                 .iter()
                 .find(|e| e.key == "controller.input_gain.kind" && e.kind == *name)
                 .unwrap_or_else(|| panic!("no catalog row for input gain {name}"));

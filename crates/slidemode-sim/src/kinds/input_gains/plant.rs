@@ -3,9 +3,9 @@
 use serde::Deserialize;
 
 use super::{BuiltInputGain, InputGainContext, InputGainKind};
-use crate::controller::InputGain;
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
+use crate::engine::controller::InputGain;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
 
 /// `[controller] input_gain = { kind = "plant" }`: `u = B(y_m) ν` with the plant's nominal
 /// input matrix (J, M(q), J/ku): seed 000's "−J(...)" and "M(q)(...)".

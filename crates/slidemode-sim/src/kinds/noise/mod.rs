@@ -1,12 +1,12 @@
 //! The sensor noise a scenario can name (`[sensor] noise = { kind = "..." }`), one file each:
-//! its parameters, summary, per-key docs and the distribution it builds (see [`crate::laws`]
+//! its parameters, summary, per-key docs and the distribution it builds (see [`crate::kinds::laws`]
 //! for the pattern).
 
 use std::fmt;
 
-use crate::error::ScenarioError;
-use crate::keys::{Entry, KeyDoc};
-use crate::sensor::NoiseKind;
+use crate::engine::sensor::NoiseKind;
+use crate::language::error::ScenarioError;
+use crate::language::keys::{Entry, KeyDoc};
 
 /// What a noise kind declares; implemented by its parameter struct.
 pub trait SensorNoiseKind:
@@ -75,7 +75,7 @@ mod tests {
     #[test]
     fn every_noise_kind_has_a_catalog_row_with_documented_keys() {
         for name in NOISE_NAMES {
-            let row = crate::catalog::catalog()
+            let row = crate::scenario::catalog::catalog()
                 .iter()
                 .find(|e| e.key == "sensor.noise.kind" && e.kind == *name)
                 .unwrap_or_else(|| panic!("no catalog row for noise kind {name}"));

@@ -3,10 +3,10 @@
 use serde::Deserialize;
 
 use super::{BuiltNoise, SensorNoiseKind};
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
-use crate::sensor::NoiseKind;
-use crate::values::nonneg;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
+use crate::engine::sensor::NoiseKind;
+use crate::language::values::nonneg;
 
 /// `[sensor] noise = { kind = "uniform" }`: uniform in `[−amplitude, amplitude)`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

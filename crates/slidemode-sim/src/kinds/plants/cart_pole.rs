@@ -5,10 +5,10 @@ use serde::Deserialize;
 
 use super::LanePlant;
 use super::{BoxedPlant, PlantKind};
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use crate::lane_blocks::{gather, same};
+use crate::engine::lane_blocks::{gather, same};
 use slidemode_plants::{CartFriction, CartPole, CartPoleOutput, CartPoleParams};
 
 /// `[plant] kind = "cart_pole"`: P8 (plants-m2.md), the inverted pendulum on a cart,

@@ -5,10 +5,10 @@ use serde::Deserialize;
 
 use super::LanePlant;
 use super::{BoxedPlant, PlantKind};
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use crate::lane_blocks::{gather, same};
+use crate::engine::lane_blocks::{gather, same};
 use slidemode_plants::{Crane, CraneOutput, CraneParams};
 
 /// `[plant] kind = "crane"`: P9 (plants-m2.md), the single-pendulum overhead crane, fixed

@@ -6,10 +6,10 @@ use serde::Deserialize;
 
 use super::LanePlant;
 use super::{BoxedPlant, PlantKind};
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use crate::lane_blocks::gather;
+use crate::engine::lane_blocks::gather;
 use slidemode_plants::{DcMotorPendulum, DcMotorPendulumParams};
 
 /// `[plant] kind = "dc_motor_pendulum"`: P3, seed 001 (1)–(4).

@@ -5,10 +5,10 @@ use serde::Deserialize;
 
 use super::LanePlant;
 use super::{BoxedPlant, PlantKind};
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use crate::lane_blocks::same;
+use crate::engine::lane_blocks::same;
 use slidemode_plants::{DoubleIntegrator, DoubleIntegratorParams, IntegratorOutput};
 
 /// `[plant] kind = "double_integrator"`: P6 (plants-m2.md), the n-th order chain of

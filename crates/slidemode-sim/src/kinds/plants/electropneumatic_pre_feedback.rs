@@ -13,10 +13,10 @@ use serde::Deserialize;
 use slidemode_plants::{PneumaticControlModel, PneumaticParams};
 
 use super::electropneumatic_actuator::ElectropneumaticSpec;
-use crate::error::ScenarioError;
+use crate::engine::pre_feedback::PreFeedbackStage;
+use crate::engine::signal::Derivatives;
 use crate::kinds::plants::PlantSpec;
-use crate::pre_feedback::PreFeedbackStage;
-use crate::signal::Derivatives;
+use crate::language::error::ScenarioError;
 
 /// `[controller.pre_feedback]`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -104,7 +104,7 @@ pub(crate) fn pre_feedback(
     let factor = |key: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
         match v {
             None => Ok(1.0),
-            Some(f) => crate::values::positive(&format!("{path}.{key}"), f),
+            Some(f) => crate::language::values::positive(&format!("{path}.{key}"), f),
         }
     };
     let base = plant.params();
@@ -123,14 +123,17 @@ pub(crate) fn pre_feedback(
             xi,
             natural_frequency,
         } => SlidingVariable::Shtessel2012 {
-            xi: crate::values::positive(&format!("{path}.sliding_variable.xi"), *xi)?,
-            wn: crate::values::positive(
+            xi: crate::language::values::positive(&format!("{path}.sliding_variable.xi"), *xi)?,
+            wn: crate::language::values::positive(
                 &format!("{path}.sliding_variable.natural_frequency"),
                 *natural_frequency,
             )?,
         },
         SlidingVariableSpec::Taleb2013 { slope } => SlidingVariable::Taleb2013 {
-            rho: crate::values::positive(&format!("{path}.sliding_variable.slope"), *slope)?,
+            rho: crate::language::values::positive(
+                &format!("{path}.sliding_variable.slope"),
+                *slope,
+            )?,
         },
     };
     let acceleration = match (acceleration, sample_time) {

@@ -5,8 +5,8 @@ use serde::Deserialize;
 
 use super::ExternalPlant;
 use super::{BoxedPlant, PlantKind};
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
 
 /// `kind = "external"`: the signals of a plant whose equations a program supplies.

@@ -13,14 +13,14 @@ use std::fmt;
 use slidemode_core::ParamError;
 use slidemode_plants::Plant;
 
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
-use crate::lane_blocks::PlantLanes;
+use crate::engine::lane_blocks::PlantLanes;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
 
 /// A built plant, shareable between threads.
 pub type BoxedPlant = Box<dyn Plant<f64> + Send + Sync>;
 
-pub use crate::lane_blocks::LanePlant;
+pub use crate::engine::lane_blocks::LanePlant;
 
 /// A plant a program supplies for a `kind = "external"` scenario (see
 /// [`crate::build_with_plant`]).
@@ -222,7 +222,7 @@ mod tests {
             assert!(seen.insert(p.name), "{} is registered twice", p.name);
             assert!(!p.summary.is_empty(), "{} has no summary", p.name);
             assert!(!p.keys.is_empty(), "{} documents no key", p.name);
-            let row = crate::catalog::catalog()
+            let row = crate::scenario::catalog::catalog()
                 .iter()
                 .find(|e| e.key == "plant.kind" && e.kind == p.name)
                 .unwrap_or_else(|| panic!("{} is not in the catalog", p.name));

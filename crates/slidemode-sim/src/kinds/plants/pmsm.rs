@@ -4,8 +4,8 @@
 use serde::Deserialize;
 
 use super::{BoxedPlant, PlantKind};
-use crate::error::ScenarioError;
-use crate::keys::KeyDoc;
+use crate::language::error::ScenarioError;
+use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
 use slidemode_plants::{Pmsm, PmsmOutput, PmsmParams};
 

@@ -1,0 +1,13 @@
+//! Runs above the engine: batches, sweeps (their files, tables and statistics), jobs,
+//! sessions and the open-loop differentiation studies.
+
+pub mod batch;
+pub mod differentiation;
+pub mod job;
+#[cfg(test)]
+pub(crate) mod plant_fuzz;
+pub mod session;
+pub mod statistics;
+pub mod sweep;
+pub mod sweep_spec;
+pub mod sweep_table;

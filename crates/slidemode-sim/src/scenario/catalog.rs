@@ -1,0 +1,160 @@
+//! Everything a scenario can name, with one line each (`slidemode list`).
+
+pub use crate::language::keys::{Entry, KeyDoc};
+
+const fn e(key: &'static str, kind: &'static str, summary: &'static str) -> Entry {
+    Entry {
+        key,
+        kind,
+        summary,
+        keys: &[],
+        documented: false,
+    }
+}
+
+/// Every nameable kind, grouped by key: [`CATALOG`] with the registered laws
+/// ([`crate::kinds::laws::LAWS`]) and input gains after the plants, the registered derivative sources
+/// ([`crate::kinds::derivatives::DERIVATIVES`]) before their discretizations, and the registered
+/// sensor noise and actuator dynamics ([`crate::kinds`]) before the integrators.
+pub fn catalog() -> &'static [Entry] {
+    static ALL: std::sync::OnceLock<Vec<Entry>> = std::sync::OnceLock::new();
+    ALL.get_or_init(build_catalog)
+}
+
+fn build_catalog() -> Vec<Entry> {
+    let mut laws = Vec::new();
+    for l in crate::kinds::laws::LAWS {
+        laws.push(Entry {
+            key: "controller.law.kind",
+            kind: l.name,
+            summary: l.summary,
+            keys: l.keys,
+            documented: true,
+        });
+    }
+    for l in crate::kinds::laws::LAWS {
+        for nested in l.nested {
+            // `controller.law.smc.surface.kind`, built once per process.
+            let key: &'static str = Box::leak(
+                format!("controller.law.{}.{}.kind", l.name, nested.key).into_boxed_str(),
+            );
+            for (kind, summary, keys) in nested.kinds {
+                laws.push(Entry {
+                    key,
+                    kind,
+                    summary,
+                    keys,
+                    documented: true,
+                });
+            }
+        }
+    }
+    // The plants after the scenario types, then the laws, then the rest.
+    let split = CATALOG
+        .iter()
+        .rposition(|e| e.key == "type")
+        .map_or(0, |i| i + 1);
+    let mut all = CATALOG[..split].to_vec();
+    all.extend(crate::kinds::plants::PLANTS.iter().map(|p| Entry {
+        key: "plant.kind",
+        kind: p.name,
+        summary: p.summary,
+        keys: p.keys,
+        documented: true,
+    }));
+    all.extend(laws);
+    all.extend_from_slice(&crate::kinds::input_gains::LISTED);
+    all.extend_from_slice(&CATALOG[split..]);
+    // The registered derivative sources, before their discretizations.
+    let derivatives = crate::kinds::derivatives::DERIVATIVES
+        .iter()
+        .map(|d| Entry {
+            key: "derivative.kind",
+            kind: d.name,
+            summary: d.summary,
+            keys: d.keys,
+            documented: true,
+        });
+    let at = all
+        .iter()
+        .position(|e| e.key == "derivative.discretization")
+        .unwrap_or(all.len());
+    all.splice(at..at, derivatives);
+    // The measurement and actuation stages' kinds, before the integrators.
+    let stages = all
+        .iter()
+        .position(|e| e.key == "simulation.integrator")
+        .unwrap_or(all.len());
+    all.splice(
+        stages..stages,
+        [
+            crate::kinds::noise::NOISES,
+            crate::kinds::actuator_dynamics::DYNAMICS,
+        ]
+        .concat(),
+    );
+    // The plain serde tables: keys generated from their definitions (`table_keys`).
+    use crate::scenario::table_keys::{SIGNAL_KEYS, TABLE_KEYS};
+    for e in all.iter_mut() {
+        let source: &[(&str, &[KeyDoc])] = match e.key {
+            "reference/disturbance/signal kind" | "reference kind" => SIGNAL_KEYS,
+            _ => continue,
+        };
+        if let Some((_, keys)) = source.iter().find(|(k, _)| *k == e.kind) {
+            e.keys = keys;
+            e.documented = true;
+        }
+    }
+    for (table, keys) in TABLE_KEYS {
+        all.push(Entry {
+            key: "table",
+            kind: table,
+            summary: match *table {
+                "scenario" => "the file's top level: schema_version, name, seed and the tables",
+                "simulation" => "[simulation]: integrator, step, duration, divergence bound",
+                "sensor" => "[sensor]: noise, quantization, sampling and delay of the measurement",
+                "actuator" => "[actuator]: saturation, rate limit and dynamics of the input",
+                "controller" => {
+                    "[controller]: sampling, input gain, the law, pre-feedback, compensation"
+                }
+                "metrics" => "[metrics]: window, band, final window, chattering cutoff",
+                "output" => "[output]: decimation of the record",
+                "assumptions" => {
+                    "[assumptions]: the bounds `slidemode check` evaluates conditions against"
+                }
+                _ => "a scenario table",
+            },
+            keys,
+            documented: true,
+        });
+    }
+    all
+}
+
+/// The kinds besides the laws and the derivative sources, grouped by key (see [`catalog`]).
+#[rustfmt::skip]
+pub const CATALOG: &[Entry] = &[
+    e("type", "closed_loop", "a plant in closed loop (the default)"),
+    e("type", "differentiation", "open-loop study: a test signal through a sensor, several [[differentiator]]s side by side"),
+    e("derivative.discretization", "explicit_euler", "x+ = x + h f(x): chatters numerically at the sample rate"),
+    e("derivative.discretization", "implicit_euler", "A1 closed-form implicit Euler (set-valued sign): chattering-free"),
+    e("derivative.discretization", "taylor_augmented", "A2 explicit with Taylor terms (Livne & Levant 2014): keeps continuous accuracy"),
+    e("reference/disturbance/signal kind", "constant", "a constant value"),
+    e("reference/disturbance/signal kind", "step", "initial before `time`, final after"),
+    e("reference/disturbance/signal kind", "ramp", "slope * max(t - start, 0)"),
+    e("reference/disturbance/signal kind", "sine", "offset + amplitude sin(angular_frequency t + phase)"),
+    e("reference/disturbance/signal kind", "square", "offset +/- amplitude with a period"),
+    e("reference/disturbance/signal kind", "chirp", "amplitude sin(w0 t + beta t^2/2 + phase)"),
+    e("reference/disturbance/signal kind", "polynomial", "sum c_j t^j"),
+    e("reference/disturbance/signal kind", "piecewise_polynomial", "polynomial pieces in local time t - start"),
+    e("reference/disturbance/signal kind", "sum", "sum of signals"),
+    e("reference kind", "third_order_filter", "xr''' + 3a xr'' + 3a^2 xr' + a^3 xr = a^3 rho(t), aguilar2012 section 2"),
+    e("simulation.integrator", "rk4", "classic fourth-order Runge-Kutta (the papers' convention)"),
+    e("simulation.integrator", "euler", "explicit Euler"),
+    e("assumptions", "disturbance_bound", "|w| <= d0 (B1) or |c| <= C (C3), for slidemode check"),
+    e("assumptions", "uncertainty_bound", "r of C8 (|w| <= r), default disturbance_bound"),
+    e("assumptions", "disturbance_rate_bound", "|delta'| <= C (C4), for slidemode check"),
+    e("assumptions", "lipschitz", "|f''| <= L of the differentiated signal (A1), for slidemode check"),
+    e("assumptions", "input_gain_min/max", "phi_m, phi_M of the sliding dynamics (C3), default 1"),
+    e("assumptions", "observer_p", "p in (0, 1) of the B1 gain rule"),
+];

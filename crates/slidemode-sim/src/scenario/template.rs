@@ -1,0 +1,206 @@
+//! `slidemode new KIND`: a commented scenario around one law that validates as written, and the
+//! lookup `slidemode list KIND` shares ([`find`]).
+//!
+//! Every key the kind documents ([`crate::scenario::catalog::KeyDoc`]) appears with its doc line; required
+//! keys carry their example value, optional ones are commented out at theirs. The rest of the
+//! scenario (plant, reference, disturbance) is the law's [`crate::kinds::laws::LawKind::TEMPLATE_SETUP`].
+
+use std::fmt::Write;
+
+use crate::kinds::laws::LAWS;
+use crate::scenario::catalog::{catalog, Entry, KeyDoc};
+
+pub use crate::kinds::laws::DOUBLE_INTEGRATOR_SETUP;
+
+/// The commented controller period of [`DOUBLE_INTEGRATOR_SETUP`].
+const SAMPLE_TIME_LINE: &str =
+    "# sample_time = 1e-3   # sampled-data controller with ZOH (then set discretization where asked)";
+
+/// The entries a name selects: a kind (`super_twisting`: every table that has one),
+/// `TABLE.KIND` (`controller.law.super_twisting`, `controller.law.smc.surface.terminal`), or a
+/// whole table (`controller.law`, `plant`).
+pub fn find(name: &str) -> Vec<&'static Entry> {
+    let table = |e: &Entry| e.key.strip_suffix(".kind").unwrap_or(e.key).to_string();
+    let all = catalog();
+    let exact: Vec<_> = all
+        .iter()
+        .filter(|e| e.kind == name || format!("{}.{}", table(e), e.kind) == name)
+        .collect();
+    if !exact.is_empty() {
+        return exact;
+    }
+    all.iter().filter(|e| table(e) == name).collect()
+}
+
+fn comment(k: &KeyDoc) -> String {
+    let default = k
+        .default
+        .map_or("required".to_string(), |d| format!("default {d}"));
+    format!(
+        "# {}: {} [{}]; {}; {}",
+        k.name, k.doc, k.unit, k.range, default
+    )
+}
+
+/// The inline table `{ kind = "..", required keys }` of a nested kind.
+fn inline(kind: &str, keys: &[KeyDoc]) -> String {
+    let mut s = format!("{{ kind = \"{kind}\"");
+    for k in keys.iter().filter(|k| k.default.is_none()) {
+        let _ = write!(s, ", {} = {}", k.name, k.example);
+    }
+    s.push_str(" }");
+    s
+}
+
+/// The template for a law (`smc`, `controller.law.super_twisting`) or a kind nested in one
+/// (`controller.law.smc.surface.terminal`); `Err` says why another name has none.
+pub fn template(name: &str) -> Result<String, String> {
+    let matches = find(name);
+    // A plant kind: its shipped example scenario (a PD/PID loop where there is one).
+    if let Some(plant) = matches.iter().find(|e| e.key == "plant.kind") {
+        return plant_example(plant.kind);
+    }
+    let mut chosen: Vec<_> = matches
+        .iter()
+        .filter(|e| e.key.starts_with("controller.law."))
+        .collect();
+    // A bare name prefers the law itself to a kind nested in one (`pid`, not the PID surface).
+    if chosen.iter().any(|e| e.key == "controller.law.kind") {
+        chosen.retain(|e| e.key == "controller.law.kind");
+    }
+    let entry = match (chosen.as_slice(), matches.as_slice()) {
+        ([e], _) => **e,
+        ([], []) => {
+            return Err(format!(
+                "unknown kind `{name}`; `slidemode list` names them all"
+            ))
+        }
+        ([], found) => {
+            let keys: Vec<_> = found.iter().map(|e| e.key).collect();
+            return Err(format!(
+                "`{name}` ({}) has no template yet: `slidemode new` writes one for each controller law (`slidemode list controller.law`) and each plant (`slidemode list plant`)",
+                keys.join(", ")
+            ));
+        }
+        (several, _) => {
+            let names: Vec<_> = several
+                .iter()
+                .map(|e| format!("{}.{}", e.key.trim_end_matches(".kind"), e.kind))
+                .collect();
+            return Err(format!(
+                "`{name}` names several kinds; pick one: {}",
+                names.join(", ")
+            ));
+        }
+    };
+    // A nested kind: `controller.law.LAW.SUB.kind`.
+    let (law_name, nested) = match entry.key {
+        "controller.law.kind" => (entry.kind, None),
+        key => {
+            let rest = key
+                .trim_start_matches("controller.law.")
+                .trim_end_matches(".kind");
+            let (law, sub) = rest.split_once('.').unwrap_or((rest, ""));
+            (law, Some((sub, entry)))
+        }
+    };
+    let law = LAWS
+        .iter()
+        .find(|l| l.name == law_name)
+        .ok_or_else(|| format!("no law `{law_name}`"))?;
+    let mut s = String::new();
+    let _ = writeln!(s, "# slidemode new {name}: {}", law.summary);
+    let _ = writeln!(
+        s,
+        "# A closed loop around the law that validates as written: edit the plant, reference and\n\
+         # gains. Every key is documented by `slidemode list controller.law.{}`.",
+        law.name
+    );
+    let _ = writeln!(
+        s,
+        "schema_version = 1\nname = \"{}\"\ndescription = \"{}\"\nseed = 0   # noise seed\n",
+        law.name,
+        law.summary.replace('"', "'")
+    );
+    if law.sampled {
+        s.push_str(&law.setup.replace(
+            SAMPLE_TIME_LINE,
+            "sample_time = 1e-3   # the law is discrete by design",
+        ));
+    } else {
+        s.push_str(law.setup);
+    }
+    let _ = writeln!(s, "\n[controller.law]\nkind = \"{}\"", law.name);
+    for k in law.keys {
+        s.push_str(&comment(k));
+        s.push('\n');
+        let sub = law.nested.iter().find(|n| n.key == k.name);
+        let value = match (sub, nested) {
+            (Some(n), Some((which, e))) if n.key == which => inline(e.kind, e.keys),
+            _ => k.example.to_string(),
+        };
+        if let Some(n) = sub {
+            let kinds: Vec<_> = n.kinds.iter().map(|(kind, ..)| *kind).collect();
+            let _ = writeln!(
+                s,
+                "#   kinds: {} (`slidemode list controller.law.{}.{}`)",
+                kinds.join(", "),
+                law.name,
+                n.key
+            );
+        }
+        match k.default {
+            None => {
+                let _ = writeln!(s, "{} = {value}", k.name);
+            }
+            Some(_) => {
+                let _ = writeln!(s, "# {} = {value}", k.name);
+            }
+        }
+    }
+    if let Some((sub, e)) = nested {
+        let _ = writeln!(
+            s,
+            "# The keys of {sub} kind = \"{}\" ({}):",
+            e.kind, e.summary
+        );
+        for k in e.keys {
+            let _ = writeln!(s, "#   {}", &comment(k)[2..]);
+        }
+    }
+    s.push_str("\n[metrics]\nband = 0.01            # settling band [output unit]\nfinal_window = 5.0     # [s] steady-state window at the end\n\n[output]\ndecimation = 20        # record every 20th step\n");
+    Ok(s)
+}
+
+mod shipped {
+    include!(concat!(env!("OUT_DIR"), "/shipped.rs"));
+}
+
+/// The shipped scenario whose plant is `kind` (preferring `KIND_pd`, `KIND_pid`), under a header
+/// saying where it comes from.
+fn plant_example(kind: &str) -> Result<String, String> {
+    let plant_of = |text: &str| -> Option<String> {
+        let doc: toml::Table = text.parse().ok()?;
+        Some(doc.get("plant")?.get("kind")?.as_str()?.to_string())
+    };
+    let candidates: Vec<&(&str, &str)> = shipped::SHIPPED
+        .iter()
+        .filter(|(_, text)| plant_of(text).as_deref() == Some(kind))
+        .collect();
+    let preferred = [format!("{kind}_pd"), format!("{kind}_pid")];
+    let chosen = candidates
+        .iter()
+        .find(|(stem, _)| preferred.iter().any(|p| p == stem))
+        .or_else(|| candidates.first())
+        .ok_or_else(|| {
+            format!(
+                "plant `{kind}` has no shipped example to start from; its keys: `slidemode list plant.{kind}`"
+            )
+        })?;
+    Ok(format!(
+        "# slidemode new {kind}: the shipped example scenarios/{}.toml, a loop around this plant that\n\
+         # validates as written. Every plant key: `slidemode list plant.{kind}`; a controller law\n\
+         # around any plant: `slidemode new LAW`.\n{}",
+        chosen.0, chosen.1
+    ))
+}
