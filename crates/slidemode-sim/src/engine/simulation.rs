@@ -1,6 +1,6 @@
 //! A built, validated simulation and its run loop.
 //!
-//! Building ([`crate::scenario::build`]) validates everything; running cannot fail on configuration, only
+//! Building ([`crate::build`]) validates everything; running cannot fail on configuration, only
 //! by divergence, which stops the run with the time, the step and the state.
 
 use std::collections::BTreeMap;

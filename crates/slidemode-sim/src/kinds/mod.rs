@@ -1,5 +1,5 @@
 //! The kinds a scenario names — laws, plants, derivative sources, … — one file each, registered
-//! by one line in their family's registry ([`registry::kinds!`]). They connect the scenario
+//! by one line in their family's registry (`kinds!` in `registry.rs`). They connect the scenario
 //! language (their serde parameters and per-key docs) to the engine (the blocks they build).
 
 pub mod actuator_dynamics;

@@ -4,7 +4,7 @@
 //! comments from here for `slidemode list`; the move splits it between language/ and kinds/.
 //!
 //! Every table refuses unknown keys; every tagged choice is written `kind = "..."`. Parsing
-//! checks syntax and types ([`Scenario::from_toml`]); [`crate::scenario::build`] checks values and
+//! checks syntax and types ([`Scenario::from_toml`]); [`crate::build`] checks values and
 //! dimensions. Both report the key path. See `scenarios/*.toml` for complete examples.
 
 pub(crate) mod build;

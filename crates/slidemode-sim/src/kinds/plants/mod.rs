@@ -2,11 +2,11 @@
 //!
 //! A plant kind is a parameter struct (serde, `deny_unknown_fields`) that implements
 //! [`PlantKind`]: its name, one-line summary and per-key documentation (generated from the
-//! struct's fields and doc comments, [`generated_keys!`](crate::kinds::registry)), its builder
-//! into a [`Plant`] and, for the plants the lockstep runs in lanes, the same plant over
-//! [`Lane`]s from the same parameter function. The `kinds!` list below is the one line a new
-//! kind adds; it generates the module declaration, the catalog rows and the deserializer
-//! dispatch. The model itself lives in `slidemode-plants`. See `docs/how-to-add-a-kind.md`.
+//! struct's fields and doc comments, `generated_keys!` of `kinds/registry.rs`), its builder
+//! into a [`Plant`] and, for the plants the lockstep runs in lanes, the same plant over lanes
+//! ([`crate::lane_blocks::Lane`]) from the same parameter function. The `kinds!` list below is
+//! the one line a new kind adds; it generates the module declaration, the catalog rows and the
+//! deserializer dispatch. The model itself lives in `slidemode-plants`. See `docs/how-to-add-a-kind.md`.
 
 use std::fmt;
 
