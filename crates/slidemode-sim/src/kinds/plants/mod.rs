@@ -140,6 +140,7 @@ crate::kinds::registry::kinds! {
     state_space::StateSpaceSpec,
     external::ExternalPlantSpec,
     dc_motor_pendulum::DcMotorPendulumSpec,
+    van_der_pol::VanDerPolSpec,
 }
 
 impl PlantSpec {
