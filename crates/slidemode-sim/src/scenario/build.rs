@@ -1,7 +1,7 @@
 //! Scenario → [`Simulation`]: every value, rate and dimension is checked here, before step 0.
-//!
-//! Length: one builder per scenario table, with an arm per plant and derivative source kind in
-//! `build_plant` and `derivative_start`; those arms leave for kinds/ in the move.
+//! Each kind builds its own block (`crate::kinds`); this file wires them into the loop and checks
+//! what spans several tables (lengths per channel, sample times against `dt`, which stages apply
+//! together).
 
 use std::collections::VecDeque;
 

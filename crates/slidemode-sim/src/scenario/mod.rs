@@ -1,8 +1,5 @@
 //! Scenario files (TOML): the data a simulation is built from.
 //!
-//! Length: every scenario table's serde type in one file: the build script reads their doc
-//! comments from here for `slidemode list`; the move splits it between language/ and kinds/.
-//!
 //! Every table refuses unknown keys; every tagged choice is written `kind = "..."`. Parsing
 //! checks syntax and types ([`Scenario::from_toml`]); [`crate::build`] checks values and
 //! dimensions. Both report the key path. See `scenarios/*.toml` for complete examples.
