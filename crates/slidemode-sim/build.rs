@@ -206,6 +206,20 @@ fn default_of(doc: &str) -> Option<String> {
     (!v.is_empty() && v.len() < 60).then(|| v.to_string())
 }
 
+/// An example stated in the doc: `(e.g. X)`, for `slidemode new` (else the default, if any).
+fn example_of(doc: &str) -> Option<String> {
+    let i = doc.find("(e.g. ")?;
+    let rest = &doc[i + "(e.g. ".len()..];
+    let end = rest.find(')')?;
+    // A list example keeps its brackets: `(e.g. [1.0])`.
+    let end = if rest.starts_with('[') {
+        rest.find(']')? + 1
+    } else {
+        end
+    };
+    Some(rest[..end].trim().to_string())
+}
+
 fn escape(s: &str) -> String {
     s.replace('\\', "\\\\").replace('"', "\\\"")
 }
@@ -237,12 +251,13 @@ fn key_docs(
         };
         let _ = write!(
             out,
-            "KeyDoc {{ name: \"{}\", ty: \"{}\", unit: \"{}\", default: {}, range: \"\", doc: \"{}\", example: \"\" }}, ",
+            "KeyDoc {{ name: \"{}\", ty: \"{}\", unit: \"{}\", default: {}, range: \"\", doc: \"{}\", example: \"{}\" }}, ",
             escape(&name),
             escape(&ty),
             escape(&unit_of(&doc)),
             default.map_or("None".into(), |d| format!("Some(\"{}\")", escape(&d))),
-            escape(&doc)
+            escape(&doc),
+            escape(&example_of(&doc).unwrap_or_default())
         );
     }
     out

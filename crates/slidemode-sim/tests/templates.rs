@@ -166,3 +166,40 @@ fn every_plant_but_the_external_one_has_a_template_that_validates() {
         }
     }
 }
+
+#[test]
+fn every_stage_kind_has_a_template_that_validates_runs_and_names_every_key() {
+    // Derivative sources, sensor noise, actuator dynamics and input gains: the loop with the kind.
+    let stages = [
+        "derivative.kind",
+        "sensor.noise.kind",
+        "actuator.dynamics.kind",
+        "controller.input_gain.kind",
+    ];
+    let mut seen = 0;
+    for e in catalog().iter().filter(|e| stages.contains(&e.key)) {
+        let table = e.key.trim_end_matches(".kind");
+        let name = format!("{table}.{}", e.kind);
+        runs(&name);
+        let text = template(&name).unwrap();
+        assert!(
+            text.contains(&format!("[{table}]\nkind = \"{}\"", e.kind)),
+            "{name}:\n{text}"
+        );
+        for k in e.keys {
+            assert!(
+                text.contains(&format!("\n{} = ", k.name))
+                    || text.contains(&format!("\n# {} = ", k.name)),
+                "{name}: key {} missing from its template",
+                k.name
+            );
+        }
+        seen += 1;
+    }
+    use slidemode_sim::kinds::{actuator_dynamics, derivatives, input_gains, noise};
+    let registered = derivatives::DERIVATIVES.len()
+        + noise::NOISES.len()
+        + actuator_dynamics::DYNAMICS.len()
+        + input_gains::INPUT_GAINS.len();
+    assert_eq!(seen, registered, "every registered stage kind");
+}

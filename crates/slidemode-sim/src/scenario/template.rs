@@ -60,6 +60,17 @@ pub fn template(name: &str) -> Result<String, String> {
     if let Some(plant) = matches.iter().find(|e| e.key == "plant.kind") {
         return plant_example(plant.kind);
     }
+    // A stage kind (derivative source, noise, actuator dynamics, input gain): the loop with it.
+    let stages: Vec<_> = matches
+        .iter()
+        .filter(|e| STAGE_TABLES.iter().any(|(key, ..)| *key == e.key))
+        .collect();
+    if let ([stage], false) = (
+        stages.as_slice(),
+        matches.iter().any(|e| e.key.starts_with("controller.law.")),
+    ) {
+        return Ok(stage_template(name, stage));
+    }
     let mut chosen: Vec<_> = matches
         .iter()
         .filter(|e| e.key.starts_with("controller.law."))
@@ -78,7 +89,7 @@ pub fn template(name: &str) -> Result<String, String> {
         ([], found) => {
             let keys: Vec<_> = found.iter().map(|e| e.key).collect();
             return Err(format!(
-                "`{name}` ({}) has no template yet: `slidemode new` writes one for each controller law (`slidemode list controller.law`) and each plant (`slidemode list plant`)",
+                "`{name}` ({}) has no template yet: `slidemode new` writes one for each controller law, plant, derivative source, sensor noise, actuator dynamics and input gain (`slidemode list`)",
                 keys.join(", ")
             ));
         }
@@ -171,6 +182,80 @@ pub fn template(name: &str) -> Result<String, String> {
     s.push_str("\n[metrics]\nband = 0.01            # settling band [output unit]\nfinal_window = 5.0     # [s] steady-state window at the end\n\n[output]\ndecimation = 20        # record every 20th step\n");
     Ok(s)
 }
+
+/// The stage tables a kind can be the template of, the table header it is written under, and
+/// the lines the loop needs besides the kind's required keys.
+const STAGE_TABLES: &[(&str, &str, &str)] = &[
+    ("derivative.kind", "derivative", ""),
+    (
+        "sensor.noise.kind",
+        "sensor.noise",
+        "sample_time = 1e-3   # [s] redraw period (the template's sensor is continuous)",
+    ),
+    ("actuator.dynamics.kind", "actuator.dynamics", ""),
+    ("controller.input_gain.kind", "controller.input_gain", ""),
+];
+
+/// The double integrator's loop under a PID law with the stage kind `e` in its table: required
+/// keys at their examples, optional keys commented out at theirs.
+fn stage_template(name: &str, e: &Entry) -> String {
+    let (table, needed) = STAGE_TABLES
+        .iter()
+        .find(|(key, ..)| *key == e.key)
+        .map_or(("", ""), |(_, t, n)| (*t, *n));
+    let mut block = format!("[{table}]\nkind = \"{}\"\n", e.kind);
+    for k in e.keys {
+        block.push_str(&comment(k));
+        block.push('\n');
+        match k.default {
+            None => {
+                let _ = writeln!(block, "{} = {}", k.name, k.example);
+            }
+            Some(_) => {
+                let _ = writeln!(block, "# {} = {}", k.name, k.example);
+            }
+        }
+    }
+    if !needed.is_empty() {
+        let _ = writeln!(block, "{needed}");
+    }
+    if e.key == "derivative.kind" {
+        let extra = crate::kinds::derivatives::DERIVATIVES
+            .iter()
+            .find(|d| d.name == e.kind)
+            .map_or("", |d| d.template_keys);
+        if !extra.is_empty() {
+            let _ = writeln!(block, "{extra}");
+        }
+    }
+    let mut s = String::new();
+    let _ = writeln!(s, "# slidemode new {name}: {}", e.summary);
+    let _ = writeln!(
+        s,
+        "# The double integrator under a PID law with this {table} that validates as written: edit the\n\
+         # plant, the law and the keys. Every key is documented by `slidemode list {table}.{}`.",
+        e.kind
+    );
+    let _ = writeln!(
+        s,
+        "schema_version = 1\nname = \"{}\"\ndescription = \"{}\"\nseed = 0   # noise seed\n",
+        e.kind,
+        e.summary.replace('"', "'")
+    );
+    let setup = if table == "derivative" {
+        DOUBLE_INTEGRATOR_SETUP.replace(DERIVATIVE_BLOCK, &block)
+    } else {
+        format!("{DOUBLE_INTEGRATOR_SETUP}\n{block}")
+    };
+    s.push_str(&setup);
+    s.push_str("\n[controller.law]\nkind = \"pid\"\nkp = [4.0]\nkd = [4.0]\n");
+    s.push_str("\n[metrics]\nband = 0.01            # settling band [output unit]\nfinal_window = 5.0     # [s] steady-state window at the end\n\n[output]\ndecimation = 20        # record every 20th step\n");
+    s
+}
+
+/// The `[derivative]` table of [`DOUBLE_INTEGRATOR_SETUP`], which a derivative kind's template
+/// replaces.
+const DERIVATIVE_BLOCK: &str = "[derivative]\nkind = \"measured\"    # ideal velocity; or backward_difference, super_twisting, levant, ...\n";
 
 mod shipped {
     include!(concat!(env!("OUT_DIR"), "/shipped.rs"));

@@ -45,6 +45,9 @@ pub trait DerivativeKind:
     /// It estimates the matched disturbance `d̂` that `controller.disturbance_compensation`
     /// subtracts.
     const ESTIMATES_DISTURBANCE: bool = false;
+    /// Lines `slidemode new` writes into the kind's table besides its required keys, where the
+    /// kind needs one of several optional keys (`lipschitz` or the gains).
+    const TEMPLATE_KEYS: &'static str = "";
 
     /// The block's period (`None`: continuous).
     fn sample_time(&self) -> Option<f64>;
@@ -295,6 +298,8 @@ pub struct DerivativeEntry {
     pub summary: &'static str,
     /// Its keys.
     pub keys: &'static [KeyDoc],
+    /// See [`DerivativeKind::TEMPLATE_KEYS`].
+    pub template_keys: &'static str,
 }
 
 /// A derivative kind's catalog row, from its [`DerivativeKind`].
@@ -304,6 +309,7 @@ macro_rules! derivative_entry {
             name: <$module::$kind as DerivativeKind>::NAME,
             summary: <$module::$kind as DerivativeKind>::SUMMARY,
             keys: <$module::$kind as DerivativeKind>::KEYS,
+            template_keys: <$module::$kind as DerivativeKind>::TEMPLATE_KEYS,
         }
     };
 }

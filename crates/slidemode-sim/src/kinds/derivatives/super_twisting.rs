@@ -110,6 +110,7 @@ impl DerivativeKind for SuperTwistingDifferentiator {
             "[0.0, 0.0]",
         ),
     ];
+    const TEMPLATE_KEYS: &'static str = "lipschitz = 10.0";
 
     fn sample_time(&self) -> Option<f64> {
         self.sample_time

@@ -12,7 +12,7 @@ use crate::language::values::{finite, per_channel};
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConstantInputGain {
-    /// One gain per channel.
+    /// One gain per channel \[-\] (e.g. [1.0]).
     pub values: Vec<f64>,
 }
 

@@ -12,7 +12,7 @@ use crate::language::values::nonneg;
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GaussianNoise {
-    /// Standard deviation \[output unit\].
+    /// Standard deviation \[output unit\] (e.g. 0.001).
     pub std_dev: f64,
     /// A new value every `sample_time` \[s\] (default: the sensor's `sample_time`).
     #[serde(default)]

@@ -12,7 +12,7 @@ use crate::language::values::nonneg;
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct UniformNoise {
-    /// \[output unit\].
+    /// Half-width of the uniform noise \[output unit\] (e.g. 0.001).
     pub amplitude: f64,
     /// A new value every `sample_time` \[s\] (default: the sensor's `sample_time`).
     #[serde(default)]
