@@ -195,21 +195,11 @@ impl PlantLanes for PlantSpec {
 
 // ---- helpers the plant files share ----
 
+pub(crate) use crate::language::values::finite;
+
 /// A constructor's error on a key of the plant table: `plant.NAME`.
 pub(crate) fn on_plant(e: ParamError) -> ScenarioError {
     ScenarioError::from_param("plant", e)
-}
-
-/// `v`, when finite.
-pub(crate) fn finite(path: &str, v: f64) -> Result<f64, ScenarioError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(ScenarioError::new(
-            path,
-            format!("must be a finite number, got {v}"),
-        ))
-    }
 }
 
 #[cfg(test)]
