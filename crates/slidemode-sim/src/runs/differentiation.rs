@@ -20,7 +20,8 @@ use crate::engine::recorder::{Column, TimeSeries, STOP_POLL_STEPS};
 use crate::engine::sensor::Sensor;
 use crate::engine::signal::{SignalSpec, MAX_DERIVATIVE};
 use crate::language::error::ScenarioError;
-use crate::scenario::build::{build_sensor, positive, DEFAULT_DIVERGENCE_BOUND};
+use crate::language::values::positive;
+use crate::scenario::build::{build_sensor, DEFAULT_DIVERGENCE_BOUND};
 use crate::scenario::{DerivativeSpec, DifferentiationScenario};
 
 /// Error of one estimate over the window.

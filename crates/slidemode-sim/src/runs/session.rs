@@ -10,7 +10,7 @@ use crate::engine::integrator::{Integrator, OdeSystem};
 use crate::engine::signal::SignalSpec;
 use crate::language::error::ScenarioError;
 use crate::language::values::{positive, steps_of};
-use crate::scenario::build::{build_plant_for_session, disturbance_signals};
+use crate::scenario::build::disturbance_signals;
 use crate::scenario::{Scenario, ScenarioFile};
 
 /// What one control period produced.
@@ -86,7 +86,7 @@ impl PlantSession {
         let dt = positive("simulation.dt", s.simulation.dt)?;
         let steps = s.simulation.steps(dt)?;
         let period_steps = steps_of("control_period", control_period, dt)?;
-        let (plant, x0) = build_plant_for_session(&s.plant)?;
+        let (plant, x0) = s.plant.build(None)?;
         let ny = plant.outputs().len();
         if s.reference.len() != ny {
             return Err(ScenarioError::new(

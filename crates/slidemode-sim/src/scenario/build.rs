@@ -21,7 +21,7 @@ use crate::kinds::input_gains::InputGainContext;
 use crate::kinds::laws::BuiltLaw;
 use crate::kinds::noise::BuiltNoise;
 use crate::language::error::ScenarioError;
-pub(crate) use crate::language::values::{finite, positive, steps_of};
+use crate::language::values::{finite, positive, steps_of};
 use crate::scenario::*;
 
 /// Default `simulation.divergence_bound`.
@@ -31,20 +31,7 @@ fn err(path: impl Into<String>, message: impl Into<String>) -> ScenarioError {
     ScenarioError::new(path, message)
 }
 
-struct BuiltPlant {
-    plant: Box<dyn Plant<f64> + Send + Sync>,
-    x0: Vec<f64>,
-}
-
 pub use crate::kinds::plants::ExternalPlant;
-
-fn build_plant(
-    spec: &PlantSpec,
-    external: Option<ExternalPlant>,
-) -> Result<BuiltPlant, ScenarioError> {
-    let (plant, x0) = spec.build(external)?;
-    Ok(BuiltPlant { plant, x0 })
-}
 
 pub(crate) fn build_sensor(
     spec: &SensorSpec,
@@ -214,14 +201,6 @@ pub(crate) fn disturbance_signals(
     })
 }
 
-/// The plant of a scenario and its initial state, alone (for [`crate::runs::session`]).
-pub(crate) fn build_plant_for_session(
-    spec: &PlantSpec,
-) -> Result<(ExternalPlant, Vec<f64>), ScenarioError> {
-    let BuiltPlant { plant, x0 } = build_plant(spec, None)?;
-    Ok((plant, x0))
-}
-
 /// Validates a scenario and wires its simulation.
 pub fn build(s: &Scenario) -> Result<Simulation, ScenarioError> {
     build_inner(s, None)
@@ -275,7 +254,7 @@ fn build_inner(s: &Scenario, external: Option<ExternalPlant>) -> Result<Simulati
         None => DEFAULT_DIVERGENCE_BOUND,
     };
 
-    let BuiltPlant { plant, x0 } = build_plant(&s.plant, external)?;
+    let (plant, x0) = s.plant.build(external)?;
     if let Some(why) = s.plant.output_rate_undefined() {
         if s.derivative.exact_rate() {
             return Err(err("derivative.kind", why));

@@ -7,7 +7,7 @@ use slidemode_core::analysis::Condition;
 
 use crate::scenario::{AssumptionsSpec, DerivativeSpec, Scenario, ScenarioFile};
 
-pub(crate) use crate::kinds::conditions::row;
+use crate::kinds::conditions::row;
 pub use crate::kinds::conditions::{kind_of, CheckRow};
 
 /// The report for any scenario file.

@@ -39,7 +39,7 @@ pub use crate::kinds::plants::quadrotor::{QuadInputSpec, QuadOutputSpec, Quadrot
 pub use crate::kinds::plants::surface_vessel::SurfaceVesselSpec;
 pub use crate::kinds::plants::PlantSpec;
 use crate::language::error::ScenarioError;
-pub(crate) use crate::language::parse::{deserialize_table, parse_table};
+use crate::language::parse::{deserialize_table, parse_table};
 
 /// The schema version this build reads.
 pub const SCHEMA_VERSION: u32 = 1;

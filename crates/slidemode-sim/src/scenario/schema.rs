@@ -5,7 +5,8 @@
 //! fails, lists the others too, so a new scenario is not fixed one missing key per round.
 
 use crate::language::error::ScenarioError;
-use crate::scenario::catalog::{catalog, KeyDoc};
+use crate::language::keys::KeyDoc;
+use crate::scenario::catalog::catalog;
 use crate::scenario::table_keys::TABLE_KEYS;
 
 fn keys_of(key: &str, kind: &str) -> Option<&'static [KeyDoc]> {

@@ -1,14 +1,15 @@
 //! `slidemode new KIND`: a commented scenario around one law that validates as written, and the
 //! lookup `slidemode list KIND` shares ([`find`]).
 //!
-//! Every key the kind documents ([`crate::scenario::catalog::KeyDoc`]) appears with its doc line; required
+//! Every key the kind documents ([`KeyDoc`]) appears with its doc line; required
 //! keys carry their example value, optional ones are commented out at theirs. The rest of the
 //! scenario (plant, reference, disturbance) is the law's [`crate::kinds::laws::LawKind::TEMPLATE_SETUP`].
 
 use std::fmt::Write;
 
 use crate::kinds::laws::LAWS;
-use crate::scenario::catalog::{catalog, Entry, KeyDoc};
+use crate::language::keys::{Entry, KeyDoc};
+use crate::scenario::catalog::catalog;
 
 pub use crate::kinds::laws::DOUBLE_INTEGRATOR_SETUP;
 

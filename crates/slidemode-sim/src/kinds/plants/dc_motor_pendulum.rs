@@ -57,9 +57,9 @@ impl PlantKind for DcMotorPendulumSpec {
     }
 
     fn lanes(each: &[&Self]) -> Option<LanePlant> {
-        let p: Vec<_> = each.iter().map(|s| s.params()).collect();
-        let g =
-            |f: fn(&DcMotorPendulumParams<f64>) -> f64| gather(&p.iter().collect::<Vec<_>>(), f);
+        let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
+        let p: Vec<_> = ps.iter().collect();
+        let g = |f: fn(&DcMotorPendulumParams<f64>) -> f64| gather(&p, f);
         Some(Box::new(
             DcMotorPendulum::new(DcMotorPendulumParams {
                 viscous_coefficient: g(|q| q.viscous_coefficient),

@@ -70,9 +70,8 @@ impl PlantKind for DoubleIntegratorSpec {
 
     fn lanes(each: &[&Self]) -> Option<LanePlant> {
         // Parameter-free: the same chain for every run.
-        let p: Vec<_> = each.iter().map(|s| s.params()).collect();
-        Some(Box::new(
-            DoubleIntegrator::new(same(&p.iter().collect::<Vec<_>>(), |q| *q)?).ok()?,
-        ))
+        let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
+        let p: Vec<_> = ps.iter().collect();
+        Some(Box::new(DoubleIntegrator::new(same(&p, |q| *q)?).ok()?))
     }
 }

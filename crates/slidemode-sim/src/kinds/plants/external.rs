@@ -65,7 +65,7 @@ impl PlantKind for ExternalPlantSpec {
             ));
         }
         for (i, v) in self.initial_state.iter().enumerate() {
-            super::finite(&format!("plant.initial_state[{i}]"), *v)?;
+            crate::language::values::finite(&format!("plant.initial_state[{i}]"), *v)?;
         }
         if self.initial_state.len() != self.states.len() {
             return Err(ScenarioError::new(

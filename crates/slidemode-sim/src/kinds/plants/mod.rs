@@ -195,7 +195,7 @@ impl PlantLanes for PlantSpec {
 
 // ---- helpers the plant files share ----
 
-pub(crate) use crate::language::values::finite;
+use crate::language::values::finite;
 
 /// A constructor's error on a key of the plant table: `plant.NAME`.
 pub(crate) fn on_plant(e: ParamError) -> ScenarioError {

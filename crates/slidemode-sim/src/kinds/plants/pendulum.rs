@@ -62,8 +62,9 @@ impl PlantKind for PendulumSpec {
     }
 
     fn lanes(each: &[&Self]) -> Option<LanePlant> {
-        let p: Vec<_> = each.iter().map(|s| s.params()).collect();
-        let g = |f: fn(&PendulumParams<f64>) -> f64| gather(&p.iter().collect::<Vec<_>>(), f);
+        let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
+        let p: Vec<_> = ps.iter().collect();
+        let g = |f: fn(&PendulumParams<f64>) -> f64| gather(&p, f);
         Some(Box::new(
             Pendulum::new(PendulumParams {
                 mass: g(|q| q.mass),

@@ -62,7 +62,7 @@ fn matrix(
             ));
         }
         for (j, v) in row.iter().enumerate() {
-            super::finite(&format!("{path}[{i}][{j}]"), *v)?;
+            crate::language::values::finite(&format!("{path}[{i}][{j}]"), *v)?;
         }
         flat.extend_from_slice(row);
     }
