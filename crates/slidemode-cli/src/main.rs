@@ -667,7 +667,7 @@ fn entry_json(e: &Entry) -> serde_json::Value {
         .collect();
     serde_json::json!({
         "key": e.key, "kind": e.kind, "summary": e.summary, "keys": keys,
-        "documented": e.documented,
+        "documented": e.documented, "guide": e.guide,
     })
 }
 
@@ -721,6 +721,9 @@ fn list(kind: Option<&str>, json: bool) -> Result<(), Failure> {
             };
             say!("  {:<22} {} [{}]{range}; {}", k.name, k.ty, k.unit, default);
             say!("  {:<22} {}", "", k.doc);
+        }
+        if !e.guide.is_empty() {
+            say!("\n{}", e.guide.trim_end());
         }
         say!("");
     }

@@ -75,4 +75,6 @@ pub struct Entry {
     pub keys: &'static [KeyDoc],
     /// Whether `keys` is its documentation (false: not documented per key yet).
     pub documented: bool,
+    /// More than keys can say (an equations plant's grammar), printed after them; often empty.
+    pub guide: &'static str,
 }

@@ -9,6 +9,7 @@ const fn e(key: &'static str, kind: &'static str, summary: &'static str) -> Entr
         summary,
         keys: &[],
         documented: false,
+        guide: "",
     }
 }
 
@@ -30,6 +31,7 @@ fn build_catalog() -> Vec<Entry> {
             summary: l.summary,
             keys: l.keys,
             documented: true,
+            guide: "",
         });
     }
     for l in crate::kinds::laws::LAWS {
@@ -45,6 +47,7 @@ fn build_catalog() -> Vec<Entry> {
                     summary,
                     keys,
                     documented: true,
+                    guide: "",
                 });
             }
         }
@@ -61,6 +64,7 @@ fn build_catalog() -> Vec<Entry> {
         summary: p.summary,
         keys: p.keys,
         documented: true,
+        guide: p.guide,
     }));
     all.extend(laws);
     all.extend_from_slice(&crate::kinds::input_gains::LISTED);
@@ -74,6 +78,7 @@ fn build_catalog() -> Vec<Entry> {
             summary: d.summary,
             keys: d.keys,
             documented: true,
+            guide: "",
         });
     let at = all
         .iter()
@@ -116,6 +121,7 @@ fn build_catalog() -> Vec<Entry> {
             },
             keys,
             documented: true,
+            guide: "",
         });
     }
     all

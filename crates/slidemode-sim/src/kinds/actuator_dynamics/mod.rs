@@ -54,6 +54,7 @@ macro_rules! dynamics_entry {
             summary: <$module::$kind as ActuatorDynamicsKind>::SUMMARY,
             keys: <$module::$kind as ActuatorDynamicsKind>::KEYS,
             documented: true,
+            guide: "",
         }
     };
 }

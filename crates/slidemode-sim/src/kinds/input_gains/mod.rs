@@ -66,6 +66,7 @@ macro_rules! input_gain_entry {
             summary: <$module::$kind as InputGainKind>::SUMMARY,
             keys: <$module::$kind as InputGainKind>::KEYS,
             documented: true,
+            guide: "",
         }
     };
 }

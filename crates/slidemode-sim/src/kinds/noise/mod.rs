@@ -57,6 +57,7 @@ macro_rules! noise_entry {
             summary: <$module::$kind as SensorNoiseKind>::SUMMARY,
             keys: <$module::$kind as SensorNoiseKind>::KEYS,
             documented: true,
+            guide: "",
         }
     };
 }

@@ -36,6 +36,8 @@ pub trait PlantKind:
     const SUMMARY: &'static str;
     /// Every key of the table besides `kind`.
     const KEYS: &'static [KeyDoc];
+    /// What keys cannot say, printed after them by `slidemode list plant.KIND` (default none).
+    const GUIDE: &'static str = "";
 
     /// The plant, its parameters validated (errors name `plant.KEY`).
     fn build(&self) -> Result<BoxedPlant, ScenarioError>;
@@ -56,7 +58,7 @@ pub trait PlantKind:
 
     /// Why the plant's output rate is undefined (a feedthrough), for `derivative.kind =
     /// "measured"`; `None` (the default) when it is defined.
-    fn output_rate_undefined(&self) -> Option<&'static str> {
+    fn output_rate_undefined(&self) -> Option<String> {
         None
     }
 
@@ -75,7 +77,7 @@ trait AnyPlant: fmt::Debug + Send + Sync {
     fn build(&self) -> Result<BoxedPlant, ScenarioError>;
     fn initial_state(&self) -> &[f64];
     fn supplied(&self, plant: ExternalPlant) -> Result<BoxedPlant, ScenarioError>;
-    fn output_rate_undefined(&self) -> Option<&'static str>;
+    fn output_rate_undefined(&self) -> Option<String>;
     fn lanes(&self, each: &[&PlantSpec]) -> Option<LanePlant>;
 }
 
@@ -90,7 +92,7 @@ impl<K: PlantKind> AnyPlant for K {
     fn supplied(&self, plant: ExternalPlant) -> Result<BoxedPlant, ScenarioError> {
         PlantKind::supplied(self, plant)
     }
-    fn output_rate_undefined(&self) -> Option<&'static str> {
+    fn output_rate_undefined(&self) -> Option<String> {
         PlantKind::output_rate_undefined(self)
     }
     fn lanes(&self, each: &[&PlantSpec]) -> Option<LanePlant> {
@@ -108,6 +110,8 @@ pub struct PlantEntry {
     pub summary: &'static str,
     /// Its keys.
     pub keys: &'static [KeyDoc],
+    /// [`PlantKind::GUIDE`].
+    pub guide: &'static str,
 }
 
 /// A plant's catalog row, from its [`PlantKind`].
@@ -117,11 +121,13 @@ macro_rules! plant_entry {
             name: <$module::$kind as PlantKind>::NAME,
             summary: <$module::$kind as PlantKind>::SUMMARY,
             keys: <$module::$kind as PlantKind>::KEYS,
+            guide: <$module::$kind as PlantKind>::GUIDE,
         }
     };
 }
 
 pub mod electropneumatic_pre_feedback;
+pub mod signal_tables;
 
 crate::kinds::registry::kinds! {
     spec PlantSpec: dyn AnyPlant, trait PlantKind, expecting "a plant table with `kind`";
@@ -141,6 +147,7 @@ crate::kinds::registry::kinds! {
     external::ExternalPlantSpec,
     dc_motor_pendulum::DcMotorPendulumSpec,
     van_der_pol::VanDerPolSpec,
+    equations::EquationsSpec,
 }
 
 impl PlantSpec {
@@ -174,7 +181,7 @@ impl PlantSpec {
     }
 
     /// See [`PlantKind::output_rate_undefined`].
-    pub fn output_rate_undefined(&self) -> Option<&'static str> {
+    pub fn output_rate_undefined(&self) -> Option<String> {
         self.0.output_rate_undefined()
     }
 }

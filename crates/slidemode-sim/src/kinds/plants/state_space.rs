@@ -118,11 +118,12 @@ impl PlantKind for StateSpaceSpec {
         &self.initial_state
     }
 
-    fn output_rate_undefined(&self) -> Option<&'static str> {
+    fn output_rate_undefined(&self) -> Option<String> {
         let feedthrough = self.d.iter().flatten().flatten().any(|v| *v != 0.0);
-        feedthrough.then_some(
+        feedthrough.then(|| {
             "`measured` reads the plant's output rate, which a feedthrough D ≠ 0 leaves \
-             undefined (it needs u'); use a differentiator (backward_difference, levant, ...)",
-        )
+             undefined (it needs u'); use a differentiator (backward_difference, levant, ...)"
+                .to_string()
+        })
     }
 }

@@ -120,6 +120,7 @@ macro_rules! signal_entry {
             summary: <$module::$kind as SignalKind>::SUMMARY,
             keys: <$module::$kind as SignalKind>::KEYS,
             documented: true,
+            guide: "",
         }
     };
 }

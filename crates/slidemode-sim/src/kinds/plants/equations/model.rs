@@ -1,0 +1,115 @@
+//! The plant an equations table builds: `ẋ = f(t, x, u, w)`, `y = h(t, x, u)`, the nominal
+//! input matrix `B(y)`, each a compiled [`Program`] with the constants of one run (or one pool
+//! per lane for the lockstep).
+
+use std::sync::Arc;
+
+use slidemode_core::Real;
+use slidemode_plants::{Plant, SignalInfo};
+
+use super::program::Program;
+
+/// What every run of a plant shares: the signal tables and the compiled programs.
+#[derive(Debug)]
+pub struct Model {
+    /// `x`'s names and units.
+    pub states: &'static [SignalInfo],
+    /// `u`'s.
+    pub inputs: &'static [SignalInfo],
+    /// `y`'s.
+    pub outputs: &'static [SignalInfo],
+    /// `w`'s.
+    pub disturbances: &'static [SignalInfo],
+    /// `f`, one result per state (over `t, x, u, w`).
+    pub rhs: Program,
+    /// `h`, one result per output (over `t, x, u`).
+    pub output: Program,
+    /// `B(y)` row-major, inputs × outputs, over the states the outputs are (`x_k = y_i`).
+    pub input_matrix: Option<Program>,
+    /// For each output that is a bare state, that state (what `B(y)` reads).
+    pub output_state: Vec<Option<usize>>,
+    /// Whether every output is a bare state (its rate is then that state's `f`).
+    pub outputs_are_states: bool,
+}
+
+/// An equations plant over `T`: the shared model and this run's (lanes') constants.
+#[derive(Debug, Clone)]
+pub struct EquationsPlant<T> {
+    /// The programs.
+    pub model: Arc<Model>,
+    /// The constants of `rhs`, `output`, `input_matrix`.
+    pub pools: [Vec<T>; 3],
+}
+
+/// Up to this many channels a scratch vector lives on the stack.
+const SMALL: usize = 16;
+
+/// Runs `f` on `len` zeros (stack up to [`SMALL`]).
+fn with_zeros<T: Real, R>(len: usize, f: impl FnOnce(&mut [T]) -> R) -> R {
+    if len <= SMALL {
+        f(&mut [T::zero(); SMALL][..len])
+    } else {
+        f(&mut vec![T::zero(); len])
+    }
+}
+
+impl<T: Real> Plant<T> for EquationsPlant<T> {
+    fn states(&self) -> &'static [SignalInfo] {
+        self.model.states
+    }
+    fn inputs(&self) -> &'static [SignalInfo] {
+        self.model.inputs
+    }
+    fn outputs(&self) -> &'static [SignalInfo] {
+        self.model.outputs
+    }
+    fn disturbances(&self) -> &'static [SignalInfo] {
+        self.model.disturbances
+    }
+
+    #[inline]
+    fn rhs(&self, t: T, x: &[T], u: &[T], w: &[T], dx: &mut [T]) {
+        self.model.rhs.eval(&self.pools[0], t, x, u, w, dx);
+    }
+
+    #[inline]
+    fn output(&self, t: T, x: &[T], u: &[T], y: &mut [T]) {
+        self.model.output.eval(&self.pools[1], t, x, u, &[], y);
+    }
+
+    /// `dy/dt = ∂h/∂t + ∂h/∂x · f(t, x, u, 0)`: exact where the outputs read neither `u`
+    /// nor, through the states they read, `w` (the kind refuses `derivative.kind =
+    /// "measured"` otherwise).
+    fn output_rate(&self, t: T, x: &[T], u: &[T], dy: &mut [T]) {
+        let m = &self.model;
+        with_zeros(m.disturbances.len(), |w| {
+            with_zeros(m.states.len(), |f| {
+                self.rhs(t, x, u, w, f);
+                if m.outputs_are_states {
+                    for (d, k) in dy.iter_mut().zip(&m.output_state) {
+                        *d = f[k.expect("every output is a state")];
+                    }
+                } else {
+                    let du = vec![T::zero(); u.len()];
+                    m.output.eval_tangent(&self.pools[1], (t, x, u, &[]), (T::one(), f, &du, &[]), dy);
+                }
+            })
+        });
+    }
+
+    fn input_matrix(&self, y: &[T], b: &mut [T]) -> bool {
+        let Some(program) = &self.model.input_matrix else {
+            return false;
+        };
+        let m = &self.model;
+        with_zeros(m.states.len(), |x| {
+            for (yi, k) in y.iter().zip(&m.output_state) {
+                if let Some(k) = k {
+                    x[*k] = *yi;
+                }
+            }
+            with_zeros(m.inputs.len(), |u| program.eval(&self.pools[2], T::zero(), x, u, &[], b));
+        });
+        true
+    }
+}
