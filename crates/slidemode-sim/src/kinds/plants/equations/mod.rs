@@ -124,8 +124,17 @@ struct Compiled {
     pools: [Vec<f64>; 3],
 }
 
+/// `message` with its column after the cause, before any hint (`unknown symbol 'kk' at
+/// column 9; known: …`).
+fn located(message: &str, column: usize) -> String {
+    match message.split_once("; ") {
+        Some((cause, hint)) => format!("{cause} at column {column}; {hint}"),
+        None => format!("{message} at column {column}"),
+    }
+}
+
 fn at(path: &str, error: syntax::SyntaxError) -> ScenarioError {
-    ScenarioError::new(path, format!("{} at column {}", error.message, error.column))
+    ScenarioError::new(path, located(&error.message, error.column))
 }
 
 /// The parsed expressions of `key` (`plant.rhs[0]`, …).
@@ -146,7 +155,7 @@ fn compiled_at(
     compile(trees, scope, dims).map_err(|e: CompileError| {
         ScenarioError::new(
             format!("plant.{key}[{}]", e.expression),
-            format!("{} at column {}", e.message, e.column),
+            located(&e.message, e.column),
         )
     })
 }
