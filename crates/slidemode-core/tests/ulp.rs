@@ -241,12 +241,22 @@ fn powf_is_within_one_ulp() {
     let mut rng = Rng(4);
     let mut p = Tally::new("powf");
     for i in 0..n {
-        let (x, y) = match i % 5 {
+        let (x, y) = match i % 6 {
             0 => (rng.uniform(0.0, 10.0), rng.uniform(-20.0, 20.0)),
             1 => (1.0 + rng.uniform(-1e-6, 1e-6), rng.uniform(-1e8, 1e8)),
             2 => (f64::from_bits(rng.next() >> 1), rng.uniform(-2.0, 2.0)),
             3 => (-rng.uniform(0.0, 10.0), (rng.next() % 61) as f64 - 30.0),
-            _ => (rng.uniform(0.0, 1e3), rng.uniform(0.0, 1.0)),
+            4 => (rng.uniform(0.0, 1e3), rng.uniform(0.0, 1.0)),
+            // The exponents with an exact path (0.5, 1, 2, −1) and their neighbours, any x.
+            _ => {
+                let x = if i % 4 == 1 {
+                    rng.any_finite()
+                } else {
+                    rng.uniform(-10.0, 10.0)
+                };
+                let y = [0.5, 1.0, 2.0, -1.0, -0.5, 3.0][(rng.next() % 6) as usize];
+                (x, if rng.next() % 3 == 0 { rng.near(y) } else { y })
+            }
         };
         p.add(math::powf(x, y), core_math::pow(x, y), || {
             format!("x = {x:e}, y = {y:e}")

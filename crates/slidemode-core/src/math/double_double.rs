@@ -34,20 +34,6 @@ pub(crate) fn two_prod(a: f64, b: f64) -> (f64, f64) {
     (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
 }
 
-/// `(ah + al) + (bh + bl)`, normalized.
-#[inline(always)]
-pub(crate) fn add(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
-    let (s, e) = two_sum(a.0, b.0);
-    fast_two_sum(s, e + (a.1 + b.1))
-}
-
-/// `(ah + al) · (bh + bl)`, normalized.
-#[inline(always)]
-pub(crate) fn mul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
-    let (p, e) = two_prod(a.0, b.0);
-    fast_two_sum(p, e + (a.0 * b.1 + a.1 * b.0))
-}
-
 /// `(ah + al) / (bh + bl)`: the quotient of the highs and one correction.
 #[inline(always)]
 pub(crate) fn div(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {

@@ -6,10 +6,10 @@
 //! |---|---|---|
 //! | [`sin`], [`cos`], [`sin_cos`], [`tan`] | reduction by π/2 (Cody–Waite below 2^19, Payne–Hanek above), Taylor kernels in double-double (`trig.rs`) | ≤ 1 ulp |
 //! | [`exp`] | `2^k · 2^(j/64) · e^r`, `|r| ≤ ln2/128`, a table and a degree-6 Taylor series in double-double (`exp.rs`) | ≤ 1 ulp |
-//! | [`ln`] | `2 atanh((m−1)/(m+1))`, fdlibm's arrangement; in double-double for `powf` (`log.rs`) | ≤ 1 ulp |
+//! | [`ln`] | `k·ln 2 + ln c + ln(1 + r)`, `c` from a 128-entry table, `r = z/c − 1` exact, Taylor to `r^9`; in double-double (about 2^-66) for `powf` (`log.rs`) | ≤ 1 ulp |
 //! | [`tanh`] | Taylor below 0.17, `1 − 2/(e^(2|x|) + 1)` in double-double above (`tanh.rs`) | ≤ 1 ulp |
-//! | [`atan`], [`atan2`], [`acos`] | fdlibm's reduction, Taylor, double-double quotients (`atan.rs`) | ≤ 1 ulp |
-//! | [`powf`] | `e^(y ln x)` with `ln x` and `y ln x` in double-double (`pow.rs`) | ≤ 1 ulp |
+//! | [`atan`], [`atan2`], [`acos`] | `atan c + atan((t − c)/(1 + t·c))`, `c = i/128`, tables of `atan c` and `atan(1/c)` in double-double, Taylor (`atan.rs`) | ≤ 1 ulp |
+//! | [`powf`] | `e^(y ln x)` with `ln x` and `y ln x` in double-double; `x`, `x·x`, `1/x`, `√x` for `y = 1, 2, −1, ½` (`pow.rs`) | ≤ 1 ulp |
 //!
 //! Only `+ − × /`, comparisons, IEEE `sqrt` and bit operations are used — no FMA (which would
 //! round differently where a target lacks it) and no platform call — so every target computes

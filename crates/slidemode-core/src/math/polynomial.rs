@@ -26,8 +26,9 @@ fn estrin<const K: usize>(c: &[f64; K], z: f64) -> f64 {
     v[0]
 }
 
-/// [`estrin`] written out for 7, 8 and 9 coefficients (the trigonometric and `tanh` kernels,
-/// on the loop's critical path): the same operations in the same order, fully unrolled.
+/// [`estrin`] written out for 7, 8 and 9 coefficients (the kernels of the trigonometric
+/// functions, `tanh`, `ln`, `powf` and `atan`, on the loops' critical path): the same
+/// operations in the same order, fully unrolled.
 #[inline(always)]
 pub(crate) fn estrin7(c: &[f64; 7], z: f64) -> f64 {
     let z2 = z * z;
@@ -53,19 +54,6 @@ pub(crate) fn estrin9(c: &[f64; 9], z: f64) -> f64 {
     let q0 = (c[0] + c[1] * z) + (c[2] + c[3] * z) * z2;
     let q1 = (c[4] + c[5] * z) + (c[6] + c[7] * z) * z2;
     (q0 + q1 * z4) + c[8] * (z4 * z4)
-}
-
-/// Eight coefficients by [`estrin8`], the rest (up to 8 more) by Horner times `z^8`, for the
-/// longer series off the critical path (`ln`, `atan`).
-#[inline(always)]
-pub(crate) fn estrin8_then_horner<const K: usize>(c: &[f64; K], z: f64) -> f64 {
-    let head: &[f64; 8] = c[..8].try_into().expect("at least 8 coefficients");
-    let mut tail = 0.0;
-    for k in (8..K).rev() {
-        tail = tail * z + c[k];
-    }
-    let z4 = (z * z) * (z * z);
-    estrin8(head, z) + tail * (z4 * z4)
 }
 
 #[cfg(test)]
