@@ -9,6 +9,7 @@ pub mod controllers;
 pub mod diagnostics;
 pub mod differentiators;
 pub mod discretization;
+pub mod dual;
 pub mod error;
 pub mod functions;
 pub mod math;

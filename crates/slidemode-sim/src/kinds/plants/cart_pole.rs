@@ -2,13 +2,13 @@
 //! defaults ([`slidemode_plants::CartPole`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::LanePlant;
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use crate::engine::lane_blocks::{gather, same};
+use crate::engine::lane_blocks::same;
 use slidemode_plants::{CartFriction, CartPole, CartPoleOutput, CartPoleParams};
 
 /// `[plant] kind = "cart_pole"`: P8 (plants-m2.md), the inverted pendulum on a cart,
@@ -133,7 +133,7 @@ impl PlantKind for CartPoleSpec {
         &self.initial_state
     }
 
-    fn lanes(each: &[&Self]) -> Option<LanePlant> {
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
         let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
         let p: Vec<_> = ps.iter().collect();
         let friction = |q: &CartPoleParams<f64>| match q.cart_friction {
@@ -143,17 +143,17 @@ impl PlantKind for CartPoleSpec {
         same(&p, |q| std::mem::discriminant(&q.cart_friction))?;
         Some(Box::new(
             CartPole::new(CartPoleParams {
-                cart_mass: gather(&p, |q| q.cart_mass),
-                pole_mass: gather(&p, |q| q.pole_mass),
-                half_length: gather(&p, |q| q.half_length),
-                pole_inertia: gather(&p, |q| q.pole_inertia),
-                gravity: gather(&p, |q| q.gravity),
+                cart_mass: lift.gather(&p, |q| q.cart_mass),
+                pole_mass: lift.gather(&p, |q| q.pole_mass),
+                half_length: lift.gather(&p, |q| q.half_length),
+                pole_inertia: lift.gather(&p, |q| q.pole_inertia),
+                gravity: lift.gather(&p, |q| q.gravity),
                 cart_friction: match p[0].cart_friction {
                     CartFriction::None => CartFriction::None,
-                    CartFriction::Viscous(_) => CartFriction::Viscous(gather(&p, friction)),
-                    CartFriction::CoulombBsa(_) => CartFriction::CoulombBsa(gather(&p, friction)),
+                    CartFriction::Viscous(_) => CartFriction::Viscous(lift.gather(&p, friction)),
+                    CartFriction::CoulombBsa(_) => CartFriction::CoulombBsa(lift.gather(&p, friction)),
                 },
-                hinge_friction: gather(&p, |q| q.hinge_friction),
+                hinge_friction: lift.gather(&p, |q| q.hinge_friction),
                 output: same(&p, |q| q.output)?,
             })
             .ok()?,

@@ -2,13 +2,13 @@
 //! ([`slidemode_plants::Crane`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::LanePlant;
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use crate::engine::lane_blocks::{gather, same};
+use crate::engine::lane_blocks::same;
 use slidemode_plants::{Crane, CraneOutput, CraneParams};
 
 /// `[plant] kind = "crane"`: P9 (plants-m2.md), the single-pendulum overhead crane, fixed
@@ -111,18 +111,18 @@ impl PlantKind for CraneSpec {
         &self.initial_state
     }
 
-    fn lanes(each: &[&Self]) -> Option<LanePlant> {
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
         let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
         let p: Vec<_> = ps.iter().collect();
         Some(Box::new(
             Crane::new(CraneParams {
-                trolley_mass: gather(&p, |q| q.trolley_mass),
-                payload_mass: gather(&p, |q| q.payload_mass),
-                rope_length: gather(&p, |q| q.rope_length),
-                gravity: gather(&p, |q| q.gravity),
-                friction_level: gather(&p, |q| q.friction_level),
-                friction_smoothing: gather(&p, |q| q.friction_smoothing),
-                friction_quadratic: gather(&p, |q| q.friction_quadratic),
+                trolley_mass: lift.gather(&p, |q| q.trolley_mass),
+                payload_mass: lift.gather(&p, |q| q.payload_mass),
+                rope_length: lift.gather(&p, |q| q.rope_length),
+                gravity: lift.gather(&p, |q| q.gravity),
+                friction_level: lift.gather(&p, |q| q.friction_level),
+                friction_smoothing: lift.gather(&p, |q| q.friction_smoothing),
+                friction_quadratic: lift.gather(&p, |q| q.friction_quadratic),
                 output: same(&p, |q| q.output)?,
             })
             .ok()?,

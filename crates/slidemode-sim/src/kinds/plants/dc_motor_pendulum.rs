@@ -3,13 +3,12 @@
 //! ([`slidemode_plants::DcMotorPendulum`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::LanePlant;
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use crate::engine::lane_blocks::gather;
 use slidemode_plants::{DcMotorPendulum, DcMotorPendulumParams};
 
 /// `[plant] kind = "dc_motor_pendulum"`: P3, seed 001 (1)–(4).
@@ -56,10 +55,10 @@ impl PlantKind for DcMotorPendulumSpec {
         &self.initial_state
     }
 
-    fn lanes(each: &[&Self]) -> Option<LanePlant> {
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
         let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
         let p: Vec<_> = ps.iter().collect();
-        let g = |f: fn(&DcMotorPendulumParams<f64>) -> f64| gather(&p, f);
+        let g = |f: fn(&DcMotorPendulumParams<f64>) -> f64| lift.gather(&p, f);
         Some(Box::new(
             DcMotorPendulum::new(DcMotorPendulumParams {
                 viscous_coefficient: g(|q| q.viscous_coefficient),

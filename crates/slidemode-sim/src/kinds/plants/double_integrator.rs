@@ -2,9 +2,9 @@
 //! `x_n' = u + d` ([`slidemode_plants::DoubleIntegrator`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::LanePlant;
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
@@ -68,7 +68,7 @@ impl PlantKind for DoubleIntegratorSpec {
         &self.initial_state
     }
 
-    fn lanes(each: &[&Self]) -> Option<LanePlant> {
+    fn generic<T: Real>(each: &[&Self], _lift: &Lift<T>) -> Option<GenericPlant<T>> {
         // Parameter-free: the same chain for every run.
         let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
         let p: Vec<_> = ps.iter().collect();

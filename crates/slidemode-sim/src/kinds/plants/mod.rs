@@ -10,8 +10,11 @@
 
 use std::fmt;
 
-use slidemode_core::ParamError;
+use slidemode_core::dual::Dual;
+use slidemode_core::{ParamError, Real};
 use slidemode_plants::Plant;
+
+use crate::engine::lanes::Lanes;
 
 use crate::engine::lane_blocks::PlantLanes;
 use crate::language::error::ScenarioError;
@@ -62,12 +65,28 @@ pub trait PlantKind:
         None
     }
 
-    /// The plant of every run of a lockstep group (lane `j` from `each[j]`), for the kinds
-    /// whose model is generic over its scalar; `None` (the default) when the kind is not run
-    /// in lanes or the runs differ in more than numbers.
-    fn lanes(each: &[&Self]) -> Option<LanePlant> {
-        let _ = each;
+    /// The plant over any scalar `T` from the parameters of the runs `each`, each numeric
+    /// parameter lifted by `lift` (lanes: lane `j` from `each[j]`, the lockstep's plant; a
+    /// dual number's constant from one run, `slidemode linearize`'s), for the kinds whose
+    /// model is generic over its scalar; `None` (the default) when the kind has no generic
+    /// form or the runs differ in more than numbers.
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
+        let _ = (each, lift);
         None
+    }
+}
+
+/// A plant over the scalar `T`.
+pub type GenericPlant<T> = Box<dyn Plant<T> + Send + Sync>;
+
+/// How a numeric parameter of every run becomes one value of `T` ([`PlantKind::generic`]).
+pub struct Lift<'a, T>(pub &'a dyn Fn(&[f64]) -> T);
+
+impl<T> Lift<'_, T> {
+    /// `f` of every run, lifted.
+    pub fn gather<S: ?Sized>(&self, each: &[&S], f: impl Fn(&S) -> f64) -> T {
+        let values: Vec<f64> = each.iter().map(|s| f(s)).collect();
+        (self.0)(&values)
     }
 }
 
@@ -79,6 +98,7 @@ trait AnyPlant: fmt::Debug + Send + Sync {
     fn supplied(&self, plant: ExternalPlant) -> Result<BoxedPlant, ScenarioError>;
     fn output_rate_undefined(&self) -> Option<String>;
     fn lanes(&self, each: &[&PlantSpec]) -> Option<LanePlant>;
+    fn dual(&self) -> Option<GenericPlant<Dual>>;
 }
 
 impl<K: PlantKind> AnyPlant for K {
@@ -97,7 +117,10 @@ impl<K: PlantKind> AnyPlant for K {
     }
     fn lanes(&self, each: &[&PlantSpec]) -> Option<LanePlant> {
         let each: Vec<&K> = each.iter().map(|s| s.get::<K>()).collect::<Option<_>>()?;
-        K::lanes(&each)
+        K::generic(&each, &Lift(&|v: &[f64]| Lanes(core::array::from_fn(|j| v[j]))))
+    }
+    fn dual(&self) -> Option<GenericPlant<Dual>> {
+        K::generic(&[self], &Lift(&|v: &[f64]| Dual::constant(v[0])))
     }
 }
 
@@ -178,6 +201,12 @@ impl PlantSpec {
             finite(&format!("plant.initial_state[{i}]"), *v)?;
         }
         Ok((plant, x0.to_vec()))
+    }
+
+    /// The plant over dual numbers ([`PlantKind::generic`]), for automatic differentiation;
+    /// `None` when the kind has no generic form.
+    pub fn dual(&self) -> Option<GenericPlant<Dual>> {
+        self.0.dual()
     }
 
     /// See [`PlantKind::output_rate_undefined`].

@@ -2,13 +2,12 @@
 //! `J θ̈ = −M g L sin θ − Vs θ̇ + u + J η` ([`slidemode_plants::Pendulum`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::LanePlant;
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use crate::engine::lane_blocks::gather;
 use slidemode_plants::{Pendulum, PendulumParams};
 
 /// `[plant] kind = "pendulum"`: P1, seed 000 (42).
@@ -61,10 +60,10 @@ impl PlantKind for PendulumSpec {
         &self.initial_state
     }
 
-    fn lanes(each: &[&Self]) -> Option<LanePlant> {
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
         let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
         let p: Vec<_> = ps.iter().collect();
-        let g = |f: fn(&PendulumParams<f64>) -> f64| gather(&p, f);
+        let g = |f: fn(&PendulumParams<f64>) -> f64| lift.gather(&p, f);
         Some(Box::new(
             Pendulum::new(PendulumParams {
                 mass: g(|q| q.mass),

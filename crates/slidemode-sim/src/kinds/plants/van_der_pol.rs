@@ -3,12 +3,12 @@
 //! DOI 10.1080/14786442608564127; [`slidemode_plants::VanDerPol`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 use slidemode_plants::{VanDerPol, VanDerPolParams};
 
-use super::{BoxedPlant, LanePlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use crate::engine::lane_blocks::gather;
 use crate::language::error::ScenarioError;
 
 /// `[plant] kind = "van_der_pol"`: the self-excited oscillator, a nonlinear benchmark.
@@ -54,13 +54,13 @@ impl PlantKind for VanDerPolSpec {
         &self.initial_state
     }
 
-    fn lanes(each: &[&Self]) -> Option<LanePlant> {
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
         let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
         let p: Vec<_> = ps.iter().collect();
         Some(Box::new(
             VanDerPol::new(VanDerPolParams {
-                damping: gather(&p, |q| q.damping),
-                natural_frequency: gather(&p, |q| q.natural_frequency),
+                damping: lift.gather(&p, |q| q.damping),
+                natural_frequency: lift.gather(&p, |q| q.natural_frequency),
             })
             .ok()?,
         ))

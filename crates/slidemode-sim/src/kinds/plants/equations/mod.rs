@@ -46,8 +46,8 @@ use std::sync::Arc;
 use serde::Deserialize;
 
 use super::signal_tables::intern;
-use super::{BoxedPlant, LanePlant, PlantKind};
-use crate::engine::lanes::Lanes;
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
+use slidemode_core::Real;
 use crate::kinds::registry::generated_keys;
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
@@ -422,7 +422,7 @@ impl PlantKind for EquationsSpec {
         self.rate_undefined()
     }
 
-    fn lanes(each: &[&Self]) -> Option<LanePlant> {
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
         let runs: Vec<Compiled> = each.iter().map(|s| s.compiled().ok()).collect::<Option<_>>()?;
         let first = &runs[0].model;
         let same_program = |r: &Compiled| {
@@ -438,9 +438,10 @@ impl PlantKind for EquationsSpec {
         if !runs.iter().all(same_program) {
             return None;
         }
-        let pool = |p: usize| -> Vec<Lanes<{ crate::engine::lane_blocks::LANES }>> {
+        let each_run: Vec<&Compiled> = runs.iter().collect();
+        let pool = |p: usize| -> Vec<T> {
             (0..runs[0].pools[p].len())
-                .map(|k| Lanes(core::array::from_fn(|j| runs[j].pools[p][k])))
+                .map(|k| lift.gather(&each_run, |r| r.pools[p][k]))
                 .collect()
         };
         Some(Box::new(EquationsPlant {
