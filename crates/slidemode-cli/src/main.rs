@@ -89,6 +89,27 @@ enum Command {
         #[arg(long)]
         strict: bool,
     },
+    /// The plant's linear model at an operating point, by automatic differentiation: A, B, E,
+    /// C, D and the eigenvalues of A (default point: t = 0, plant.initial_state, u = 0, w = 0).
+    Linearize {
+        /// The scenario file (TOML; `-` reads stdin).
+        file: PathBuf,
+        /// The state, one value per state, comma-separated (default plant.initial_state).
+        #[arg(long, value_name = "X", value_delimiter = ',', allow_hyphen_values = true)]
+        at: Option<Vec<f64>>,
+        /// The input, one value per input (default 0).
+        #[arg(long, value_name = "U", value_delimiter = ',', allow_hyphen_values = true)]
+        input: Option<Vec<f64>>,
+        /// The disturbance, one value per channel (default 0).
+        #[arg(long, value_name = "W", value_delimiter = ',', allow_hyphen_values = true)]
+        disturbance: Option<Vec<f64>>,
+        /// Print JSON instead of tables.
+        #[arg(long)]
+        json: bool,
+        /// Override a value, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
     /// Reproduce a paper: run its scenarios, evaluate its claims, write report.md, claims.json,
     /// figures and one folder per run into DIR.
     Study {
@@ -653,6 +674,42 @@ fn check_file(file: &Path, json: bool, strict: bool) -> Result<(), Failure> {
     Ok(())
 }
 
+fn linearize_file(
+    file: &Path,
+    x: Option<Vec<f64>>,
+    u: Option<Vec<f64>>,
+    w: Option<Vec<f64>>,
+    json: bool,
+    set: &[String],
+) -> Result<(), Failure> {
+    let text = read_input(file)?;
+    let parsed = if set.is_empty() {
+        ScenarioFile::from_toml(&text)
+    } else {
+        ScenarioFile::from_table(scenario_with_set(file, &text, set)?.0)
+    };
+    let scenario = match parsed.map_err(|e| scenario_failure(file, e))? {
+        ScenarioFile::ClosedLoop(s) => s,
+        ScenarioFile::Differentiation(_) => {
+            return Err(Failure::Scenario(format!(
+                "{}: a differentiation scenario has no plant to linearize",
+                file.display()
+            )))
+        }
+    };
+    let at = slidemode_sim::linearize::OperatingPoint { x, u, w };
+    let lin = slidemode_sim::linearize::linearize(&scenario, &at)
+        .map_err(|e| scenario_failure(file, e))?;
+    if json {
+        let out = serde_json::to_string_pretty(&lin)
+            .map_err(|e| Failure::Io(format!("cannot encode: {e}")))?;
+        say!("{out}");
+    } else {
+        say!("{}", output::linearization_text(&lin));
+    }
+    Ok(())
+}
+
 fn entry_json(e: &Entry) -> serde_json::Value {
     let keys: Vec<serde_json::Value> = e
         .keys
@@ -749,6 +806,14 @@ fn main() -> ExitCode {
         } => run(&file, &out, quiet, &outputs, &set, force),
         Command::Validate { file, set } => validate(&file, &set),
         Command::Check { file, json, strict } => check_file(&file, json, strict),
+        Command::Linearize {
+            file,
+            at,
+            input,
+            disturbance,
+            json,
+            set,
+        } => linearize_file(&file, at, input, disturbance, json, &set),
         Command::Study {
             name,
             out,

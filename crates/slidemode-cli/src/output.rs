@@ -556,3 +556,77 @@ mod tests {
         let _ = fs::remove_dir_all(&dir);
     }
 }
+
+/// `slidemode linearize`'s tables: the point, `f` there, A, B, E, C, D with their row and
+/// column names, and the eigenvalues of A.
+pub fn linearization_text(lin: &slidemode_sim::linearize::Linearization) -> String {
+    use slidemode_sim::linearize::Channel;
+    let named = |cs: &[Channel], v: &[f64]| -> String {
+        cs.iter()
+            .zip(v)
+            .map(|(c, v)| format!("{} = {} {}", c.name, v, c.unit))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut out = format!(
+        "plant `{}` linearized at t = {} s\n  x = [{}]\n  u = [{}]\n",
+        lin.plant,
+        lin.t,
+        named(&lin.states, &lin.x),
+        named(&lin.inputs, &lin.u)
+    );
+    if !lin.disturbances.is_empty() {
+        out.push_str(&format!("  w = [{}]\n", named(&lin.disturbances, &lin.w)));
+    }
+    // The unit of a state's rate: m → m/s, rad/s → rad/s^2, - → 1/s.
+    let rate = |u: &str| match u {
+        "-" => "1/s".to_string(),
+        u if u.ends_with("/s") => format!("{u}^2"),
+        u if u.ends_with("/s^2") => format!("{}3", &u[..u.len() - 1]),
+        u => format!("{u}/s"),
+    };
+    let units: Vec<String> = lin.states.iter().map(|c| rate(&c.unit)).collect();
+    out.push_str(&format!(
+        "  f(t, x, u, w) = [{}]{}\n",
+        lin.f.iter().zip(&units).map(|(v, u)| format!("{v} {u}")).collect::<Vec<_>>().join(", "),
+        if lin.f.iter().all(|v| *v == 0.0) { " (an equilibrium)" } else { " (not an equilibrium)" }
+    ));
+    let table = |title: &str, rows: &[Channel], cols: &[Channel], m: &[Vec<f64>]| -> String {
+        if cols.is_empty() || rows.is_empty() {
+            return format!("\n{title}: empty\n");
+        }
+        let cells: Vec<Vec<String>> = m.iter().map(|r| r.iter().map(|v| format!("{v:.6e}")).collect()).collect();
+        let w0 = rows.iter().map(|c| c.name.len()).max().unwrap_or(0);
+        let width = |j: usize| cols[j].name.len().max(cells.iter().map(|r| r[j].len()).max().unwrap_or(0));
+        let mut t = format!("\n{title}\n  {:w0$}", "");
+        for (j, c) in cols.iter().enumerate() {
+            t.push_str(&format!("  {:>w$}", c.name, w = width(j)));
+        }
+        t.push('\n');
+        for (r, row) in rows.iter().zip(&cells) {
+            t.push_str(&format!("  {:w0$}", r.name));
+            for (j, v) in row.iter().enumerate() {
+                t.push_str(&format!("  {:>w$}", v, w = width(j)));
+            }
+            t.push('\n');
+        }
+        t
+    };
+    out.push_str(&table("A = df/dx", &lin.states, &lin.states, &lin.a));
+    out.push_str(&table("B = df/du", &lin.states, &lin.inputs, &lin.b));
+    out.push_str(&table("E = df/dw", &lin.states, &lin.disturbances, &lin.e));
+    out.push_str(&table("C = dh/dx", &lin.outputs, &lin.states, &lin.c));
+    out.push_str(&table("D = dh/du", &lin.outputs, &lin.inputs, &lin.d));
+    out.push_str("\neigenvalues of A [1/s]:");
+    if lin.eigenvalues.is_empty() {
+        out.push_str(" not computed (more than 20 states)");
+    }
+    for z in &lin.eigenvalues {
+        if z.im == 0.0 {
+            out.push_str(&format!("\n  {:.6e}", z.re));
+        } else {
+            out.push_str(&format!("\n  {:.6e} {} {:.6e}i", z.re, if z.im < 0.0 { "-" } else { "+" }, z.im.abs()));
+        }
+    }
+    out
+}

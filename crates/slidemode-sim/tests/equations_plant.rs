@@ -172,6 +172,38 @@ fn built_in_plants_written_as_equations_give_their_trajectories_bit_for_bit() {
     }
 }
 
+#[test]
+fn equations_jacobians_by_dual_numbers_equal_the_built_in_plants() {
+    use slidemode_sim::linearize::{linearize, OperatingPoint};
+    for case in cases() {
+        let built_in = slidemode_sim::Scenario::from_toml(&text(case.scenario)).unwrap();
+        let equations =
+            slidemode_sim::Scenario::from_toml(&with_plant(case.scenario, &case.plant, case.derivative))
+                .unwrap();
+        // Away from the initial state, with an input and a disturbance, so every term counts.
+        let (x, _) = built_in.plant.build(None).unwrap();
+        let n = x.states().len();
+        let at = OperatingPoint {
+            x: Some((0..n).map(|i| 0.3 + 0.1 * i as f64).collect()),
+            u: Some(vec![0.7; x.inputs().len()]),
+            w: Some(vec![-0.2; x.disturbances().len()]),
+        };
+        let (a, b) = (linearize(&built_in, &at).unwrap(), linearize(&equations, &at).unwrap());
+        assert_eq!((&a.a, &a.b, &a.e, &a.c, &a.d), (&b.a, &b.b, &b.e, &b.c, &b.d), "{}", case.scenario);
+        assert_eq!(a.f, b.f, "{}", case.scenario);
+    }
+    // The pendulum's own linearization: A = [[0, 1], [-(m g l / 2J) cos θ, -b/J]], B = [0, 1/J].
+    let s = slidemode_sim::Scenario::from_toml(&text("scenarios/pendulum_pd.toml")).unwrap();
+    let theta: f64 = 0.4;
+    let lin = linearize(&s, &OperatingPoint { x: Some(vec![theta, 0.0]), ..Default::default() }).unwrap();
+    let (m, l, g, b, j) = (1.1, 1.0, 9.81, 0.18, 1.1);
+    let expected = -(m * g * l / (2.0 * j)) * slidemode_core::math::cos(theta);
+    assert_eq!(lin.a, vec![vec![0.0, 1.0], vec![expected, -b / j]]);
+    assert_eq!(lin.b, vec![vec![0.0], vec![1.0 / j]]);
+    let re: Vec<f64> = lin.eigenvalues.iter().map(|z| z.re).collect();
+    assert!(re.iter().all(|r| (r + b / j / 2.0).abs() < 1e-12), "{re:?}");
+}
+
 #[derive(Default)]
 struct InLanes(AtomicUsize);
 
