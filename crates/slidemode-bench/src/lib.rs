@@ -57,8 +57,9 @@ pub struct Case {
     c: unsafe extern "C" fn(u64, f64, *mut CResult),
 }
 
-/// The loops the engine issue names.
-pub const CASES: [Case; 2] = [
+/// The loops the engine issue names, and the pendulum PD loop with its plant written as
+/// equations (`kind = "equations"`, the same C twin: the same computation).
+pub const CASES: [Case; 3] = [
     Case {
         name: "aguilar2012_sim_printed",
         scenario: "scenarios/studies/aguilar2012/sim_printed.toml",
@@ -67,6 +68,11 @@ pub const CASES: [Case; 2] = [
     Case {
         name: "pendulum_pd",
         scenario: "scenarios/pendulum_pd.toml",
+        c: slidemode_c_pendulum_pd,
+    },
+    Case {
+        name: "pendulum_pd_equations",
+        scenario: "scenarios/pendulum_pd_equations.toml",
         c: slidemode_c_pendulum_pd,
     },
 ];

@@ -4,6 +4,9 @@
 //! run at a time), of the C OpenMP reference and of the C AVX-512 lockstep reference, on the
 //! same threads, best of three.
 //!
+//! The pendulum PD loop runs twice, with the built-in plant and with the plant written as
+//! equations; their ratio is printed after the table.
+//!
 //! `engine-ratio [SECONDS [LOOP]]`: simulated seconds per loop run (default 20, at least the
 //! scenarios' 5 s final window), and optionally one loop by name (`batch` for the batch only).
 //! `SLIDEMODE_BENCH_THREADS` sets the batch's threads (default 2, the setting).
@@ -26,6 +29,7 @@ fn main() {
             "{:<26} {:>14} {:>10} {:>8}",
             "loop", "slidemode ns", "C ns", "ratio"
         );
+        let mut measured = Vec::new();
         for case in CASES
             .iter()
             .filter(|c| only.as_deref().is_none_or(|o| c.name == o))
@@ -40,6 +44,7 @@ fn main() {
                     std::hint::black_box(run_c(case, steps));
                 }));
             }
+            measured.push((case.name, rust));
             let compiled = slidemode_sim::load(&text).is_ok_and(|s| s.is_compiled());
             println!(
                 "{:<26} {:>14.1} {:>10.1} {:>8.3}  {}",
@@ -55,6 +60,10 @@ fn main() {
             );
         }
         println!("({steps} RK4 steps of {DT} s per run; ratio = slidemode / C, lower is faster)");
+        let ns = |name: &str| measured.iter().find(|(n, _)| *n == name).map(|(_, v)| *v);
+        if let (Some(e), Some(b)) = (ns("pendulum_pd_equations"), ns("pendulum_pd")) {
+            println!("equations pendulum / built-in pendulum (PD loop): {:.3}", e / b);
+        }
     }
     if only.as_deref().is_some_and(|o| o != "batch") {
         return;

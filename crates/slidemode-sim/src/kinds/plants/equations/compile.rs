@@ -240,6 +240,7 @@ pub fn compile(
         let root = *values.last().expect("a parsed expression has a node");
         results.push(b.at(root));
     }
+    let (code, origins, results) = fuse(b.code, b.origins, results);
     // Number the slots: [t | x | u | w | pool | temporaries].
     let first_constant = 1 + dims.iter().sum::<usize>() as u32;
     let first_temporary = first_constant + b.pool.len() as u32;
@@ -251,8 +252,7 @@ pub fn compile(
     let program = Program {
         dims,
         constants: b.pool.len(),
-        code: b
-            .code
+        code: code
             .iter()
             .map(|(op, args)| Instruction {
                 op: *op,
@@ -260,9 +260,76 @@ pub fn compile(
             })
             .collect(),
         results: results.into_iter().map(slot).collect(),
-        origins: b.origins,
+        origins,
     };
     Ok((program, b.pool))
+}
+
+/// Fuses a product used once into the sum or difference that reads it (`a·b + c` as one
+/// `MulAdd`, …): fewer instructions to dispatch, the same two roundings, so the same bits.
+#[allow(clippy::type_complexity)]
+fn fuse(
+    code: Vec<(Op, [Ref; 3])>,
+    origins: Vec<(usize, usize)>,
+    results: Vec<Ref>,
+) -> (Vec<(Op, [Ref; 3])>, Vec<(usize, usize)>, Vec<Ref>) {
+    let mut uses = vec![0usize; code.len()];
+    for r in code.iter().flat_map(|(op, args)| args[..arity(*op)].to_vec()).chain(results.iter().copied()) {
+        if let Ref::Temporary(k) = r {
+            uses[k as usize] += 1;
+        }
+    }
+    let product = |r: Ref| match r {
+        Ref::Temporary(k) if uses[k as usize] == 1 && code[k as usize].0 == Op::Mul => {
+            Some(code[k as usize].1)
+        }
+        _ => None,
+    };
+    let mut fused = code.clone();
+    let mut dead = vec![false; code.len()];
+    for (k, (op, [a, b, _])) in code.iter().enumerate() {
+        let replaced = match (op, product(*a), product(*b)) {
+            (Op::Add, Some([x, y, _]), _) => Some((Op::MulAdd, [x, y, *b], *a)),
+            (Op::Sub, Some([x, y, _]), _) => Some((Op::MulSub, [x, y, *b], *a)),
+            (Op::Add, None, Some([x, y, _])) => Some((Op::AddMul, [*a, x, y], *b)),
+            (Op::Sub, None, Some([x, y, _])) => Some((Op::SubMul, [*a, x, y], *b)),
+            _ => None,
+        };
+        if let Some((op, args, Ref::Temporary(m))) = replaced {
+            fused[k] = (op, args);
+            dead[m as usize] = true;
+        }
+    }
+    // Renumber the temporaries that remain.
+    let mut new_index = vec![0u32; code.len()];
+    let mut next = 0;
+    for (k, d) in dead.iter().enumerate() {
+        new_index[k] = next;
+        if !d {
+            next += 1;
+        }
+    }
+    let renumber = |r: Ref| match r {
+        Ref::Temporary(k) => Ref::Temporary(new_index[k as usize]),
+        other => other,
+    };
+    let kept: Vec<usize> = (0..code.len()).filter(|k| !dead[*k]).collect();
+    (
+        kept.iter().map(|k| (fused[*k].0, fused[*k].1.map(renumber))).collect(),
+        kept.iter().map(|k| origins[*k]).collect(),
+        results.into_iter().map(renumber).collect(),
+    )
+}
+
+/// How many operands `op` reads.
+fn arity(op: Op) -> usize {
+    match op {
+        Op::Neg | Op::Sin | Op::Cos | Op::Tan | Op::Asin | Op::Acos | Op::Atan | Op::Sinh
+        | Op::Cosh | Op::Tanh | Op::Exp | Op::Ln | Op::Log10 | Op::Sqrt | Op::Abs | Op::Sign
+        | Op::Sat => 1,
+        Op::Clamp | Op::If | Op::MulAdd | Op::MulSub | Op::AddMul | Op::SubMul => 3,
+        _ => 2,
+    }
 }
 
 fn unary(b: &mut Builder, op: Op, a: Value, origin: (usize, usize)) -> Value {

@@ -408,10 +408,7 @@ impl PlantKind for EquationsSpec {
 
     fn build(&self) -> Result<BoxedPlant, ScenarioError> {
         let c = self.compiled()?;
-        Ok(Box::new(EquationsPlant {
-            model: c.model,
-            pools: c.pools,
-        }))
+        Ok(Box::new(EquationsPlant::new(c.model, c.pools)))
     }
 
     fn initial_state(&self) -> &[f64] {
@@ -444,9 +441,6 @@ impl PlantKind for EquationsSpec {
                 .map(|k| lift.gather(&each_run, |r| r.pools[p][k]))
                 .collect()
         };
-        Some(Box::new(EquationsPlant {
-            model: first.clone(),
-            pools: [pool(0), pool(1), pool(2)],
-        }))
+        Some(Box::new(EquationsPlant::new(first.clone(), [pool(0), pool(1), pool(2)])))
     }
 }

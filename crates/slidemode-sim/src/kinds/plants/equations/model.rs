@@ -35,10 +35,26 @@ pub struct Model {
 /// An equations plant over `T`: the shared model and this run's (lanes') constants.
 #[derive(Debug, Clone)]
 pub struct EquationsPlant<T> {
-    /// The programs.
-    pub model: Arc<Model>,
+    model: Arc<Model>,
     /// The constants of `rhs`, `output`, `input_matrix`.
-    pub pools: [Vec<T>; 3],
+    pools: [Vec<T>; 3],
+    /// `B` when it reads no output (the common case: computed once).
+    constant_matrix: Option<Vec<T>>,
+}
+
+impl<T: Real> EquationsPlant<T> {
+    /// The plant of `model` with the constants `pools`.
+    pub fn new(model: Arc<Model>, pools: [Vec<T>; 3]) -> Self {
+        let constant_matrix = model
+            .input_matrix
+            .as_ref()
+            .and_then(|p| p.constant_results(&pools[2]));
+        EquationsPlant {
+            model,
+            pools,
+            constant_matrix,
+        }
+    }
 }
 
 /// Up to this many channels a scratch vector lives on the stack.
@@ -74,7 +90,14 @@ impl<T: Real> Plant<T> for EquationsPlant<T> {
 
     #[inline]
     fn output(&self, t: T, x: &[T], u: &[T], y: &mut [T]) {
-        self.model.output.eval(&self.pools[1], t, x, u, &[], y);
+        let m = &self.model;
+        if m.outputs_are_states {
+            for (yi, k) in y.iter_mut().zip(&m.output_state) {
+                *yi = x[k.expect("every output is a state")];
+            }
+        } else {
+            m.output.eval(&self.pools[1], t, x, u, &[], y);
+        }
     }
 
     /// `dy/dt = ∂h/∂t + ∂h/∂x · f(t, x, u, 0)`: exact where the outputs read neither `u`
@@ -101,6 +124,12 @@ impl<T: Real> Plant<T> for EquationsPlant<T> {
         let Some(program) = &self.model.input_matrix else {
             return false;
         };
+        if let Some(constant) = &self.constant_matrix {
+            for (bi, v) in b.iter_mut().zip(constant) {
+                *bi = *v;
+            }
+            return true;
+        }
         let m = &self.model;
         with_zeros(m.states.len(), |x| {
             for (yi, k) in y.iter().zip(&m.output_state) {

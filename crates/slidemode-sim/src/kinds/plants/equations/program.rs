@@ -66,6 +66,14 @@ pub enum Op {
     Max,
     Clamp,
     If,
+    /// `a·b + c`, two roundings (a fused `Mul` then `Add`, the same bits).
+    MulAdd,
+    /// `a·b − c`.
+    MulSub,
+    /// `a + b·c`.
+    AddMul,
+    /// `a − b·c`.
+    SubMul,
 }
 
 /// `op(a, b, c)` (unary operations read `a` only).
@@ -113,6 +121,10 @@ pub fn apply<T: Real>(op: Op, a: T, b: T, c: T) -> T {
                 c
             }
         }
+        Op::MulAdd => a * b + c,
+        Op::MulSub => a * b - c,
+        Op::AddMul => a + b * c,
+        Op::SubMul => a - b * c,
     }
 }
 
@@ -248,6 +260,10 @@ pub fn tangent<T: Real>(op: Op, (a, b, c): (T, T, T), (da, db, dc): (T, T, T), v
                 dc
             }
         }
+        Op::MulAdd => da * b + a * db + dc,
+        Op::MulSub => da * b + a * db - dc,
+        Op::AddMul => da + (db * c + b * dc),
+        Op::SubMul => da - (db * c + b * dc),
     }
 }
 
@@ -290,37 +306,97 @@ impl Program {
         self.first_temporary() + self.code.len()
     }
 
-    /// Fills the input and constant slots.
+    /// Fills the input and constant slots (element loops: `copy_from_slice` of a few values
+    /// calls `memmove`).
     #[inline(always)]
     fn load<T: Real>(&self, r: &mut [T], pool: &[T], t: T, x: &[T], u: &[T], w: &[T]) {
         let [n, m, q] = self.dims;
         r[0] = t;
-        r[1..1 + n].copy_from_slice(&x[..n]);
-        r[1 + n..1 + n + m].copy_from_slice(&u[..m]);
-        r[1 + n + m..1 + n + m + q].copy_from_slice(&w[..q]);
+        for (s, v) in r[1..1 + n].iter_mut().zip(x) {
+            *s = *v;
+        }
+        for (s, v) in r[1 + n..1 + n + m].iter_mut().zip(u) {
+            *s = *v;
+        }
+        for (s, v) in r[1 + n + m..1 + n + m + q].iter_mut().zip(w) {
+            *s = *v;
+        }
         let c = self.first_constant();
-        r[c..c + self.constants].copy_from_slice(pool);
-    }
-
-    #[inline(always)]
-    fn run<T: Real>(&self, r: &mut [T]) {
-        let base = self.first_temporary();
-        for (k, ins) in self.code.iter().enumerate() {
-            let [a, b, c] = ins.args;
-            r[base + k] = apply(ins.op, r[a as usize], r[b as usize], r[c as usize]);
+        for (s, v) in r[c..c + self.constants].iter_mut().zip(pool) {
+            *s = *v;
         }
     }
 
     /// Every expression's value into `out` (`out.len()` = the number of expressions).
     #[inline]
     pub fn eval<T: Real>(&self, pool: &[T], t: T, x: &[T], u: &[T], w: &[T], out: &mut [T]) {
-        with_slots(self.slots(), |r: &mut [T]| {
-            self.load(r, pool, t, x, u, w);
-            self.run(r);
+        let slots = self.slots();
+        if slots <= 16 {
+            self.eval_on::<T, 16>(pool, t, x, u, w, out);
+        } else if slots <= 32 {
+            self.eval_on::<T, 32>(pool, t, x, u, w, out);
+        } else if slots <= STACK_SLOTS {
+            self.eval_on::<T, STACK_SLOTS>(pool, t, x, u, w, out);
+        } else {
+            let mut r = vec![T::zero(); slots];
+            self.load(&mut r, pool, t, x, u, w);
+            let base = self.first_temporary();
+            for (k, ins) in self.code.iter().enumerate() {
+                let [a, b, c] = ins.args.map(|s| s as usize);
+                r[base + k] = apply(ins.op, r[a], r[b], r[c]);
+            }
             for (o, s) in out.iter_mut().zip(&self.results) {
                 *o = r[*s as usize];
             }
-        });
+        }
+    }
+
+    /// [`Self::eval`] on `S` slots on the stack (`S` a power of two ≥ the slots): every slot
+    /// index is below `S` by construction, so masking it with `S − 1` changes nothing and
+    /// spares the bounds checks (and keeps the few copies of the inputs element moves, where a
+    /// plain slice copy becomes a call to `memcpy`).
+    #[inline(always)]
+    fn eval_on<T: Real, const S: usize>(&self, pool: &[T], t: T, x: &[T], u: &[T], w: &[T], out: &mut [T]) {
+        let mask = S - 1;
+        let mut r = [T::zero(); S];
+        let mut at = 0;
+        let mut put = |v: &[T]| {
+            for value in v {
+                r[at & mask] = *value;
+                at += 1;
+            }
+        };
+        let [n, m, q] = self.dims;
+        put(&[t]);
+        put(&x[..n]);
+        put(&u[..m]);
+        put(&w[..q]);
+        put(&pool[..self.constants]);
+        let base = self.first_temporary();
+        for (k, ins) in self.code.iter().enumerate() {
+            let [a, b, c] = ins.args;
+            r[(base + k) & mask] = apply(
+                ins.op,
+                r[a as usize & mask],
+                r[b as usize & mask],
+                r[c as usize & mask],
+            );
+        }
+        for (o, s) in out.iter_mut().zip(&self.results) {
+            *o = r[*s as usize & mask];
+        }
+    }
+
+    /// The values of expressions that read only constants, `None` if one reads more.
+    pub fn constant_results<T: Real>(&self, pool: &[T]) -> Option<Vec<T>> {
+        let c = self.first_constant();
+        self.results
+            .iter()
+            .map(|s| {
+                let s = *s as usize;
+                (c..c + self.constants).contains(&s).then(|| pool[s - c])
+            })
+            .collect()
     }
 
     /// Every expression's derivative along `(dt, dx, du, dw)` into `out`.
@@ -372,20 +448,6 @@ impl Program {
             r[base + k] = v;
         }
         None
-    }
-}
-
-/// Runs `f` on `len` zeroed slots: on the stack up to [`STACK_SLOTS`], else on the heap.
-#[inline(always)]
-fn with_slots<T: Real>(len: usize, f: impl FnOnce(&mut [T])) {
-    if len <= 16 {
-        f(&mut [T::zero(); 16][..len]);
-    } else if len <= 32 {
-        f(&mut [T::zero(); 32][..len]);
-    } else if len <= STACK_SLOTS {
-        f(&mut [T::zero(); STACK_SLOTS][..len]);
-    } else {
-        f(&mut vec![T::zero(); len]);
     }
 }
 
