@@ -61,6 +61,13 @@ pub trait Plant<T: Real> {
         let _ = (x, out);
     }
 
+    /// Where the first non-finite value of a `rhs` call so far arose, as (expression, 1-based
+    /// column), for plants written as expressions (the equations plant), so that a divergence
+    /// names it; default: none.
+    fn non_finite_origin(&self) -> Option<(&'static str, usize)> {
+        None
+    }
+
     /// Puts a state that left the physical domain back into it after an integration step and
     /// says whether it did (e.g. chamber pressures outside [exhaust, supply]); default: none.
     fn project(&self, x: &mut [T]) -> bool {

@@ -318,6 +318,7 @@ fn differentiate<'py>(
             bound: slidemode_sim::DEFAULT_DIVERGENCE_BOUND,
             kind: DivergenceKind::Signal,
             partial: None,
+            origin: None,
         })
         .into());
     }

@@ -400,5 +400,6 @@ fn a_non_finite_expression_stops_the_run_as_a_divergence() {
     // sqrt of a negative position: NaN as soon as x < 0.
     let scenario = edited("rhs", r#"v = ["v", "(u + w - k*x - c*v)/m + sqrt(x)"]"#);
     let e = slidemode_sim::load(&scenario).unwrap().run(&mut |_, _| {}).unwrap_err();
-    assert!(e.to_string().contains("non-finite"), "{e}");
+    // The expression and the column of the first non-finite value: `sqrt` at column 25.
+    assert!(e.to_string().contains("non-finite (first non-finite value: plant.rhs[1] at column 25)"), "{e}");
 }

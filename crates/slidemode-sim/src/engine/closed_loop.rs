@@ -534,6 +534,9 @@ impl crate::engine::pipeline::Pipeline for ClosedLoop {
         acc == 0.0
     }
 
+    fn plant_origin(&self) -> Option<(&'static str, usize)> {
+        self.plant.non_finite_origin()
+    }
     fn project(&mut self, x: &mut [f64]) -> bool {
         let projected = self.plant.project(&mut x[self.layout.plant.clone()]);
         self.controller

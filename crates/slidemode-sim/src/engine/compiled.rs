@@ -373,6 +373,9 @@ impl<L: LawStage> Pipeline for SingleLoop<L> {
         out.extend_from_slice(&self.w);
     }
 
+    fn plant_origin(&self) -> Option<(&'static str, usize)> {
+        self.plant.non_finite_origin()
+    }
     fn project(&mut self, x: &mut [f64]) -> bool {
         let projected = self.plant.project(&mut x[self.layout.plant.clone()]);
         if self.is_continuous() {

@@ -24,6 +24,9 @@ pub struct DivergenceError {
     pub kind: DivergenceKind,
     /// The metrics of the samples before the divergence (closed loops).
     pub partial: Option<Box<crate::engine::simulation::Metrics>>,
+    /// Where a plant written as expressions first computed a non-finite value
+    /// (`plant.rhs[1] at column 23`), when it did.
+    pub origin: Option<String>,
 }
 
 /// What left the admissible region.
@@ -51,7 +54,13 @@ impl fmt::Display for DivergenceError {
                     number(self.bound)
                 ),
             ),
-            DivergenceKind::State => ("state", "became non-finite".to_string()),
+            DivergenceKind::State => (
+                "state",
+                match &self.origin {
+                    Some(at) => format!("became non-finite (first non-finite value: {at})"),
+                    None => "became non-finite".to_string(),
+                },
+            ),
             DivergenceKind::Signal => ("signal", "became non-finite".to_string()),
             DivergenceKind::Metric => (
                 "metric",
@@ -93,6 +102,7 @@ mod tests {
             bound: 1e6,
             kind: DivergenceKind::State,
             partial: None,
+            origin: None,
         };
         let text = e.to_string();
         assert!(

@@ -30,4 +30,8 @@ pub(crate) trait Pipeline: OdeSystem {
     /// After an integration step: the plant's and the laws' states back into their domains;
     /// whether the plant's had to be.
     fn project(&mut self, x: &mut [f64]) -> bool;
+    /// Where the plant's first non-finite value arose ([`slidemode_plants::Plant::non_finite_origin`]).
+    fn plant_origin(&self) -> Option<(&'static str, usize)> {
+        None
+    }
 }

@@ -374,6 +374,7 @@ impl RunPlan {
                     bound: self.divergence_bound,
                     kind: DivergenceKind::State,
                     partial: None,
+                    origin: None,
                 });
             }
         }
@@ -390,6 +391,7 @@ impl RunPlan {
             bound: self.divergence_bound,
             kind: DivergenceKind::Interrupted,
             partial: None,
+            origin: None,
         }
     }
 
@@ -414,6 +416,7 @@ impl RunPlan {
             bound: self.divergence_bound,
             kind: DivergenceKind::Signal,
             partial: None,
+            origin: None,
         }
     }
 
@@ -532,6 +535,7 @@ impl RunPlan {
                 kind: DivergenceKind::Metric,
                 // Its metrics are the overflowed ones: none to report.
                 partial: None,
+                origin: None,
             });
         }
         Ok(metrics)
@@ -661,7 +665,10 @@ pub(crate) fn accumulate<L: Pipeline>(
         if lp.project(&mut x) {
             plant_projections += 1;
         }
-        if let Err(e) = plan.check(k + 1, &x) {
+        if let Err(mut e) = plan.check(k + 1, &x) {
+            if !e.value.is_finite() {
+                e.origin = lp.plant_origin().map(|(at, column)| format!("{at} at column {column}"));
+            }
             diverged!(e, k + 1);
         }
     }

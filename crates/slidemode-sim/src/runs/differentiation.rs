@@ -339,6 +339,7 @@ impl DifferentiationStudy {
                     bound: DEFAULT_DIVERGENCE_BOUND,
                     kind: DivergenceKind::Interrupted,
                     partial: None,
+                    origin: None,
                 });
                 break;
             }
@@ -423,6 +424,7 @@ impl DifferentiationStudy {
                     bound: DEFAULT_DIVERGENCE_BOUND,
                     kind: DivergenceKind::Signal,
                     partial: None,
+                    origin: None,
                 });
                 break;
             }
@@ -471,6 +473,7 @@ impl DifferentiationStudy {
                         bound: DEFAULT_DIVERGENCE_BOUND,
                         kind: DivergenceKind::State,
                         partial: None,
+                        origin: None,
                     });
                     break;
                 }

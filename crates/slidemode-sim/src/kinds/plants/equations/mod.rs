@@ -362,6 +362,9 @@ impl EquationsSpec {
             output,
             input_matrix,
             outputs_are_states: output_state.iter().all(Option::is_some),
+            rhs_labels: (0..n)
+                .map(|i| super::signal_tables::intern_str(&format!("plant.rhs[{i}]")))
+                .collect(),
             output_state,
         };
         Ok(Compiled {

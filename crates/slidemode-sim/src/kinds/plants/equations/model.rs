@@ -2,6 +2,7 @@
 //! input matrix `B(y)`, each a compiled [`Program`] with the constants of one run (or one pool
 //! per lane for the lockstep).
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use slidemode_core::Real;
@@ -30,16 +31,20 @@ pub struct Model {
     pub output_state: Vec<Option<usize>>,
     /// Whether every output is a bare state (its rate is then that state's `f`).
     pub outputs_are_states: bool,
+    /// `plant.rhs[i]`, for divergence messages.
+    pub rhs_labels: Vec<&'static str>,
 }
 
 /// An equations plant over `T`: the shared model and this run's (lanes') constants.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct EquationsPlant<T> {
     model: Arc<Model>,
     /// The constants of `rhs`, `output`, `input_matrix`.
     pools: [Vec<T>; 3],
     /// `B` when it reads no output (the common case: computed once).
     constant_matrix: Option<Vec<T>>,
+    /// The first non-finite value's (expression + 1) << 32 | column; 0: none yet.
+    non_finite: AtomicU64,
 }
 
 impl<T: Real> EquationsPlant<T> {
@@ -53,6 +58,18 @@ impl<T: Real> EquationsPlant<T> {
             model,
             pools,
             constant_matrix,
+            non_finite: AtomicU64::new(0),
+        }
+    }
+}
+
+impl<T: Real> EquationsPlant<T> {
+    /// Records where the first non-finite value of `f` at this point arose (once).
+    #[cold]
+    fn note_non_finite(&self, t: T, x: &[T], u: &[T], w: &[T]) {
+        if let Some((e, column)) = self.model.rhs.first_non_finite(&self.pools[0], t, x, u, w) {
+            let packed = ((e as u64 + 1) << 32) | column as u64;
+            let _ = self.non_finite.compare_exchange(0, packed, Ordering::Relaxed, Ordering::Relaxed);
         }
     }
 }
@@ -86,6 +103,16 @@ impl<T: Real> Plant<T> for EquationsPlant<T> {
     #[inline]
     fn rhs(&self, t: T, x: &[T], u: &[T], w: &[T], dx: &mut [T]) {
         self.model.rhs.eval(&self.pools[0], t, x, u, w, dx);
+        if !dx.iter().all(|v| v.is_finite()) {
+            self.note_non_finite(t, x, u, w);
+        }
+    }
+
+    fn non_finite_origin(&self) -> Option<(&'static str, usize)> {
+        match self.non_finite.load(Ordering::Relaxed) {
+            0 => None,
+            v => Some((self.model.rhs_labels[(v >> 32) as usize - 1], (v & 0xffff_ffff) as usize)),
+        }
     }
 
     #[inline]

@@ -426,23 +426,17 @@ impl Program {
         }
     }
 
-    /// The first instruction whose value is not finite at this point (its origin), for a
-    /// divergence message.
-    pub fn first_non_finite(
-        &self,
-        pool: &[f64],
-        t: f64,
-        x: &[f64],
-        u: &[f64],
-        w: &[f64],
-    ) -> Option<(usize, usize)> {
-        let mut r = vec![0.0; self.slots()];
+    /// The first instruction whose value is not finite at this point although its operands
+    /// are (its origin: expression, column), for a divergence message; or the first result
+    /// that is an input already non-finite.
+    pub fn first_non_finite<T: Real>(&self, pool: &[T], t: T, x: &[T], u: &[T], w: &[T]) -> Option<(usize, usize)> {
+        let mut r = vec![T::zero(); self.slots()];
         self.load(&mut r, pool, t, x, u, w);
         let base = self.first_temporary();
         for (k, ins) in self.code.iter().enumerate() {
             let [a, b, c] = ins.args.map(|s| s as usize);
             let v = apply(ins.op, r[a], r[b], r[c]);
-            if !v.is_finite() && ins.args.iter().all(|s| r[*s as usize].is_finite()) {
+            if !v.is_finite() && [a, b, c].iter().all(|s| r[*s].is_finite()) {
                 return Some(self.origins[k]);
             }
             r[base + k] = v;
