@@ -185,9 +185,12 @@ fn noise_seeds_run_in_lanes_each_with_its_own_stream() {
 
 #[test]
 fn loops_off_the_shortlist_run_alone() {
-    // The state-space plant has no lane form (yet); the batch gives the scalar outcomes.
-    let scenario = text("scenarios/state_space_pid.toml");
-    let x0: Vec<f64> = (0..LANES + 1).map(|j| 0.1 * j as f64).collect();
+    // The hierarchical law (a whole-plant law) has no lane form (yet); the batch gives the
+    // scalar outcomes.
+    let scenario = text("scenarios/crane_hierarchical.toml")
+        .replace("duration = 10.0", "duration = 0.5")
+        .replace("final_window = 5.0", "final_window = 0.2");
+    let x0: Vec<f64> = (0..LANES + 1).map(|j| 0.01 * j as f64).collect();
     let vs = variants("plant.initial_state[0]", &x0);
     assert!(slidemode_sim::lockstep::run_group(build_all(&scenario, &vs[..LANES])).is_none());
     let (lanes, in_lanes) = run_batch_counting(&scenario, &vs, true, 1);

@@ -2,11 +2,13 @@
 //! payload, `M(q) q̈ = Q` ([`slidemode_plants::DoublePendulumCrane`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
+use crate::engine::lane_blocks::same;
 use slidemode_plants::{DoublePendulumCrane, DoublePendulumCraneOutput, DoublePendulumCraneParams};
 
 /// `kind = "double_pendulum_crane"`: the substitute lab-scale defaults of `plants-m2.md`.
@@ -67,34 +69,60 @@ impl Default for DoublePendulumCraneSpec {
     }
 }
 
+impl DoublePendulumCraneSpec {
+    /// The model's parameters (the lockstep reads them too).
+    pub fn params(&self) -> DoublePendulumCraneParams<f64> {
+        DoublePendulumCraneParams {
+            trolley_mass: self.trolley_mass,
+            hook_mass: self.hook_mass,
+            payload_mass: self.payload_mass,
+            hook_rope: self.hook_rope,
+            payload_rope: self.payload_rope,
+            gravity: self.gravity,
+            friction_level: self.friction_level,
+            hook_damping: self.hook_damping,
+            payload_damping: self.payload_damping,
+            output: match self.output {
+                DoublePendulumCraneOutputSpec::All => DoublePendulumCraneOutput::All,
+                DoublePendulumCraneOutputSpec::Position => DoublePendulumCraneOutput::Position,
+            },
+        }
+    }
+}
+
 impl PlantKind for DoublePendulumCraneSpec {
     const NAME: &'static str = "double_pendulum_crane";
     const SUMMARY: &'static str = "P10 overhead crane with hook and payload (plants-m2), M(q) q'' = Q; force [N], disturbances trolley force (matched) and payload force (unmatched); output all or position";
     const KEYS: &'static [KeyDoc] = generated_keys!(DoublePendulumCraneSpec);
 
     fn build(&self) -> Result<BoxedPlant, ScenarioError> {
-        let c = self;
         Ok(Box::new(
-            DoublePendulumCrane::new(DoublePendulumCraneParams {
-                trolley_mass: c.trolley_mass,
-                hook_mass: c.hook_mass,
-                payload_mass: c.payload_mass,
-                hook_rope: c.hook_rope,
-                payload_rope: c.payload_rope,
-                gravity: c.gravity,
-                friction_level: c.friction_level,
-                hook_damping: c.hook_damping,
-                payload_damping: c.payload_damping,
-                output: match c.output {
-                    DoublePendulumCraneOutputSpec::All => DoublePendulumCraneOutput::All,
-                    DoublePendulumCraneOutputSpec::Position => DoublePendulumCraneOutput::Position,
-                },
-            })
-            .map_err(super::on_plant)?,
+            DoublePendulumCrane::new(self.params()).map_err(super::on_plant)?,
         ))
     }
 
     fn initial_state(&self) -> &[f64] {
         &self.initial_state
+    }
+
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
+        let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
+        let p: Vec<_> = ps.iter().collect();
+        let g = |f: fn(&DoublePendulumCraneParams<f64>) -> f64| lift.gather(&p, f);
+        Some(Box::new(
+            DoublePendulumCrane::new(DoublePendulumCraneParams {
+                trolley_mass: g(|q| q.trolley_mass),
+                hook_mass: g(|q| q.hook_mass),
+                payload_mass: g(|q| q.payload_mass),
+                hook_rope: g(|q| q.hook_rope),
+                payload_rope: g(|q| q.payload_rope),
+                gravity: g(|q| q.gravity),
+                friction_level: g(|q| q.friction_level),
+                hook_damping: g(|q| q.hook_damping),
+                payload_damping: g(|q| q.payload_damping),
+                output: same(&p, |q| q.output)?,
+            })
+            .ok()?,
+        ))
     }
 }

@@ -2,12 +2,14 @@
 //! (ISO 6358 valves, servodistributor dynamics, stiction; [`slidemode_plants::ElectropneumaticActuator`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use slidemode_plants::ElectropneumaticActuator;
+use crate::engine::lane_blocks::same;
+use slidemode_plants::{ElectropneumaticActuator, FrictionParams, PneumaticParams};
 
 /// `[plant] kind = "electropneumatic_actuator"`: every parameter of spec P4, named.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -105,6 +107,14 @@ impl ElectropneumaticSpec {
             stick_band: self.stick_band,
         }
     }
+
+    /// `plant.stage_pressures`, `clamped` by default.
+    fn stage_pressures(&self) -> slidemode_plants::StagePressures {
+        match self.stage_pressures {
+            None | Some(StagePressuresSpec::Clamped) => slidemode_plants::StagePressures::Clamped,
+            Some(StagePressuresSpec::Raw) => slidemode_plants::StagePressures::Raw,
+        }
+    }
 }
 
 impl PlantKind for ElectropneumaticSpec {
@@ -121,16 +131,51 @@ impl PlantKind for ElectropneumaticSpec {
                 self.valve_damping,
             )
             .map_err(super::on_plant)?
-            .with_stage_pressures(match self.stage_pressures {
-                None | Some(StagePressuresSpec::Clamped) => {
-                    slidemode_plants::StagePressures::Clamped
-                }
-                Some(StagePressuresSpec::Raw) => slidemode_plants::StagePressures::Raw,
-            }),
+            .with_stage_pressures(self.stage_pressures()),
         ))
     }
 
     fn initial_state(&self) -> &[f64] {
         &self.initial_state
+    }
+
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
+        let p: Vec<_> = each.iter().map(|s| (s.params(), s.friction())).collect();
+        let p: Vec<_> = p.iter().collect();
+        let g = |f: fn(&PneumaticParams<f64>) -> f64| lift.gather(&p, |(q, _)| f(q));
+        let h = |f: fn(&FrictionParams<f64>) -> f64| lift.gather(&p, |(_, q)| f(q));
+        let params = PneumaticParams {
+            area: g(|q| q.area),
+            half_stroke: g(|q| q.half_stroke),
+            dead_volume: g(|q| q.dead_volume),
+            gas_constant: g(|q| q.gas_constant),
+            temperature: g(|q| q.temperature),
+            polytropic_index: g(|q| q.polytropic_index),
+            supply_pressure: g(|q| q.supply_pressure),
+            exhaust_pressure: g(|q| q.exhaust_pressure),
+            mass: g(|q| q.mass),
+            viscous_friction: g(|q| q.viscous_friction),
+            conductance: g(|q| q.conductance),
+            critical_ratio: g(|q| q.critical_ratio),
+            reference_density: g(|q| q.reference_density),
+            reference_temperature: g(|q| q.reference_temperature),
+            command_range: g(|q| q.command_range),
+        };
+        let friction = FrictionParams {
+            coulomb: h(|q| q.coulomb),
+            stiction: h(|q| q.stiction),
+            stribeck_velocity: h(|q| q.stribeck_velocity),
+            stick_band: h(|q| q.stick_band),
+        };
+        Some(Box::new(
+            ElectropneumaticActuator::new(
+                params,
+                friction,
+                lift.gather(each, |s| s.valve_frequency),
+                lift.gather(each, |s| s.valve_damping),
+            )
+            .ok()?
+            .with_stage_pressures(same(each, |s| s.stage_pressures())?),
+        ))
     }
 }

@@ -3,12 +3,14 @@
 //! [`slidemode_plants::HydraulicManipulator`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
-use slidemode_plants::HydraulicManipulator;
+use crate::engine::lane_blocks::same;
+use slidemode_plants::{HydraulicManipulator, HydraulicManipulatorParams, Linkage};
 
 /// `[plant] kind = "hydraulic_manipulator"`: every parameter of spec P5, named.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -134,5 +136,58 @@ impl PlantKind for HydraulicManipulatorSpec {
 
     fn initial_state(&self) -> &[f64] {
         &self.initial_state
+    }
+
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
+        let ps: Vec<_> = each
+            .iter()
+            .map(|s| s.params().ok())
+            .collect::<Option<_>>()?;
+        let p: Vec<&HydraulicManipulatorParams<f64>> = ps.iter().collect();
+        let g = |f: fn(&HydraulicManipulatorParams<f64>) -> f64| lift.gather(&p, f);
+        // The linkage's numbers: the lever's arm, or the slider–crank's base, crank and offset.
+        let number = |k: usize| {
+            lift.gather(&p, |q| match q.linkage {
+                Linkage::Lever { arm } => [arm, f64::NAN, f64::NAN][k],
+                Linkage::SliderCrank {
+                    base,
+                    crank,
+                    offset,
+                } => [base, crank, offset][k],
+            })
+        };
+        same(&p, |q| std::mem::discriminant(&q.linkage))?;
+        let linkage = match p[0].linkage {
+            Linkage::Lever { .. } => Linkage::Lever { arm: number(0) },
+            Linkage::SliderCrank { .. } => Linkage::SliderCrank {
+                base: number(0),
+                crank: number(1),
+                offset: number(2),
+            },
+        };
+        Some(Box::new(
+            HydraulicManipulator::new(HydraulicManipulatorParams {
+                link_mass: [g(|q| q.link_mass[0]), g(|q| q.link_mass[1])],
+                link_length: [g(|q| q.link_length[0]), g(|q| q.link_length[1])],
+                added_inertia_fraction: g(|q| q.added_inertia_fraction),
+                drag_coefficient: g(|q| q.drag_coefficient),
+                gravity: g(|q| q.gravity),
+                coulomb_friction: g(|q| q.coulomb_friction),
+                viscous_friction: g(|q| q.viscous_friction),
+                piston_area: g(|q| q.piston_area),
+                chamber_volume: g(|q| q.chamber_volume),
+                linkage,
+                half_stroke: g(|q| q.half_stroke),
+                supply_pressure: g(|q| q.supply_pressure),
+                return_pressure: g(|q| q.return_pressure),
+                bulk_modulus: g(|q| q.bulk_modulus),
+                flow_gain: g(|q| q.flow_gain),
+                valve_range: g(|q| q.valve_range),
+                internal_leakage: g(|q| q.internal_leakage),
+                valve_frequency: g(|q| q.valve_frequency),
+                valve_damping: g(|q| q.valve_damping),
+            })
+            .ok()?,
+        ))
     }
 }

@@ -2,11 +2,13 @@
 //! frame, the BLY171D motor by default ([`slidemode_plants::Pmsm`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
+use crate::engine::lane_blocks::same;
 use slidemode_plants::{Pmsm, PmsmOutput, PmsmParams};
 
 /// `kind = "pmsm"`: every parameter defaults to the BLY171D motor of `plants-m2.md`.
@@ -65,33 +67,57 @@ impl Default for PmsmSpec {
     }
 }
 
+impl PmsmSpec {
+    /// The model's parameters (the lockstep reads them too).
+    pub fn params(&self) -> PmsmParams<f64> {
+        PmsmParams {
+            pole_pairs: self.pole_pairs,
+            resistance: self.resistance,
+            inductance_d: self.inductance_d,
+            inductance_q: self.inductance_q,
+            flux: self.flux,
+            inertia: self.inertia,
+            friction: self.friction,
+            with_angle: self.with_angle,
+            output: match self.output {
+                PmsmOutputSpec::CurrentsAndSpeed => PmsmOutput::CurrentsAndSpeed,
+                PmsmOutputSpec::DCurrentAndSpeed => PmsmOutput::DCurrentAndSpeed,
+            },
+        }
+    }
+}
+
 impl PlantKind for PmsmSpec {
     const NAME: &'static str = "pmsm";
     const SUMMARY: &'static str = "P12 surface PMSM in the dq frame (plants-m2), BLY171D by default; voltages v_d, v_q [V], load torque [N m]; output currents_and_speed or d_current_and_speed";
     const KEYS: &'static [KeyDoc] = generated_keys!(PmsmSpec);
 
     fn build(&self) -> Result<BoxedPlant, ScenarioError> {
-        let m = self;
         Ok(Box::new(
-            Pmsm::new(PmsmParams {
-                pole_pairs: m.pole_pairs,
-                resistance: m.resistance,
-                inductance_d: m.inductance_d,
-                inductance_q: m.inductance_q,
-                flux: m.flux,
-                inertia: m.inertia,
-                friction: m.friction,
-                with_angle: m.with_angle,
-                output: match m.output {
-                    PmsmOutputSpec::CurrentsAndSpeed => PmsmOutput::CurrentsAndSpeed,
-                    PmsmOutputSpec::DCurrentAndSpeed => PmsmOutput::DCurrentAndSpeed,
-                },
-            })
-            .map_err(super::on_plant)?,
+            Pmsm::new(self.params()).map_err(super::on_plant)?,
         ))
     }
 
     fn initial_state(&self) -> &[f64] {
         &self.initial_state
+    }
+
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
+        let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
+        let p: Vec<_> = ps.iter().collect();
+        Some(Box::new(
+            Pmsm::new(PmsmParams {
+                pole_pairs: lift.gather(&p, |q| q.pole_pairs),
+                resistance: lift.gather(&p, |q| q.resistance),
+                inductance_d: lift.gather(&p, |q| q.inductance_d),
+                inductance_q: lift.gather(&p, |q| q.inductance_q),
+                flux: lift.gather(&p, |q| q.flux),
+                inertia: lift.gather(&p, |q| q.inertia),
+                friction: lift.gather(&p, |q| q.friction),
+                with_angle: same(&p, |q| q.with_angle)?,
+                output: same(&p, |q| q.output)?,
+            })
+            .ok()?,
+        ))
     }
 }

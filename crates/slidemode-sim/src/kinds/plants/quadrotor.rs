@@ -2,11 +2,13 @@
 //! and z up, Luukkonen's parameters by default ([`slidemode_plants::Quadrotor`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
+use crate::engine::lane_blocks::same;
 use slidemode_plants::{QuadInput, QuadOutput, Quadrotor, QuadrotorParams};
 
 /// `kind = "quadrotor"`: every parameter defaults to `plants-m2.md`'s (Luukkonen 2011).
@@ -78,37 +80,65 @@ impl Default for QuadrotorSpec {
     }
 }
 
+impl QuadrotorSpec {
+    /// The model's parameters (the lockstep reads them too).
+    pub fn params(&self) -> QuadrotorParams<f64> {
+        QuadrotorParams {
+            mass: self.mass,
+            arm: self.arm,
+            inertia_xx: self.inertia_xx,
+            inertia_yy: self.inertia_yy,
+            inertia_zz: self.inertia_zz,
+            torque_ratio: self.torque_ratio,
+            thrust_limit: self.thrust_limit,
+            gravity: self.gravity,
+            input: match self.input {
+                QuadInputSpec::Wrench => QuadInput::Wrench,
+                QuadInputSpec::Thrusts => QuadInput::Thrusts,
+            },
+            output: match self.output {
+                QuadOutputSpec::AltitudeAttitude => QuadOutput::AltitudeAttitude,
+                QuadOutputSpec::Pose => QuadOutput::Pose,
+            },
+        }
+    }
+}
+
 impl PlantKind for QuadrotorSpec {
     const NAME: &'static str = "quadrotor";
     const SUMMARY: &'static str = "P11 quadrotor (plants-m2), '+' rotors, Z-Y-X Euler angles, z up; input wrench or thrusts, output altitude_attitude or pose; input matrix diag(m/(c phi c theta), Ixx, Iyy, Izz)";
     const KEYS: &'static [KeyDoc] = generated_keys!(QuadrotorSpec);
 
     fn build(&self) -> Result<BoxedPlant, ScenarioError> {
-        let q = self;
         Ok(Box::new(
-            Quadrotor::new(QuadrotorParams {
-                mass: q.mass,
-                arm: q.arm,
-                inertia_xx: q.inertia_xx,
-                inertia_yy: q.inertia_yy,
-                inertia_zz: q.inertia_zz,
-                torque_ratio: q.torque_ratio,
-                thrust_limit: q.thrust_limit,
-                gravity: q.gravity,
-                input: match q.input {
-                    QuadInputSpec::Wrench => QuadInput::Wrench,
-                    QuadInputSpec::Thrusts => QuadInput::Thrusts,
-                },
-                output: match q.output {
-                    QuadOutputSpec::AltitudeAttitude => QuadOutput::AltitudeAttitude,
-                    QuadOutputSpec::Pose => QuadOutput::Pose,
-                },
-            })
-            .map_err(super::on_plant)?,
+            Quadrotor::new(self.params()).map_err(super::on_plant)?,
         ))
     }
 
     fn initial_state(&self) -> &[f64] {
         &self.initial_state
+    }
+
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
+        let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
+        let p: Vec<_> = ps.iter().collect();
+        // A limit in every run or in none.
+        let limited = same(&p, |q| q.thrust_limit.is_some())?;
+        Some(Box::new(
+            Quadrotor::new(QuadrotorParams {
+                mass: lift.gather(&p, |q| q.mass),
+                arm: lift.gather(&p, |q| q.arm),
+                inertia_xx: lift.gather(&p, |q| q.inertia_xx),
+                inertia_yy: lift.gather(&p, |q| q.inertia_yy),
+                inertia_zz: lift.gather(&p, |q| q.inertia_zz),
+                torque_ratio: lift.gather(&p, |q| q.torque_ratio),
+                thrust_limit: limited
+                    .then(|| lift.gather(&p, |q| q.thrust_limit.unwrap_or(f64::NAN))),
+                gravity: lift.gather(&p, |q| q.gravity),
+                input: same(&p, |q| q.input)?,
+                output: same(&p, |q| q.output)?,
+            })
+            .ok()?,
+        ))
     }
 }

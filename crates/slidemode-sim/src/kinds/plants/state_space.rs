@@ -2,11 +2,13 @@
 //! matrices, given as arrays of rows ([`slidemode_plants::StateSpace`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
+use crate::engine::lane_blocks::same;
 use slidemode_plants::{StateSpace, StateSpaceParams};
 
 /// `[plant] kind = "state_space"`: P7, `ẋ = A x + B u + E d`, `y = C x + D u`; matrices as
@@ -69,13 +71,25 @@ fn matrix(
     Ok((flat, rows_of.len(), width))
 }
 
-fn state_space(
+/// The matrices of one table, each flattened row-major and its shape checked, with the
+/// dimensions `(n, m, p, q)`.
+#[derive(Debug, Clone, PartialEq)]
+struct Flat {
+    a: Vec<f64>,
+    b: Vec<f64>,
+    e: Option<Vec<f64>>,
+    c: Vec<f64>,
+    d: Option<Vec<f64>>,
+    dims: (usize, usize, usize, usize),
+}
+
+fn flat(
     a: &[Vec<f64>],
     b: &[Vec<f64>],
     e: Option<&[Vec<f64>]>,
     c: &[Vec<f64>],
     d: Option<&[Vec<f64>]>,
-) -> Result<StateSpace<f64>, ScenarioError> {
+) -> Result<Flat, ScenarioError> {
     let (a, n, _) = matrix("a", a, None, Some(a.len()), "A (n × n)")?;
     let (b, _, m) = matrix("b", b, Some(n), None, "B (n × m)")?;
     let e = e
@@ -85,18 +99,51 @@ fn state_space(
     let d = d
         .map(|d| matrix("d", d, Some(p), Some(m), "D (p × m)"))
         .transpose()?;
+    let q = e.as_ref().map_or(m, |(_, _, q)| *q);
+    Ok(Flat {
+        a,
+        b,
+        e: e.map(|(v, _, _)| v),
+        c,
+        d: d.map(|(v, _, _)| v),
+        dims: (n, m, p, q),
+    })
+}
+
+/// The plant of flattened matrices over `T` (each entry `T` of its `f64`).
+fn model<T: Real>(
+    f: &Flat,
+    a: &[T],
+    b: &[T],
+    e: Option<&[T]>,
+    c: &[T],
+    d: Option<&[T]>,
+) -> Result<StateSpace<T>, slidemode_core::ParamError> {
+    let (n, m, p, q) = f.dims;
     StateSpace::new(StateSpaceParams {
-        a: &a,
-        b: &b,
-        e: e.as_ref().map(|(v, _, _)| v.as_slice()),
-        c: &c,
-        d: d.as_ref().map(|(v, _, _)| v.as_slice()),
+        a,
+        b,
+        e,
+        c,
+        d,
         states: n,
         inputs: m,
         outputs: p,
-        disturbances: e.as_ref().map_or(m, |(_, _, q)| *q),
+        disturbances: q,
     })
-    .map_err(super::on_plant)
+}
+
+impl StateSpaceSpec {
+    /// The matrices, flattened and checked.
+    fn flat(&self) -> Result<Flat, ScenarioError> {
+        flat(
+            &self.a,
+            &self.b,
+            self.e.as_deref(),
+            &self.c,
+            self.d.as_deref(),
+        )
+    }
 }
 
 impl PlantKind for StateSpaceSpec {
@@ -105,13 +152,11 @@ impl PlantKind for StateSpaceSpec {
     const KEYS: &'static [KeyDoc] = generated_keys!(StateSpaceSpec);
 
     fn build(&self) -> Result<BoxedPlant, ScenarioError> {
-        Ok(Box::new(state_space(
-            &self.a,
-            &self.b,
-            self.e.as_deref(),
-            &self.c,
-            self.d.as_deref(),
-        )?))
+        let f = self.flat()?;
+        Ok(Box::new(
+            model(&f, &f.a, &f.b, f.e.as_deref(), &f.c, f.d.as_deref())
+                .map_err(super::on_plant)?,
+        ))
     }
 
     fn initial_state(&self) -> &[f64] {
@@ -125,5 +170,28 @@ impl PlantKind for StateSpaceSpec {
              undefined (it needs u'); use a differentiator (backward_difference, levant, ...)"
                 .to_string()
         })
+    }
+
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
+        let fs: Vec<Flat> = each
+            .iter()
+            .map(|s| s.flat().ok())
+            .collect::<Option<_>>()?;
+        let f: Vec<&Flat> = fs.iter().collect();
+        // The same shapes (and the same E and D given or not) in every run.
+        same(&f, |f| (f.dims, f.e.is_some(), f.d.is_some()))?;
+        let lifted = |entries: fn(&Flat) -> &[f64]| -> Vec<T> {
+            (0..entries(f[0]).len())
+                .map(|i| lift.gather(&f, |f| entries(f)[i]))
+                .collect()
+        };
+        let a = lifted(|f| &f.a);
+        let b = lifted(|f| &f.b);
+        let e = f[0].e.is_some().then(|| lifted(|f| f.e.as_deref().unwrap_or(&[])));
+        let c = lifted(|f| &f.c);
+        let d = f[0].d.is_some().then(|| lifted(|f| f.d.as_deref().unwrap_or(&[])));
+        Some(Box::new(
+            model(f[0], &a, &b, e.as_deref(), &c, d.as_deref()).ok()?,
+        ))
     }
 }

@@ -2,8 +2,9 @@
 //! coefficients by default ([`slidemode_plants::SurfaceVessel`]).
 
 use serde::Deserialize;
+use slidemode_core::Real;
 
-use super::{BoxedPlant, PlantKind};
+use super::{BoxedPlant, GenericPlant, Lift, PlantKind};
 use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
@@ -96,44 +97,83 @@ impl Default for SurfaceVesselSpec {
     }
 }
 
+impl SurfaceVesselSpec {
+    /// The model's parameters (the lockstep reads them too).
+    pub fn params(&self) -> VesselParams<f64> {
+        VesselParams {
+            mass: self.mass,
+            yaw_inertia: self.yaw_inertia,
+            cg_x: self.cg_x,
+            x_udot: self.x_udot,
+            y_vdot: self.y_vdot,
+            y_rdot: self.y_rdot,
+            n_vdot: self.n_vdot,
+            n_rdot: self.n_rdot,
+            x_u: self.x_u,
+            x_uu: self.x_uu,
+            x_uuu: self.x_uuu,
+            y_v: self.y_v,
+            y_vv: self.y_vv,
+            y_rv: self.y_rv,
+            y_r: self.y_r,
+            y_vr: self.y_vr,
+            y_rr: self.y_rr,
+            n_v: self.n_v,
+            n_vv: self.n_vv,
+            n_rv: self.n_rv,
+            n_r: self.n_r,
+            n_vr: self.n_vr,
+            n_rr: self.n_rr,
+        }
+    }
+}
+
 impl PlantKind for SurfaceVesselSpec {
     const NAME: &'static str = "surface_vessel";
     const SUMMARY: &'static str = "P13 3-DOF surface vessel (Fossen), CyberShip II coefficients by default; body-frame forces [N, N, N m], outputs north, east, heading; input matrix M R(psi)^T";
     const KEYS: &'static [KeyDoc] = generated_keys!(SurfaceVesselSpec);
 
     fn build(&self) -> Result<BoxedPlant, ScenarioError> {
-        let v = self;
         Ok(Box::new(
-            SurfaceVessel::new(VesselParams {
-                mass: v.mass,
-                yaw_inertia: v.yaw_inertia,
-                cg_x: v.cg_x,
-                x_udot: v.x_udot,
-                y_vdot: v.y_vdot,
-                y_rdot: v.y_rdot,
-                n_vdot: v.n_vdot,
-                n_rdot: v.n_rdot,
-                x_u: v.x_u,
-                x_uu: v.x_uu,
-                x_uuu: v.x_uuu,
-                y_v: v.y_v,
-                y_vv: v.y_vv,
-                y_rv: v.y_rv,
-                y_r: v.y_r,
-                y_vr: v.y_vr,
-                y_rr: v.y_rr,
-                n_v: v.n_v,
-                n_vv: v.n_vv,
-                n_rv: v.n_rv,
-                n_r: v.n_r,
-                n_vr: v.n_vr,
-                n_rr: v.n_rr,
-            })
-            .map_err(super::on_plant)?,
+            SurfaceVessel::new(self.params()).map_err(super::on_plant)?,
         ))
     }
 
     fn initial_state(&self) -> &[f64] {
         &self.initial_state
+    }
+
+    fn generic<T: Real>(each: &[&Self], lift: &Lift<T>) -> Option<GenericPlant<T>> {
+        let ps: Vec<_> = each.iter().map(|s| s.params()).collect();
+        let p: Vec<_> = ps.iter().collect();
+        let g = |f: fn(&VesselParams<f64>) -> f64| lift.gather(&p, f);
+        Some(Box::new(
+            SurfaceVessel::new(VesselParams {
+                mass: g(|q| q.mass),
+                yaw_inertia: g(|q| q.yaw_inertia),
+                cg_x: g(|q| q.cg_x),
+                x_udot: g(|q| q.x_udot),
+                y_vdot: g(|q| q.y_vdot),
+                y_rdot: g(|q| q.y_rdot),
+                n_vdot: g(|q| q.n_vdot),
+                n_rdot: g(|q| q.n_rdot),
+                x_u: g(|q| q.x_u),
+                x_uu: g(|q| q.x_uu),
+                x_uuu: g(|q| q.x_uuu),
+                y_v: g(|q| q.y_v),
+                y_vv: g(|q| q.y_vv),
+                y_rv: g(|q| q.y_rv),
+                y_r: g(|q| q.y_r),
+                y_vr: g(|q| q.y_vr),
+                y_rr: g(|q| q.y_rr),
+                n_v: g(|q| q.n_v),
+                n_vv: g(|q| q.n_vv),
+                n_rv: g(|q| q.n_rv),
+                n_r: g(|q| q.n_r),
+                n_vr: g(|q| q.n_vr),
+                n_rr: g(|q| q.n_rr),
+            })
+            .ok()?,
+        ))
     }
 }
