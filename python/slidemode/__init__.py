@@ -17,6 +17,7 @@ from __future__ import annotations
 from . import blocks
 from ._api import (
     CallablePlant,
+    Plant,
     DivergedError,
     Run,
     ScenarioError,
@@ -33,6 +34,7 @@ __all__ = [
     "blocks",
     "CallablePlant",
     "DivergedError",
+    "Plant",
     "Run",
     "ScenarioError",
     "differentiate",

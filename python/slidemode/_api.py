@@ -151,12 +151,81 @@ class Run:
         return fig
 
 
+@dataclass(frozen=True)
+class Plant:
+    """A scenario's ``[plant]`` table, built in Python: pass it as ``plant=`` to :func:`run` or
+    :func:`sweep` to replace the scenario's plant. :meth:`from_equations` writes a plant as
+    expressions (``kind = "equations"``), compiled by the Rust core: it runs at the speed of the
+    built-in plants, in SIMD lanes in sweeps, and ``plant.parameters.NAME`` is a key path for
+    overrides and sweeps. ``slidemode list plant.equations`` documents the grammar.
+    """
+
+    #: The ``[plant]`` table.
+    table: dict[str, Any]
+
+    @classmethod
+    def from_equations(
+        cls,
+        states: Sequence[str],
+        rhs: Sequence[str],
+        inputs: Sequence[str] = ("u",),
+        parameters: Optional[Mapping[str, float]] = None,
+        outputs: Optional[Sequence[str]] = None,
+        disturbances: Sequence[str] = (),
+        initial_state: Optional[Sequence[float]] = None,
+        state_units: Optional[Sequence[str]] = None,
+        input_units: Optional[Sequence[str]] = None,
+        disturbance_units: Optional[Sequence[str]] = None,
+        output_units: Optional[Sequence[str]] = None,
+        input_matrix: Optional[Sequence[str]] = None,
+    ) -> "Plant":
+        """``x' = rhs(t, x, u, w)`` with one expression per state, e.g.
+        ``Plant.from_equations(["x", "v"], ["v", "(u - k*x - c*v)/m"],
+        parameters={"m": 1.0, "k": 20.0, "c": 0.5})``. ``outputs`` are expressions of ``t``,
+        the states and the inputs (default the first state); ``input_matrix`` the nominal gain
+        ``B(y)`` (``u = B a``, row-major inputs × outputs) as expressions of the parameters and
+        the output states; ``initial_state`` defaults to zeros. The expressions are checked
+        when the scenario is built: errors name the key (``plant.rhs[1]``) and the column."""
+        table: dict[str, Any] = {
+            "kind": "equations",
+            "states": [str(n) for n in states],
+            "inputs": [str(n) for n in inputs],
+            "rhs": [str(e) for e in rhs],
+            "initial_state": [float(v) for v in (initial_state if initial_state is not None else [0.0] * len(states))],
+        }
+        if parameters:
+            table["parameters"] = {str(k): float(v) for k, v in parameters.items()}
+        if disturbances:
+            table["disturbances"] = [str(n) for n in disturbances]
+        optional = {
+            "outputs": outputs,
+            "state_units": state_units,
+            "input_units": input_units,
+            "disturbance_units": disturbance_units,
+            "output_units": output_units,
+            "input_matrix": input_matrix,
+        }
+        for k, v in optional.items():
+            if v is not None:
+                table[k] = [str(x) for x in v]
+        return cls(table)
+
+
+def _with_plant(text: str, plant: "Plant") -> str:
+    """The scenario text with its ``[plant]`` table replaced."""
+    table = tomllib.loads(text)
+    table["plant"] = dict(plant.table)
+    return _toml.dumps(table)
+
+
 @dataclass
 class CallablePlant:
     """A plant from a Python callable: ``rhs(t, x, u) -> dx`` (``rhs(t, x, u, w)`` when it has
     disturbance channels), with ``x``, ``u``, ``w`` lists of floats and ``dx`` a sequence of
     ``len(states)`` floats. The slow path: one Python call per integrator stage (four per RK4
-    step), about a microsecond each on top of the model's own cost.
+    step), about a microsecond each on top of the model's own cost, and one run at a time (the
+    interpreter's lock). For a model written as formulas, :meth:`Plant.from_equations` runs at
+    compiled speed.
 
     ``outputs`` are indices of measured states (``y_i = x[outputs[i]]``); ``input_matrix``
     (outputs × inputs, row-major) is the nominal input gain that ``controller.input_gain =
@@ -194,14 +263,15 @@ def run(
     scenario: ScenarioLike,
     overrides: Optional[Mapping[str, Any]] = None,
     outputs: Optional[Sequence[str]] = None,
-    plant: Optional[CallablePlant] = None,
+    plant: Optional[Union[CallablePlant, "Plant"]] = None,
 ) -> Run:
     """Runs a scenario (a path, a TOML string or a dict) with key-path ``overrides``.
 
     ``overrides`` maps key paths to values, as ``slidemode run --set`` and sweeps name them:
     ``{"controller.law.kp[0]": 55.0}`` or ``{"controller.law.kp": [55.0]}``. ``outputs`` picks
     ``"timeseries"`` and/or ``"metrics"`` (default both; metrics only skips the record).
-    ``plant`` (a :class:`CallablePlant`) replaces the scenario's ``[plant]`` table. Raises
+    ``plant`` (a :class:`Plant` or a :class:`CallablePlant`) replaces the scenario's ``[plant]``
+    table. Raises
     :class:`ScenarioError` for a refused scenario and :class:`DivergedError` for a diverged
     run; an exception raised by a callable plant is re-raised as it is. Ctrl-C stops the run
     within about 50 ms (``KeyboardInterrupt``).
@@ -212,6 +282,8 @@ def run(
         raise ValueError(f"outputs: unknown {sorted(unknown)}; valid: 'timeseries', 'metrics'")
     text = _scenario_text(scenario)
     series = "timeseries" in wanted
+    if isinstance(plant, Plant):
+        text, plant = _with_plant(text, plant), None
     if plant is None:
         names, units, data, metrics, resolved = _call(_native.run, text, _assignments(overrides), series)
     else:
@@ -295,6 +367,7 @@ def sweep(
     overrides: Optional[Mapping[str, Any]] = None,
     chunk_size: Optional[int] = None,
     threads: int = 0,
+    plant: Optional["Plant"] = None,
 ) -> pd.DataFrame:
     """Runs a sweep and returns the rows of ``summary.csv`` as a DataFrame.
 
@@ -305,9 +378,15 @@ def sweep(
     runs are split into chunks of ``chunk_size`` (default: eight per worker), one task each; the
     result is identical to the local one (the same per-run seeds; rows in run order).
     ``overrides`` apply to every run (as ``[set]`` in a sweep file). Ctrl-C stops a local sweep
-    within about 50 ms (``KeyboardInterrupt``; no run is started after it).
+    within about 50 ms (``KeyboardInterrupt``; no run is started after it). ``plant`` (a
+    :class:`Plant`) replaces the scenario's ``[plant]`` table; its parameters are key paths
+    (``"plant.parameters.m"``).
     """
     text = _scenario_text(scenario)
+    if plant is not None:
+        if not isinstance(plant, Plant):
+            raise TypeError("sweep(plant=...) takes a slidemode.Plant; a CallablePlant runs one run at a time through slidemode.run")
+        text = _with_plant(text, plant)
     sets = _assignments(overrides)
     sweep_text = _sweep_text(parameters, runs, seed)
     if client is None:
