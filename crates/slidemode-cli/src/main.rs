@@ -95,13 +95,28 @@ enum Command {
         /// The scenario file (TOML; `-` reads stdin).
         file: PathBuf,
         /// The state, one value per state, comma-separated (default plant.initial_state).
-        #[arg(long, value_name = "X", value_delimiter = ',', allow_hyphen_values = true)]
+        #[arg(
+            long,
+            value_name = "X",
+            value_delimiter = ',',
+            allow_hyphen_values = true
+        )]
         at: Option<Vec<f64>>,
         /// The input, one value per input (default 0).
-        #[arg(long, value_name = "U", value_delimiter = ',', allow_hyphen_values = true)]
+        #[arg(
+            long,
+            value_name = "U",
+            value_delimiter = ',',
+            allow_hyphen_values = true
+        )]
         input: Option<Vec<f64>>,
         /// The disturbance, one value per channel (default 0).
-        #[arg(long, value_name = "W", value_delimiter = ',', allow_hyphen_values = true)]
+        #[arg(
+            long,
+            value_name = "W",
+            value_delimiter = ',',
+            allow_hyphen_values = true
+        )]
         disturbance: Option<Vec<f64>>,
         /// Print JSON instead of tables.
         #[arg(long)]

@@ -588,16 +588,33 @@ pub fn linearization_text(lin: &slidemode_sim::linearize::Linearization) -> Stri
     let units: Vec<String> = lin.states.iter().map(|c| rate(&c.unit)).collect();
     out.push_str(&format!(
         "  f(t, x, u, w) = [{}]{}\n",
-        lin.f.iter().zip(&units).map(|(v, u)| format!("{v} {u}")).collect::<Vec<_>>().join(", "),
-        if lin.f.iter().all(|v| *v == 0.0) { " (an equilibrium)" } else { " (not an equilibrium)" }
+        lin.f
+            .iter()
+            .zip(&units)
+            .map(|(v, u)| format!("{v} {u}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        if lin.f.iter().all(|v| *v == 0.0) {
+            " (an equilibrium)"
+        } else {
+            " (not an equilibrium)"
+        }
     ));
     let table = |title: &str, rows: &[Channel], cols: &[Channel], m: &[Vec<f64>]| -> String {
         if cols.is_empty() || rows.is_empty() {
             return format!("\n{title}: empty\n");
         }
-        let cells: Vec<Vec<String>> = m.iter().map(|r| r.iter().map(|v| format!("{v:.6e}")).collect()).collect();
+        let cells: Vec<Vec<String>> = m
+            .iter()
+            .map(|r| r.iter().map(|v| format!("{v:.6e}")).collect())
+            .collect();
         let w0 = rows.iter().map(|c| c.name.len()).max().unwrap_or(0);
-        let width = |j: usize| cols[j].name.len().max(cells.iter().map(|r| r[j].len()).max().unwrap_or(0));
+        let width = |j: usize| {
+            cols[j]
+                .name
+                .len()
+                .max(cells.iter().map(|r| r[j].len()).max().unwrap_or(0))
+        };
         let mut t = format!("\n{title}\n  {:w0$}", "");
         for (j, c) in cols.iter().enumerate() {
             t.push_str(&format!("  {:>w$}", c.name, w = width(j)));
@@ -625,7 +642,12 @@ pub fn linearization_text(lin: &slidemode_sim::linearize::Linearization) -> Stri
         if z.im == 0.0 {
             out.push_str(&format!("\n  {:.6e}", z.re));
         } else {
-            out.push_str(&format!("\n  {:.6e} {} {:.6e}i", z.re, if z.im < 0.0 { "-" } else { "+" }, z.im.abs()));
+            out.push_str(&format!(
+                "\n  {:.6e} {} {:.6e}i",
+                z.re,
+                if z.im < 0.0 { "-" } else { "+" },
+                z.im.abs()
+            ));
         }
     }
     out

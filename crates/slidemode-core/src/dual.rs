@@ -277,7 +277,14 @@ macro_rules! steps {
 
 impl Float for Dual {
     constants!(Float: nan, infinity, neg_infinity, neg_zero, min_value, min_positive_value, epsilon, max_value);
-    tests!(is_nan, is_infinite, is_finite, is_normal, is_sign_positive, is_sign_negative);
+    tests!(
+        is_nan,
+        is_infinite,
+        is_finite,
+        is_normal,
+        is_sign_positive,
+        is_sign_negative
+    );
     steps!(floor, ceil, round, trunc, signum);
 
     fn classify(self) -> FpCategory {
@@ -443,7 +450,10 @@ mod tests {
         let ad = f(Dual::variable(x)).du;
         let h = 1e-6 * x.abs().max(1.0);
         let fd = (f(Dual::constant(x + h)).re - f(Dual::constant(x - h)).re) / (2.0 * h);
-        assert!((ad - fd).abs() <= 1e-6 * (1.0 + fd.abs()), "{ad} vs {fd} at {x}");
+        assert!(
+            (ad - fd).abs() <= 1e-6 * (1.0 + fd.abs()),
+            "{ad} vs {fd} at {x}"
+        );
     }
 
     #[test]
@@ -454,7 +464,10 @@ mod tests {
             check(|v| math::atan2(v, Dual::lit(0.7)) + math::atan(v), x);
             check(|v| sig(v, Dual::lit(0.5)), x);
             check(|v| Float::powi(v, 3) - Float::sqrt(v * v + Dual::one()), x);
-            check(|v| Float::asin(v / Dual::lit(3.0)) + Float::sinh(v) + Float::cbrt(v), x);
+            check(
+                |v| Float::asin(v / Dual::lit(3.0)) + Float::sinh(v) + Float::cbrt(v),
+                x,
+            );
             check(|v| math::powf(Dual::lit(2.0), v) + math::ln(v * v), x);
         }
         // Branches take the piece the point is on; piecewise constants have slope 0.

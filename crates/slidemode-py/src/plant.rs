@@ -1,48 +1,12 @@
 //! A plant whose right-hand side is a Python callable (the slow path: one Python call per
 //! integrator stage), for `slidemode.run(..., plant=slidemode.CallablePlant(...))`.
 
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Mutex};
 
 use pyo3::prelude::*;
 use slidemode_plants::{Plant, SignalInfo};
+use slidemode_sim::kinds::plants::signal_tables::intern;
 use slidemode_sim::scenario::ExternalPlantSpec;
-
-/// Signal tables live for the program (the `Plant` trait hands out `'static` slices); equal
-/// tables are shared, so repeated runs do not grow memory.
-type Tables = HashMap<Vec<(String, String)>, &'static [SignalInfo]>;
-
-fn intern(names: &[String], units: &[String]) -> &'static [SignalInfo] {
-    static TABLES: OnceLock<Mutex<Tables>> = OnceLock::new();
-    let key: Vec<(String, String)> = names
-        .iter()
-        .zip(
-            units
-                .iter()
-                .map(String::as_str)
-                .chain(std::iter::repeat("-")),
-        )
-        .map(|(n, u)| (n.clone(), u.to_string()))
-        .collect();
-    let mut tables = TABLES
-        .get_or_init(Default::default)
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
-    if let Some(t) = tables.get(&key) {
-        return t;
-    }
-    let table: &'static [SignalInfo] = Box::leak(
-        key.iter()
-            .map(|(n, u)| SignalInfo {
-                name: Box::leak(n.clone().into_boxed_str()),
-                unit: Box::leak(u.clone().into_boxed_str()),
-            })
-            .collect::<Vec<_>>()
-            .into_boxed_slice(),
-    );
-    tables.insert(key, table);
-    table
-}
 
 pub struct PyPlant {
     rhs: Py<PyAny>,

@@ -166,7 +166,10 @@ fn built_in_plants_written_as_equations_give_their_trajectories_bit_for_bit() {
         };
         let equations = with_plant(case.scenario, &case.plant, case.derivative);
         let worst = largest_difference(&built_in, &equations);
-        println!("{}: largest state difference {worst:e} of its range", case.scenario);
+        println!(
+            "{}: largest state difference {worst:e} of its range",
+            case.scenario
+        );
         // The same operations in the same order, with the same functions: the same bits.
         assert_eq!(worst, 0.0, "{}", case.scenario);
     }
@@ -177,9 +180,12 @@ fn equations_jacobians_by_dual_numbers_equal_the_built_in_plants() {
     use slidemode_sim::linearize::{linearize, OperatingPoint};
     for case in cases() {
         let built_in = slidemode_sim::Scenario::from_toml(&text(case.scenario)).unwrap();
-        let equations =
-            slidemode_sim::Scenario::from_toml(&with_plant(case.scenario, &case.plant, case.derivative))
-                .unwrap();
+        let equations = slidemode_sim::Scenario::from_toml(&with_plant(
+            case.scenario,
+            &case.plant,
+            case.derivative,
+        ))
+        .unwrap();
         // Away from the initial state, with an input and a disturbance, so every term counts.
         let (x, _) = built_in.plant.build(None).unwrap();
         let n = x.states().len();
@@ -188,14 +194,29 @@ fn equations_jacobians_by_dual_numbers_equal_the_built_in_plants() {
             u: Some(vec![0.7; x.inputs().len()]),
             w: Some(vec![-0.2; x.disturbances().len()]),
         };
-        let (a, b) = (linearize(&built_in, &at).unwrap(), linearize(&equations, &at).unwrap());
-        assert_eq!((&a.a, &a.b, &a.e, &a.c, &a.d), (&b.a, &b.b, &b.e, &b.c, &b.d), "{}", case.scenario);
+        let (a, b) = (
+            linearize(&built_in, &at).unwrap(),
+            linearize(&equations, &at).unwrap(),
+        );
+        assert_eq!(
+            (&a.a, &a.b, &a.e, &a.c, &a.d),
+            (&b.a, &b.b, &b.e, &b.c, &b.d),
+            "{}",
+            case.scenario
+        );
         assert_eq!(a.f, b.f, "{}", case.scenario);
     }
     // The pendulum's own linearization: A = [[0, 1], [-(m g l / 2J) cos θ, -b/J]], B = [0, 1/J].
     let s = slidemode_sim::Scenario::from_toml(&text("scenarios/pendulum_pd.toml")).unwrap();
     let theta: f64 = 0.4;
-    let lin = linearize(&s, &OperatingPoint { x: Some(vec![theta, 0.0]), ..Default::default() }).unwrap();
+    let lin = linearize(
+        &s,
+        &OperatingPoint {
+            x: Some(vec![theta, 0.0]),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let (m, l, g, b, j) = (1.1, 1.0, 9.81, 0.18, 1.1);
     let expected = -(m * g * l / (2.0 * j)) * slidemode_core::math::cos(theta);
     assert_eq!(lin.a, vec![vec![0.0, 1.0], vec![expected, -b / j]]);
@@ -225,7 +246,10 @@ fn a_sweep_over_a_parameter_runs_in_lanes_with_each_runs_scalar_bits() {
         .iter()
         .map(|m| Variant {
             seed: None,
-            overrides: vec![(KeyPath::parse("plant.parameters.m").unwrap(), toml::Value::Float(*m))],
+            overrides: vec![(
+                KeyPath::parse("plant.parameters.m").unwrap(),
+                toml::Value::Float(*m),
+            )],
         })
         .collect();
     let run = |lockstep: bool| {
@@ -241,22 +265,40 @@ fn a_sweep_over_a_parameter_runs_in_lanes_with_each_runs_scalar_bits() {
             .unwrap();
         let text: Vec<String> = outcomes
             .iter()
-            .map(|o| format!("{:?} {}", o.status, serde_json::to_string(&o.metrics).unwrap()))
+            .map(|o| {
+                format!(
+                    "{:?} {}",
+                    o.status,
+                    serde_json::to_string(&o.metrics).unwrap()
+                )
+            })
             .collect();
         (text, hook.0.load(Ordering::Relaxed))
     };
     let (lanes, in_lanes) = run(true);
     let (alone, _) = run(false);
-    assert_eq!(in_lanes, variants.len(), "every run of the sweep ran in lanes");
+    assert_eq!(
+        in_lanes,
+        variants.len(),
+        "every run of the sweep ran in lanes"
+    );
     assert_eq!(lanes, alone);
     assert_ne!(lanes[0], lanes[1], "the masses change the runs");
 }
 
 /// A scenario whose plant has `key = value` in place of the mass-spring-damper's.
 fn edited(key: &str, value: &str) -> String {
-    let mut doc: toml::Table = text("scenarios/mass_spring_damper_super_twisting.toml").parse().unwrap();
+    let mut doc: toml::Table = text("scenarios/mass_spring_damper_super_twisting.toml")
+        .parse()
+        .unwrap();
     let plant = doc["plant"].as_table_mut().unwrap();
-    plant.insert(key.into(), value.parse::<toml::Table>().map(|t| t["v"].clone()).unwrap());
+    plant.insert(
+        key.into(),
+        value
+            .parse::<toml::Table>()
+            .map(|t| t["v"].clone())
+            .unwrap(),
+    );
     toml::to_string(&doc).unwrap()
 }
 
@@ -283,7 +325,10 @@ fn bad_expressions_get_the_key_path_and_the_column() {
         ("u, x", "outside a function call"),
         ("u x", "operator between two values"),
         ("2x", "2*x"),
-        ("u - kk*x", "unknown symbol 'kk' at column 5; known: c, k, m, x, v, u, w, t, pi"),
+        (
+            "u - kk*x",
+            "unknown symbol 'kk' at column 5; known: c, k, m, x, v, u, w, t, pi",
+        ),
         ("foo(x)", "unknown function 'foo'"),
         ("sin(x, v)", "sin takes 1 argument, got 2"),
         ("atan2(x)", "atan2 takes 2 arguments, got 1"),
@@ -330,7 +375,10 @@ fn bad_expressions_get_the_key_path_and_the_column() {
     assert!(cases.len() >= 50);
     for (expression, expected) in cases {
         let message = rhs_error(expression);
-        assert!(message.contains("`plant.rhs[1]`"), "{expression}: {message}");
+        assert!(
+            message.contains("`plant.rhs[1]`"),
+            "{expression}: {message}"
+        );
         assert!(message.contains(expected), "`{expression}`: {message}");
         assert!(message.contains("column"), "{expression}: {message}");
     }
@@ -354,40 +402,97 @@ fn bad_declarations_name_their_key() {
         }
     };
     let cases: &[(&str, &str, &str)] = &[
-        ("states", r#"["x", "x"]"#, "`plant.states[1]`: 'x' is already declared at plant.states[0]"),
-        ("states", r#"["x", "u"]"#, "`plant.inputs[0]`: 'u' is already declared"),
+        (
+            "states",
+            r#"["x", "x"]"#,
+            "`plant.states[1]`: 'x' is already declared at plant.states[0]",
+        ),
+        (
+            "states",
+            r#"["x", "u"]"#,
+            "`plant.inputs[0]`: 'u' is already declared",
+        ),
         ("states", r#"["t", "v"]"#, "reserved"),
         ("states", r#"["sin", "v"]"#, "reserved"),
         ("states", r#"["2x", "v"]"#, "is not a name"),
         ("states", "[]", "at least one state"),
-        ("rhs", r#"["v"]"#, "`plant.rhs`: has 1 expressions for 2 states (x, v)"),
-        ("outputs", r#"["w"]"#, "`plant.outputs[0]`: 'w' cannot be read here"),
+        (
+            "rhs",
+            r#"["v"]"#,
+            "`plant.rhs`: has 1 expressions for 2 states (x, v)",
+        ),
+        (
+            "outputs",
+            r#"["w"]"#,
+            "`plant.outputs[0]`: 'w' cannot be read here",
+        ),
         ("outputs", r#"["q"]"#, "unknown symbol 'q'"),
         ("outputs", "[]", "at least one output"),
-        ("input_matrix", r#"["v"]"#, "'v' cannot be read here: B(y) reads"),
-        ("input_matrix", r#"["m", "m"]"#, "B(y) is inputs × outputs = 1 × 1"),
-        ("parameters", "{ m = 1.0, k = 20.0, c = 0.5, q = 3.0 }", "`plant.parameters.q`: no expression reads it"),
-        ("parameters", "{ m = 1.0, k = 20.0, c = 0.5, x = 3.0 }", "already declared"),
+        (
+            "input_matrix",
+            r#"["v"]"#,
+            "'v' cannot be read here: B(y) reads",
+        ),
+        (
+            "input_matrix",
+            r#"["m", "m"]"#,
+            "B(y) is inputs × outputs = 1 × 1",
+        ),
+        (
+            "parameters",
+            "{ m = 1.0, k = 20.0, c = 0.5, q = 3.0 }",
+            "`plant.parameters.q`: no expression reads it",
+        ),
+        (
+            "parameters",
+            "{ m = 1.0, k = 20.0, c = 0.5, x = 3.0 }",
+            "already declared",
+        ),
         ("state_units", r#"["m"]"#, "has 1 units for 2 names"),
-        ("initial_state", "[0.0]", "`plant.initial_state`: must have 2 entries"),
-        ("disturbances", r#"["w", "w2"]"#, "`plant.disturbance_units`: has 1 units for 2 names"),
-        ("inputs", r#"["u", "u2"]"#, "`plant.input_units`: has 1 units for 2 names"),
+        (
+            "initial_state",
+            "[0.0]",
+            "`plant.initial_state`: must have 2 entries",
+        ),
+        (
+            "disturbances",
+            r#"["w", "w2"]"#,
+            "`plant.disturbance_units`: has 1 units for 2 names",
+        ),
+        (
+            "inputs",
+            r#"["u", "u2"]"#,
+            "`plant.input_units`: has 1 units for 2 names",
+        ),
     ];
     for (key, value, expected) in cases {
         let message = load(key, value);
         assert!(message.contains(expected), "{key} = {value}: {message}");
     }
     // A declared disturbance no expression reads.
-    let mut doc: toml::Table = edited("disturbances", r#"v = ["w", "w2"]"#).parse().unwrap();
-    doc["plant"].as_table_mut().unwrap().remove("disturbance_units");
+    let mut doc: toml::Table = edited("disturbances", r#"v = ["w", "w2"]"#)
+        .parse()
+        .unwrap();
+    doc["plant"]
+        .as_table_mut()
+        .unwrap()
+        .remove("disturbance_units");
     let Err(e) = slidemode_sim::load(&toml::to_string(&doc).unwrap()) else {
         panic!("an unread disturbance was accepted");
     };
-    assert!(e.to_string().contains("`plant.disturbances[1]`: no rhs expression reads 'w2'"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("`plant.disturbances[1]`: no rhs expression reads 'w2'"),
+        "{e}"
+    );
     // A measured rate the outputs do not define: the output reads the input.
-    let scenario = edited("outputs", r#"v = ["x + 0*u"]"#).replace("kind = \"levant\"", "kind = \"measured\"");
+    let scenario =
+        edited("outputs", r#"v = ["x + 0*u"]"#).replace("kind = \"levant\"", "kind = \"measured\"");
     let mut doc: toml::Table = scenario.parse().unwrap();
-    doc.insert("derivative".into(), toml::Value::Table("kind = \"measured\"".parse().unwrap()));
+    doc.insert(
+        "derivative".into(),
+        toml::Value::Table("kind = \"measured\"".parse().unwrap()),
+    );
     let Err(e) = slidemode_sim::load(&toml::to_string(&doc).unwrap()) else {
         panic!("a feedthrough output with `measured` was accepted");
     };
@@ -399,7 +504,14 @@ fn bad_declarations_name_their_key() {
 fn a_non_finite_expression_stops_the_run_as_a_divergence() {
     // sqrt of a negative position: NaN as soon as x < 0.
     let scenario = edited("rhs", r#"v = ["v", "(u + w - k*x - c*v)/m + sqrt(x)"]"#);
-    let e = slidemode_sim::load(&scenario).unwrap().run(&mut |_, _| {}).unwrap_err();
+    let e = slidemode_sim::load(&scenario)
+        .unwrap()
+        .run(&mut |_, _| {})
+        .unwrap_err();
     // The expression and the column of the first non-finite value: `sqrt` at column 25.
-    assert!(e.to_string().contains("non-finite (first non-finite value: plant.rhs[1] at column 25)"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("non-finite (first non-finite value: plant.rhs[1] at column 25)"),
+        "{e}"
+    );
 }

@@ -62,7 +62,10 @@ fn main() {
         println!("({steps} RK4 steps of {DT} s per run; ratio = slidemode / C, lower is faster)");
         let ns = |name: &str| measured.iter().find(|(n, _)| *n == name).map(|(_, v)| *v);
         if let (Some(e), Some(b)) = (ns("pendulum_pd_equations"), ns("pendulum_pd")) {
-            println!("equations pendulum / built-in pendulum (PD loop): {:.3}", e / b);
+            println!(
+                "equations pendulum / built-in pendulum (PD loop): {:.3}",
+                e / b
+            );
         }
     }
     if only.as_deref().is_some_and(|o| o != "batch") {

@@ -667,7 +667,9 @@ pub(crate) fn accumulate<L: Pipeline>(
         }
         if let Err(mut e) = plan.check(k + 1, &x) {
             if !e.value.is_finite() {
-                e.origin = lp.plant_origin().map(|(at, column)| format!("{at} at column {column}"));
+                e.origin = lp
+                    .plant_origin()
+                    .map(|(at, column)| format!("{at} at column {column}"));
             }
             diverged!(e, k + 1);
         }

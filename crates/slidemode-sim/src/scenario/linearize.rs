@@ -93,7 +93,12 @@ fn channels(info: &[slidemode_plants::SignalInfo]) -> Vec<Channel> {
         .collect()
 }
 
-fn point(key: &str, given: Option<&Vec<f64>>, default: Vec<f64>, names: &[Channel]) -> Result<Vec<f64>, ScenarioError> {
+fn point(
+    key: &str,
+    given: Option<&Vec<f64>>,
+    default: Vec<f64>,
+    names: &[Channel],
+) -> Result<Vec<f64>, ScenarioError> {
     let Some(v) = given else {
         return Ok(default);
     };
@@ -101,7 +106,12 @@ fn point(key: &str, given: Option<&Vec<f64>>, default: Vec<f64>, names: &[Channe
         let list: Vec<&str> = names.iter().map(|c| c.name.as_str()).collect();
         return Err(ScenarioError::new(
             key,
-            format!("needs {} values ({}), got {}", names.len(), list.join(", "), v.len()),
+            format!(
+                "needs {} values ({}), got {}",
+                names.len(),
+                list.join(", "),
+                v.len()
+            ),
         ));
     }
     for (i, x) in v.iter().enumerate() {
@@ -126,7 +136,12 @@ pub fn linearize(scenario: &Scenario, at: &OperatingPoint) -> Result<Linearizati
     let inputs = channels(plant.inputs());
     let disturbances = channels(plant.disturbances());
     let outputs = channels(plant.outputs());
-    let (n, m, q, p) = (states.len(), inputs.len(), disturbances.len(), outputs.len());
+    let (n, m, q, p) = (
+        states.len(),
+        inputs.len(),
+        disturbances.len(),
+        outputs.len(),
+    );
     let x = point("--at", at.x.as_ref(), x0, &states)?;
     let u = point("--input", at.u.as_ref(), vec![0.0; m], &inputs)?;
     let w = point("--disturbance", at.w.as_ref(), vec![0.0; q], &disturbances)?;
@@ -136,7 +151,13 @@ pub fn linearize(scenario: &Scenario, at: &OperatingPoint) -> Result<Linearizati
     let seeded = |v: &[f64], j: Option<usize>| -> Vec<Dual> {
         v.iter()
             .enumerate()
-            .map(|(i, r)| if Some(i) == j { Dual::variable(*r) } else { Dual::constant(*r) })
+            .map(|(i, r)| {
+                if Some(i) == j {
+                    Dual::variable(*r)
+                } else {
+                    Dual::constant(*r)
+                }
+            })
             .collect()
     };
     let mut a = vec![vec![0.0; n]; n];
@@ -147,10 +168,17 @@ pub fn linearize(scenario: &Scenario, at: &OperatingPoint) -> Result<Linearizati
     let mut f = vec![0.0; n];
     let mut dx = vec![Dual::constant(0.0); n];
     let mut dy = vec![Dual::constant(0.0); p];
-    let directions = (0..n).map(|j| (0, j)).chain((0..m).map(|j| (1, j))).chain((0..q).map(|j| (2, j)));
+    let directions = (0..n)
+        .map(|j| (0, j))
+        .chain((0..m).map(|j| (1, j)))
+        .chain((0..q).map(|j| (2, j)));
     for (which, j) in directions {
         let pick = |k: usize| (which == k).then_some(j);
-        let (xs, us, ws) = (seeded(&x, pick(0)), seeded(&u, pick(1)), seeded(&w, pick(2)));
+        let (xs, us, ws) = (
+            seeded(&x, pick(0)),
+            seeded(&u, pick(1)),
+            seeded(&w, pick(2)),
+        );
         dual.rhs(t, &xs, &us, &ws, &mut dx);
         let into = match which {
             0 => &mut a,
@@ -186,7 +214,10 @@ pub fn linearize(scenario: &Scenario, at: &OperatingPoint) -> Result<Linearizati
         let matrix = Matrix::from_rows(n, n, &flat).expect("n ≤ MAX_DIM");
         let mut out = [Complex { re: 0.0, im: 0.0 }; MAX_DIM];
         if let Ok(k) = eigenvalues(&matrix, &mut out) {
-            values = out[..k].iter().map(|z| Eigenvalue { re: z.re, im: z.im }).collect();
+            values = out[..k]
+                .iter()
+                .map(|z| Eigenvalue { re: z.re, im: z.im })
+                .collect();
         }
     }
     Ok(Linearization {

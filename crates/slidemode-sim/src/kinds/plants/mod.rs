@@ -117,7 +117,10 @@ impl<K: PlantKind> AnyPlant for K {
     }
     fn lanes(&self, each: &[&PlantSpec]) -> Option<LanePlant> {
         let each: Vec<&K> = each.iter().map(|s| s.get::<K>()).collect::<Option<_>>()?;
-        K::generic(&each, &Lift(&|v: &[f64]| Lanes(core::array::from_fn(|j| v[j]))))
+        K::generic(
+            &each,
+            &Lift(&|v: &[f64]| Lanes(core::array::from_fn(|j| v[j]))),
+        )
     }
     fn dual(&self) -> Option<GenericPlant<Dual>> {
         K::generic(&[self], &Lift(&|v: &[f64]| Dual::constant(v[0])))

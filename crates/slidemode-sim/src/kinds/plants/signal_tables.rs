@@ -15,7 +15,12 @@ pub fn intern(names: &[String], units: &[String]) -> &'static [SignalInfo] {
     static TABLES: OnceLock<Mutex<Tables>> = OnceLock::new();
     let key: Vec<(String, String)> = names
         .iter()
-        .zip(units.iter().map(String::as_str).chain(std::iter::repeat("-")))
+        .zip(
+            units
+                .iter()
+                .map(String::as_str)
+                .chain(std::iter::repeat("-")),
+        )
         .map(|(n, u)| (n.clone(), u.to_string()))
         .collect();
     let mut tables = TABLES
