@@ -328,7 +328,7 @@ impl Program {
     }
 
     /// Every expression's value into `out` (`out.len()` = the number of expressions).
-    #[inline]
+    #[inline(always)]
     pub fn eval<T: Real>(&self, pool: &[T], t: T, x: &[T], u: &[T], w: &[T], out: &mut [T]) {
         let slots = self.slots();
         if slots <= 16 {
@@ -338,16 +338,22 @@ impl Program {
         } else if slots <= STACK_SLOTS {
             self.eval_on::<T, STACK_SLOTS>(pool, t, x, u, w, out);
         } else {
-            let mut r = vec![T::zero(); slots];
-            self.load(&mut r, pool, t, x, u, w);
-            let base = self.first_temporary();
-            for (k, ins) in self.code.iter().enumerate() {
-                let [a, b, c] = ins.args.map(|s| s as usize);
-                r[base + k] = apply(ins.op, r[a], r[b], r[c]);
-            }
-            for (o, s) in out.iter_mut().zip(&self.results) {
-                *o = r[*s as usize];
-            }
+            self.eval_on_heap(pool, t, x, u, w, out);
+        }
+    }
+
+    /// [`Self::eval`] for programs of more than [`STACK_SLOTS`] slots.
+    #[inline(never)]
+    fn eval_on_heap<T: Real>(&self, pool: &[T], t: T, x: &[T], u: &[T], w: &[T], out: &mut [T]) {
+        let mut r = vec![T::zero(); self.slots()];
+        self.load(&mut r, pool, t, x, u, w);
+        let base = self.first_temporary();
+        for (k, ins) in self.code.iter().enumerate() {
+            let [a, b, c] = ins.args.map(|s| s as usize);
+            r[base + k] = apply(ins.op, r[a], r[b], r[c]);
+        }
+        for (o, s) in out.iter_mut().zip(&self.results) {
+            *o = r[*s as usize];
         }
     }
 
