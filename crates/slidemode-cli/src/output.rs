@@ -472,91 +472,6 @@ impl RowSink for Tee<'_> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn dot_dot_is_resolved_on_the_text() {
-        assert_eq!(lexical(Path::new("a/missing/../b")), PathBuf::from("a/b"));
-        assert_eq!(lexical(Path::new("./x/./y")), PathBuf::from("x/y"));
-        assert_eq!(lexical(Path::new("../x")), PathBuf::from("../x"));
-        assert_eq!(lexical(Path::new("/a/../b")), PathBuf::from("/b"));
-    }
-
-    fn fresh(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("slidemode-out-{}-{name}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).unwrap();
-        dir
-    }
-
-    fn names(dir: &Path) -> Vec<String> {
-        let mut v: Vec<String> = fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        v.sort();
-        v
-    }
-
-    #[test]
-    fn a_force_that_cannot_remove_the_earlier_folder_fails_and_rolls_back() {
-        let dir = fresh("rollback");
-        let target = dir.join("t");
-        fs::create_dir(&target).unwrap();
-        fs::write(target.join("old.txt"), b"earlier").unwrap();
-        let mut staging = Staging::new(&target, true, &[]).unwrap();
-        staging.write("new.txt", b"new").unwrap();
-        let denied = |_: &Path| Err(std::io::Error::other("denied"));
-        let e = staging.commit_with(denied).unwrap_err();
-        assert!(
-            e.contains("cannot remove the earlier") && e.contains("denied"),
-            "{e}"
-        );
-        // The earlier folder is back whole; no staging, lock or set-aside folder is left.
-        assert_eq!(names(&target), ["old.txt"]);
-        assert_eq!(names(&dir), ["t"]);
-        let _ = fs::remove_dir_all(&dir);
-    }
-
-    #[cfg(unix)]
-    #[test]
-    fn out_at_a_link_writes_into_the_folder_it_points_to() {
-        let dir = fresh("link");
-        let real = dir.join("real");
-        fs::create_dir(&real).unwrap();
-        std::os::unix::fs::symlink(&real, dir.join("link")).unwrap();
-        let mut staging = Staging::new(&dir.join("link"), false, &[]).unwrap();
-        staging.write("a.txt", b"a").unwrap();
-        staging.commit().unwrap();
-        assert!(fs::symlink_metadata(dir.join("link"))
-            .unwrap()
-            .file_type()
-            .is_symlink());
-        assert_eq!(names(&real), ["a.txt"]);
-        std::os::unix::fs::symlink(dir.join("nowhere"), dir.join("dangling")).unwrap();
-        assert!(Staging::new(&dir.join("dangling"), false, &[]).is_err());
-        let _ = fs::remove_dir_all(&dir);
-    }
-
-    #[test]
-    fn a_held_lock_refuses_a_second_writer_until_released() {
-        let dir = fresh("lock");
-        let target = dir.join("t");
-        let first = Staging::new(&target, false, &[]).unwrap();
-        let second = Staging::new(&target, false, &[]);
-        assert!(
-            matches!(&second, Err(Failure::Io(m)) if m.contains("another slidemode")),
-            "a second writer got in"
-        );
-        drop(first);
-        drop(second);
-        assert!(Staging::new(&target, false, &[]).is_ok());
-        let _ = fs::remove_dir_all(&dir);
-    }
-}
-
 /// `slidemode linearize`'s tables: the point, `f` there, A, B, E, C, D with their row and
 /// column names, and the eigenvalues of A.
 pub fn linearization_text(lin: &slidemode_sim::linearize::Linearization) -> String {
@@ -651,4 +566,89 @@ pub fn linearization_text(lin: &slidemode_sim::linearize::Linearization) -> Stri
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dot_dot_is_resolved_on_the_text() {
+        assert_eq!(lexical(Path::new("a/missing/../b")), PathBuf::from("a/b"));
+        assert_eq!(lexical(Path::new("./x/./y")), PathBuf::from("x/y"));
+        assert_eq!(lexical(Path::new("../x")), PathBuf::from("../x"));
+        assert_eq!(lexical(Path::new("/a/../b")), PathBuf::from("/b"));
+    }
+
+    fn fresh(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("slidemode-out-{}-{name}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_force_that_cannot_remove_the_earlier_folder_fails_and_rolls_back() {
+        let dir = fresh("rollback");
+        let target = dir.join("t");
+        fs::create_dir(&target).unwrap();
+        fs::write(target.join("old.txt"), b"earlier").unwrap();
+        let mut staging = Staging::new(&target, true, &[]).unwrap();
+        staging.write("new.txt", b"new").unwrap();
+        let denied = |_: &Path| Err(std::io::Error::other("denied"));
+        let e = staging.commit_with(denied).unwrap_err();
+        assert!(
+            e.contains("cannot remove the earlier") && e.contains("denied"),
+            "{e}"
+        );
+        // The earlier folder is back whole; no staging, lock or set-aside folder is left.
+        assert_eq!(names(&target), ["old.txt"]);
+        assert_eq!(names(&dir), ["t"]);
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn out_at_a_link_writes_into_the_folder_it_points_to() {
+        let dir = fresh("link");
+        let real = dir.join("real");
+        fs::create_dir(&real).unwrap();
+        std::os::unix::fs::symlink(&real, dir.join("link")).unwrap();
+        let mut staging = Staging::new(&dir.join("link"), false, &[]).unwrap();
+        staging.write("a.txt", b"a").unwrap();
+        staging.commit().unwrap();
+        assert!(fs::symlink_metadata(dir.join("link"))
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(names(&real), ["a.txt"]);
+        std::os::unix::fs::symlink(dir.join("nowhere"), dir.join("dangling")).unwrap();
+        assert!(Staging::new(&dir.join("dangling"), false, &[]).is_err());
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_held_lock_refuses_a_second_writer_until_released() {
+        let dir = fresh("lock");
+        let target = dir.join("t");
+        let first = Staging::new(&target, false, &[]).unwrap();
+        let second = Staging::new(&target, false, &[]);
+        assert!(
+            matches!(&second, Err(Failure::Io(m)) if m.contains("another slidemode")),
+            "a second writer got in"
+        );
+        drop(first);
+        drop(second);
+        assert!(Staging::new(&target, false, &[]).is_ok());
+        let _ = fs::remove_dir_all(&dir);
+    }
 }
