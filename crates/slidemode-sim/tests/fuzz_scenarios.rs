@@ -160,7 +160,16 @@ fn special(rng: &mut Rng, old: &toml::Value) -> toml::Value {
         )),
         (Some(x), 7) if old.is_integer() => toml::Value::Integer(pick(
             rng,
-            &[0, -1, 1, i64::MAX, i64::MIN, x as i64 + 1, x as i64 * 1000],
+            &[
+                0,
+                -1,
+                1,
+                i64::MAX,
+                i64::MIN,
+                // Saturating: an earlier mutation may have left i64::MAX here.
+                (x as i64).saturating_add(1),
+                (x as i64).saturating_mul(1000),
+            ],
         )),
         (None, 0..=6) if old.is_str() => toml::Value::String(pick(rng, &KINDS).into()),
         (_, 8) => toml::Value::String("zzz".into()),
@@ -309,14 +318,20 @@ fn exercise(table: toml::Table) -> Option<String> {
 
 /// How long one case may take (parse, build, a 400-step run) before it counts as a hang; far
 /// above any case's time in a debug build.
+/// The name of the threads that run the cases (their panics are findings, reported below).
+const CASE_THREAD: &str = "fuzz-case";
+
 const CASE_GUARD: std::time::Duration = std::time::Duration::from_secs(60);
 
 /// [`exercise`] on a thread of its own, a case that outlasts [`CASE_GUARD`] being a finding.
 fn guarded(table: toml::Table) -> Option<String> {
     let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(exercise(table));
-    });
+    std::thread::Builder::new()
+        .name(CASE_THREAD.into())
+        .spawn(move || {
+            let _ = tx.send(exercise(table));
+        })
+        .expect("a thread for the case");
     match rx.recv_timeout(CASE_GUARD) {
         Ok(finding) => finding,
         Err(_) => Some(format!("hang: the case did not end within {CASE_GUARD:?}")),
@@ -342,7 +357,13 @@ fn mutated_scenarios_never_panic_nor_report_non_finite_values() {
         }
     }
     // Quiet panics: a finding is reported with its scenario below.
-    std::panic::set_hook(Box::new(|_| {}));
+    // Only the cases' threads are quiet: a panic of this thread (the test's own) still prints.
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if std::thread::current().name() != Some(CASE_THREAD) {
+            default_hook(info);
+        }
+    }));
     let mut rng = Rng::new(seed, 0xF022);
     let mut findings = Vec::new();
     let mut built = 0u64;
