@@ -219,7 +219,8 @@ impl PlantSpec {
 }
 
 impl PlantLanes for PlantSpec {
-    /// See [`PlantKind::lanes`]; `None` when the runs' plants are of different kinds.
+    /// See [`PlantKind::generic`] (lifted into lanes); `None` when the runs' plants are of
+    /// different kinds.
     fn lanes(&self, each: &[&dyn PlantLanes]) -> Option<LanePlant> {
         let specs: Vec<&PlantSpec> = each
             .iter()
