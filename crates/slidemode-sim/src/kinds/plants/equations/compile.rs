@@ -203,7 +203,7 @@ pub fn compile(
                     };
                     b.input(symbol)
                 }
-                NodeKind::Neg(a) => unary(&mut b, Op::Neg, values[*a], origin),
+                NodeKind::Neg(a) => folded_or(&mut b, Op::Neg, &[values[*a]], origin),
                 NodeKind::Binary(op, l, r) => {
                     let (l, r) = (values[*l], values[*r]);
                     if *op == Binary::Div && r == Value::Known(0.0) {
@@ -330,10 +330,6 @@ fn arity(op: Op) -> usize {
         Op::Clamp | Op::If | Op::MulAdd | Op::MulSub | Op::AddMul | Op::SubMul => 3,
         _ => 2,
     }
-}
-
-fn unary(b: &mut Builder, op: Op, a: Value, origin: (usize, usize)) -> Value {
-    folded_or(b, op, &[a], origin)
 }
 
 /// The folded value when every argument is a constant, else an instruction.
