@@ -15,6 +15,7 @@ import pandas as pd
 
 from . import _native
 from . import _toml
+from ._compiled_rhs import CompiledRhs, compiled as compiled_rhs
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -220,17 +221,34 @@ def _with_plant(text: str, plant: "Plant") -> str:
 
 @dataclass
 class CallablePlant:
-    """A plant from a Python callable: ``rhs(t, x, u) -> dx`` (``rhs(t, x, u, w)`` when it has
-    disturbance channels), with ``x``, ``u``, ``w`` lists of floats and ``dx`` a sequence of
-    ``len(states)`` floats. The slow path: one Python call per integrator stage (four per RK4
-    step), about a microsecond each on top of the model's own cost, and one run at a time (the
-    interpreter's lock). For a model written as formulas, :meth:`Plant.from_equations` runs at
-    compiled speed.
+    """A plant whose right-hand side a program supplies, compiled or in Python.
+
+    ``rhs`` is one of:
+
+    - **a compiled function** (no interpreter in the loop: the speed of the built-in plants,
+      sweeps on every core without the GIL): a numba ``cfunc`` of the C signature
+      ``void(double t, const double *x, const double *u, const double *w, double *dx)``
+      (with ``const double *p`` before ``dx`` when ``parameters`` are given); an ``@njit``
+      function ``rhs(t, x, u, w, dx)`` (``rhs(t, x, u, w, p, dx)``) on float64 arrays that
+      writes ``dx`` in place, which slidemode wraps in such a ``cfunc``; or a ctypes function
+      pointer with that signature declared (``argtypes``, ``restype = None``). The function
+      must not raise and must not keep the pointers; ``w`` holds zeros when the plant has no
+      disturbance channel. numba is an optional extra (``pip install slidemode[numba]``).
+    - **a Python callable** (the slow path: one Python call per integrator stage, four per RK4
+      step, about a microsecond each on top of the model's own cost, one run at a time under
+      the interpreter's lock): ``rhs(t, x, u) -> dx``, ``rhs(t, x, u, w)`` when the plant has
+      disturbance channels, ``rhs(t, x, u, w, p)`` when it has parameters, with lists of
+      floats in and ``len(states)`` floats out.
+
+    For a model written as formulas, :meth:`Plant.from_equations` is compiled by the Rust core
+    and also runs in SIMD lanes.
 
     ``outputs`` are indices of measured states (``y_i = x[outputs[i]]``); ``input_matrix``
     (outputs × inputs, row-major) is the nominal input gain that ``controller.input_gain =
-    { kind = "plant" }`` premultiplies by. The scenario's other tables (references, sensor,
-    derivative source, controller, actuator, disturbances) are used as they are.
+    { kind = "plant" }`` premultiplies by. ``parameters`` (name → value, passed as ``p`` in
+    this order) are key paths ``plant.parameters.NAME`` for overrides and sweeps. The
+    scenario's other tables (references, sensor, derivative source, controller, actuator,
+    disturbances) are used as they are.
     """
 
     rhs: Any
@@ -241,6 +259,7 @@ class CallablePlant:
     disturbances: Sequence[str] = ()
     state_units: Optional[Sequence[str]] = None
     input_matrix: Optional[Sequence[float]] = None
+    parameters: Optional[Mapping[str, float]] = None
 
     def spec(self) -> dict[str, Any]:
         """The scenario's ``[plant]`` table for this plant (``kind = "external"``)."""
@@ -256,7 +275,25 @@ class CallablePlant:
             table["state_units"] = list(self.state_units)
         if self.input_matrix is not None:
             table["input_matrix"] = [float(v) for v in np.asarray(self.input_matrix).ravel()]
+        if self.parameters:
+            table["parameters"] = {str(k): float(v) for k, v in self.parameters.items()}
         return table
+
+    def parameter_order(self) -> list[str]:
+        """The parameters' names in the order the right-hand side receives them."""
+        return [str(k) for k in (self.parameters or {})]
+
+    def compiled(self) -> Optional[CompiledRhs]:
+        """The compiled right-hand side, or ``None`` for a Python callable (the slow path)."""
+        sizes = (len(self.states), len(self.inputs), len(self.disturbances), len(self.parameters or {}))
+        return compiled_rhs(self.rhs, sizes)
+
+    def _native(self) -> Optional[tuple[tuple[int, int, list[str]], CompiledRhs]]:
+        """What the native functions take for a compiled plant, and the owner to keep alive."""
+        c = self.compiled()
+        if c is None:
+            return None
+        return (c.address, c.arguments, self.parameter_order()), c
 
 
 def run(
@@ -289,9 +326,23 @@ def run(
     else:
         table = tomllib.loads(text)
         table["plant"] = plant.spec()
-        names, units, data, metrics, resolved = _call(
-            _native.run_with_plant, _toml.dumps(table), _assignments(overrides), plant.rhs, series
-        )
+        native = plant._native()
+        if native is not None:
+            # `owner` keeps the compiled code alive for the call.
+            args, owner = native
+            names, units, data, metrics, resolved = _call(
+                _native.run_with_native_plant, _toml.dumps(table), _assignments(overrides), args, series
+            )
+            del owner
+        else:
+            names, units, data, metrics, resolved = _call(
+                _native.run_with_plant,
+                _toml.dumps(table),
+                _assignments(overrides),
+                plant.rhs,
+                plant.parameter_order(),
+                series,
+            )
     arrays = {n: np.ascontiguousarray(data[:, i]) for i, n in enumerate(names)} if len(data) else {}
     df = pd.DataFrame(arrays, columns=names)
     unit_map = dict(zip(names, units))
@@ -351,11 +402,46 @@ def _sweep_text(parameters: Mapping[str, Any], runs: Optional[int], seed: int) -
     return "\n".join(lines) + "\n"
 
 
-def _chunk(scenario: str, sets: list[str], sweep_text: str, start: int, stop: int) -> str:
-    """One Dask task: runs ``start..stop`` of the sweep on the worker's cores."""
+def _chunk(scenario: str, sets: list[str], sweep_text: str, start: int, stop: int, plant: Any = None) -> str:
+    """One Dask task: runs ``start..stop`` of the sweep on the worker's cores (a compiled
+    plant's function compiled on the worker: an address is local to its process)."""
     from . import _native as native
 
-    return native.sweep_chunk(scenario, sets, sweep_text, start, stop, 0)
+    compiled = plant._native() if plant is not None else None
+    args = compiled[0] if compiled is not None else None
+    return native.sweep_chunk(scenario, sets, sweep_text, start, stop, 0, args)
+
+
+def _sweep_plant(text: str, plant: Any, client: Any) -> tuple[str, Any]:
+    """The scenario text with the sweep's plant, and the compiled plant's native arguments
+    (with their owner) or ``None``."""
+    if isinstance(plant, Plant):
+        return _with_plant(text, plant), None
+    if not isinstance(plant, CallablePlant):
+        raise TypeError(f"sweep(plant=...) takes a slidemode.Plant or a compiled CallablePlant, not {type(plant).__name__}")
+    native = plant._native()
+    if native is None:
+        raise TypeError(
+            "sweep(plant=...) needs a compiled right-hand side (a numba cfunc or @njit function, or a ctypes "
+            "function): a Python callable runs one run at a time through slidemode.run"
+        )
+    if client is not None and not _is_njit(plant.rhs):
+        raise TypeError(
+            "a sweep on Dask compiles the plant on each worker: pass the @njit function (a cfunc's or a "
+            "ctypes function's address is local to this process)"
+        )
+    table = tomllib.loads(text)
+    table["plant"] = plant.spec()
+    return _toml.dumps(table), native
+
+
+def _is_njit(f: Any) -> bool:
+    numba = sys.modules.get("numba")
+    if numba is None:
+        return False
+    from numba.core.dispatcher import Dispatcher
+
+    return isinstance(f, Dispatcher)
 
 
 def sweep(
@@ -367,7 +453,7 @@ def sweep(
     overrides: Optional[Mapping[str, Any]] = None,
     chunk_size: Optional[int] = None,
     threads: int = 0,
-    plant: Optional["Plant"] = None,
+    plant: Optional[Union["Plant", CallablePlant]] = None,
 ) -> pd.DataFrame:
     """Runs a sweep and returns the rows of ``summary.csv`` as a DataFrame.
 
@@ -379,26 +465,29 @@ def sweep(
     result is identical to the local one (the same per-run seeds; rows in run order).
     ``overrides`` apply to every run (as ``[set]`` in a sweep file). Ctrl-C stops a local sweep
     within about 50 ms (``KeyboardInterrupt``; no run is started after it). ``plant`` (a
-    :class:`Plant`) replaces the scenario's ``[plant]`` table; its parameters are key paths
-    (``"plant.parameters.m"``).
+    :class:`Plant`, or a :class:`CallablePlant` with a compiled right-hand side) replaces the
+    scenario's ``[plant]`` table; its parameters are key paths (``"plant.parameters.m"``). On
+    Dask, a compiled plant must be an ``@njit`` function: each worker compiles its own.
     """
     text = _scenario_text(scenario)
+    native = None
     if plant is not None:
-        if not isinstance(plant, Plant):
-            raise TypeError("sweep(plant=...) takes a slidemode.Plant; a CallablePlant runs one run at a time through slidemode.run")
-        text = _with_plant(text, plant)
+        text, native = _sweep_plant(text, plant, client)
+    args = native[0] if native is not None else None
     sets = _assignments(overrides)
     sweep_text = _sweep_text(parameters, runs, seed)
     if client is None:
-        csv = _call(_native.sweep, text, sets, sweep_text, int(threads))
+        csv = _call(_native.sweep, text, sets, sweep_text, int(threads), args)
     else:
-        total = _call(_native.sweep_count, text, sets, sweep_text)
+        remote = plant if native is not None else None
+        total = _call(_native.sweep_count, text, sets, sweep_text, args)
         workers = max(len(client.scheduler_info().get("workers", {})), 1)
         size = chunk_size or max(1, -(-total // (8 * workers)))
         bounds = [(a, min(a + size, total)) for a in range(0, total, size)]
-        futures = [client.submit(_chunk, text, sets, sweep_text, a, b, pure=False) for a, b in bounds]
+        futures = [client.submit(_chunk, text, sets, sweep_text, a, b, remote, pure=False) for a, b in bounds]
         chunks = client.gather(futures)
-        csv = _call(_native.sweep_assemble, text, sets, sweep_text, chunks)
+        csv = _call(_native.sweep_assemble, text, sets, sweep_text, chunks, args)
+    del native  # the compiled code's owner lived through the calls
     return read_summary(io.StringIO(csv))
 
 

@@ -7,6 +7,7 @@
 
 mod blocks;
 mod interrupt;
+mod native_plant;
 mod plant;
 mod session;
 
@@ -17,7 +18,7 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-use slidemode_sim::batch::BatchOptions;
+use slidemode_sim::batch::{BatchOptions, PlantSupplier};
 use slidemode_sim::divergence::DivergenceKind;
 use slidemode_sim::overrides::apply_assignments;
 use slidemode_sim::recorder::TimeSeries;
@@ -159,33 +160,47 @@ fn run<'py>(
     run_result(py, ts, metrics, resolved)
 }
 
-/// Runs a `kind = "external"` scenario whose plant's right-hand side is the callable `rhs`.
+/// A `kind = "external"` closed-loop scenario with `key=VALUE` overrides, and its resolved text.
+fn external_scenario(
+    scenario: &str,
+    sets: &[String],
+) -> Result<(slidemode_sim::scenario::Scenario, String), Failure> {
+    use slidemode_sim::scenario::{ExternalPlantSpec, ScenarioFile};
+    let t = table(scenario, sets)?;
+    let resolved = toml::to_string(&t).map_err(|e| Failure::Other(e.to_string()))?;
+    let s = match ScenarioFile::from_table(t)? {
+        ScenarioFile::ClosedLoop(s) => s,
+        ScenarioFile::Differentiation(_) => {
+            return Err(Failure::Other(
+                "a plant needs a closed-loop scenario".into(),
+            ))
+        }
+    };
+    if s.plant.get::<ExternalPlantSpec>().is_none() {
+        return Err(Failure::Scenario(SimScenarioError::new(
+            "plant.kind",
+            "a plant from Python needs `kind = \"external\"`",
+        )));
+    }
+    Ok((*s, resolved))
+}
+
+/// Runs a `kind = "external"` scenario whose plant's right-hand side is the callable `rhs`
+/// (given the parameters named in `order` when it is not empty).
 #[pyfunction]
-#[pyo3(signature = (scenario, sets, rhs, series=true))]
+#[pyo3(signature = (scenario, sets, rhs, order, series=true))]
 fn run_with_plant<'py>(
     py: Python<'py>,
     scenario: &str,
     sets: Vec<String>,
     rhs: Py<PyAny>,
+    order: Vec<String>,
     series: bool,
 ) -> PyResult<RunResult<'py>> {
-    use slidemode_sim::scenario::{ExternalPlantSpec, ScenarioFile};
-    let t = table(scenario, &sets)?;
-    let resolved = toml::to_string(&t).map_err(|e| Failure::Other(e.to_string()))?;
-    let s = match ScenarioFile::from_table(t).map_err(Failure::from)? {
-        ScenarioFile::ClosedLoop(s) => s,
-        ScenarioFile::Differentiation(_) => {
-            return Err(Failure::Other("a plant needs a closed-loop scenario".into()).into())
-        }
-    };
-    let Some(spec) = s.plant.get::<ExternalPlantSpec>() else {
-        return Err(Failure::Scenario(SimScenarioError::new(
-            "plant.kind",
-            "a callable plant needs `kind = \"external\"`",
-        ))
-        .into());
-    };
-    let pyplant = plant::PyPlant::new(rhs, spec)
+    use slidemode_sim::scenario::ExternalPlantSpec;
+    let (s, resolved) = external_scenario(scenario, &sets)?;
+    let spec = s.plant.get::<ExternalPlantSpec>().expect("checked above");
+    let pyplant = plant::PyPlant::new(rhs, spec, &order)
         .map_err(|m| Failure::Scenario(SimScenarioError::new("plant", m)))?;
     let error = pyplant.error.clone();
     let sim = slidemode_sim::build_with_plant(&s, Box::new(pyplant)).map_err(Failure::from)?;
@@ -199,11 +214,59 @@ fn run_with_plant<'py>(
     run_result(py, ts, metrics.json(), resolved)
 }
 
-fn sweep_of(scenario: &str, sets: &[String], sweep: &str) -> Result<Sweep, Failure> {
+/// A compiled right-hand side from Python: `(address, arguments, parameter order)`.
+type NativeArgs = (usize, usize, Vec<String>);
+
+/// The supplier of a compiled plant for every run of a batch: each run's plant reads that
+/// run's `plant.parameters`.
+fn native_supplier((address, arguments, order): NativeArgs) -> Result<PlantSupplier, Failure> {
+    use slidemode_sim::scenario::ExternalPlantSpec;
+    // SAFETY: the Python layer passes the address of a compiled function of this arity whose
+    // owner it keeps alive until the call returns (`CallablePlant._native`).
+    let rhs = unsafe { native_plant::NativeRhs::from_address(address, arguments) }
+        .map_err(|m| Failure::Scenario(SimScenarioError::new("plant", m)))?;
+    Ok(PlantSupplier(std::sync::Arc::new(move |s| {
+        let spec = s.plant.get::<ExternalPlantSpec>().ok_or_else(|| {
+            SimScenarioError::new("plant.kind", "a compiled plant needs `kind = \"external\"`")
+        })?;
+        let p = native_plant::NativePlant::new(rhs, spec, &order)
+            .map_err(|m| SimScenarioError::new("plant", m))?;
+        Ok(Box::new(p) as slidemode_sim::ExternalPlant)
+    })))
+}
+
+/// Runs a `kind = "external"` scenario whose plant's right-hand side is the compiled function
+/// `native` (no interpreter in the loop; see [`native_plant`]).
+#[pyfunction]
+#[pyo3(signature = (scenario, sets, native, series=true))]
+fn run_with_native_plant<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    sets: Vec<String>,
+    native: NativeArgs,
+    series: bool,
+) -> PyResult<RunResult<'py>> {
+    let (s, resolved) = external_scenario(scenario, &sets)?;
+    let supply = native_supplier(native)?;
+    let plant = (supply.0)(&s).map_err(Failure::from)?;
+    let sim = slidemode_sim::build_with_plant(&s, plant).map_err(Failure::from)?;
+    let long = sim.steps() >= interrupt::INLINE_STEPS;
+    let outcome = interrupt::interruptible(py, long, |stop| run_loop(sim, series, stop))?;
+    let (ts, metrics) = outcome?;
+    run_result(py, ts, metrics.json(), resolved)
+}
+
+fn sweep_of(
+    scenario: &str,
+    sets: &[String],
+    sweep: &str,
+    native: Option<NativeArgs>,
+) -> Result<Sweep, Failure> {
     slidemode_sim::input::check_size(sweep, "the sweep")
         .map_err(|m| SimScenarioError::new("", m))?;
     let t = table(scenario, sets)?;
-    Sweep::from_table(t, sweep).map_err(|(in_sweep, e)| {
+    let supplier = native.map(native_supplier).transpose()?;
+    Sweep::with_supplier(t, sweep, supplier).map_err(|(in_sweep, e)| {
         if in_sweep {
             Failure::Scenario(SimScenarioError::new(
                 format!("sweep.{}", e.path).trim_end_matches('.'),
@@ -215,18 +278,21 @@ fn sweep_of(scenario: &str, sets: &[String], sweep: &str) -> Result<Sweep, Failu
     })
 }
 
-/// Runs a whole sweep on `threads` threads (0: every core); returns `summary.csv`.
+/// Runs a whole sweep on `threads` threads (0: every core); returns `summary.csv`. `native`:
+/// the compiled right-hand side of a `kind = "external"` scenario's plant.
 #[pyfunction]
+#[pyo3(signature = (scenario, sets, sweep, threads, native=None))]
 fn sweep(
     py: Python<'_>,
     scenario: &str,
     sets: Vec<String>,
     sweep: &str,
     threads: usize,
+    native: Option<NativeArgs>,
 ) -> PyResult<String> {
     // A sweep starts a pool of threads anyway: always on a helper thread.
     let csv = interrupt::interruptible(py, true, |stop| -> Result<String, Failure> {
-        let s = sweep_of(scenario, &sets, sweep)?;
+        let s = sweep_of(scenario, &sets, sweep, native)?;
         let options = BatchOptions {
             threads,
             ..BatchOptions::default()
@@ -241,12 +307,20 @@ fn sweep(
 
 /// The number of runs of a sweep (validating it).
 #[pyfunction]
-fn sweep_count(scenario: &str, sets: Vec<String>, sweep: &str) -> PyResult<usize> {
-    Ok(sweep_of(scenario, &sets, sweep)?.spec.run_count())
+#[pyo3(signature = (scenario, sets, sweep, native=None))]
+fn sweep_count(
+    scenario: &str,
+    sets: Vec<String>,
+    sweep: &str,
+    native: Option<NativeArgs>,
+) -> PyResult<usize> {
+    Ok(sweep_of(scenario, &sets, sweep, native)?.spec.run_count())
 }
 
 /// Runs `start..stop` of a sweep; returns the outcomes as JSON (a chunk for a cluster task).
 #[pyfunction]
+#[pyo3(signature = (scenario, sets, sweep, start, stop, threads, native=None))]
+#[allow(clippy::too_many_arguments)]
 fn sweep_chunk(
     py: Python<'_>,
     scenario: &str,
@@ -255,9 +329,10 @@ fn sweep_chunk(
     start: usize,
     stop: usize,
     threads: usize,
+    native: Option<NativeArgs>,
 ) -> PyResult<String> {
     let json = interrupt::interruptible(py, true, |flag| -> Result<String, Failure> {
-        let s = sweep_of(scenario, &sets, sweep)?;
+        let s = sweep_of(scenario, &sets, sweep, native)?;
         let options = BatchOptions {
             threads,
             ..BatchOptions::default()
@@ -272,13 +347,15 @@ fn sweep_chunk(
 
 /// `summary.csv` from every chunk's outcomes.
 #[pyfunction]
+#[pyo3(signature = (scenario, sets, sweep, chunks, native=None))]
 fn sweep_assemble(
     scenario: &str,
     sets: Vec<String>,
     sweep: &str,
     chunks: Vec<String>,
+    native: Option<NativeArgs>,
 ) -> PyResult<String> {
-    let s = sweep_of(scenario, &sets, sweep)?;
+    let s = sweep_of(scenario, &sets, sweep, native)?;
     let mut outcomes = Vec::new();
     for c in &chunks {
         outcomes.extend(outcomes_from_json(c).map_err(Failure::Other)?);
@@ -376,6 +453,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(resolve, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(run_with_plant, m)?)?;
+    m.add_function(wrap_pyfunction!(run_with_native_plant, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_count, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_chunk, m)?)?;

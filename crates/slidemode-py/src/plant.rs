@@ -1,5 +1,6 @@
 //! A plant whose right-hand side is a Python callable (the slow path: one Python call per
-//! integrator stage), for `slidemode.run(..., plant=slidemode.CallablePlant(...))`.
+//! integrator stage), for `slidemode.run(..., plant=slidemode.CallablePlant(...))`; a compiled
+//! function is [`crate::native_plant`]'s.
 
 use std::sync::{Arc, Mutex};
 
@@ -16,13 +17,23 @@ pub struct PyPlant {
     disturbances: &'static [SignalInfo],
     output_index: Vec<usize>,
     input_matrix: Option<Vec<f64>>,
+    /// The parameters' values, passed as the fifth argument (`None`: the plant has none).
+    parameters: Option<Vec<f64>>,
     /// The first exception the callable raised (the run then diverges on NaN; the caller keeps
     /// a clone of this slot and re-raises it instead).
     pub error: Arc<Mutex<Option<PyErr>>>,
 }
 
-impl PyPlant {
-    pub fn new(rhs: Py<PyAny>, spec: &ExternalPlantSpec) -> Result<PyPlant, String> {
+/// The signals an `external` declaration gives a supplied plant, checked.
+pub struct Declared {
+    pub states: &'static [SignalInfo],
+    pub inputs: &'static [SignalInfo],
+    pub outputs: &'static [SignalInfo],
+    pub disturbances: &'static [SignalInfo],
+}
+
+impl Declared {
+    pub fn new(spec: &ExternalPlantSpec) -> Result<Declared, String> {
         let units = spec.state_units.clone().unwrap_or_default();
         if !units.is_empty() && units.len() != spec.states.len() {
             return Err(format!(
@@ -57,21 +68,50 @@ impl PyPlant {
             .iter()
             .map(|i| units.get(*i).cloned().unwrap_or_else(|| "-".into()))
             .collect();
-        Ok(PyPlant {
-            rhs,
+        Ok(Declared {
             states: intern(&spec.states, &units),
             inputs: intern(&spec.inputs, &[]),
             outputs: intern(&output_names, &output_units),
             disturbances: intern(&spec.disturbances, &[]),
+        })
+    }
+}
+
+impl PyPlant {
+    /// `order`: the parameters the callable receives as its fifth argument (a list in this
+    /// order); empty: it is called without them.
+    pub fn new(
+        rhs: Py<PyAny>,
+        spec: &ExternalPlantSpec,
+        order: &[String],
+    ) -> Result<PyPlant, String> {
+        let declared = Declared::new(spec)?;
+        let mut parameters = Vec::with_capacity(order.len());
+        for name in order {
+            match spec.parameters.get(name) {
+                Some(v) => parameters.push(*v),
+                None => return Err(format!("parameters: `{name}` is missing")),
+            }
+        }
+        Ok(PyPlant {
+            rhs,
+            states: declared.states,
+            inputs: declared.inputs,
+            outputs: declared.outputs,
+            disturbances: declared.disturbances,
             output_index: spec.outputs.clone(),
             input_matrix: spec.input_matrix.clone(),
+            parameters: (!order.is_empty()).then_some(parameters),
             error: Arc::new(Mutex::new(None)),
         })
     }
 
     fn call(&self, t: f64, x: &[f64], u: &[f64], w: &[f64], dx: &mut [f64]) {
         let result = Python::attach(|py| -> PyResult<Vec<f64>> {
-            let out = if self.disturbances.is_empty() {
+            let out = if let Some(p) = &self.parameters {
+                self.rhs
+                    .call1(py, (t, x.to_vec(), u.to_vec(), w.to_vec(), p.clone()))?
+            } else if self.disturbances.is_empty() {
                 self.rhs.call1(py, (t, x.to_vec(), u.to_vec()))?
             } else {
                 self.rhs

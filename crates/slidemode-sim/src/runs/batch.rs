@@ -20,7 +20,8 @@ use crate::engine::simulation::Metrics;
 use crate::language::error::ScenarioError;
 use crate::language::overrides::KeyPath;
 use crate::language::parse::parse_table;
-use crate::scenario::ScenarioFile;
+use crate::scenario::{Scenario, ScenarioFile};
+use crate::{ExternalPlant, Simulation};
 
 /// How one run of a batch ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
@@ -150,11 +151,26 @@ pub trait RunHook: Sync {
 pub struct NoHook;
 impl RunHook for NoHook {}
 
+/// The plant of each run of a `kind = "external"` batch, made by the program that runs it
+/// (Python: a numba `cfunc`'s address) from the run's resolved scenario, so the values of its
+/// `plant.parameters` can differ between runs. Called on the worker threads.
+#[derive(Clone)]
+pub struct PlantSupplier(
+    pub std::sync::Arc<dyn Fn(&Scenario) -> Result<ExternalPlant, ScenarioError> + Send + Sync>,
+);
+
+impl std::fmt::Debug for PlantSupplier {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("PlantSupplier")
+    }
+}
+
 /// A base scenario, validated, from which variants are run.
 #[derive(Debug, Clone)]
 pub struct Batch {
     base: toml::Table,
     name: String,
+    supplier: Option<PlantSupplier>,
 }
 
 /// A run's sink: its recorder and thinned record (either may be absent), polling the hook for
@@ -188,10 +204,24 @@ impl Batch {
 
     /// As [`Batch::from_toml`], from a parsed table.
     pub fn from_table(base: toml::Table) -> Result<Batch, ScenarioError> {
-        let name =
-            match ScenarioFile::from_table(base.clone())? {
+        Batch::with_supplier(base, None)
+    }
+
+    /// As [`Batch::from_table`], for a `kind = "external"` scenario whose runs' plants
+    /// `supplier` makes (`None`: the scenario builds its own).
+    pub fn with_supplier(
+        base: toml::Table,
+        supplier: Option<PlantSupplier>,
+    ) -> Result<Batch, ScenarioError> {
+        let mut batch = Batch {
+            base,
+            name: String::new(),
+            supplier,
+        };
+        batch.name =
+            match ScenarioFile::from_table(batch.base.clone())? {
                 ScenarioFile::ClosedLoop(s) => {
-                    crate::build(&s)?;
+                    batch.build(&s)?;
                     s.name
                 }
                 ScenarioFile::Differentiation(_) => return Err(ScenarioError::new(
@@ -199,7 +229,15 @@ impl Batch {
                     "batches and sweeps run closed-loop scenarios; this is a differentiation study",
                 )),
             };
-        Ok(Batch { base, name })
+        Ok(batch)
+    }
+
+    /// A run's simulation, with the supplied plant where the batch has a supplier.
+    fn build(&self, s: &Scenario) -> Result<Simulation, ScenarioError> {
+        match &self.supplier {
+            None => crate::build(s),
+            Some(supply) => crate::build_with_plant(s, (supply.0)(s)?),
+        }
     }
 
     /// The base scenario's `name`.
@@ -375,10 +413,10 @@ impl Batch {
         // Fresh builds: the prepared simulations stay for the one-by-one fallback.
         let mut sims = Vec::with_capacity(LANES);
         for p in &ready {
-            sims.push(crate::build(&p.scenario).ok()?);
+            sims.push(self.build(&p.scenario).ok()?);
         }
         while sims.len() < LANES {
-            sims.push(crate::build(&ready[0].scenario).ok()?);
+            sims.push(self.build(&ready[0].scenario).ok()?);
         }
         let mut polled = Both {
             recorder: None,
@@ -432,7 +470,9 @@ impl Batch {
             }
             Err(e) => return Err(refused(variant.seed, e)),
         };
-        let sim = crate::build(&scenario).map_err(|e| refused(Some(scenario.seed), e))?;
+        let sim = self
+            .build(&scenario)
+            .map_err(|e| refused(Some(scenario.seed), e))?;
         Ok(Prepared {
             table,
             scenario,

@@ -29,7 +29,9 @@ use std::collections::BTreeMap;
 
 use crate::engine::simulation::Metrics;
 use crate::language::error::ScenarioError;
-use crate::runs::batch::{Batch, BatchOptions, RunHook, RunOutcome, RunStatus, Variant};
+use crate::runs::batch::{
+    Batch, BatchOptions, PlantSupplier, RunHook, RunOutcome, RunStatus, Variant,
+};
 use crate::runs::sweep_table::{Compactor, SweepTable};
 
 pub use crate::runs::statistics::Statistics;
@@ -70,7 +72,17 @@ impl Sweep {
 
     /// As [`Sweep::from_toml`], from a parsed scenario table.
     pub fn from_table(base: toml::Table, sweep: &str) -> Result<Sweep, (bool, ScenarioError)> {
-        let batch = Batch::from_table(base).map_err(|e| (false, e))?;
+        Sweep::with_supplier(base, sweep, None)
+    }
+
+    /// As [`Sweep::from_table`], the runs' plants made by `supplier` (see
+    /// [`Batch::with_supplier`]).
+    pub fn with_supplier(
+        base: toml::Table,
+        sweep: &str,
+        supplier: Option<PlantSupplier>,
+    ) -> Result<Sweep, (bool, ScenarioError)> {
+        let batch = Batch::with_supplier(base, supplier).map_err(|e| (false, e))?;
         let spec = SweepSpec::from_toml(sweep, batch.base()).map_err(|e| (true, e))?;
         Ok(Sweep { batch, spec })
     }

@@ -1,5 +1,11 @@
 //! `kind = "external"`: a plant whose equations a program supplies (Python:
-//! `slidemode.CallablePlant`), declared by its signals; a scenario file alone cannot run it.
+//! `slidemode.CallablePlant`, a Python callable or a compiled function such as a numba
+//! `cfunc`), declared by its signals and named parameters; a scenario file alone cannot run it.
+//! The parameters are key paths (`plant.parameters.m`) for overrides and sweeps: the program
+//! reads each run's values from the resolved table when it supplies that run's plant
+//! ([`crate::runs::batch::PlantSupplier`]).
+
+use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
@@ -31,11 +37,15 @@ pub struct ExternalPlantSpec {
     pub input_matrix: Option<Vec<f64>>,
     /// `x(0)`.
     pub initial_state: Vec<f64>,
+    /// Named constants the supplied equations read, each a key path (`plant.parameters.m`)
+    /// for `--set` and sweeps (e.g. { m = 1.0, k = 20.0 }; default none).
+    #[serde(default)]
+    pub parameters: BTreeMap<String, f64>,
 }
 
 impl PlantKind for ExternalPlantSpec {
     const NAME: &'static str = "external";
-    const SUMMARY: &'static str = "a plant whose equations a program supplies (Python: slidemode.CallablePlant); states, inputs, outputs (state indices), disturbances, initial_state";
+    const SUMMARY: &'static str = "a plant whose equations a program supplies (Python: slidemode.CallablePlant); states, inputs, outputs (state indices), disturbances, parameters, initial_state";
     const KEYS: &'static [KeyDoc] = generated_keys!(ExternalPlantSpec);
 
     fn build(&self) -> Result<BoxedPlant, ScenarioError> {
@@ -66,6 +76,9 @@ impl PlantKind for ExternalPlantSpec {
         }
         for (i, v) in self.initial_state.iter().enumerate() {
             crate::language::values::finite(&format!("plant.initial_state[{i}]"), *v)?;
+        }
+        for (name, v) in &self.parameters {
+            crate::language::values::finite(&format!("plant.parameters.{name}"), *v)?;
         }
         if self.initial_state.len() != self.states.len() {
             return Err(ScenarioError::new(
