@@ -15,6 +15,7 @@ z = slidemode.differentiate(y, dt=1e-3, method="levant", order=2, lipschitz=5.0)
 from __future__ import annotations
 
 from . import blocks
+from ._control import from_control, to_control
 from ._api import (
     CallablePlant,
     Plant,
@@ -38,11 +39,13 @@ __all__ = [
     "Run",
     "ScenarioError",
     "differentiate",
+    "from_control",
     "normal",
     "read_summary",
     "relative",
     "run",
     "sweep",
+    "to_control",
     "uniform",
 ]
 __version__ = "0.1.0"

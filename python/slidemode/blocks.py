@@ -51,9 +51,22 @@ class Block:
     def fields(self) -> list[str]:
         return self._b.fields
 
+    @property
+    def sample_time(self) -> float:
+        """The period it steps at [s]."""
+        return self._b.sample_time
+
     def reset(self) -> None:
         """Back to the initial state and sample 0 (this also clears a divergence)."""
         self._b.reset()
+
+    def copy(self) -> "Block":
+        """A copy in the same state: stepping one leaves the other as it was."""
+        twin = object.__new__(type(self))
+        twin._b = self._b.copy()
+        return twin
+
+    __copy__ = copy
 
     def step(self, *values: float) -> dict[str, float]:
         """One sample, the inputs in the order of :attr:`inputs`; returns ``{field: value}``.

@@ -43,9 +43,12 @@ trait Steppable: Send + Sync {
     fn fields(&self) -> Vec<&'static str>;
     fn step(&mut self, input: &[f64], out: &mut [f64]);
     fn reset(&mut self);
+    /// A copy in the same state.
+    fn boxed_clone(&self) -> Box<dyn Steppable>;
 }
 
 /// A block whose input is built from the sample's values by `input` (named by `inputs`).
+#[derive(Clone)]
 struct Adapter<B: DiscreteBlock<f64>> {
     block: B,
     inputs: &'static [&'static str],
@@ -58,7 +61,7 @@ struct Adapter<B: DiscreteBlock<f64>> {
 
 impl<B> Steppable for Adapter<B>
 where
-    B: DiscreteBlock<f64> + Send + Sync,
+    B: DiscreteBlock<f64> + Clone + Send + Sync + 'static,
     B::Output: Diagnostics,
 {
     fn inputs(&self) -> &'static [&'static str] {
@@ -77,6 +80,9 @@ where
     fn reset(&mut self) {
         self.block.reset();
         self.primed = false;
+    }
+    fn boxed_clone(&self) -> Box<dyn Steppable> {
+        Box::new(self.clone())
     }
 }
 
@@ -102,6 +108,7 @@ fn first_sample(start: Option<&str>, given: bool) -> PyResult<bool> {
 
 /// Any registered law on one channel (`slidemode_sim::laws::single_channel`), reading
 /// `(error, error_rate, reference_rate, reference_acceleration)`.
+#[derive(Clone)]
 struct AnyLaw {
     fresh: Box<dyn slidemode_sim::laws::LawStage>,
     stage: Box<dyn slidemode_sim::laws::LawStage>,
@@ -127,12 +134,15 @@ impl Steppable for AnyLaw {
     fn reset(&mut self) {
         self.stage = self.fresh.clone();
     }
+    fn boxed_clone(&self) -> Box<dyn Steppable> {
+        Box::new(self.clone())
+    }
 }
 
 /// A law reading `(error, error_rate)`.
 fn law<B>(block: B) -> Box<dyn Steppable>
 where
-    B: DiscreteBlock<f64, Input = TrackingInput<f64>> + Send + Sync + 'static,
+    B: DiscreteBlock<f64, Input = TrackingInput<f64>> + Clone + Send + Sync + 'static,
     B::Output: Diagnostics,
 {
     Box::new(Adapter {
@@ -150,7 +160,7 @@ where
 /// A differentiator that may start on its first sample (`prime` sets its `z0`).
 fn differentiator<B>(block: B, prime: Option<fn(&mut B, f64)>) -> Box<dyn Steppable>
 where
-    B: DiscreteBlock<f64, Input = f64> + Send + Sync + 'static,
+    B: DiscreteBlock<f64, Input = f64> + Clone + Send + Sync + 'static,
     B::Output: Diagnostics,
 {
     Box::new(Adapter {
@@ -165,7 +175,7 @@ where
 /// B2 and B3, reading `(measured state, known part of its derivative)`.
 fn disturbance_observer<B>(block: B) -> Box<dyn Steppable>
 where
-    B: DiscreteBlock<f64, Input = DisturbanceObserverInput<f64>> + Send + Sync + 'static,
+    B: DiscreteBlock<f64, Input = DisturbanceObserverInput<f64>> + Clone + Send + Sync + 'static,
     B::Output: Diagnostics,
 {
     Box::new(Adapter {
@@ -181,6 +191,7 @@ where
 }
 
 /// B1, reading `(measured position, input)` (time is the sample count times `h`).
+#[derive(Clone)]
 struct Observer<B> {
     block: B,
     h: f64,
@@ -191,8 +202,10 @@ struct Observer<B> {
 impl<B> Steppable for Observer<B>
 where
     B: DiscreteBlock<f64, Input = ObserverInput<f64>, State = SuperTwistingObserverState<f64>>
+        + Clone
         + Send
-        + Sync,
+        + Sync
+        + 'static,
     B::Output: Diagnostics,
 {
     fn inputs(&self) -> &'static [&'static str] {
@@ -218,6 +231,9 @@ where
     fn reset(&mut self) {
         self.block.reset();
         self.k = 0;
+    }
+    fn boxed_clone(&self) -> Box<dyn Steppable> {
+        Box::new(self.clone())
     }
 }
 
@@ -643,6 +659,24 @@ impl Block {
     #[getter]
     fn fields(&self) -> Vec<&'static str> {
         self.inner.fields()
+    }
+
+    /// A copy in the same state (its samples and a divergence included); stepping one leaves
+    /// the other as it was.
+    fn copy(&self) -> Block {
+        Block {
+            inner: self.inner.boxed_clone(),
+            kind: self.kind,
+            sample_time: self.sample_time,
+            samples: self.samples,
+            diverged: self.diverged,
+        }
+    }
+
+    /// `sample_time` \[s\].
+    #[getter]
+    fn sample_time(&self) -> f64 {
+        self.sample_time
     }
 
     /// Back to the initial state (and sample 0; a divergence is forgotten).

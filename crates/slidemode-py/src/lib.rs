@@ -9,6 +9,7 @@ mod blocks;
 mod interrupt;
 mod native_plant;
 mod plant;
+mod plant_model;
 mod session;
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -449,6 +450,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DivergedError", m.py().get_type::<DivergedError>())?;
     m.add_class::<blocks::Block>()?;
     m.add_class::<session::Session>()?;
+    m.add_class::<plant_model::PlantModel>()?;
     m.add_function(wrap_pyfunction!(builtin_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(resolve, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;

@@ -1,0 +1,215 @@
+//! A scenario's plant as a model Python evaluates: `f(t, x, u, w)`, `h(t, x, u)`, the state
+//! advanced over a hold interval with the scenario's own integrator (the numbers of slidemode's
+//! sampled loop), and its linearization by automatic differentiation. For
+//! `slidemode.to_control`, which wraps it in a python-control system.
+
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use slidemode_plants::Plant;
+use slidemode_sim::engine::integrator::{Integrator, Method, OdeSystem};
+use slidemode_sim::kinds::plants::BoxedPlant;
+use slidemode_sim::linearize::{linearize, OperatingPoint};
+use slidemode_sim::scenario::{Scenario, ScenarioFile};
+use slidemode_sim::ScenarioError as SimScenarioError;
+
+use crate::Failure;
+
+/// A closed-loop scenario's plant, built from the scenario (overrides applied).
+#[pyclass(module = "slidemode._native")]
+pub struct PlantModel {
+    plant: BoxedPlant,
+    scenario: Scenario,
+    initial_state: Vec<f64>,
+    method: Method,
+    dt: f64,
+}
+
+/// The plant with `u` and `w` held, as the integrator sees it.
+struct Held<'a> {
+    plant: &'a dyn Plant<f64>,
+    u: &'a [f64],
+    w: &'a [f64],
+}
+
+impl OdeSystem for Held<'_> {
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.plant.rhs(t, x, self.u, self.w, dx);
+    }
+}
+
+fn names(info: &[slidemode_plants::SignalInfo]) -> Vec<String> {
+    info.iter().map(|s| s.name.to_string()).collect()
+}
+
+fn units(info: &[slidemode_plants::SignalInfo]) -> Vec<String> {
+    info.iter().map(|s| s.unit.to_string()).collect()
+}
+
+impl PlantModel {
+    /// `values` as a vector of the `what` channels' length, each finite.
+    fn vector(values: &PyReadonlyArray1<'_, f64>, what: &str, len: usize) -> PyResult<Vec<f64>> {
+        let v = values.as_slice()?.to_vec();
+        if v.len() != len {
+            return Err(PyValueError::new_err(format!(
+                "{what}: needs {len} values, got {}",
+                v.len()
+            )));
+        }
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "{what}[{i}] must be finite, got {}",
+                v[i]
+            )));
+        }
+        Ok(v)
+    }
+
+    fn xuw(
+        &self,
+        x: &PyReadonlyArray1<'_, f64>,
+        u: &PyReadonlyArray1<'_, f64>,
+        w: Option<&PyReadonlyArray1<'_, f64>>,
+    ) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+        let x = Self::vector(x, "x", self.plant.states().len())?;
+        let u = Self::vector(u, "u", self.plant.inputs().len())?;
+        let nw = self.plant.disturbances().len();
+        let w = match w {
+            Some(w) => Self::vector(w, "w", nw)?,
+            None => vec![0.0; nw],
+        };
+        Ok((x, u, w))
+    }
+}
+
+#[pymethods]
+impl PlantModel {
+    #[new]
+    fn new(scenario: &str, sets: Vec<String>) -> PyResult<PlantModel> {
+        let t = crate::table(scenario, &sets)?;
+        let s = match ScenarioFile::from_table(t).map_err(Failure::from)? {
+            ScenarioFile::ClosedLoop(s) => *s,
+            ScenarioFile::Differentiation(_) => {
+                return Err(Failure::Scenario(SimScenarioError::new(
+                    "type",
+                    "a plant needs a closed-loop scenario; this is a differentiation study",
+                ))
+                .into())
+            }
+        };
+        let (plant, initial_state) = s.plant.build(None).map_err(Failure::from)?;
+        Ok(PlantModel {
+            plant,
+            initial_state,
+            method: s.simulation.integrator.into(),
+            dt: s.simulation.dt,
+            scenario: s,
+        })
+    }
+
+    /// `(states, inputs, disturbances, outputs)`: each a list of names.
+    #[getter]
+    fn signals(&self) -> (Vec<String>, Vec<String>, Vec<String>, Vec<String>) {
+        let p = &self.plant;
+        (
+            names(p.states()),
+            names(p.inputs()),
+            names(p.disturbances()),
+            names(p.outputs()),
+        )
+    }
+
+    /// Their units, in the same order.
+    #[getter]
+    fn units(&self) -> (Vec<String>, Vec<String>, Vec<String>, Vec<String>) {
+        let p = &self.plant;
+        (
+            units(p.states()),
+            units(p.inputs()),
+            units(p.disturbances()),
+            units(p.outputs()),
+        )
+    }
+
+    /// `plant.initial_state`.
+    #[getter]
+    fn initial_state(&self) -> Vec<f64> {
+        self.initial_state.clone()
+    }
+
+    /// `simulation.dt` \[s\].
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// `x' = f(t, x, u, w)` (`w` zeros when omitted).
+    #[pyo3(signature = (t, x, u, w=None))]
+    fn rhs<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        x: PyReadonlyArray1<'py, f64>,
+        u: PyReadonlyArray1<'py, f64>,
+        w: Option<PyReadonlyArray1<'py, f64>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (x, u, w) = self.xuw(&x, &u, w.as_ref())?;
+        let mut dx = vec![0.0; x.len()];
+        self.plant.rhs(t, &x, &u, &w, &mut dx);
+        Ok(PyArray1::from_vec(py, dx))
+    }
+
+    /// `y = h(t, x, u)`.
+    fn output<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        x: PyReadonlyArray1<'py, f64>,
+        u: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (x, u, _) = self.xuw(&x, &u, None)?;
+        let mut y = vec![0.0; self.plant.outputs().len()];
+        self.plant.output(t, &x, &u, &mut y);
+        Ok(PyArray1::from_vec(py, y))
+    }
+
+    /// The state after `steps` integrator steps of `simulation.dt` from step index `start`
+    /// (time `start · dt`, as the loop counts it) with `u` and `w` held: one hold interval of
+    /// slidemode's sampled loop, the same operations.
+    #[pyo3(signature = (start, x, u, steps, w=None))]
+    fn advance<'py>(
+        &self,
+        py: Python<'py>,
+        start: u64,
+        x: PyReadonlyArray1<'py, f64>,
+        u: PyReadonlyArray1<'py, f64>,
+        steps: u64,
+        w: Option<PyReadonlyArray1<'py, f64>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (mut x, u, w) = self.xuw(&x, &u, w.as_ref())?;
+        let mut integrator = Integrator::new(self.method, x.len());
+        let mut held = Held {
+            plant: self.plant.as_ref(),
+            u: &u,
+            w: &w,
+        };
+        for k in start..start.saturating_add(steps) {
+            integrator.step(&mut held, k as f64 * self.dt, self.dt, &mut x);
+        }
+        Ok(PyArray1::from_vec(py, x))
+    }
+
+    /// The linearization at `(x, u, w)` (each defaulting to the scenario's point) as the JSON
+    /// of `slidemode linearize --json`.
+    #[pyo3(signature = (x=None, u=None, w=None))]
+    fn linearize(
+        &self,
+        x: Option<Vec<f64>>,
+        u: Option<Vec<f64>>,
+        w: Option<Vec<f64>>,
+    ) -> PyResult<String> {
+        let l = linearize(&self.scenario, &OperatingPoint { x, u, w }).map_err(Failure::from)?;
+        serde_json::to_string(&l).map_err(|e| Failure::Other(e.to_string()).into())
+    }
+}
