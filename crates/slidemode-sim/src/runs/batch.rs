@@ -155,9 +155,10 @@ impl RunHook for NoHook {}
 /// (Python: a numba `cfunc`'s address) from the run's resolved scenario, so the values of its
 /// `plant.parameters` can differ between runs. Called on the worker threads.
 #[derive(Clone)]
-pub struct PlantSupplier(
-    pub std::sync::Arc<dyn Fn(&Scenario) -> Result<ExternalPlant, ScenarioError> + Send + Sync>,
-);
+pub struct PlantSupplier(pub std::sync::Arc<SupplyPlant>);
+
+/// What a [`PlantSupplier`] calls: the plant of one run, or why not.
+pub type SupplyPlant = dyn Fn(&Scenario) -> Result<ExternalPlant, ScenarioError> + Send + Sync;
 
 impl std::fmt::Debug for PlantSupplier {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
