@@ -140,8 +140,10 @@ impl<T: Real> Plant<T> for EquationsPlant<T> {
                         *d = f[k.expect("every output is a state")];
                     }
                 } else {
-                    let du = vec![T::zero(); u.len()];
-                    m.output.eval_tangent(&self.pools[1], (t, x, u, &[]), (T::one(), f, &du, &[]), dy);
+                    with_zeros(u.len(), |du| {
+                        let tangent = (T::one(), &*f, &*du, &[][..]);
+                        m.output.eval_tangent(&self.pools[1], (t, x, u, &[]), tangent, dy);
+                    });
                 }
             })
         });
