@@ -103,7 +103,7 @@ pub struct SimulationSpec {
     /// A state whose magnitude exceeds this stops the run as diverged (default 1e6).
     #[serde(default)]
     pub divergence_bound: Option<f64>,
-    /// The most integration steps a run may take (default [`DEFAULT_MAX_STEPS`]): a typo in
+    /// The most integration steps a run may take (default 1000000000): a typo in
     /// `duration` or `dt` is refused before it runs for hours. Raise it for a longer run.
     #[serde(default)]
     pub max_steps: Option<u64>,
