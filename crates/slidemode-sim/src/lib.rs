@@ -16,7 +16,9 @@ pub use engine::{
 pub use kinds::laws;
 pub use kinds::{conditions, discretization};
 pub use language::{error, input, keys, overrides, printable};
-pub use runs::{batch, differentiation, job, session, statistics, sweep, sweep_spec, sweep_table};
+pub use runs::{
+    batch, differentiation, job, session, standalone, statistics, sweep, sweep_spec, sweep_table,
+};
 pub use scenario::{catalog, check, linearize, schema, table_keys, template};
 
 pub use engine::divergence::{DivergenceError, DivergenceKind};

@@ -1,5 +1,5 @@
 //! Runs above the engine: batches, sweeps (their files, tables and statistics), jobs,
-//! sessions and the open-loop differentiation studies.
+//! sessions, the open-loop differentiation studies and blocks stepped alone.
 
 pub mod batch;
 pub mod differentiation;
@@ -7,6 +7,7 @@ pub mod job;
 #[cfg(test)]
 pub(crate) mod plant_fuzz;
 pub mod session;
+pub mod standalone;
 pub mod statistics;
 pub mod sweep;
 pub mod sweep_spec;
