@@ -367,10 +367,12 @@ fn smc(p: &slidemode_smc_params) -> Result<Block, Failure> {
             gain: p.gain,
             width: p.parameter,
         },
-        other => return Err(Failure::refused(format!(
+        other => {
+            return Err(Failure::refused(format!(
             "`reaching`: {other}; valid: SLIDEMODE_REACHING_CONSTANT_RATE (0), _EXPONENTIAL (1), \
                  _POWER_RATE (2), _SATURATION (3)"
-        ))),
+        )))
+        }
     };
     Ok(Block::Smc(Smc::new(SmcParams {
         surface: Surface::Linear { lambda: p.lambda },

@@ -72,8 +72,13 @@ impl SampledDifferentiator {
                 "missing: a block stepped alone is sampled; give its period [s]",
             ));
         };
+        let unprefixed = |mut e: ScenarioError| {
+            e.path = e.path.trim_start_matches('.').to_string();
+            e
+        };
         let built = spec
-            .build("", ts, (0, 1))?
+            .build("", ts, (0, 1))
+            .map_err(unprefixed)?
             .expect("a block that reads no plant is built");
         if built.mode != (Mode::Sampled { period_steps: 1 }) {
             return Err(ScenarioError::new(
