@@ -10,6 +10,8 @@
 // no_std on the device; on the host (`--example host`) the same code links std.
 #![cfg_attr(target_os = "none", no_std)]
 
+pub mod probes;
+
 use slidemode_core::controllers::{
     SlidingSurface, SuperTwistingController, SuperTwistingControllerParams, TrackingInput,
 };
