@@ -57,6 +57,9 @@ typedef struct slidemode_differentiator slidemode_differentiator;
 // A controller law (opaque).
 typedef struct slidemode_law slidemode_law;
 
+// An observer (opaque).
+typedef struct slidemode_observer slidemode_observer;
+
 // A time function (opaque).
 typedef struct slidemode_signal slidemode_signal;
 
@@ -134,6 +137,43 @@ typedef struct {
   // `r̈` (laws with an equivalent control).
   double reference_acceleration;
 } slidemode_law_input;
+
+// B1, the super-twisting observer.
+typedef struct {
+  double a1;
+  double a2;
+  // The model's viscous damping `d` \[1/s\].
+  double damping;
+  // The model's input gain `b`.
+  double input_gain;
+  // Period \[s\].
+  double sample_time;
+  // `(x̂1, x̂2)` at the start.
+  double initial_state[2];
+  // Not 0: `x̂1` takes the first measurement before the first step (`start = "first_sample"`).
+  int32_t first_sample;
+} slidemode_super_twisting_observer_params;
+
+// B2, the linear extended-state observer of bandwidth `ω0`.
+typedef struct {
+  // `ω0` \[rad/s\].
+  double bandwidth;
+  // Period \[s\].
+  double sample_time;
+  double initial_state[2];
+} slidemode_extended_state_observer_params;
+
+// B3, the practical finite-time observer.
+typedef struct {
+  double kf1;
+  double kf2;
+  double r;
+  double omega1;
+  double omega2;
+  // Period \[s\].
+  double sample_time;
+  double initial_state[2];
+} slidemode_practical_finite_time_observer_params;
 
 #ifdef __cplusplus
 extern "C" {
@@ -347,6 +387,64 @@ double slidemode_atan2(double y, double x);
 
 // `x^y`, as slidemode computes it.
 double slidemode_pow(double x, double y);
+
+// The super-twisting observer (B1); NULL on failure. Free it with `slidemode_observer_free`.
+//
+// # Safety
+// `params` and `err` are NULL or valid.
+slidemode_observer *slidemode_observer_from_super_twisting(const slidemode_super_twisting_observer_params *params,
+                                                           slidemode_error *err);
+
+// The linear extended-state observer (B2); NULL on failure.
+//
+// # Safety
+// `params` and `err` are NULL or valid.
+slidemode_observer *slidemode_observer_from_extended_state(const slidemode_extended_state_observer_params *params,
+                                                           slidemode_error *err);
+
+// The practical finite-time observer (B3); NULL on failure.
+//
+// # Safety
+// `params` and `err` are NULL or valid.
+slidemode_observer *slidemode_observer_from_practical_finite_time(const slidemode_practical_finite_time_observer_params *params,
+                                                                  slidemode_error *err);
+
+// One sample of its two inputs (see the module doc); writes its first `len` outputs into
+// `outputs`. Returns `SLIDEMODE_OK` or the error's code (non-finite inputs are refused with
+// the state unchanged; a non-finite output needs a reset).
+//
+// # Safety
+// `o` is a live observer; `outputs` NULL or `len` writable values; `err` NULL or valid.
+int32_t slidemode_observer_step(slidemode_observer *o,
+                                double first,
+                                double second,
+                                double *outputs,
+                                size_t len,
+                                slidemode_error *err);
+
+// The number of outputs.
+//
+// # Safety
+// `o` is NULL (0) or a live observer.
+size_t slidemode_observer_output_count(const slidemode_observer *o);
+
+// The name of output `index` (a static NUL-terminated string), NULL when out of range.
+//
+// # Safety
+// `o` is NULL or a live observer.
+const char *slidemode_observer_output_name(const slidemode_observer *o, size_t index);
+
+// Back to its state at creation.
+//
+// # Safety
+// `o` is NULL (nothing happens) or a live observer.
+void slidemode_observer_reset(slidemode_observer *o);
+
+// Frees it (NULL is allowed).
+//
+// # Safety
+// `o` is NULL or a live observer, not used afterwards.
+void slidemode_observer_free(slidemode_observer *o);
 
 // The signal of a `[[reference]]`/`[[disturbance]]` table; NULL on failure (`err` names the
 // key). A stateful one (the third-order filter) is refused.

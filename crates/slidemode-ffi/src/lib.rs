@@ -2,7 +2,7 @@
 //! controller law a scenario can name and of its differentiators, made from the same TOML a
 //! scenario's `[controller.law]` and `[derivative]` tables hold, so a law tuned in a scenario or
 //! a sweep goes to C unchanged; the common laws also from a plain struct, on the heap or in
-//! memory the caller gives; the scenario's signals and slidemode's own elementary functions,
+//! memory the caller gives; the observers from a struct; the scenario's signals and slidemode's own elementary functions,
 //! so a C test bench reproduces the simulator's numbers bit for bit (`examples/c/`).
 //!
 //! Every exported function catches panics (`SLIDEMODE_ERROR_INTERNAL`); errors are codes with a
@@ -19,10 +19,12 @@ pub mod error;
 pub mod law;
 pub mod math;
 mod names;
+pub mod observer;
 pub mod signal;
 
 pub use differentiator::*;
 pub use error::*;
 pub use law::*;
 pub use math::*;
+pub use observer::*;
 pub use signal::*;

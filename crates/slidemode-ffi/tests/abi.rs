@@ -508,3 +508,98 @@ fn a_fuzz_of_random_toml_and_random_inputs_only_ever_gives_codes() {
         "made {made}, refused {refused}"
     );
 }
+
+#[test]
+fn observers_estimate_a_known_motion_and_refuse_bad_input() {
+    use slidemode_core::diagnostics::Diagnostics;
+    use slidemode_core::observers::{
+        DisturbanceObserverInput, ExtendedStateObserver, ExtendedStateObserverParams,
+    };
+    use slidemode_core::DiscreteBlock;
+    let mut e = blank();
+    let eso = slidemode_extended_state_observer_params {
+        bandwidth: 40.0,
+        sample_time: 1e-3,
+        initial_state: [0.0, 0.0],
+    };
+    let o = unsafe { slidemode_observer_from_extended_state(&eso, &mut e) };
+    assert!(!o.is_null(), "{}", message(&e));
+    let n = unsafe { slidemode_observer_output_count(o) };
+    let names: Vec<String> = (0..n)
+        .map(|i| {
+            unsafe { CStr::from_ptr(slidemode_observer_output_name(o, i)) }
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    // The core block stepped directly: the same outputs, in the same order.
+    let mut direct = ExtendedStateObserver::new(ExtendedStateObserverParams {
+        bandwidth: 40.0,
+        sample_time: 1e-3,
+        initial_state: [0.0, 0.0],
+    })
+    .unwrap();
+    for k in 0..2000 {
+        let t = k as f64 * 1e-3;
+        let (measured, known) = (t.sin(), 0.3);
+        let mut out = vec![0.0; n];
+        let code =
+            unsafe { slidemode_observer_step(o, measured, known, out.as_mut_ptr(), n, &mut e) };
+        assert_eq!(code, SLIDEMODE_OK, "{}", message(&e));
+        let mut expected = vec![0.0; n];
+        direct
+            .step(DisturbanceObserverInput { measured, known })
+            .write(&mut expected);
+        assert_eq!(out, expected, "sample {k}: {names:?}");
+    }
+    let mut out = [0.0; 16];
+    let code = unsafe { slidemode_observer_step(o, f64::NAN, 0.0, out.as_mut_ptr(), n, &mut e) };
+    assert_eq!(code, SLIDEMODE_ERROR_NON_FINITE);
+    let code = unsafe { slidemode_observer_step(o, 0.0, 0.0, out.as_mut_ptr(), 16, &mut e) };
+    assert!(
+        code == SLIDEMODE_ERROR_ARGUMENT && message(&e).contains("outputs"),
+        "{}",
+        message(&e)
+    );
+    unsafe { slidemode_observer_free(o) };
+
+    // B1 on the viscous model: x'' = -d x' + b u; with u = 1, d = 2, b = 4 the velocity tends
+    // to 2; the observer's x2 estimate follows it.
+    let sto = slidemode_super_twisting_observer_params {
+        a1: 3.0,
+        a2: 4.0,
+        damping: 2.0,
+        input_gain: 4.0,
+        sample_time: 1e-3,
+        initial_state: [0.0, 0.0],
+        first_sample: 1,
+    };
+    let o = unsafe { slidemode_observer_from_super_twisting(&sto, &mut e) };
+    assert!(!o.is_null(), "{}", message(&e));
+    let (mut x, mut v) = (0.5, 0.0);
+    let mut out = vec![0.0; unsafe { slidemode_observer_output_count(o) }];
+    for _ in 0..5000 {
+        let code =
+            unsafe { slidemode_observer_step(o, x, 1.0, out.as_mut_ptr(), out.len(), &mut e) };
+        assert_eq!(code, SLIDEMODE_OK, "{}", message(&e));
+        for _ in 0..10 {
+            let a = -2.0 * v + 4.0;
+            x += 1e-4 * v;
+            v += 1e-4 * a;
+        }
+    }
+    let x2 = (0..out.len())
+        .find(|i| {
+            unsafe { CStr::from_ptr(slidemode_observer_output_name(o, *i)) }.to_bytes() == b"x2_hat"
+        })
+        .map(|i| out[i])
+        .expect("an x2_hat output");
+    assert!((x2 - v).abs() < 0.05, "x2_hat {x2} against v {v}");
+    unsafe { slidemode_observer_free(o) };
+    let bad = slidemode_super_twisting_observer_params {
+        damping: f64::NAN,
+        ..sto
+    };
+    assert!(unsafe { slidemode_observer_from_super_twisting(&bad, &mut e) }.is_null());
+    assert!(e.code == SLIDEMODE_ERROR_REFUSED && message(&e).contains("damping"));
+}
