@@ -17,6 +17,7 @@ macro_rules! say {
     }};
 }
 
+mod fmu;
 mod output;
 mod progress;
 mod sweep;
@@ -121,6 +122,25 @@ enum Command {
         /// Print JSON instead of tables.
         #[arg(long)]
         json: bool,
+        /// Override a value, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// Export the scenario's derivative source and controller law as an FMI 2.0 co-simulation
+    /// FMU (one channel; inputs the measurement and the reference, outputs the command and the
+    /// law's diagnostics, parameters the law's numbers).
+    Fmu {
+        /// The scenario file (TOML; `-` reads stdin).
+        file: PathBuf,
+        /// The FMU to write (`law.fmu`).
+        #[arg(long, value_name = "FILE")]
+        out: PathBuf,
+        /// The period of a continuous law in seconds (default: the derivative source's sample_time).
+        #[arg(long, value_name = "SECONDS")]
+        sample_time: Option<f64>,
+        /// The FMU's binary (default: libslidemode_fmu.so beside this executable).
+        #[arg(long, value_name = "FILE")]
+        binary: Option<PathBuf>,
         /// Override a value, as for `run`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
@@ -868,6 +888,13 @@ fn main() -> ExitCode {
             force,
         }),
         Command::List { kind, json } => list(kind.as_deref(), json),
+        Command::Fmu {
+            file,
+            out,
+            sample_time,
+            binary,
+            set,
+        } => fmu::export(&file, &out, &set, sample_time, binary.as_deref()),
         Command::New { kind } => new_template(&kind),
     };
     match result {

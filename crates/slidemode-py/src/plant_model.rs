@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 
 use slidemode_plants::Plant;
 use slidemode_sim::engine::integrator::{Integrator, Method, OdeSystem};
+use slidemode_sim::engine::signal::Signal;
 use slidemode_sim::kinds::plants::BoxedPlant;
 use slidemode_sim::linearize::{linearize, OperatingPoint};
 use slidemode_sim::scenario::{Scenario, ScenarioFile};
@@ -24,18 +25,26 @@ pub struct PlantModel {
     initial_state: Vec<f64>,
     method: Method,
     dt: f64,
+    /// The scenario's `[[disturbance]]` signals (zeros where it has none).
+    disturbances: Vec<Signal>,
 }
 
-/// The plant with `u` and `w` held, as the integrator sees it.
+/// The plant with `u` held and `w` held or the scenario's signals, as the integrator sees it.
 struct Held<'a> {
     plant: &'a dyn Plant<f64>,
     u: &'a [f64],
-    w: &'a [f64],
+    w: Vec<f64>,
+    signals: Option<&'a [Signal]>,
 }
 
 impl OdeSystem for Held<'_> {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
-        self.plant.rhs(t, x, self.u, self.w, dx);
+        if let Some(signals) = self.signals {
+            for (w, s) in self.w.iter_mut().zip(signals) {
+                *w = s.value(t);
+            }
+        }
+        self.plant.rhs(t, x, self.u, &self.w, dx);
     }
 }
 
@@ -99,7 +108,23 @@ impl PlantModel {
             }
         };
         let (plant, initial_state) = s.plant.build(None).map_err(Failure::from)?;
+        let nw = plant.disturbances().len();
+        let mut disturbances = (s.disturbance.iter().enumerate())
+            .map(|(i, d)| d.stateless(&format!("disturbance[{i}]")))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(Failure::from)?;
+        if disturbances.is_empty() {
+            disturbances = vec![Signal::Constant { value: 0.0 }; nw];
+        }
+        if disturbances.len() != nw {
+            return Err(Failure::Scenario(SimScenarioError::new(
+                "disturbance",
+                format!("the plant has {nw} disturbance channel(s), the scenario {}", disturbances.len()),
+            ))
+            .into());
+        }
         Ok(PlantModel {
+            disturbances,
             plant,
             initial_state,
             method: s.simulation.integrator.into(),
@@ -157,6 +182,7 @@ impl PlantModel {
         let (x, u, w) = self.xuw(&x, &u, w.as_ref())?;
         let mut dx = vec![0.0; x.len()];
         self.plant.rhs(t, &x, &u, &w, &mut dx);
+        // (`rhs` takes `w` as given: zeros when omitted.)
         Ok(PyArray1::from_vec(py, dx))
     }
 
@@ -175,8 +201,9 @@ impl PlantModel {
     }
 
     /// The state after `steps` integrator steps of `simulation.dt` from step index `start`
-    /// (time `start · dt`, as the loop counts it) with `u` and `w` held: one hold interval of
-    /// slidemode's sampled loop, the same operations.
+    /// (time `start · dt`, as the loop counts it) with `u` held and `w` held, or without `w`
+    /// the scenario's disturbances at each stage's time: one hold interval of slidemode's
+    /// sampled loop, the same operations.
     #[pyo3(signature = (start, x, u, steps, w=None))]
     fn advance<'py>(
         &self,
@@ -187,12 +214,14 @@ impl PlantModel {
         steps: u64,
         w: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let signals = w.is_none().then_some(&self.disturbances[..]);
         let (mut x, u, w) = self.xuw(&x, &u, w.as_ref())?;
         let mut integrator = Integrator::new(self.method, x.len());
         let mut held = Held {
             plant: self.plant.as_ref(),
             u: &u,
-            w: &w,
+            w,
+            signals,
         };
         for k in start..start.saturating_add(steps) {
             integrator.step(&mut held, k as f64 * self.dt, self.dt, &mut x);
