@@ -119,7 +119,10 @@ impl PlantModel {
         if disturbances.len() != nw {
             return Err(Failure::Scenario(SimScenarioError::new(
                 "disturbance",
-                format!("the plant has {nw} disturbance channel(s), the scenario {}", disturbances.len()),
+                format!(
+                    "the plant has {nw} disturbance channel(s), the scenario {}",
+                    disturbances.len()
+                ),
             ))
             .into());
         }
