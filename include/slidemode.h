@@ -175,6 +175,35 @@ typedef struct {
   double initial_state[2];
 } slidemode_practical_finite_time_observer_params;
 
+// O1, the nonlinear disturbance observer on the viscous model `ẍ = −d ẋ + b u + w`.
+typedef struct {
+  // `l` \[1/s\].
+  double bandwidth;
+  // The model's damping `d` \[1/s\].
+  double damping;
+  // The model's input gain `b`.
+  double input_gain;
+  // Period \[s\].
+  double sample_time;
+  // `d̂(0)`.
+  double initial_state;
+} slidemode_disturbance_observer_params;
+
+// O2, the high-gain observer (Tustin), with the peaking remedy `M sat(x̂2/M)`.
+typedef struct {
+  // `ε` \[s\].
+  double epsilon;
+  // `(α1, α2)`, `s² + α1 s + α2` Hurwitz (e.g. 2, 1).
+  double alpha[2];
+  // The model's input gain `b` (0: no model).
+  double input_gain;
+  // `M` (`INFINITY`: no saturation).
+  double estimate_limit;
+  // Period \[s\].
+  double sample_time;
+  double initial_state[2];
+} slidemode_high_gain_observer_params;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -408,6 +437,20 @@ slidemode_observer *slidemode_observer_from_extended_state(const slidemode_exten
 // `params` and `err` are NULL or valid.
 slidemode_observer *slidemode_observer_from_practical_finite_time(const slidemode_practical_finite_time_observer_params *params,
                                                                   slidemode_error *err);
+
+// The nonlinear disturbance observer (O1); NULL on failure.
+//
+// # Safety
+// `params` and `err` are NULL or valid.
+slidemode_observer *slidemode_observer_from_disturbance(const slidemode_disturbance_observer_params *params,
+                                                        slidemode_error *err);
+
+// The high-gain observer (O2); NULL on failure.
+//
+// # Safety
+// `params` and `err` are NULL or valid.
+slidemode_observer *slidemode_observer_from_high_gain(const slidemode_high_gain_observer_params *params,
+                                                      slidemode_error *err);
 
 // One sample of its two inputs (see the module doc); writes its first `len` outputs into
 // `outputs`. Returns `SLIDEMODE_OK` or the error's code (non-finite inputs are refused with

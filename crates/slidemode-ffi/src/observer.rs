@@ -1,17 +1,20 @@
 //! Observers from a plain struct: the super-twisting observer (B1, on the viscous model
-//! `ẍ = −d ẋ + b u + w`), the linear extended-state observer (B2) and the practical
-//! finite-time observer (B3), each explicit Euler at its `sample_time`. A scenario's observer
-//! tables read the plant's model from the scenario, so here the model's numbers are fields.
+//! `ẍ = −d ẋ + b u + w`), the linear extended-state observer (B2), the practical finite-time
+//! observer (B3), the nonlinear disturbance observer (O1, on the same viscous model) and the
+//! high-gain observer (O2, Tustin), each at its `sample_time`. A scenario's observer tables read
+//! the plant's model from the scenario, so here the model's numbers are fields.
 //!
-//! Inputs: B1 `(measured position, applied input u)`; B2 and B3 `(measured, known part of its
-//! derivative)`. Outputs: the block's diagnostics in order, as the simulator records them.
+//! Inputs: B1 and O2 `(measured position, applied input u)`; O1 `(measured velocity, applied
+//! input u)`; B2 and B3 `(measured, known part of its derivative)`. Outputs: the block's
+//! diagnostics in order, as the simulator records them.
 
 use slidemode_core::diagnostics::{Diagnostics, Field};
 use slidemode_core::discretization::Discretization;
 use slidemode_core::observers::{
-    DisturbanceObserverInput, ExtendedStateObserver, ExtendedStateObserverParams, ObserverInput,
-    PracticalFiniteTimeObserver, PracticalFiniteTimeObserverParams, SuperTwistingObserver,
-    SuperTwistingObserverParams, ViscousModel,
+    DisturbanceEstimator, DisturbanceEstimatorParams, DisturbanceObserverInput,
+    ExtendedStateObserver, ExtendedStateObserverParams, HighGainObserver, HighGainObserverParams,
+    ObserverInput, PracticalFiniteTimeObserver, PracticalFiniteTimeObserverParams,
+    SuperTwistingObserver, SuperTwistingObserverParams, ViscousModel,
 };
 use slidemode_core::DiscreteBlock;
 
@@ -60,7 +63,50 @@ pub struct slidemode_practical_finite_time_observer_params {
     pub initial_state: [f64; 2],
 }
 
+/// O1, the nonlinear disturbance observer on the viscous model `ẍ = −d ẋ + b u + w`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct slidemode_disturbance_observer_params {
+    /// `l` \[1/s\].
+    pub bandwidth: f64,
+    /// The model's damping `d` \[1/s\].
+    pub damping: f64,
+    /// The model's input gain `b`.
+    pub input_gain: f64,
+    /// Period \[s\].
+    pub sample_time: f64,
+    /// `d̂(0)`.
+    pub initial_state: f64,
+}
+
+/// O2, the high-gain observer (Tustin), with the peaking remedy `M sat(x̂2/M)`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct slidemode_high_gain_observer_params {
+    /// `ε` \[s\].
+    pub epsilon: f64,
+    /// `(α1, α2)`, `s² + α1 s + α2` Hurwitz (e.g. 2, 1).
+    pub alpha: [f64; 2],
+    /// The model's input gain `b` (0: no model).
+    pub input_gain: f64,
+    /// `M` (`INFINITY`: no saturation).
+    pub estimate_limit: f64,
+    /// Period \[s\].
+    pub sample_time: f64,
+    pub initial_state: [f64; 2],
+}
+
 enum Block {
+    Disturbance {
+        block: DisturbanceEstimator<f64, ViscousModel<f64>>,
+        samples: u64,
+        h: f64,
+    },
+    HighGain {
+        block: HighGainObserver<f64>,
+        samples: u64,
+        h: f64,
+    },
     SuperTwisting {
         block: SuperTwistingObserver<f64, ViscousModel<f64>>,
         first_sample: bool,
@@ -99,6 +145,24 @@ impl slidemode_observer {
                 *samples += 1;
                 o.write(out);
             }
+            Block::Disturbance { block, samples, h } => {
+                let o = block.step(ObserverInput {
+                    time: *samples as f64 * *h,
+                    measured: a,
+                    input: b,
+                });
+                *samples += 1;
+                o.write(out);
+            }
+            Block::HighGain { block, samples, h } => {
+                let o = block.step(ObserverInput {
+                    time: *samples as f64 * *h,
+                    measured: a,
+                    input: b,
+                });
+                *samples += 1;
+                o.write(out);
+            }
             Block::ExtendedState(block) => block
                 .step(DisturbanceObserverInput {
                     measured: a,
@@ -117,6 +181,14 @@ impl slidemode_observer {
     fn reset(&mut self) {
         match &mut self.block {
             Block::SuperTwisting { block, samples, .. } => {
+                block.reset();
+                *samples = 0;
+            }
+            Block::Disturbance { block, samples, .. } => {
+                block.reset();
+                *samples = 0;
+            }
+            Block::HighGain { block, samples, .. } => {
                 block.reset();
                 *samples = 0;
             }
@@ -141,6 +213,10 @@ fn boxed(block: Block) -> *mut slidemode_observer {
         Block::SuperTwisting { .. } => {
             <SuperTwistingObserver<f64, ViscousModel<f64>> as DiscreteBlock<f64>>::Output::FIELDS
         }
+        Block::Disturbance { .. } => {
+            <DisturbanceEstimator<f64, ViscousModel<f64>> as DiscreteBlock<f64>>::Output::FIELDS
+        }
+        Block::HighGain { .. } => <HighGainObserver<f64> as DiscreteBlock<f64>>::Output::FIELDS,
         Block::ExtendedState(_) => {
             <ExtendedStateObserver<f64> as DiscreteBlock<f64>>::Output::FIELDS
         }
@@ -240,6 +316,65 @@ pub unsafe extern "C" fn slidemode_observer_from_practical_finite_time(
                 initial_state: p.initial_state,
             })?,
         )))
+    })
+}
+
+/// The nonlinear disturbance observer (O1); NULL on failure.
+///
+/// # Safety
+/// `params` and `err` are NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn slidemode_observer_from_disturbance(
+    params: *const slidemode_disturbance_observer_params,
+    err: *mut slidemode_error,
+) -> *mut slidemode_observer {
+    guard(err, std::ptr::null_mut(), || {
+        // SAFETY: the caller's contract.
+        let p = unsafe { read(params) }?;
+        let block = DisturbanceEstimator::new(
+            DisturbanceEstimatorParams {
+                bandwidth: p.bandwidth,
+                sample_time: p.sample_time,
+                initial_state: p.initial_state,
+            },
+            ViscousModel {
+                damping: finite("damping", p.damping)?,
+                input_gain: finite("input_gain", p.input_gain)?,
+            },
+        )?;
+        Ok(boxed(Block::Disturbance {
+            block,
+            samples: 0,
+            h: p.sample_time,
+        }))
+    })
+}
+
+/// The high-gain observer (O2); NULL on failure.
+///
+/// # Safety
+/// `params` and `err` are NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn slidemode_observer_from_high_gain(
+    params: *const slidemode_high_gain_observer_params,
+    err: *mut slidemode_error,
+) -> *mut slidemode_observer {
+    guard(err, std::ptr::null_mut(), || {
+        // SAFETY: the caller's contract.
+        let p = unsafe { read(params) }?;
+        let block = HighGainObserver::new(HighGainObserverParams {
+            epsilon: p.epsilon,
+            alpha: p.alpha,
+            input_gain: p.input_gain,
+            estimate_limit: p.estimate_limit,
+            sample_time: p.sample_time,
+            initial_state: p.initial_state,
+        })?;
+        Ok(boxed(Block::HighGain {
+            block,
+            samples: 0,
+            h: p.sample_time,
+        }))
     })
 }
 

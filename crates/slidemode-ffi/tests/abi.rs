@@ -603,3 +603,63 @@ fn observers_estimate_a_known_motion_and_refuse_bad_input() {
     assert!(unsafe { slidemode_observer_from_super_twisting(&bad, &mut e) }.is_null());
     assert!(e.code == SLIDEMODE_ERROR_REFUSED && message(&e).contains("damping"));
 }
+
+#[test]
+fn the_disturbance_and_high_gain_observers_estimate_a_constant_disturbance_and_a_rate() {
+    let mut e = blank();
+    // O1 on x'' = u + w, w = 1: d-hat tends to 1 (spec O1: 1 - e^(-l t)).
+    let dob = slidemode_disturbance_observer_params {
+        bandwidth: 10.0,
+        damping: 0.0,
+        input_gain: 1.0,
+        sample_time: 1e-4,
+        initial_state: 0.0,
+    };
+    let o = unsafe { slidemode_observer_from_disturbance(&dob, &mut e) };
+    assert!(!o.is_null(), "{}", message(&e));
+    let mut out = vec![0.0; unsafe { slidemode_observer_output_count(o) }];
+    let mut v = 0.0;
+    for _ in 0..=1000 {
+        let code =
+            unsafe { slidemode_observer_step(o, v, 0.0, out.as_mut_ptr(), out.len(), &mut e) };
+        assert_eq!(code, SLIDEMODE_OK, "{}", message(&e));
+        v += 1e-4;
+    }
+    assert!((out[0] - (1.0 - (-1.0f64).exp())).abs() < 1e-3, "{out:?}");
+    unsafe { slidemode_observer_free(o) };
+    // O2 on y = sin t: the rate estimate follows cos t.
+    let hgo = slidemode_high_gain_observer_params {
+        epsilon: 0.01,
+        alpha: [2.0, 1.0],
+        input_gain: 0.0,
+        estimate_limit: f64::INFINITY,
+        sample_time: 1e-3,
+        initial_state: [0.0, 0.0],
+    };
+    let o = unsafe { slidemode_observer_from_high_gain(&hgo, &mut e) };
+    assert!(!o.is_null(), "{}", message(&e));
+    let n = unsafe { slidemode_observer_output_count(o) };
+    let rate = (0..n)
+        .find(|i| {
+            unsafe { CStr::from_ptr(slidemode_observer_output_name(o, *i)) }.to_bytes() == b"rate"
+        })
+        .expect("a rate output");
+    let mut out = vec![0.0; n];
+    for k in 0..3000 {
+        let t = k as f64 * 1e-3;
+        let code = unsafe { slidemode_observer_step(o, t.sin(), 0.0, out.as_mut_ptr(), n, &mut e) };
+        assert_eq!(code, SLIDEMODE_OK, "{}", message(&e));
+    }
+    assert!((out[rate] - (2.999f64).cos()).abs() < 0.05, "{out:?}");
+    unsafe { slidemode_observer_free(o) };
+    let bad = slidemode_high_gain_observer_params {
+        epsilon: -1.0,
+        ..hgo
+    };
+    assert!(unsafe { slidemode_observer_from_high_gain(&bad, &mut e) }.is_null());
+    assert!(
+        e.code == SLIDEMODE_ERROR_REFUSED && message(&e).contains("epsilon"),
+        "{}",
+        message(&e)
+    );
+}
