@@ -350,7 +350,7 @@ pub unsafe extern "C" fn fmi2GetReal(
             match i.model.get(*r as usize) {
                 Ok(v) => unsafe { *value.add(k) = v },
                 Err(m) => {
-                    if m.contains("not finite") {
+                    if i.model.diverged() {
                         i.phase = Phase::Failed;
                     }
                     return i.fail(&m);
@@ -548,7 +548,7 @@ pub extern "C" fn fmi2DoStep(c: *mut c_void, t: f64, h: f64, _no_set_prior: c_in
         match i.model.do_step(t, h) {
             Ok(()) => OK,
             Err(m) => {
-                if m.contains("not finite") {
+                if i.model.diverged() {
                     i.phase = Phase::Failed;
                 }
                 i.fail(&m)

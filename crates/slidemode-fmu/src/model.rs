@@ -91,6 +91,8 @@ pub struct Model {
     next: u64,
     /// Current time \[s\].
     time: f64,
+    /// A sample's output was not finite: the blocks' state is lost until a reset.
+    diverged: bool,
 }
 
 fn law_text(description: &Description) -> String {
@@ -252,12 +254,18 @@ impl Model {
             law_out: vec![0.0; width],
             next: 0,
             time: 0.0,
+            diverged: false,
         })
     }
 
     /// The description.
     pub fn description(&self) -> &Description {
         &self.description
+    }
+
+    /// Whether a sample's output was not finite (the FMU then refuses further calls).
+    pub fn diverged(&self) -> bool {
+        self.diverged
     }
 
     /// The current time \[s\].
@@ -369,6 +377,7 @@ impl Model {
             .enumerate()
             .find(|(i, v)| v.causality == Causality::Output && !self.values[*i].is_finite())
         {
+            self.diverged = true;
             return Err(format!(
                 "output `{}` = {} is not finite after the sample at t = {t} s",
                 v.name, self.values[i]

@@ -16,6 +16,8 @@
 //! is) and must not keep the pointers.
 
 use slidemode_plants::{Plant, SignalInfo};
+
+use crate::plant::Declared;
 use slidemode_sim::scenario::ExternalPlantSpec;
 
 type Rhs5 = unsafe extern "C" fn(f64, *const f64, *const f64, *const f64, *mut f64);
@@ -55,12 +57,7 @@ impl NativeRhs {
 
 pub struct NativePlant {
     rhs: NativeRhs,
-    states: &'static [SignalInfo],
-    inputs: &'static [SignalInfo],
-    outputs: &'static [SignalInfo],
-    disturbances: &'static [SignalInfo],
-    output_index: Vec<usize>,
-    input_matrix: Option<Vec<f64>>,
+    declared: Declared,
     parameters: Vec<f64>,
 }
 
@@ -70,13 +67,7 @@ const STACK_STATES: usize = 32;
 impl NativePlant {
     /// The plant declared by `spec`, with its parameters in the function's `order`.
     pub fn new(rhs: NativeRhs, spec: &ExternalPlantSpec, order: &[String]) -> Result<Self, String> {
-        let mut parameters = Vec::with_capacity(order.len());
-        for name in order {
-            match spec.parameters.get(name) {
-                Some(v) => parameters.push(*v),
-                None => return Err(format!("parameters: `{name}` is missing")),
-            }
-        }
+        let parameters = Declared::parameters(spec, order)?;
         if let Some(extra) = spec.parameters.keys().find(|k| !order.contains(k)) {
             return Err(format!(
                 "parameters.{extra}: not a parameter of the plant's function (it reads: {})",
@@ -96,15 +87,9 @@ impl NativePlant {
             }
             _ => {}
         }
-        let declared = crate::plant::Declared::new(spec)?;
         Ok(NativePlant {
             rhs,
-            states: declared.states,
-            inputs: declared.inputs,
-            outputs: declared.outputs,
-            disturbances: declared.disturbances,
-            output_index: spec.outputs.clone(),
-            input_matrix: spec.input_matrix.clone(),
+            declared: Declared::new(spec)?,
             parameters,
         })
     }
@@ -130,55 +115,46 @@ impl NativePlant {
 
 impl Plant<f64> for NativePlant {
     fn states(&self) -> &'static [SignalInfo] {
-        self.states
+        self.declared.states
     }
     fn inputs(&self) -> &'static [SignalInfo] {
-        self.inputs
+        self.declared.inputs
     }
     fn outputs(&self) -> &'static [SignalInfo] {
-        self.outputs
+        self.declared.outputs
     }
     fn disturbances(&self) -> &'static [SignalInfo] {
-        self.disturbances
+        self.declared.disturbances
     }
     fn rhs(&self, t: f64, x: &[f64], u: &[f64], w: &[f64], dx: &mut [f64]) {
         self.call(t, x, u, w, dx);
     }
     fn output(&self, _t: f64, x: &[f64], _u: &[f64], y: &mut [f64]) {
-        for (y, i) in y.iter_mut().zip(&self.output_index) {
-            *y = x[*i];
-        }
+        self.declared.output(x, y);
     }
     fn input_matrix(&self, _y: &[f64], b: &mut [f64]) -> bool {
-        match &self.input_matrix {
-            Some(m) => {
-                b.copy_from_slice(m);
-                true
-            }
-            None => false,
-        }
+        self.declared.input_matrix(b)
     }
-    /// The measured states' rates with the disturbances at zero.
+    /// The measured states' rates with the disturbances at zero (on the stack up to
+    /// [`STACK_STATES`] states).
     fn output_rate(&self, t: f64, x: &[f64], u: &[f64], dy: &mut [f64]) {
-        let w = [0.0; STACK_STATES];
-        let w_heap;
-        let w = if self.disturbances.len() <= STACK_STATES {
-            &w[..self.disturbances.len()]
+        let nw = self.declared.disturbances.len();
+        let (w_stack, dx_stack) = ([0.0; STACK_STATES], [0.0; STACK_STATES]);
+        let (mut w_heap, mut dx_heap) = (Vec::new(), Vec::new());
+        let w: &[f64] = if nw <= STACK_STATES {
+            &w_stack[..nw]
         } else {
-            w_heap = vec![0.0; self.disturbances.len()];
-            &w_heap[..]
+            w_heap.resize(nw, 0.0);
+            &w_heap
         };
-        let mut dx = [0.0; STACK_STATES];
-        let mut dx_heap;
-        let dx = if x.len() <= STACK_STATES {
-            &mut dx[..x.len()]
+        let mut dx_small = dx_stack;
+        let dx: &mut [f64] = if x.len() <= STACK_STATES {
+            &mut dx_small[..x.len()]
         } else {
-            dx_heap = vec![0.0; x.len()];
-            &mut dx_heap[..]
+            dx_heap.resize(x.len(), 0.0);
+            &mut dx_heap
         };
         self.call(t, x, u, w, dx);
-        for (d, i) in dy.iter_mut().zip(&self.output_index) {
-            *d = dx[*i];
-        }
+        self.declared.output_rate(dx, dy);
     }
 }

@@ -11,12 +11,7 @@ use slidemode_sim::scenario::ExternalPlantSpec;
 
 pub struct PyPlant {
     rhs: Py<PyAny>,
-    states: &'static [SignalInfo],
-    inputs: &'static [SignalInfo],
-    outputs: &'static [SignalInfo],
-    disturbances: &'static [SignalInfo],
-    output_index: Vec<usize>,
-    input_matrix: Option<Vec<f64>>,
+    declared: Declared,
     /// The parameters' values, passed as the fifth argument (`None`: the plant has none).
     parameters: Option<Vec<f64>>,
     /// The first exception the callable raised (the run then diverges on NaN; the caller keeps
@@ -24,12 +19,15 @@ pub struct PyPlant {
     pub error: Arc<Mutex<Option<PyErr>>>,
 }
 
-/// The signals an `external` declaration gives a supplied plant, checked.
+/// What an `external` declaration gives a supplied plant, checked: its signals, the states it
+/// measures and its nominal input matrix (shared by the Python and the compiled plants).
 pub struct Declared {
     pub states: &'static [SignalInfo],
     pub inputs: &'static [SignalInfo],
     pub outputs: &'static [SignalInfo],
     pub disturbances: &'static [SignalInfo],
+    output_index: Vec<usize>,
+    input_matrix: Option<Vec<f64>>,
 }
 
 impl Declared {
@@ -73,7 +71,45 @@ impl Declared {
             inputs: intern(&spec.inputs, &[]),
             outputs: intern(&output_names, &output_units),
             disturbances: intern(&spec.disturbances, &[]),
+            output_index: spec.outputs.clone(),
+            input_matrix: spec.input_matrix.clone(),
         })
+    }
+
+    /// The values of the parameters named in `order`, from the run's table.
+    pub fn parameters(spec: &ExternalPlantSpec, order: &[String]) -> Result<Vec<f64>, String> {
+        order
+            .iter()
+            .map(|name| {
+                spec.parameters
+                    .get(name)
+                    .copied()
+                    .ok_or_else(|| format!("parameters: `{name}` is missing"))
+            })
+            .collect()
+    }
+
+    /// `y_i = x[outputs[i]]`.
+    pub fn output(&self, x: &[f64], y: &mut [f64]) {
+        for (y, i) in y.iter_mut().zip(&self.output_index) {
+            *y = x[*i];
+        }
+    }
+
+    /// The measured states' entries of `dx`.
+    pub fn output_rate(&self, dx: &[f64], dy: &mut [f64]) {
+        self.output(dx, dy);
+    }
+
+    /// The nominal input matrix, when the declaration has one.
+    pub fn input_matrix(&self, b: &mut [f64]) -> bool {
+        match &self.input_matrix {
+            Some(m) => {
+                b.copy_from_slice(m);
+                true
+            }
+            None => false,
+        }
     }
 }
 
@@ -86,21 +122,10 @@ impl PyPlant {
         order: &[String],
     ) -> Result<PyPlant, String> {
         let declared = Declared::new(spec)?;
-        let mut parameters = Vec::with_capacity(order.len());
-        for name in order {
-            match spec.parameters.get(name) {
-                Some(v) => parameters.push(*v),
-                None => return Err(format!("parameters: `{name}` is missing")),
-            }
-        }
+        let parameters = Declared::parameters(spec, order)?;
         Ok(PyPlant {
             rhs,
-            states: declared.states,
-            inputs: declared.inputs,
-            outputs: declared.outputs,
-            disturbances: declared.disturbances,
-            output_index: spec.outputs.clone(),
-            input_matrix: spec.input_matrix.clone(),
+            declared,
             parameters: (!order.is_empty()).then_some(parameters),
             error: Arc::new(Mutex::new(None)),
         })
@@ -111,7 +136,7 @@ impl PyPlant {
             let out = if let Some(p) = &self.parameters {
                 self.rhs
                     .call1(py, (t, x.to_vec(), u.to_vec(), w.to_vec(), p.clone()))?
-            } else if self.disturbances.is_empty() {
+            } else if self.declared.disturbances.is_empty() {
                 self.rhs.call1(py, (t, x.to_vec(), u.to_vec()))?
             } else {
                 self.rhs
@@ -145,40 +170,30 @@ impl PyPlant {
 
 impl Plant<f64> for PyPlant {
     fn states(&self) -> &'static [SignalInfo] {
-        self.states
+        self.declared.states
     }
     fn inputs(&self) -> &'static [SignalInfo] {
-        self.inputs
+        self.declared.inputs
     }
     fn outputs(&self) -> &'static [SignalInfo] {
-        self.outputs
+        self.declared.outputs
     }
     fn disturbances(&self) -> &'static [SignalInfo] {
-        self.disturbances
+        self.declared.disturbances
     }
     fn rhs(&self, t: f64, x: &[f64], u: &[f64], w: &[f64], dx: &mut [f64]) {
         self.call(t, x, u, w, dx);
     }
     fn output(&self, _t: f64, x: &[f64], _u: &[f64], y: &mut [f64]) {
-        for (y, i) in y.iter_mut().zip(&self.output_index) {
-            *y = x[*i];
-        }
+        self.declared.output(x, y);
     }
     fn input_matrix(&self, _y: &[f64], b: &mut [f64]) -> bool {
-        match &self.input_matrix {
-            Some(m) => {
-                b.copy_from_slice(m);
-                true
-            }
-            None => false,
-        }
+        self.declared.input_matrix(b)
     }
     fn output_rate(&self, t: f64, x: &[f64], u: &[f64], dy: &mut [f64]) {
         let mut dx = vec![0.0; x.len()];
-        let w = vec![0.0; self.disturbances.len()];
+        let w = vec![0.0; self.declared.disturbances.len()];
         self.call(t, x, u, &w, &mut dx);
-        for (d, i) in dy.iter_mut().zip(&self.output_index) {
-            *d = dx[*i];
-        }
+        self.declared.output_rate(&dx, dy);
     }
 }

@@ -48,12 +48,18 @@ impl OdeSystem for Held<'_> {
     }
 }
 
-fn names(info: &[slidemode_plants::SignalInfo]) -> Vec<String> {
-    info.iter().map(|s| s.name.to_string()).collect()
-}
-
-fn units(info: &[slidemode_plants::SignalInfo]) -> Vec<String> {
-    info.iter().map(|s| s.unit.to_string()).collect()
+/// `(states, inputs, disturbances, outputs)` of `plant`, each mapped by `f`.
+fn each(
+    plant: &dyn Plant<f64>,
+    f: fn(&slidemode_plants::SignalInfo) -> String,
+) -> (Vec<String>, Vec<String>, Vec<String>, Vec<String>) {
+    let all = |info: &[slidemode_plants::SignalInfo]| info.iter().map(f).collect();
+    (
+        all(plant.states()),
+        all(plant.inputs()),
+        all(plant.disturbances()),
+        all(plant.outputs()),
+    )
 }
 
 impl PlantModel {
@@ -139,25 +145,13 @@ impl PlantModel {
     /// `(states, inputs, disturbances, outputs)`: each a list of names.
     #[getter]
     fn signals(&self) -> (Vec<String>, Vec<String>, Vec<String>, Vec<String>) {
-        let p = &self.plant;
-        (
-            names(p.states()),
-            names(p.inputs()),
-            names(p.disturbances()),
-            names(p.outputs()),
-        )
+        each(self.plant.as_ref(), |s| s.name.to_string())
     }
 
     /// Their units, in the same order.
     #[getter]
     fn units(&self) -> (Vec<String>, Vec<String>, Vec<String>, Vec<String>) {
-        let p = &self.plant;
-        (
-            units(p.states()),
-            units(p.inputs()),
-            units(p.disturbances()),
-            units(p.outputs()),
-        )
+        each(self.plant.as_ref(), |s| s.unit.to_string())
     }
 
     /// `plant.initial_state`.

@@ -516,13 +516,6 @@ impl DifferentiationStudy {
     }
 }
 
-/// `{ block = { kind = .., .. } }`, for [`differentiate_samples`].
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct OneDifferentiator {
-    block: DerivativeSpec,
-}
-
 /// One differentiator over recorded samples `y[k]` at `t = k·dt`, held between samples (zero-
 /// order hold): a continuous block is integrated with RK4 at `dt` on the held sample, a sampled
 /// one steps at its instants. `spec` is a `[[differentiator]]` table without its label, e.g.
@@ -553,7 +546,8 @@ pub fn differentiate_samples_until(
             format!("must be finite, got {}", y[k]),
         ));
     }
-    // The spec is read as the value of a key `block`; its errors name the spec's own keys.
+    let derivative: DerivativeSpec = crate::runs::standalone::one_from_table(spec.clone())?;
+    // Built under the key `block`: its errors name the spec's own keys.
     let unprefixed = |mut e: ScenarioError| {
         e.path = e
             .path
@@ -562,10 +556,6 @@ pub fn differentiate_samples_until(
             .to_string();
         e
     };
-    let mut table = toml::Table::new();
-    table.insert("block".into(), toml::Value::Table(spec.clone()));
-    let one: OneDifferentiator =
-        crate::language::parse::deserialize_table(table).map_err(unprefixed)?;
     let refused = |what: &str| {
         ScenarioError::new(
             "kind",
@@ -575,11 +565,10 @@ pub fn differentiate_samples_until(
             ),
         )
     };
-    if one.block.needs_plant() {
-        return Err(refused(one.block.kind()));
+    if derivative.needs_plant() {
+        return Err(refused(derivative.kind()));
     }
-    let built = one
-        .block
+    let built = derivative
         .build("block", dt, (0, 1))
         .map_err(unprefixed)?
         .expect("the exact rate needs a plant: refused above");

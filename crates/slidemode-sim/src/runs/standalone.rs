@@ -22,7 +22,14 @@ struct One<T> {
 
 /// `text` (a table) read as `T`, its errors naming its own keys.
 fn one<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, ScenarioError> {
-    let spec = crate::language::parse::parse_table(text)?;
+    one_from_table(crate::language::parse::parse_table(text)?)
+}
+
+/// `spec` read as `T` (as the value of a key `block`, so that serde's paths work), its errors
+/// naming its own keys.
+pub(crate) fn one_from_table<T: serde::de::DeserializeOwned>(
+    spec: toml::Table,
+) -> Result<T, ScenarioError> {
     let mut table = toml::Table::new();
     table.insert("block".into(), toml::Value::Table(spec));
     let unprefixed = |mut e: ScenarioError| {
