@@ -1,0 +1,64 @@
+//! Builds the checkout's example FMUs (`examples/fmu/NAME/`: one C file and its
+//! modelDescription.xml) with the system C compiler, for the tests, benches and the shipped
+//! `scenarios/fmu_*.toml`: no FMU is downloaded or committed.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// `examples/fmu/` of this checkout.
+pub fn examples_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/fmu")
+}
+
+/// Compiles `examples/fmu/NAME/NAME.c` (with `$CC`, default `cc`, `-O2`) and packs it with its
+/// modelDescription as `out_dir/NAME.fmu` (FMI 2.0 binary folder `linux64`); returns the path.
+pub fn build(name: &str, out_dir: &Path) -> Result<PathBuf, String> {
+    let source = examples_dir().join(name);
+    let work = out_dir.join(format!("{name}.build.{}", std::process::id()));
+    let binaries = work.join("binaries").join("linux64");
+    std::fs::create_dir_all(&binaries).map_err(|e| format!("{}: {e}", binaries.display()))?;
+    let library = binaries.join(format!("{name}.so"));
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
+    let status = Command::new(&cc)
+        .args(["-O2", "-fPIC", "-shared", "-Wall", "-o"])
+        .arg(&library)
+        .arg(source.join(format!("{name}.c")))
+        .arg("-lm")
+        .status()
+        .map_err(|e| format!("cannot run the C compiler `{cc}`: {e}"))?;
+    if !status.success() {
+        return Err(format!("`{cc}` failed on {}", source.display()));
+    }
+    let description = std::fs::read(source.join("modelDescription.xml"))
+        .map_err(|e| format!("{}: {e}", source.display()))?;
+    let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
+    let out = out_dir.join(format!("{name}.fmu"));
+    pack(
+        &out,
+        &[
+            ("modelDescription.xml", &description),
+            (&format!("binaries/linux64/{name}.so"), &binary),
+        ],
+    )?;
+    let _ = std::fs::remove_dir_all(&work);
+    Ok(out)
+}
+
+/// Writes a zip of `entries` (path inside the FMU, bytes), deflated, to `out`.
+pub fn pack(out: &Path, entries: &[(&str, &[u8])]) -> Result<(), String> {
+    let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", out.display());
+    // Written beside and renamed, so that concurrent test processes never read half a file.
+    let partial = out.with_extension(format!("fmu.{}.partial", std::process::id()));
+    let file = std::fs::File::create(&partial).map_err(|e| fail(&e))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default());
+    for (name, bytes) in entries {
+        zip.start_file(*name, options).map_err(|e| fail(&e))?;
+        zip.write_all(bytes).map_err(|e| fail(&e))?;
+    }
+    zip.finish().map_err(|e| fail(&e))?;
+    std::fs::rename(&partial, out).map_err(|e| fail(&e))
+}
