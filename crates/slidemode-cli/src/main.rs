@@ -256,11 +256,6 @@ fn read_job(file: &Path) -> Result<(String, Job), Failure> {
 /// (the file's own bytes when nothing is overridden).
 fn read_job_with(file: &Path, set: &[String]) -> Result<(String, Job), Failure> {
     let text = read_input(file)?;
-    if set.is_empty() {
-        let job =
-            Job::from_toml(&text).map_err(|e| scenario_failures(file, e, text.parse().ok()))?;
-        return Ok((text, job));
-    }
     let (table, resolved) = scenario_with_set(file, &text, set)?;
     let job =
         Job::from_table(table.clone()).map_err(|e| scenario_failures(file, e, Some(table)))?;
@@ -287,8 +282,9 @@ fn scenario_failures(file: &Path, e: ScenarioError, table: Option<toml::Table>) 
     Failure::Scenario(text)
 }
 
-/// A scenario's table with `--set` overrides applied, and its text as run: the file's own
-/// bytes without overrides, else the resolved table under a header listing them.
+/// A scenario's table with `--set` overrides applied and its file paths anchored at the
+/// file's folder ([`slidemode_sim::files`]), and its text as run: the file's own bytes without
+/// overrides, else the resolved table (paths as written) under a header listing them.
 pub(crate) fn scenario_with_set(
     file: &Path,
     text: &str,
@@ -301,7 +297,9 @@ pub(crate) fn scenario_with_set(
             e.to_string().trim_end()
         ))
     })?;
+    let folder = file.parent().unwrap_or(Path::new(""));
     if set.is_empty() {
+        slidemode_sim::files::anchor_paths(&mut table, folder);
         return Ok((table, text.to_string()));
     }
     apply_set(&mut table, set)?;
@@ -315,6 +313,7 @@ pub(crate) fn scenario_with_set(
         "# {} with overrides:\n{overridden}{resolved}",
         file.display()
     );
+    slidemode_sim::files::anchor_paths(&mut table, folder);
     Ok((table, text))
 }
 
@@ -684,7 +683,8 @@ fn print_table(rows: &[CheckRow]) {
 
 fn check_file(file: &Path, json: bool, strict: bool) -> Result<(), Failure> {
     let (text, _job) = read_job(file)?;
-    let parsed = ScenarioFile::from_toml(&text).map_err(|e| scenario_failure(file, e))?;
+    let (table, _) = scenario_with_set(file, &text, &[])?;
+    let parsed = ScenarioFile::from_table(table).map_err(|e| scenario_failure(file, e))?;
     let rows = check(&parsed);
     if json {
         let out = serde_json::to_string_pretty(&rows)
@@ -718,11 +718,7 @@ fn linearize_file(
     set: &[String],
 ) -> Result<(), Failure> {
     let text = read_input(file)?;
-    let parsed = if set.is_empty() {
-        ScenarioFile::from_toml(&text)
-    } else {
-        ScenarioFile::from_table(scenario_with_set(file, &text, set)?.0)
-    };
+    let parsed = ScenarioFile::from_table(scenario_with_set(file, &text, set)?.0);
     let scenario = match parsed.map_err(|e| scenario_failure(file, e))? {
         ScenarioFile::ClosedLoop(s) => s,
         ScenarioFile::Differentiation(_) => {

@@ -23,7 +23,7 @@ pub enum Version {
 }
 
 /// Model exchange (the importer integrates the states) or co-simulation (the FMU steps itself).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Interface {
     /// The importer's integrator advances the continuous states.
     ModelExchange,

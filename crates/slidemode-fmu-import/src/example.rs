@@ -6,6 +6,28 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// The example FMUs.
+pub const NAMES: &[&str] = &["pendulum"];
+
+/// `target/fmu/` of this checkout, where `scenarios/fmu_*.toml` name them.
+pub fn default_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu")
+}
+
+/// [`build`] into [`default_dir`], once per process; returns the path.
+pub fn built(name: &str) -> Result<PathBuf, String> {
+    static DONE: std::sync::Mutex<Vec<(String, PathBuf)>> = std::sync::Mutex::new(Vec::new());
+    let mut done = DONE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, p)) = done.iter().find(|(n, _)| n == name) {
+        return Ok(p.clone());
+    }
+    let dir = default_dir();
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let p = build(name, &dir)?;
+    done.push((name.to_string(), p.clone()));
+    Ok(p)
+}
+
 /// `examples/fmu/` of this checkout.
 pub fn examples_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/fmu")

@@ -74,6 +74,24 @@ pub trait Plant<T: Real> {
         let _ = x;
         false
     }
+
+    /// Called once after each integration step that ends at `t`, with the new state: the
+    /// default is [`Plant::project`]. A plant with a life of its own between steps uses it: an
+    /// FMU handles its events here and a co-simulation FMU advances itself over the step.
+    /// Returns whether the state was projected (counted in the metrics' `plant_projections`).
+    fn step_completed(&self, t: T, x: &mut [T]) -> bool {
+        let _ = t;
+        self.project(x)
+    }
+
+    /// Why the plant stopped computing, for a plant whose calls can fail (an FMU whose function
+    /// returned an error): writes the cause into `out` and returns `true`. After a failure its
+    /// outputs and derivatives are NaN, so the run diverges and this names the cause. Default:
+    /// none (`false`).
+    fn failure(&self, out: &mut dyn core::fmt::Write) -> bool {
+        let _ = out;
+        false
+    }
 }
 
 /// The four signal-table methods of [`Plant`] from four `const` tables, in the order states,

@@ -19,7 +19,7 @@ pub use language::{error, input, keys, overrides, printable};
 pub use runs::{
     batch, differentiation, job, session, standalone, statistics, sweep, sweep_spec, sweep_table,
 };
-pub use scenario::{catalog, check, linearize, schema, table_keys, template};
+pub use scenario::{catalog, check, files, linearize, schema, table_keys, template};
 
 pub use engine::divergence::{DivergenceError, DivergenceKind};
 pub use engine::simulation::{Metrics, Simulation, SimulationResult};

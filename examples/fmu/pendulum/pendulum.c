@@ -7,7 +7,8 @@
  *
  * with the C library's sin. Besides the pendulum it has an end stop and a kick, to exercise the
  * importer's events, and two fault switches, to exercise its error paths:
- *   - state event: when theta rises through `stop_angle`, omega := -restitution * omega;
+ *   - state event: when theta rises through `stop_angle`, theta := stop_angle and
+ *     omega := -restitution * omega (a wall);
  *   - time event: at t = `kick_time` (if >= 0), omega := omega + `kick`;
  *   - after t >= `fail_after`, fmi2DoStep and fmi2GetDerivatives return fmi2Error;
  *   - after t >= `nan_after`, the derivatives (and a step's result) are NaN.
@@ -225,6 +226,7 @@ EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
     info->nominalsOfContinuousStatesChanged = 0;
     info->valuesOfContinuousStatesChanged = 0;
     if (m->r[THETA] >= m->r[STOP_ANGLE] && m->r[OMEGA] > 0.0) {
+        m->r[THETA] = m->r[STOP_ANGLE];
         m->r[OMEGA] = -m->r[RESTITUTION] * m->r[OMEGA];
         info->valuesOfContinuousStatesChanged = 1;
     }

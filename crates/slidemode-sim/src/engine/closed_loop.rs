@@ -537,8 +537,14 @@ impl crate::engine::pipeline::Pipeline for ClosedLoop {
     fn plant_origin(&self) -> Option<(&'static str, usize)> {
         self.plant.non_finite_origin()
     }
-    fn project(&mut self, x: &mut [f64]) -> bool {
-        let projected = self.plant.project(&mut x[self.layout.plant.clone()]);
+    fn plant_failure(&self) -> Option<String> {
+        let mut why = String::new();
+        self.plant.failure(&mut why).then_some(why)
+    }
+    fn project(&mut self, t: f64, x: &mut [f64]) -> bool {
+        let projected = self
+            .plant
+            .step_completed(t, &mut x[self.layout.plant.clone()]);
         self.controller
             .project(&mut x[self.layout.controller.clone()]);
         projected

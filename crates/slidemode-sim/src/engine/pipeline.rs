@@ -27,11 +27,16 @@ pub(crate) trait Pipeline: OdeSystem {
     fn signals_finite(&self) -> bool;
     /// The recorded row at `(t, x)`, in the simulation's column order.
     fn record_row(&self, t: f64, x: &[f64], out: &mut Vec<f64>);
-    /// After an integration step: the plant's and the laws' states back into their domains;
-    /// whether the plant's had to be.
-    fn project(&mut self, x: &mut [f64]) -> bool;
+    /// After an integration step that ends at `t`: the plant's step hook
+    /// ([`slidemode_plants::Plant::step_completed`]) and the laws' states back into their
+    /// domains; whether the plant's state had to be projected.
+    fn project(&mut self, t: f64, x: &mut [f64]) -> bool;
     /// Where the plant's first non-finite value arose ([`slidemode_plants::Plant::non_finite_origin`]).
     fn plant_origin(&self) -> Option<(&'static str, usize)> {
+        None
+    }
+    /// Why the plant stopped computing ([`slidemode_plants::Plant::failure`]).
+    fn plant_failure(&self) -> Option<String> {
         None
     }
 }

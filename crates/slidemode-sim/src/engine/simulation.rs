@@ -450,7 +450,8 @@ impl RunPlan {
             .collect();
         let mut units = BTreeMap::new();
         let power = |u: &str, k: &str| {
-            if u.contains(' ') || u.contains('/') {
+            // A product or quotient (`N m`, `N.m`, `m/s`) is parenthesized; `-` is unitless.
+            if u.contains([' ', '/', '.', '*']) {
                 format!("({u}){k}")
             } else {
                 format!("{u}{k}")
@@ -622,7 +623,9 @@ pub(crate) fn accumulate<L: Pipeline>(
         }
         lp.sample(k, t, &x);
         if !lp.signals_finite() {
-            diverged!(plan.signal_divergence(lp, k, t, &x), k);
+            let mut e = plan.signal_divergence(lp, k, t, &x);
+            e.origin = lp.plant_failure();
+            diverged!(e, k);
         }
         let recorded = k % plan.decimation == 0 || k == plan.steps;
         if recorded || every_step {
@@ -662,14 +665,15 @@ pub(crate) fn accumulate<L: Pipeline>(
             break;
         }
         plan.integrator.step(lp, t, plan.dt, &mut x);
-        if lp.project(&mut x) {
+        if lp.project((k + 1) as f64 * plan.dt, &mut x) {
             plant_projections += 1;
         }
         if let Err(mut e) = plan.check(k + 1, &x) {
             if !e.value.is_finite() {
-                e.origin = lp
-                    .plant_origin()
-                    .map(|(at, column)| format!("{at} at column {column}"));
+                e.origin = lp.plant_failure().or_else(|| {
+                    lp.plant_origin()
+                        .map(|(at, column)| format!("{at} at column {column}"))
+                });
             }
             diverged!(e, k + 1);
         }

@@ -172,6 +172,18 @@ pub struct Batch {
     base: toml::Table,
     name: String,
     supplier: Option<PlantSupplier>,
+    /// What the base scenario's plant shares between runs (an FMU), held for the batch's life.
+    held: Held,
+}
+
+/// [`crate::kinds::plants::PlantKind::shared`] of the base scenario's plant.
+#[derive(Clone, Default)]
+struct Held(Option<crate::kinds::plants::SharedResource>);
+
+impl std::fmt::Debug for Held {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.is_some() { "Held(..)" } else { "Held(none)" })
+    }
 }
 
 /// A run's sink: its recorder and thinned record (either may be absent), polling the hook for
@@ -218,10 +230,12 @@ impl Batch {
             base,
             name: String::new(),
             supplier,
+            held: Held::default(),
         };
         batch.name =
             match ScenarioFile::from_table(batch.base.clone())? {
                 ScenarioFile::ClosedLoop(s) => {
+                    batch.held = Held(s.plant.shared()?);
                     batch.build(&s)?;
                     s.name
                 }

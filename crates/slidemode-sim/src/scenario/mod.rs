@@ -7,6 +7,7 @@
 pub(crate) mod build;
 pub mod catalog;
 pub mod check;
+pub mod files;
 pub mod linearize;
 pub mod schema;
 pub mod table_keys;

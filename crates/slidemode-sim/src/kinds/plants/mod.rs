@@ -49,6 +49,20 @@ pub trait PlantKind:
     /// built plant's states by the caller).
     fn initial_state(&self) -> &[f64];
 
+    /// The plant and its initial state: [`PlantKind::build`] and [`PlantKind::initial_state`]
+    /// by default; a kind whose `x(0)` comes from the model itself (an FMU's initialization)
+    /// overrides it.
+    fn build_initial(&self) -> Result<(BoxedPlant, Vec<f64>), ScenarioError> {
+        Ok((self.build()?, self.initial_state().to_vec()))
+    }
+
+    /// What the kind opens once and shares between the runs of a batch (an FMU's unpacked
+    /// folder and loaded library): a batch holds it while its runs build their plants, so that
+    /// they do not open it again; default none.
+    fn shared(&self) -> Result<Option<SharedResource>, ScenarioError> {
+        Ok(None)
+    }
+
     /// A plant a program supplies in place of [`PlantKind::build`], checked against the
     /// table (only `external` takes one).
     fn supplied(&self, plant: ExternalPlant) -> Result<BoxedPlant, ScenarioError> {
@@ -76,6 +90,9 @@ pub trait PlantKind:
     }
 }
 
+/// A resource shared by the runs of a batch ([`PlantKind::shared`]).
+pub type SharedResource = std::sync::Arc<dyn std::any::Any + Send + Sync>;
+
 /// A plant over the scalar `T`.
 pub type GenericPlant<T> = Box<dyn Plant<T> + Send + Sync>;
 
@@ -93,7 +110,8 @@ impl<T> Lift<'_, T> {
 /// [`PlantKind`] without its type, for [`PlantSpec`].
 trait AnyPlant: fmt::Debug + Send + Sync {
     crate::kinds::registry::erased_declarations!(AnyPlant);
-    fn build(&self) -> Result<BoxedPlant, ScenarioError>;
+    fn build_initial(&self) -> Result<(BoxedPlant, Vec<f64>), ScenarioError>;
+    fn shared(&self) -> Result<Option<SharedResource>, ScenarioError>;
     fn initial_state(&self) -> &[f64];
     fn supplied(&self, plant: ExternalPlant) -> Result<BoxedPlant, ScenarioError>;
     fn output_rate_undefined(&self) -> Option<String>;
@@ -103,8 +121,11 @@ trait AnyPlant: fmt::Debug + Send + Sync {
 
 impl<K: PlantKind> AnyPlant for K {
     crate::kinds::registry::erased_methods!(AnyPlant);
-    fn build(&self) -> Result<BoxedPlant, ScenarioError> {
-        PlantKind::build(self)
+    fn build_initial(&self) -> Result<(BoxedPlant, Vec<f64>), ScenarioError> {
+        PlantKind::build_initial(self)
+    }
+    fn shared(&self) -> Result<Option<SharedResource>, ScenarioError> {
+        PlantKind::shared(self)
     }
     fn initial_state(&self) -> &[f64] {
         PlantKind::initial_state(self)
@@ -174,6 +195,7 @@ crate::kinds::registry::kinds! {
     dc_motor_pendulum::DcMotorPendulumSpec,
     van_der_pol::VanDerPolSpec,
     equations::EquationsSpec,
+    fmu::FmuSpec,
 }
 
 impl PlantSpec {
@@ -183,11 +205,10 @@ impl PlantSpec {
         &self,
         supplied: Option<ExternalPlant>,
     ) -> Result<(BoxedPlant, Vec<f64>), ScenarioError> {
-        let plant = match supplied {
-            None => self.0.build()?,
-            Some(p) => self.0.supplied(p)?,
+        let (plant, x0) = match supplied {
+            None => self.0.build_initial()?,
+            Some(p) => (self.0.supplied(p)?, self.0.initial_state().to_vec()),
         };
-        let x0 = self.0.initial_state();
         let names: Vec<&str> = plant.states().iter().map(|s| s.name).collect();
         if x0.len() != names.len() {
             return Err(ScenarioError::new(
@@ -203,7 +224,12 @@ impl PlantSpec {
         for (i, v) in x0.iter().enumerate() {
             finite(&format!("plant.initial_state[{i}]"), *v)?;
         }
-        Ok((plant, x0.to_vec()))
+        Ok((plant, x0))
+    }
+
+    /// See [`PlantKind::shared`].
+    pub fn shared(&self) -> Result<Option<SharedResource>, ScenarioError> {
+        self.0.shared()
     }
 
     /// The plant over dual numbers ([`PlantKind::generic`]), for automatic differentiation;
