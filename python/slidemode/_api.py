@@ -86,18 +86,36 @@ def _read_text(path: Path) -> str:
         raise ScenarioError("", f"{path}: not UTF-8 text (an invalid byte at byte offset {e.start})") from None
 
 
+def _anchored(text: str, folder: Path) -> str:
+    """The scenario file's text with a relative FMU ``plant.path`` made relative to the file's
+    folder, as the CLI reads it (a TOML string or a dict is relative to the working folder)."""
+    if "fmu" not in text:
+        return text
+    try:
+        table = tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        return text  # the native parser reports it with its line
+    plant = table.get("plant")
+    if not (isinstance(plant, dict) and plant.get("kind") == "fmu" and isinstance(plant.get("path"), str)):
+        return text
+    if Path(plant["path"]).is_absolute():
+        return text
+    plant["path"] = str(folder.resolve() / plant["path"])
+    return _toml.dumps(table)
+
+
 def _scenario_text(scenario: ScenarioLike) -> str:
     """TOML text from a path, a TOML string or a dict."""
     if isinstance(scenario, Mapping):
         return _toml.dumps(dict(scenario))
     if isinstance(scenario, os.PathLike):
-        return _read_text(Path(scenario))
+        return _anchored(_read_text(Path(scenario)), Path(scenario).parent)
     if isinstance(scenario, str):
         if "\n" not in scenario and "=" not in scenario:
             path = Path(scenario)
             if not path.exists() or path.is_dir():
                 raise FileNotFoundError(f"no scenario file {scenario!r} (a TOML string holds '=')")
-            return _read_text(path)
+            return _anchored(_read_text(path), path.parent)
         return scenario
     raise TypeError(f"scenario must be a path, a TOML string or a dict, not {type(scenario).__name__}")
 

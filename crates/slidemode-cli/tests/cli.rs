@@ -28,6 +28,10 @@ fn run_quiet(file: &Path, out: &Path, extra: &[&str]) -> Output {
 }
 
 fn scenarios() -> Vec<PathBuf> {
+    // scenarios/fmu_*.toml name the example FMUs the tests build into target/fmu/.
+    for name in slidemode_fmu_import::example::NAMES {
+        slidemode_fmu_import::example::built(name).unwrap();
+    }
     let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("scenarios"))
         .unwrap()
         .map(|e| e.unwrap().path())

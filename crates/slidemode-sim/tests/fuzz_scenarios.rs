@@ -342,10 +342,13 @@ fn guarded(table: toml::Table) -> Option<String> {
 fn mutated_scenarios_never_panic_nor_report_non_finite_values() {
     let cases = env("SLIDEMODE_FUZZ_CASES", 20_000);
     let seed = env("SLIDEMODE_FUZZ_SEED", 1);
+    // The FMU plant's scenario names the example FMU the tests build.
+    slidemode_fmu_import::example::built("pendulum").unwrap();
     let bases: Vec<(PathBuf, toml::Table)> = scenario_files()
         .into_iter()
         .map(|p| {
-            let t = shortened(&std::fs::read_to_string(&p).unwrap());
+            let mut t = shortened(&std::fs::read_to_string(&p).unwrap());
+            slidemode_sim::files::anchor_paths(&mut t, p.parent().unwrap());
             (p, t)
         })
         .collect();

@@ -65,8 +65,15 @@ fn check_kind(
     failures: &mut Vec<String>,
 ) -> usize {
     let text = template(template_name).unwrap_or_else(|e| panic!("{template_name}: {e}"));
-    let base: toml::Table =
+    let mut base: toml::Table =
         toml::from_str(&text).unwrap_or_else(|e| panic!("{template_name}: {e}"));
+    // The FMU template names the user's FMU: here, the example the tests build.
+    if let Some(plant) = base.get_mut("plant").and_then(toml::Value::as_table_mut) {
+        if plant.get("kind").and_then(toml::Value::as_str) == Some("fmu") {
+            let fmu = slidemode_fmu_import::example::built("pendulum").unwrap();
+            plant.insert("path".into(), fmu.to_string_lossy().into_owned().into());
+        }
+    }
     // The template itself is valid, so a refusal below is the key's.
     if let Err(e) = Job::from_table(base.clone()) {
         panic!("{template_name}: the template does not validate: {e}");

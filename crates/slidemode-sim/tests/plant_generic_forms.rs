@@ -150,7 +150,8 @@ const CASES: &[Case] = &[
 ];
 
 /// Kinds without a generic form to test here.
-const NOT_COVERED: &[&str] = &["external", "equations"];
+// `fmu` has no generic form: its model is compiled code behind the FMI functions.
+const NOT_COVERED: &[&str] = &["external", "equations", "fmu"];
 
 /// The first case of `kind`.
 fn case(kind: &str) -> &'static Case {

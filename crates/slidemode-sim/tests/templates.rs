@@ -169,6 +169,15 @@ fn every_plant_but_the_external_one_has_a_template_that_validates() {
         match template(kind) {
             Ok(text) => {
                 assert!(text.starts_with(&format!("# slidemode new {kind}:")));
+                // The FMU template names the user's FMU beside it: validate it beside the
+                // example FMU the tests build.
+                let text = if kind == "fmu" {
+                    let fmu = slidemode_fmu_import::example::built("pendulum").unwrap();
+                    assert!(text.contains("path = \"pendulum.fmu\""), "{text}");
+                    text.replace("path = \"pendulum.fmu\"", &format!("path = {:?}", fmu.display().to_string()))
+                } else {
+                    text
+                };
                 Job::from_toml(&text).unwrap_or_else(|e| panic!("{kind}: {e}"));
             }
             Err(e) => {

@@ -355,6 +355,30 @@ fn plant_example(kind: &str) -> Result<String, String> {
                 "plant `{kind}` has no shipped example to start from; its keys: `slidemode list plant.{kind}`"
             )
         })?;
+    // The shipped FMU scenario names the example FMU by its place in the checkout; a new
+    // scenario names the user's FMU beside it.
+    if kind == "fmu" {
+        let text = chosen
+            .1
+            .lines()
+            .map(|l| {
+                if l.starts_with("path = ") {
+                    "path = \"pendulum.fmu\"   # your FMU, relative to this file (the example pendulum FMU: \
+                     `cargo run -p slidemode-fmu-import --example build_fmus -- .` in a checkout)"
+                        .to_string()
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        return Ok(format!(
+            "# slidemode new fmu: the shipped example scenarios/{}.toml, a loop around an FMU plant\n\
+             # that validates once `plant.path` names the FMU. Every plant key: `slidemode list\n\
+             # plant.fmu`; a controller law around any plant: `slidemode new LAW`.\n{text}\n",
+            chosen.0
+        ));
+    }
     Ok(format!(
         "# slidemode new {kind}: the shipped example scenarios/{}.toml, a loop around this plant that\n\
          # validates as written. Every plant key: `slidemode list plant.{kind}`; a controller law\n\
