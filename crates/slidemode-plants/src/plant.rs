@@ -75,12 +75,12 @@ pub trait Plant<T: Real> {
         false
     }
 
-    /// Called once after each integration step that ends at `t`, with the new state: the
-    /// default is [`Plant::project`]. A plant with a life of its own between steps uses it: an
+    /// Called once after each integration step of length `dt` that ends at `t`, with the new
+    /// state: the default is [`Plant::project`]. A plant with a life of its own between steps uses it: an
     /// FMU handles its events here and a co-simulation FMU advances itself over the step.
     /// Returns whether the state was projected (counted in the metrics' `plant_projections`).
-    fn step_completed(&self, t: T, x: &mut [T]) -> bool {
-        let _ = t;
+    fn step_completed(&self, t: T, dt: T, x: &mut [T]) -> bool {
+        let _ = (t, dt);
         self.project(x)
     }
 

@@ -380,10 +380,10 @@ impl<L: LawStage> Pipeline for SingleLoop<L> {
         let mut why = String::new();
         self.plant.failure(&mut why).then_some(why)
     }
-    fn project(&mut self, t: f64, x: &mut [f64]) -> bool {
+    fn project(&mut self, t: f64, dt: f64, x: &mut [f64]) -> bool {
         let projected = self
             .plant
-            .step_completed(t, &mut x[self.layout.plant.clone()]);
+            .step_completed(t, dt, &mut x[self.layout.plant.clone()]);
         if self.is_continuous() {
             self.law.project(&mut x[self.layout.controller.clone()]);
         }

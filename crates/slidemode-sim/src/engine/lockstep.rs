@@ -495,7 +495,7 @@ impl Pipeline for LaneLoop {
         out.push(t);
     }
 
-    fn project(&mut self, _t: f64, x: &mut [f64]) -> bool {
+    fn project(&mut self, _t: f64, _dt: f64, x: &mut [f64]) -> bool {
         self.load(x);
         let projected = self.plant.project(&mut self.x[self.layout.plant.clone()]);
         if self.mode == Mode::Continuous {

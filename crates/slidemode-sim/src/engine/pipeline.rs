@@ -27,10 +27,10 @@ pub(crate) trait Pipeline: OdeSystem {
     fn signals_finite(&self) -> bool;
     /// The recorded row at `(t, x)`, in the simulation's column order.
     fn record_row(&self, t: f64, x: &[f64], out: &mut Vec<f64>);
-    /// After an integration step that ends at `t`: the plant's step hook
+    /// After an integration step of length `dt` that ends at `t`: the plant's step hook
     /// ([`slidemode_plants::Plant::step_completed`]) and the laws' states back into their
     /// domains; whether the plant's state had to be projected.
-    fn project(&mut self, t: f64, x: &mut [f64]) -> bool;
+    fn project(&mut self, t: f64, dt: f64, x: &mut [f64]) -> bool;
     /// Where the plant's first non-finite value arose ([`slidemode_plants::Plant::non_finite_origin`]).
     fn plant_origin(&self) -> Option<(&'static str, usize)> {
         None

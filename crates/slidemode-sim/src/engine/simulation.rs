@@ -665,7 +665,7 @@ pub(crate) fn accumulate<L: Pipeline>(
             break;
         }
         plan.integrator.step(lp, t, plan.dt, &mut x);
-        if lp.project((k + 1) as f64 * plan.dt, &mut x) {
+        if lp.project((k + 1) as f64 * plan.dt, plan.dt, &mut x) {
             plant_projections += 1;
         }
         if let Err(mut e) = plan.check(k + 1, &x) {

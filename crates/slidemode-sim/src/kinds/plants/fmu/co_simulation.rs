@@ -90,7 +90,7 @@ impl Plant<f64> for CoSimulationPlant {
         }
     }
 
-    fn step_completed(&self, t: f64, x: &mut [f64]) -> bool {
+    fn step_completed(&self, _t: f64, dt: f64, x: &mut [f64]) -> bool {
         let mut inner = self.lock();
         let inner = &mut *inner;
         let Some(start) = inner.start.take() else {
@@ -100,7 +100,7 @@ impl Plant<f64> for CoSimulationPlant {
             let result = (|| -> Result<(), FmuError> {
                 inner.instance.set_reals(&self.map.input_vr, &inner.u)?;
                 inner.instance.set_reals(&self.map.disturbance_vr, &inner.w)?;
-                if inner.instance.do_step(start, t - start)? {
+                if inner.instance.do_step(start, dt)? {
                     return Err(FmuError::Call("the FMU asked to terminate the simulation".into()));
                 }
                 inner.instance.get_reals(&self.map.output_vr, x)

@@ -167,7 +167,7 @@ impl Plant<f64> for ModelExchangePlant {
         }
     }
 
-    fn step_completed(&self, t: f64, x: &mut [f64]) -> bool {
+    fn step_completed(&self, t: f64, _dt: f64, x: &mut [f64]) -> bool {
         let mut inner = self.lock();
         if inner.failure.is_some() {
             x.fill(f64::NAN);
