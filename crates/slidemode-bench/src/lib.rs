@@ -54,28 +54,52 @@ pub struct Case {
     pub name: &'static str,
     /// Scenario path relative to the repository root.
     pub scenario: &'static str,
+    /// A `[plant]` table replacing the scenario's, if any (`{fmu}`: the example pendulum FMU,
+    /// built on first use).
+    pub plant: Option<&'static str>,
     c: unsafe extern "C" fn(u64, f64, *mut CResult),
 }
 
 /// The loops the engine issue names, and the pendulum PD loop with its plant written as
-/// equations (`kind = "equations"`, the same C twin: the same computation).
-pub const CASES: [Case; 3] = [
+/// equations (`kind = "equations"`) and as the example FMU (`kind = "fmu"`, model exchange,
+/// examples/fmu/pendulum): the same C twin, the same computation.
+pub const CASES: [Case; 4] = [
     Case {
         name: "aguilar2012_sim_printed",
         scenario: "scenarios/studies/aguilar2012/sim_printed.toml",
+        plant: None,
         c: slidemode_c_aguilar,
     },
     Case {
         name: "pendulum_pd",
         scenario: "scenarios/pendulum_pd.toml",
+        plant: None,
         c: slidemode_c_pendulum_pd,
     },
     Case {
         name: "pendulum_pd_equations",
         scenario: "scenarios/pendulum_pd_equations.toml",
+        plant: None,
+        c: slidemode_c_pendulum_pd,
+    },
+    Case {
+        name: "pendulum_pd_fmu",
+        scenario: "scenarios/pendulum_pd.toml",
+        plant: Some(PENDULUM_FMU),
         c: slidemode_c_pendulum_pd,
     },
 ];
+
+/// The pendulum of `scenarios/pendulum_pd.toml` as the example FMU.
+const PENDULUM_FMU: &str = r#"kind = "fmu"
+path = "{fmu}"
+inputs = ["torque"]
+outputs = ["theta"]
+disturbances = ["eta"]
+parameters = { m = 1.1, l = 1.0, g = 9.81, b = 0.18, J = 1.1 }
+input_matrix = [1.1]
+initial_state = [-1.0, 3.0]
+"#;
 
 /// Integration step of both loops \[s\].
 pub const DT: f64 = 1e-4;
@@ -93,7 +117,15 @@ pub fn scenario_text(case: &Case, seconds: f64) -> String {
             out.push('\n');
         }
     }
-    out
+    let Some(plant) = case.plant else {
+        return out;
+    };
+    let fmu = slidemode_fmu_import::example::built("pendulum")
+        .unwrap_or_else(|e| panic!("the example FMU: {e}"));
+    let plant = plant.replace("{fmu}", &fmu.to_string_lossy());
+    let mut table: toml::Table = out.parse().expect("a shipped scenario");
+    table.insert("plant".into(), toml::Value::Table(plant.parse().expect("a plant table")));
+    toml::to_string(&table).expect("a TOML table")
 }
 
 /// Runs the C reference for `steps` RK4 steps.

@@ -497,6 +497,9 @@ impl Instance {
             Api::V2(a) => ("fmi2", v2(a, self.handle, out.as_mut_ptr(), out.len())),
             Api::V3(a) => ("fmi3", v3(a, self.handle, out.as_mut_ptr(), out.len())),
         };
+        if status <= 1 {
+            return Ok(()); // the name is formatted only for an error: this is the hot path
+        }
         self.check(&format!("{prefix}{what}"), status)
     }
 

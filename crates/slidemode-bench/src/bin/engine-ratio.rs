@@ -4,8 +4,9 @@
 //! run at a time), of the C OpenMP reference and of the C AVX-512 lockstep reference, on the
 //! same threads, best of three.
 //!
-//! The pendulum PD loop runs twice, with the built-in plant and with the plant written as
-//! equations; their ratio is printed after the table.
+//! The pendulum PD loop runs three times, with the built-in plant, with the plant written as
+//! equations and with the example pendulum FMU (examples/fmu/pendulum, built with the system
+//! C compiler); their ratios are printed after the table.
 //!
 //! `engine-ratio [SECONDS [LOOP]]`: simulated seconds per loop run (default 20, at least the
 //! scenarios' 5 s final window), and optionally one loop by name (`batch` for the batch only).
@@ -65,6 +66,12 @@ fn main() {
             println!(
                 "equations pendulum / built-in pendulum (PD loop): {:.3}",
                 e / b
+            );
+        }
+        if let (Some(f), Some(b)) = (ns("pendulum_pd_fmu"), ns("pendulum_pd")) {
+            println!(
+                "FMU pendulum (model exchange) / built-in pendulum (PD loop): {f:.1} / {b:.1} ns per step = {:.2}",
+                f / b
             );
         }
     }

@@ -200,6 +200,8 @@ pub(crate) struct Mapping {
     pub input_vr: Vec<u32>,
     pub disturbance_vr: Vec<u32>,
     pub output_vr: Vec<u32>,
+    /// `input_vr` then `disturbance_vr`: one SetReal per right-hand side.
+    pub input_and_disturbance_vr: Vec<u32>,
     /// Each output's index among the continuous states, when every output is one.
     pub output_states: Option<Vec<usize>>,
     pub state_count: usize,
@@ -326,7 +328,9 @@ impl Mapping {
                 finite(&format!("plant.input_matrix[{i}]"), *v)?;
             }
         }
+        let input_and_disturbance_vr = [input_vr.clone(), disturbance_vr.clone()].concat();
         Ok(Mapping {
+            input_and_disturbance_vr,
             states: intern(&state_names, &state_units),
             inputs,
             outputs,

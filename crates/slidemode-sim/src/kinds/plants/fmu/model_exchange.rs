@@ -22,8 +22,9 @@ struct Inner {
     z_new: Vec<f64>,
     /// The next time event, if the FMU has one.
     next_time: Option<f64>,
-    /// The disturbance of the latest `rhs` call, for `output_rate` (which has none).
-    w: Vec<f64>,
+    /// The input and the disturbance of the latest `rhs` call (the disturbance is reused by
+    /// `output_rate`, which has none).
+    uw: Vec<f64>,
     failure: Option<String>,
 }
 
@@ -75,7 +76,7 @@ impl ModelExchangePlant {
             z_new: z.clone(),
             z,
             next_time: update.next_time,
-            w: vec![0.0; map.disturbances.len()],
+            uw: vec![0.0; map.inputs.len() + map.disturbances.len()],
             failure: None,
         };
         Ok((
@@ -109,10 +110,16 @@ impl Plant<f64> for ModelExchangePlant {
     fn rhs(&self, t: f64, x: &[f64], u: &[f64], w: &[f64], dx: &mut [f64]) {
         let mut inner = self.lock();
         if inner.failure.is_none() {
-            inner.w.copy_from_slice(w);
+            // One SetReal for the inputs and the disturbances together.
+            let inner = &mut *inner;
+            let m = u.len();
+            inner.uw[..m].copy_from_slice(u);
+            inner.uw[m..].copy_from_slice(w);
             let result = inner
-                .set(&self.map, t, x, u)
-                .and_then(|()| inner.instance.set_reals(&self.map.disturbance_vr, w))
+                .instance
+                .set_time(t)
+                .and_then(|()| inner.instance.set_states(x))
+                .and_then(|()| inner.instance.set_reals(&self.map.input_and_disturbance_vr, &inner.uw))
                 .and_then(|()| inner.instance.get_derivatives(dx));
             match result {
                 Ok(()) => return,
@@ -150,7 +157,7 @@ impl Plant<f64> for ModelExchangePlant {
             return;
         };
         let mut dx = vec![0.0; x.len()];
-        let w = self.lock().w.clone();
+        let w = self.lock().uw[u.len()..].to_vec();
         self.rhs(t, x, u, &w, &mut dx);
         for (d, &i) in dy.iter_mut().zip(index) {
             *d = dx[i];
