@@ -17,8 +17,10 @@ FMU_DIR = ROOT / "target" / "fmu"
 
 
 def build_example_fmu(name: str, out_dir: Path = FMU_DIR) -> Path:
-    """``out_dir/NAME.fmu`` from ``examples/fmu/NAME`` (FMI 2.0, binaries/linux64)."""
+    """``out_dir/NAME.fmu`` from ``examples/fmu/NAME`` (binaries/linux64 for FMI 2.0,
+    binaries/x86_64-linux for 3.0)."""
     source = ROOT / "examples" / "fmu" / name
+    platform = "x86_64-linux" if 'fmiVersion="3.0"' in (source / "modelDescription.xml").read_text() else "linux64"
     out_dir.mkdir(parents=True, exist_ok=True)
     work = out_dir / f"{name}.build.py{os.getpid()}"
     library = work / f"{name}.so"
@@ -28,7 +30,7 @@ def build_example_fmu(name: str, out_dir: Path = FMU_DIR) -> Path:
     partial = out_dir / f"{name}.fmu.py{os.getpid()}.partial"
     with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
         z.write(source / "modelDescription.xml", "modelDescription.xml")
-        z.write(library, f"binaries/linux64/{name}.so")
+        z.write(library, f"binaries/{platform}/{name}.so")
     os.replace(partial, out_dir / f"{name}.fmu")
     shutil.rmtree(work, ignore_errors=True)
     return out_dir / f"{name}.fmu"
@@ -36,8 +38,9 @@ def build_example_fmu(name: str, out_dir: Path = FMU_DIR) -> Path:
 
 @pytest.fixture(scope="session", autouse=True)
 def example_fmus():
-    """The example pendulum FMU, built once per session if the Rust tests have not."""
-    path = FMU_DIR / "pendulum.fmu"
-    if not path.exists() and shutil.which(os.environ.get("CC", "cc")) is not None:
-        build_example_fmu("pendulum")
-    return path
+    """The example pendulum FMU (FMI 2.0; pendulum3.fmu beside it is FMI 3.0), built once per
+    session if the Rust tests have not."""
+    for name in ("pendulum", "pendulum3"):
+        if not (FMU_DIR / f"{name}.fmu").exists() and shutil.which(os.environ.get("CC", "cc")) is not None:
+            build_example_fmu(name)
+    return FMU_DIR / "pendulum.fmu"

@@ -31,11 +31,12 @@ SHORT = {"simulation.duration": 1.0, "metrics.final_window": 0.5}
 TS = 1e-3
 
 
-def test_fmpy_validates_the_example_pendulum_fmu(example_fmus):
+def test_fmpy_validates_the_example_pendulum_fmus(example_fmus):
     fmpy = pytest.importorskip("fmpy")
     from fmpy.validation import validate_fmu
 
     assert validate_fmu(str(example_fmus)) == []
+    assert validate_fmu(str(example_fmus.with_name("pendulum3.fmu"))) == []
     md = fmpy.read_model_description(str(example_fmus))
     assert md.modelExchange is not None and md.coSimulation is not None
     # FMPy's own model-exchange solver runs it.

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The example FMUs.
-pub const NAMES: &[&str] = &["pendulum"];
+pub const NAMES: &[&str] = &["pendulum", "pendulum3"];
 
 /// `target/fmu/` of this checkout, where `scenarios/fmu_*.toml` name them.
 pub fn default_dir() -> PathBuf {
@@ -34,11 +34,19 @@ pub fn examples_dir() -> PathBuf {
 }
 
 /// Compiles `examples/fmu/NAME/NAME.c` (with `$CC`, default `cc`, `-O2`) and packs it with its
-/// modelDescription as `out_dir/NAME.fmu` (FMI 2.0 binary folder `linux64`); returns the path.
+/// modelDescription as `out_dir/NAME.fmu` (binaries in `linux64` for FMI 2.0, `x86_64-linux`
+/// for 3.0); returns the path.
 pub fn build(name: &str, out_dir: &Path) -> Result<PathBuf, String> {
     let source = examples_dir().join(name);
+    let description = std::fs::read(source.join("modelDescription.xml"))
+        .map_err(|e| format!("{}: {e}", source.display()))?;
+    let platform = if String::from_utf8_lossy(&description).contains("fmiVersion=\"3.0\"") {
+        "x86_64-linux"
+    } else {
+        "linux64"
+    };
     let work = out_dir.join(format!("{name}.build.{}", std::process::id()));
-    let binaries = work.join("binaries").join("linux64");
+    let binaries = work.join("binaries").join(platform);
     std::fs::create_dir_all(&binaries).map_err(|e| format!("{}: {e}", binaries.display()))?;
     let library = binaries.join(format!("{name}.so"));
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
@@ -52,15 +60,13 @@ pub fn build(name: &str, out_dir: &Path) -> Result<PathBuf, String> {
     if !status.success() {
         return Err(format!("`{cc}` failed on {}", source.display()));
     }
-    let description = std::fs::read(source.join("modelDescription.xml"))
-        .map_err(|e| format!("{}: {e}", source.display()))?;
     let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
     let out = out_dir.join(format!("{name}.fmu"));
     pack(
         &out,
         &[
             ("modelDescription.xml", &description),
-            (&format!("binaries/linux64/{name}.so"), &binary),
+            (&format!("binaries/{platform}/{name}.so"), &binary),
         ],
     )?;
     let _ = std::fs::remove_dir_all(&work);

@@ -465,21 +465,21 @@ impl Instance {
     pub fn get_states(&mut self, x: &mut [f64]) -> Result<(), FmuError> {
         self.read_vector(x, |a, h, p, n| unsafe { (me2(a).get_continuous_states)(h, p, n) }, |a, h, p, n| unsafe {
             (me3(a).get_continuous_states)(h, p, n)
-        }, "GetContinuousStates")
+        }, ["fmi2GetContinuousStates", "fmi3GetContinuousStates"])
     }
 
     /// Model exchange: `GetDerivatives` (2.0) / `GetContinuousStateDerivatives` (3.0).
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), FmuError> {
         self.read_vector(dx, |a, h, p, n| unsafe { (me2(a).get_derivatives)(h, p, n) }, |a, h, p, n| unsafe {
             (me3(a).get_derivatives)(h, p, n)
-        }, "GetDerivatives")
+        }, ["fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"])
     }
 
     /// Model exchange: `GetEventIndicators`.
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), FmuError> {
         self.read_vector(z, |a, h, p, n| unsafe { (me2(a).get_event_indicators)(h, p, n) }, |a, h, p, n| unsafe {
             (me3(a).get_event_indicators)(h, p, n)
-        }, "GetEventIndicators")
+        }, ["fmi2GetEventIndicators", "fmi3GetEventIndicators"])
     }
 
     /// One vector getter of either version (the closures make the unsafe call on `out`).
@@ -488,19 +488,16 @@ impl Instance {
         out: &mut [f64],
         v2: impl Fn(&fmi2::Api, *mut c_void, *mut f64, usize) -> c_int,
         v3: impl Fn(&fmi3::Api, *mut c_void, *mut f64, usize) -> c_int,
-        what: &str,
+        names: [&str; 2],
     ) -> Result<(), FmuError> {
         if out.is_empty() {
             return Ok(());
         }
-        let (prefix, status) = match &self.fmu.api {
-            Api::V2(a) => ("fmi2", v2(a, self.handle, out.as_mut_ptr(), out.len())),
-            Api::V3(a) => ("fmi3", v3(a, self.handle, out.as_mut_ptr(), out.len())),
+        let (name, status) = match &self.fmu.api {
+            Api::V2(a) => (names[0], v2(a, self.handle, out.as_mut_ptr(), out.len())),
+            Api::V3(a) => (names[1], v3(a, self.handle, out.as_mut_ptr(), out.len())),
         };
-        if status <= 1 {
-            return Ok(()); // the name is formatted only for an error: this is the hot path
-        }
-        self.check(&format!("{prefix}{what}"), status)
+        self.check(name, status)
     }
 
     /// Model exchange: `CompletedIntegratorStep`; returns (enter event mode, terminate).

@@ -251,3 +251,40 @@ fn a_sweep_over_the_fmus_mass_is_the_same_on_one_and_two_threads() {
     assert!(one.iter().all(|r| r.metrics.is_some()), "{:?}", one[0].message);
     assert_ne!(metrics(&one)[0], metrics(&one)[11]);
 }
+
+/// `text` with the FMI 2.0 example FMU's path replaced by the FMI 3.0 one's.
+fn as_fmi3(text: &str) -> String {
+    let two = slidemode_fmu_import::example::built("pendulum").unwrap();
+    let three = slidemode_fmu_import::example::built("pendulum3").unwrap();
+    let (two, three) = (two.to_string_lossy(), three.to_string_lossy());
+    assert!(text.contains(&*two));
+    text.replace(&*two, &three)
+}
+
+#[test]
+fn the_fmi3_pendulum_is_the_fmi2_pendulum_bit_for_bit() {
+    // The same C model behind the other standard's functions: model exchange (with its
+    // events), co-simulation, and a failing call named by its FMI 3.0 name.
+    let shipped = toml::to_string(&fmu_scenario()).unwrap();
+    let co_simulation = with_plant(&[("interface", value("\"co_simulation\""))], &["initial_state"]);
+    for text in [shipped.clone(), events_scenario(), co_simulation] {
+        let (two, three) = (run(&text), run(&as_fmi3(&text)));
+        assert_eq!(two.series.data, three.series.data);
+        assert_eq!(two.series.columns, three.series.columns);
+    }
+    for (interface, words) in [
+        ("model_exchange", "fmi3GetContinuousStateDerivatives returned Error"),
+        ("co_simulation", "fmi3DoStep returned Error"),
+    ] {
+        let drop: &[&str] = if interface == "co_simulation" { &["initial_state"] } else { &[] };
+        let text = with_plant(
+            &[
+                ("interface", value(&format!("\"{interface}\""))),
+                ("parameters", value("{ fail_after = 0.5 }")),
+            ],
+            drop,
+        );
+        let e = slidemode_sim::load(&as_fmi3(&text)).unwrap().run(&mut |_, _| {}).unwrap_err();
+        assert!(e.to_string().contains(words) && e.to_string().contains("failed on request"), "{e}");
+    }
+}

@@ -17,17 +17,10 @@
  * The FMI 2.0 types are restated here (fmi2TypesPlatform.h of the standard: fmi2Real is
  * double, fmi2Integer and fmi2Boolean are int, fmi2ValueReference is unsigned int) so that the
  * file builds with nothing but a C compiler. */
-#include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <stdlib.h>
-#include <string.h>
 
-#if defined(_WIN32)
-#define EXPORT __declspec(dllexport)
-#else
-#define EXPORT __attribute__((visibility("default")))
-#endif
+#include "model.h"
 
 typedef void *fmi2Component;
 typedef void *fmi2ComponentEnvironment;
@@ -61,44 +54,18 @@ typedef struct {
 
 #define GUID "{5b1f3c2e-8d4a-4f0b-9c7e-slidemode-pendulum}"
 
-/* Value references: the order of the Real array. */
-enum {
-    THETA, OMEGA, DER_THETA, DER_OMEGA, TORQUE, ETA,
-    M, L, G, B, J, STOP_ANGLE, RESTITUTION, KICK_TIME, KICK, FAIL_AFTER, NAN_AFTER, SUBSTEPS,
-    N_REALS
-};
-
-typedef struct {
-    double r[N_REALS];
-    double time;
-    int kicked;
-    fmi2CallbackFunctions cb;
-    char name[64];
-} Model;
-
 static void log_error(Model *m, const char *message) {
-    if (m->cb.logger) {
-        m->cb.logger(m->cb.componentEnvironment, m->name, fmi2Error, "error", "%s", message);
+    const fmi2CallbackFunctions *cb = (const fmi2CallbackFunctions *)m->logger;
+    if (cb && cb->logger) {
+        cb->logger(cb->componentEnvironment, m->name, fmi2Error, "error", "%s", message);
     }
 }
 
-static void derivatives(const Model *m, double t, const double *x, double *dx) {
-    const double *r = m->r;
-    double gc = r[M] * r[G] * r[L] / (2.0 * r[J]);
-    dx[0] = x[1];
-    dx[1] = r[TORQUE] / r[J] - gc * sin(x[0]) - r[B] / r[J] * x[1] + r[ETA];
-    if (t >= r[NAN_AFTER]) {
-        dx[0] = NAN;
-        dx[1] = NAN;
-    }
-}
-
-static void update_derivatives(Model *m) {
-    double x[2] = {m->r[THETA], m->r[OMEGA]}, dx[2];
-    derivatives(m, m->time, x, dx);
-    m->r[DER_THETA] = dx[0];
-    m->r[DER_OMEGA] = dx[1];
-}
+/* The instance: the model and the importer's callbacks (the model first: a Model* is one). */
+typedef struct {
+    Model m;
+    fmi2CallbackFunctions cb;
+} Instance;
 
 EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
@@ -109,7 +76,7 @@ EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n,
 
 EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String resources,
                                      const fmi2CallbackFunctions *cb, fmi2Boolean visible, fmi2Boolean logging) {
-    Model *m;
+    Instance *inst;
     (void)type; (void)resources; (void)visible; (void)logging;
     if (!cb || !guid || strcmp(guid, GUID) != 0) {
         if (cb && cb->logger) {
@@ -117,25 +84,14 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
         }
         return NULL;
     }
-    m = (Model *)calloc(1, sizeof(Model));
-    if (!m) return NULL;
-    m->cb = *cb;
-    strncpy(m->name, name ? name : "pendulum", sizeof m->name - 1);
-    m->r[THETA] = -1.0;
-    m->r[OMEGA] = 3.0;
-    m->r[M] = 1.1;
-    m->r[L] = 1.0;
-    m->r[G] = 9.81;
-    m->r[B] = 0.18;
-    m->r[J] = 1.1;
-    m->r[STOP_ANGLE] = 1e300;
-    m->r[RESTITUTION] = 0.5;
-    m->r[KICK_TIME] = -1.0;
-    m->r[KICK] = 0.0;
-    m->r[FAIL_AFTER] = 1e300;
-    m->r[NAN_AFTER] = 1e300;
-    m->r[SUBSTEPS] = 1.0;
-    return m;
+    inst = (Instance *)calloc(1, sizeof(Instance));
+    if (!inst) return NULL;
+    inst->cb = *cb;
+    inst->m.logger = &inst->cb;
+    inst->m.log_error = log_error;
+    strncpy(inst->m.name, name ? name : "pendulum", sizeof inst->m.name - 1);
+    model_defaults(&inst->m);
+    return inst;
 }
 
 EXPORT void fmi2FreeInstance(fmi2Component c) { free(c); }
@@ -151,11 +107,8 @@ EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return
 
 EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     Model *m = (Model *)c;
-    if (!(m->r[M] > 0.0 && m->r[L] > 0.0 && m->r[J] > 0.0)) {
-        log_error(m, "m, l and J must be positive");
-        return fmi2Error;
-    }
-    update_derivatives(m);
+    if (model_check(m)) return fmi2Error;
+    model_update_derivatives(m);
     return fmi2OK;
 }
 
@@ -165,7 +118,7 @@ EXPORT fmi2Status fmi2Reset(fmi2Component c) { (void)c; return fmi2Error; }
 EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
     Model *m = (Model *)c;
     size_t i;
-    update_derivatives(m);
+    model_update_derivatives(m);
     for (i = 0; i < n; i++) {
         if (vr[i] >= N_REALS) return fmi2Error;
         v[i] = m->r[vr[i]];
@@ -177,7 +130,7 @@ EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], si
     Model *m = (Model *)c;
     size_t i;
     for (i = 0; i < n; i++) {
-        if (vr[i] >= N_REALS || vr[i] == DER_THETA || vr[i] == DER_OMEGA) return fmi2Error;
+        if (!model_settable(vr[i])) return fmi2Error;
         m->r[vr[i]] = v[i];
     }
     return fmi2OK;
@@ -214,29 +167,17 @@ EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueR
 
 /* ---- model exchange ---- */
 
-/* The end stop's indicator: positive while theta is below it. */
-static double indicator(const Model *m) { return m->r[STOP_ANGLE] - m->r[THETA]; }
-
 EXPORT fmi2Status fmi2EnterEventMode(fmi2Component c) { (void)c; return fmi2OK; }
 
 EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
-    Model *m = (Model *)c;
+    int changed;
+    double next;
     info->newDiscreteStatesNeeded = 0;
     info->terminateSimulation = 0;
     info->nominalsOfContinuousStatesChanged = 0;
-    info->valuesOfContinuousStatesChanged = 0;
-    if (m->r[THETA] >= m->r[STOP_ANGLE] && m->r[OMEGA] > 0.0) {
-        m->r[THETA] = m->r[STOP_ANGLE];
-        m->r[OMEGA] = -m->r[RESTITUTION] * m->r[OMEGA];
-        info->valuesOfContinuousStatesChanged = 1;
-    }
-    if (m->r[KICK_TIME] >= 0.0 && !m->kicked && m->time >= m->r[KICK_TIME]) {
-        m->r[OMEGA] += m->r[KICK];
-        m->kicked = 1;
-        info->valuesOfContinuousStatesChanged = 1;
-    }
-    info->nextEventTimeDefined = m->r[KICK_TIME] >= 0.0 && !m->kicked;
-    info->nextEventTime = m->r[KICK_TIME];
+    info->nextEventTimeDefined = model_event((Model *)c, &changed, &next);
+    info->valuesOfContinuousStatesChanged = changed;
+    info->nextEventTime = next;
     return fmi2OK;
 }
 
@@ -263,17 +204,14 @@ EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t n) {
     Model *m = (Model *)c;
     double x[2] = {m->r[THETA], m->r[OMEGA]};
     if (n != 2) return fmi2Error;
-    if (m->time >= m->r[FAIL_AFTER]) {
-        log_error(m, "the derivatives failed on request (fail_after)");
-        return fmi2Error;
-    }
-    derivatives(m, m->time, x, dx);
+    if (model_derivatives_available(m)) return fmi2Error;
+    model_derivatives(m, m->time, x, dx);
     return fmi2OK;
 }
 
 EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t n) {
     if (n != 1) return fmi2Error;
-    z[0] = indicator((Model *)c);
+    z[0] = model_indicator((Model *)c);
     return fmi2OK;
 }
 
@@ -304,31 +242,8 @@ EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueR
 }
 
 EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_prior) {
-    Model *m = (Model *)c;
-    int n = (int)m->r[SUBSTEPS], k, i;
-    double x[2] = {m->r[THETA], m->r[OMEGA]}, s[2], k1[2], k2[2], k3[2], k4[2], dt, tk;
     (void)no_prior;
-    if (t >= m->r[FAIL_AFTER]) {
-        log_error(m, "fmi2DoStep failed on request (fail_after)");
-        return fmi2Error;
-    }
-    if (n < 1) n = 1;
-    dt = h / n;
-    for (k = 0; k < n; k++) {
-        tk = t + k * dt;
-        derivatives(m, tk, x, k1);
-        for (i = 0; i < 2; i++) s[i] = x[i] + 0.5 * dt * k1[i];
-        derivatives(m, tk + 0.5 * dt, s, k2);
-        for (i = 0; i < 2; i++) s[i] = x[i] + 0.5 * dt * k2[i];
-        derivatives(m, tk + 0.5 * dt, s, k3);
-        for (i = 0; i < 2; i++) s[i] = x[i] + dt * k3[i];
-        derivatives(m, tk + dt, s, k4);
-        for (i = 0; i < 2; i++) x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
-    m->r[THETA] = x[0];
-    m->r[OMEGA] = x[1];
-    m->time = t + h;
-    return fmi2OK;
+    return model_do_step((Model *)c, t, h) ? fmi2Error : fmi2OK;
 }
 
 EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { (void)c; return fmi2Error; }
