@@ -127,3 +127,38 @@ def test_fmpy_stepping_the_law_fmu_against_the_plant_fmu_equals_slidemodes_loop(
     fmpy_rows = np.array(rows)
     assert np.array_equal(ours["state.theta"].to_numpy(), fmpy_rows[:, 0])
     assert np.array_equal(ours["input.torque"].to_numpy(), fmpy_rows[:, 1])
+
+
+def test_a_pythonfmu_co_simulation_fmu_is_a_plant(example_fmus, tmp_path):
+    """A third-party co-simulation FMU: pythonfmu builds the pendulum from a Python class; run
+    from this process (pythonfmu's binary needs the interpreter's symbols), it is the C FMU's
+    co-simulation plant bit for bit."""
+    pytest.importorskip("pythonfmu")
+    done = subprocess.run(
+        [sys.executable, "-m", "pythonfmu", "build", "-f", str(ROOT / "python/tests/fmus/pendulum_cs.py"), "-d", str(tmp_path)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    python_fmu = tmp_path / "pendulum_cs.fmu"
+    from fmpy.validation import validate_fmu
+
+    # FMPy finds one fault in what pythonfmu 0.7 writes (its InitialUnknowns omit the outputs
+    # with initial="calculated"), which an importer that reads outputs after initialization
+    # does not depend on.
+    problems = validate_fmu(str(python_fmu))
+    assert all("InitialUnknowns" in p for p in problems), problems
+    s = tomllib.loads(TWISTING.read_text())
+    s.pop("disturbance")
+    s["controller"]["sample_time"] = TS
+    s["simulation"].update(duration=1.0, dt=TS)
+    s["metrics"]["final_window"] = 0.5
+    s["output"] = {"decimation": 1}
+    plant = {"kind": "fmu", "interface": "co_simulation", "inputs": ["torque"], "outputs": ["theta"], "input_matrix": [1.1]}
+    s["plant"] = {**plant, "path": str(python_fmu), "parameters": {"J": 1.1}}
+    ours = slidemode.run(s).arrays
+    s["plant"] = {**plant, "path": str(example_fmus)}
+    c = slidemode.run(s).arrays
+    assert np.array_equal(ours["state.theta"], c["state.theta"])
+    assert np.array_equal(ours["input.torque"], c["input.torque"])
+    assert abs(ours["state.theta"][-1] - 1.5707963267948966) < 0.05

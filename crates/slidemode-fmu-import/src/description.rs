@@ -48,7 +48,8 @@ pub struct Offer {
     pub model_identifier: String,
     /// Only one instance at a time in a process.
     pub only_once_per_process: bool,
-    /// The FMU needs its tool running (refused: nothing here can start it).
+    /// The FMU needs its tool installed here (pythonfmu's FMUs need Python; its binary starts
+    /// it): named in the message when instantiation fails.
     pub needs_execution_tool: bool,
 }
 

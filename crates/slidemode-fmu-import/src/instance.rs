@@ -172,7 +172,8 @@ impl Instance {
         let offer = fmu
             .description
             .offer(fmu.interface)
-            .expect("checked when the FMU was opened");
+            .expect("checked when the FMU was opened")
+            .clone();
         let only_once = if offer.only_once_per_process {
             let mut live = ONLY_ONCE.lock().unwrap_or_else(|e| e.into_inner());
             if !live.insert(offer.model_identifier.clone()) {
@@ -264,8 +265,14 @@ impl Instance {
             fmu,
         };
         if handle.is_null() {
+            let tool = if offer.needs_execution_tool {
+                " (the FMU declares needsExecutionTool: the tool it was exported from must be \
+                 installed where it runs)"
+            } else {
+                ""
+            };
             return Err(FmuError::Call(format!(
-                "{}: instantiation failed{}",
+                "{}: instantiation failed{tool}{}",
                 instance.fmu.source.display(),
                 instance.log.recent()
             )));

@@ -110,19 +110,25 @@ impl Fmu {
                 offered_interfaces(&description)
             ))
         })?;
-        if offered.needs_execution_tool {
-            return Err(FmuError::Unsupported(format!(
-                "{} needs its authoring tool running (needsExecutionTool=\"true\"); export it \
-                 from the tool as a standalone FMU",
-                path.display()
-            )));
-        }
         let binary = binary_path(folder.path(), description.version, &offered.model_identifier)
             .map_err(|e| FmuError::Platform(format!("{}: {e}", path.display())))?;
         // SAFETY: loading runs the library's initializers; an FMU's binary is code the user
         // chose to run, as with any plugin.
         let library = unsafe { libloading::Library::new(&binary) }.map_err(|e| {
-            FmuError::Binary(format!("{}: cannot load {}: {e}", path.display(), binary.display()))
+            // pythonfmu's binaries, for one, resolve the Python interpreter's symbols in the
+            // process that loads them.
+            let tool = if offered.needs_execution_tool {
+                "; the FMU declares needsExecutionTool: it needs the tool it was exported from \
+                 in the process (a pythonfmu FMU runs from slidemode's Python package, not the \
+                 CLI)"
+            } else {
+                ""
+            };
+            FmuError::Binary(format!(
+                "{}: cannot load {}: {e}{tool}",
+                path.display(),
+                binary.display()
+            ))
         })?;
         let api = instance::Api::load(&library, description.version, interface)
             .map_err(|e| FmuError::Binary(format!("{}: {e}", path.display())))?;
