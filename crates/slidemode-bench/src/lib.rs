@@ -124,7 +124,10 @@ pub fn scenario_text(case: &Case, seconds: f64) -> String {
         .unwrap_or_else(|e| panic!("the example FMU: {e}"));
     let plant = plant.replace("{fmu}", &fmu.to_string_lossy());
     let mut table: toml::Table = out.parse().expect("a shipped scenario");
-    table.insert("plant".into(), toml::Value::Table(plant.parse().expect("a plant table")));
+    table.insert(
+        "plant".into(),
+        toml::Value::Table(plant.parse().expect("a plant table")),
+    );
     toml::to_string(&table).expect("a TOML table")
 }
 

@@ -42,7 +42,10 @@ fn a_sweep_of_the_fmus_mass_is_the_same_bytes_on_one_and_two_threads() {
     let rows: Vec<&str> = one.lines().collect();
     assert_eq!(rows.len(), 101, "a header and 100 runs");
     assert!(rows[0].contains("plant.parameters.m"), "{}", rows[0]);
-    assert!(!one.contains(",refused,") && !one.contains(",diverged,"), "{one}");
+    assert!(
+        !one.contains(",refused,") && !one.contains(",diverged,"),
+        "{one}"
+    );
 }
 
 #[test]
@@ -50,8 +53,19 @@ fn the_fmu_path_is_relative_to_the_scenario_file_wherever_the_cli_runs() {
     let file = scenario();
     let out = tmp("fmu-elsewhere");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_slidemode"))
-        .args(["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
-        .args(["--set", "simulation.duration=0.1", "--set", "metrics.final_window=0.05"])
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .args([
+            "--set",
+            "simulation.duration=0.1",
+            "--set",
+            "metrics.final_window=0.05",
+        ])
         .current_dir(std::env::temp_dir())
         .output()
         .unwrap();
@@ -60,7 +74,10 @@ fn the_fmu_path_is_relative_to_the_scenario_file_wherever_the_cli_runs() {
     let as_run = std::fs::read_to_string(out.join("scenario.toml")).unwrap();
     assert!(as_run.contains("../target/fmu/pendulum.fmu"), "{as_run}");
     let header = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    assert!(header.starts_with("time[s],state.theta[rad],state.omega[rad/s],input.torque[N.m]"), "{header:.80}");
+    assert!(
+        header.starts_with("time[s],state.theta[rad],state.omega[rad/s],input.torque[N.m]"),
+        "{header:.80}"
+    );
 }
 
 #[test]
@@ -74,9 +91,18 @@ fn broken_fmus_are_refused_with_the_reason() {
     let text = std::fs::write(dir.join("not-a-zip.fmu"), b"hello");
     text.unwrap();
     for (path, words) in [
-        (truncated.to_str().unwrap().to_string(), "not a readable FMU"),
-        (dir.join("not-a-zip.fmu").to_str().unwrap().to_string(), "not a readable FMU"),
-        (dir.join("absent.fmu").to_str().unwrap().to_string(), "cannot read the FMU"),
+        (
+            truncated.to_str().unwrap().to_string(),
+            "not a readable FMU",
+        ),
+        (
+            dir.join("not-a-zip.fmu").to_str().unwrap().to_string(),
+            "not a readable FMU",
+        ),
+        (
+            dir.join("absent.fmu").to_str().unwrap().to_string(),
+            "cannot read the FMU",
+        ),
     ] {
         let o = slidemode(&[
             "run",
@@ -89,7 +115,10 @@ fn broken_fmus_are_refused_with_the_reason() {
         ]);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{path}: {err}");
-        assert!(err.contains("plant.path") && err.contains(words), "{path}: {err}");
+        assert!(
+            err.contains("plant.path") && err.contains(words),
+            "{path}: {err}"
+        );
         assert!(!err.contains("panicked"), "{err}");
     }
     // A failing FMU call is a diverged run (exit 3) naming the call and quoting the FMU's log.
@@ -104,5 +133,8 @@ fn broken_fmus_are_refused_with_the_reason() {
     ]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(3), "{err}");
-    assert!(err.contains("fmi2GetDerivatives returned Error") && err.contains("failed on request"), "{err}");
+    assert!(
+        err.contains("fmi2GetDerivatives returned Error") && err.contains("failed on request"),
+        "{err}"
+    );
 }

@@ -46,13 +46,14 @@ pub fn unpack(path: &Path) -> Result<tempfile::TempDir, FmuError> {
         }
         let mut out = fs::File::create(&target).map_err(io_error)?;
         let budget = MAX_UNPACKED - total;
-        let written = io::copy(&mut io::Read::take(&mut entry, budget + 1), &mut out).map_err(|e| {
-            FmuError::Archive(format!(
-                "{}: the entry `{}` is truncated or corrupt: {e}",
-                path.display(),
-                relative.display()
-            ))
-        })?;
+        let written =
+            io::copy(&mut io::Read::take(&mut entry, budget + 1), &mut out).map_err(|e| {
+                FmuError::Archive(format!(
+                    "{}: the entry `{}` is truncated or corrupt: {e}",
+                    path.display(),
+                    relative.display()
+                ))
+            })?;
         total += written;
         if total > MAX_UNPACKED {
             return Err(FmuError::Archive(format!(

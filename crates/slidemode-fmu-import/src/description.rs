@@ -110,9 +110,16 @@ fn attribute<'a>(node: roxmltree::Node<'a, '_>, name: &str) -> Option<&'a str> {
     node.attribute(name)
 }
 
-fn required<'a>(node: roxmltree::Node<'a, '_>, name: &str, what: &str) -> Result<&'a str, FmuError> {
+fn required<'a>(
+    node: roxmltree::Node<'a, '_>,
+    name: &str,
+    what: &str,
+) -> Result<&'a str, FmuError> {
     attribute(node, name).ok_or_else(|| {
-        malformed(format!("{what} has no `{name}` attribute (line {})", line_of(node)))
+        malformed(format!(
+            "{what} has no `{name}` attribute (line {})",
+            line_of(node)
+        ))
     })
 }
 
@@ -131,7 +138,11 @@ fn boolean(node: roxmltree::Node, name: &str) -> Result<bool, FmuError> {
     }
 }
 
-fn number<T: std::str::FromStr>(node: roxmltree::Node, name: &str, text: &str) -> Result<T, FmuError> {
+fn number<T: std::str::FromStr>(
+    node: roxmltree::Node,
+    name: &str,
+    text: &str,
+) -> Result<T, FmuError> {
     text.trim().parse().map_err(|_| {
         malformed(format!(
             "`{name}` must be a number, got `{text}` (line {})",
@@ -210,7 +221,10 @@ impl ModelDescription {
         let mut seen = BTreeMap::new();
         for v in &variables {
             if seen.insert(v.name.as_str(), ()).is_some() {
-                return Err(malformed(format!("the variable `{}` is declared twice", v.name)));
+                return Err(malformed(format!(
+                    "the variable `{}` is declared twice",
+                    v.name
+                )));
             }
         }
         Ok(ModelDescription {
@@ -248,11 +262,15 @@ fn declared_type_units(root: roxmltree::Node) -> HashMap<String, String> {
         return units;
     };
     for t in types.children().filter(|n| n.is_element()) {
-        let Some(name) = t.attribute("name") else { continue };
+        let Some(name) = t.attribute("name") else {
+            continue;
+        };
         // 2.0: <SimpleType name><Real unit/></SimpleType>; 3.0: <Float64Type name unit/>.
-        let unit = t
-            .attribute("unit")
-            .or_else(|| t.children().find(|c| c.is_element()).and_then(|c| c.attribute("unit")));
+        let unit = t.attribute("unit").or_else(|| {
+            t.children()
+                .find(|c| c.is_element())
+                .and_then(|c| c.attribute("unit"))
+        });
         if let Some(unit) = unit {
             units.insert(name.to_string(), unit.to_string());
         }
@@ -293,7 +311,11 @@ fn variables(
         let unit = typed
             .attribute("unit")
             .map(str::to_string)
-            .or_else(|| typed.attribute("declaredType").and_then(|t| units.get(t).cloned()))
+            .or_else(|| {
+                typed
+                    .attribute("declaredType")
+                    .and_then(|t| units.get(t).cloned())
+            })
             .unwrap_or_else(|| "-".to_string());
         let start = match (real, typed.attribute("start")) {
             (true, Some(s)) => Some(number(typed, "start", s)?),
@@ -327,13 +349,21 @@ fn fmi2_structure(
     let scalars: Vec<roxmltree::Node> = root
         .children()
         .find(|n| n.has_tag_name("ModelVariables"))
-        .map(|l| l.children().filter(|n| n.has_tag_name("ScalarVariable")).collect())
+        .map(|l| {
+            l.children()
+                .filter(|n| n.has_tag_name("ScalarVariable"))
+                .collect()
+        })
         .unwrap_or_default();
     let mut states = Vec::new();
     let mut derivatives = Vec::new();
     let unknowns = structure
         .and_then(|s| s.children().find(|n| n.has_tag_name("Derivatives")))
-        .map(|d| d.children().filter(|n| n.has_tag_name("Unknown")).collect::<Vec<_>>())
+        .map(|d| {
+            d.children()
+                .filter(|n| n.has_tag_name("Unknown"))
+                .collect::<Vec<_>>()
+        })
         .unwrap_or_default();
     let index = |n: roxmltree::Node, text: &str, what: &str| -> Result<usize, FmuError> {
         let i: usize = number(n, what, text)?;
@@ -347,11 +377,22 @@ fn fmi2_structure(
         Ok(i - 1)
     };
     for u in unknowns {
-        let d = index(u, required(u, "index", "a Derivatives/Unknown")?, "Derivatives index")?;
-        let typed = scalars[d].children().find(|c| c.is_element()).expect("checked in variables");
+        let d = index(
+            u,
+            required(u, "index", "a Derivatives/Unknown")?,
+            "Derivatives index",
+        )?;
+        let typed = scalars[d]
+            .children()
+            .find(|c| c.is_element())
+            .expect("checked in variables");
         let s = index(
             typed,
-            required(typed, "derivative", &format!("the derivative `{}`", variables[d].name))?,
+            required(
+                typed,
+                "derivative",
+                &format!("the derivative `{}`", variables[d].name),
+            )?,
             "derivative",
         )?;
         if !variables[d].real || !variables[s].real {
@@ -397,14 +438,22 @@ fn fmi3_structure(
     };
     for n in structure.into_iter().flat_map(|s| s.children()) {
         if n.has_tag_name("ContinuousStateDerivative") {
-            let d = lookup(n, required(n, "valueReference", "a ContinuousStateDerivative")?, "valueReference")?;
+            let d = lookup(
+                n,
+                required(n, "valueReference", "a ContinuousStateDerivative")?,
+                "valueReference",
+            )?;
             let node = elements
                 .iter()
                 .find(|e| e.attribute("name") == Some(variables[d].name.as_str()))
                 .expect("every variable has its element");
             let s = lookup(
                 *node,
-                required(*node, "derivative", &format!("the derivative `{}`", variables[d].name))?,
+                required(
+                    *node,
+                    "derivative",
+                    &format!("the derivative `{}`", variables[d].name),
+                )?,
                 "derivative",
             )?;
             states.push(s);
@@ -437,7 +486,10 @@ mod tests {
     fn fmi2_states_units_and_offers() {
         let d = ModelDescription::parse(FMI2).unwrap();
         assert_eq!(d.version, Version::Fmi2);
-        assert_eq!((d.states.clone(), d.derivatives.clone()), (vec![0], vec![1]));
+        assert_eq!(
+            (d.states.clone(), d.derivatives.clone()),
+            (vec![0], vec![1])
+        );
         assert_eq!(d.variables[0].unit, "rad");
         assert_eq!(d.variables[0].start, Some(0.5));
         assert!(!d.variables[2].real);
@@ -458,7 +510,10 @@ mod tests {
   <ModelStructure><Output valueReference="1"/><ContinuousStateDerivative valueReference="2"/><EventIndicator valueReference="1"/></ModelStructure>
 </fmiModelDescription>"#;
         let d = ModelDescription::parse(text).unwrap();
-        assert_eq!((d.states.clone(), d.derivatives.clone()), (vec![1], vec![2]));
+        assert_eq!(
+            (d.states.clone(), d.derivatives.clone()),
+            (vec![1], vec![2])
+        );
         assert_eq!((d.event_indicators, d.variables[1].unit.as_str()), (1, "m"));
     }
 
@@ -468,8 +523,11 @@ mod tests {
         assert!(bad("<a").contains("not well-formed"));
         assert!(bad("<x/>").contains("<fmiModelDescription>"));
         assert!(bad(r#"<fmiModelDescription fmiVersion="1.0" guid="g"/>"#).contains("1.0"));
-        assert!(bad(&FMI2.replace("derivative=\"1\"", "derivative=\"9\"")).contains("not a variable index"));
+        assert!(bad(&FMI2.replace("derivative=\"1\"", "derivative=\"9\""))
+            .contains("not a variable index"));
         assert!(bad(&FMI2.replace("name=\"n\"", "name=\"theta\"")).contains("declared twice"));
-        assert!(bad(&FMI2.replace("<ModelExchange modelIdentifier=\"p\"/>", "")).contains("neither"));
+        assert!(
+            bad(&FMI2.replace("<ModelExchange modelIdentifier=\"p\"/>", "")).contains("neither")
+        );
     }
 }

@@ -15,7 +15,8 @@ pub type ValueReference = c_uint;
 /// `fmi2CallbackFunctions`.
 #[repr(C)]
 pub struct Callbacks {
-    pub logger: unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...),
+    pub logger:
+        unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...),
     pub allocate: extern "C" fn(usize, usize) -> *mut c_void,
     pub free: extern "C" fn(*mut c_void),
     pub step_finished: Option<extern "C" fn(*mut c_void, Status)>,
@@ -40,14 +41,25 @@ pub const CO_SIMULATION: c_int = 1;
 
 /// The functions, resolved once per loaded binary.
 pub struct Api {
-    pub instantiate: unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const Callbacks, Boolean, Boolean) -> Component,
+    pub instantiate: unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const Callbacks,
+        Boolean,
+        Boolean,
+    ) -> Component,
     pub free_instance: unsafe extern "C" fn(Component),
-    pub setup_experiment: unsafe extern "C" fn(Component, Boolean, c_double, c_double, Boolean, c_double) -> Status,
+    pub setup_experiment:
+        unsafe extern "C" fn(Component, Boolean, c_double, c_double, Boolean, c_double) -> Status,
     pub enter_initialization_mode: unsafe extern "C" fn(Component) -> Status,
     pub exit_initialization_mode: unsafe extern "C" fn(Component) -> Status,
     pub terminate: unsafe extern "C" fn(Component) -> Status,
-    pub get_real: unsafe extern "C" fn(Component, *const ValueReference, usize, *mut c_double) -> Status,
-    pub set_real: unsafe extern "C" fn(Component, *const ValueReference, usize, *const c_double) -> Status,
+    pub get_real:
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut c_double) -> Status,
+    pub set_real:
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *const c_double) -> Status,
     pub me: Option<ModelExchangeApi>,
     pub do_step: Option<unsafe extern "C" fn(Component, c_double, c_double, Boolean) -> Status>,
 }
@@ -57,7 +69,8 @@ pub struct ModelExchangeApi {
     pub enter_event_mode: unsafe extern "C" fn(Component) -> Status,
     pub new_discrete_states: unsafe extern "C" fn(Component, *mut EventInfo) -> Status,
     pub enter_continuous_time_mode: unsafe extern "C" fn(Component) -> Status,
-    pub completed_integrator_step: unsafe extern "C" fn(Component, Boolean, *mut Boolean, *mut Boolean) -> Status,
+    pub completed_integrator_step:
+        unsafe extern "C" fn(Component, Boolean, *mut Boolean, *mut Boolean) -> Status,
     pub set_time: unsafe extern "C" fn(Component, c_double) -> Status,
     pub set_continuous_states: unsafe extern "C" fn(Component, *const c_double, usize) -> Status,
     pub get_derivatives: unsafe extern "C" fn(Component, *mut c_double, usize) -> Status,
@@ -105,7 +118,11 @@ impl Api {
             get_real: symbol!(lib, "fmi2GetReal"),
             set_real: symbol!(lib, "fmi2SetReal"),
             me,
-            do_step: if model_exchange { None } else { Some(symbol!(lib, "fmi2DoStep")) },
+            do_step: if model_exchange {
+                None
+            } else {
+                Some(symbol!(lib, "fmi2DoStep"))
+            },
         })
     }
 }

@@ -14,27 +14,85 @@ pub type LogMessage = extern "C" fn(*mut c_void, Status, *const c_char, *const c
 
 /// The functions, resolved once per loaded binary.
 pub struct Api {
-    pub instantiate_model_exchange: Option<unsafe extern "C" fn(*const c_char, *const c_char, *const c_char, bool, bool, *mut c_void, LogMessage) -> Instance>,
+    pub instantiate_model_exchange: Option<
+        unsafe extern "C" fn(
+            *const c_char,
+            *const c_char,
+            *const c_char,
+            bool,
+            bool,
+            *mut c_void,
+            LogMessage,
+        ) -> Instance,
+    >,
     #[allow(clippy::type_complexity)]
-    pub instantiate_co_simulation: Option<unsafe extern "C" fn(*const c_char, *const c_char, *const c_char, bool, bool, bool, bool, *const ValueReference, usize, *mut c_void, LogMessage, *const c_void) -> Instance>,
+    pub instantiate_co_simulation: Option<
+        unsafe extern "C" fn(
+            *const c_char,
+            *const c_char,
+            *const c_char,
+            bool,
+            bool,
+            bool,
+            bool,
+            *const ValueReference,
+            usize,
+            *mut c_void,
+            LogMessage,
+            *const c_void,
+        ) -> Instance,
+    >,
     pub free_instance: unsafe extern "C" fn(Instance),
-    pub enter_initialization_mode: unsafe extern "C" fn(Instance, bool, c_double, c_double, bool, c_double) -> Status,
+    pub enter_initialization_mode:
+        unsafe extern "C" fn(Instance, bool, c_double, c_double, bool, c_double) -> Status,
     pub exit_initialization_mode: unsafe extern "C" fn(Instance) -> Status,
     pub terminate: unsafe extern "C" fn(Instance) -> Status,
-    pub get_float64: unsafe extern "C" fn(Instance, *const ValueReference, usize, *mut c_double, usize) -> Status,
-    pub set_float64: unsafe extern "C" fn(Instance, *const ValueReference, usize, *const c_double, usize) -> Status,
+    pub get_float64: unsafe extern "C" fn(
+        Instance,
+        *const ValueReference,
+        usize,
+        *mut c_double,
+        usize,
+    ) -> Status,
+    pub set_float64: unsafe extern "C" fn(
+        Instance,
+        *const ValueReference,
+        usize,
+        *const c_double,
+        usize,
+    ) -> Status,
     pub me: Option<ModelExchangeApi>,
     #[allow(clippy::type_complexity)]
-    pub do_step: Option<unsafe extern "C" fn(Instance, c_double, c_double, bool, *mut bool, *mut bool, *mut bool, *mut c_double) -> Status>,
+    pub do_step: Option<
+        unsafe extern "C" fn(
+            Instance,
+            c_double,
+            c_double,
+            bool,
+            *mut bool,
+            *mut bool,
+            *mut bool,
+            *mut c_double,
+        ) -> Status,
+    >,
 }
 
 /// The model-exchange functions.
 pub struct ModelExchangeApi {
     pub enter_event_mode: unsafe extern "C" fn(Instance) -> Status,
     #[allow(clippy::type_complexity)]
-    pub update_discrete_states: unsafe extern "C" fn(Instance, *mut bool, *mut bool, *mut bool, *mut bool, *mut bool, *mut c_double) -> Status,
+    pub update_discrete_states: unsafe extern "C" fn(
+        Instance,
+        *mut bool,
+        *mut bool,
+        *mut bool,
+        *mut bool,
+        *mut bool,
+        *mut c_double,
+    ) -> Status,
     pub enter_continuous_time_mode: unsafe extern "C" fn(Instance) -> Status,
-    pub completed_integrator_step: unsafe extern "C" fn(Instance, bool, *mut bool, *mut bool) -> Status,
+    pub completed_integrator_step:
+        unsafe extern "C" fn(Instance, bool, *mut bool, *mut bool) -> Status,
     pub set_time: unsafe extern "C" fn(Instance, c_double) -> Status,
     pub set_continuous_states: unsafe extern "C" fn(Instance, *const c_double, usize) -> Status,
     pub get_derivatives: unsafe extern "C" fn(Instance, *mut c_double, usize) -> Status,
@@ -88,7 +146,11 @@ impl Api {
             get_float64: symbol!(lib, "fmi3GetFloat64"),
             set_float64: symbol!(lib, "fmi3SetFloat64"),
             me,
-            do_step: if model_exchange { None } else { Some(symbol!(lib, "fmi3DoStep")) },
+            do_step: if model_exchange {
+                None
+            } else {
+                Some(symbol!(lib, "fmi3DoStep"))
+            },
         })
     }
 }

@@ -76,7 +76,12 @@ impl Log {
                 unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
             }
         };
-        let line = format!("[{} {}] {}", status_name(status), read(category), read(text));
+        let line = format!(
+            "[{} {}] {}",
+            status_name(status),
+            read(category),
+            read(text)
+        );
         let mut lines = self.lines.lock().unwrap_or_else(|e| e.into_inner());
         if lines.len() == LOG_LINES {
             lines.remove(0);
@@ -162,7 +167,9 @@ unsafe impl Send for Instance {}
 
 impl std::fmt::Debug for Instance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Instance").field("fmu", &self.fmu).finish_non_exhaustive()
+        f.debug_struct("Instance")
+            .field("fmu", &self.fmu)
+            .finish_non_exhaustive()
     }
 }
 
@@ -217,7 +224,15 @@ impl Instance {
                 // SAFETY: every pointer is valid for the call; `callbacks` is kept alive with
                 // the instance, as FMI 2.0 requires.
                 let h = unsafe {
-                    (api.instantiate)(name.as_ptr(), kind, token.as_ptr(), uri.as_ptr(), &*boxed, 0, 0)
+                    (api.instantiate)(
+                        name.as_ptr(),
+                        kind,
+                        token.as_ptr(),
+                        uri.as_ptr(),
+                        &*boxed,
+                        0,
+                        0,
+                    )
                 };
                 callbacks = Some(boxed);
                 h
@@ -229,29 +244,33 @@ impl Instance {
                 // SAFETY: every pointer is valid for the call; `log` outlives the instance.
                 unsafe {
                     match fmu.interface {
-                        Interface::ModelExchange => (api.instantiate_model_exchange.expect("loaded"))(
-                            name.as_ptr(),
-                            token.as_ptr(),
-                            path.as_ptr(),
-                            false,
-                            false,
-                            environment,
-                            log3,
-                        ),
-                        Interface::CoSimulation => (api.instantiate_co_simulation.expect("loaded"))(
-                            name.as_ptr(),
-                            token.as_ptr(),
-                            path.as_ptr(),
-                            false,
-                            false,
-                            false,
-                            false,
-                            std::ptr::null(),
-                            0,
-                            environment,
-                            log3,
-                            std::ptr::null(),
-                        ),
+                        Interface::ModelExchange => {
+                            (api.instantiate_model_exchange.expect("loaded"))(
+                                name.as_ptr(),
+                                token.as_ptr(),
+                                path.as_ptr(),
+                                false,
+                                false,
+                                environment,
+                                log3,
+                            )
+                        }
+                        Interface::CoSimulation => {
+                            (api.instantiate_co_simulation.expect("loaded"))(
+                                name.as_ptr(),
+                                token.as_ptr(),
+                                path.as_ptr(),
+                                false,
+                                false,
+                                false,
+                                false,
+                                std::ptr::null(),
+                                0,
+                                environment,
+                                log3,
+                                std::ptr::null(),
+                            )
+                        }
                     }
                 }
             }
@@ -305,10 +324,19 @@ impl Instance {
         // SAFETY: both arrays hold `vr.len()` elements.
         let (name, status) = unsafe {
             match &self.fmu.api {
-                Api::V2(a) => ("fmi2SetReal", (a.set_real)(self.handle, vr.as_ptr(), vr.len(), values.as_ptr())),
+                Api::V2(a) => (
+                    "fmi2SetReal",
+                    (a.set_real)(self.handle, vr.as_ptr(), vr.len(), values.as_ptr()),
+                ),
                 Api::V3(a) => (
                     "fmi3SetFloat64",
-                    (a.set_float64)(self.handle, vr.as_ptr(), vr.len(), values.as_ptr(), values.len()),
+                    (a.set_float64)(
+                        self.handle,
+                        vr.as_ptr(),
+                        vr.len(),
+                        values.as_ptr(),
+                        values.len(),
+                    ),
                 ),
             }
         };
@@ -324,10 +352,19 @@ impl Instance {
         // SAFETY: both arrays hold `vr.len()` elements.
         let (name, status) = unsafe {
             match &self.fmu.api {
-                Api::V2(a) => ("fmi2GetReal", (a.get_real)(self.handle, vr.as_ptr(), vr.len(), out.as_mut_ptr())),
+                Api::V2(a) => (
+                    "fmi2GetReal",
+                    (a.get_real)(self.handle, vr.as_ptr(), vr.len(), out.as_mut_ptr()),
+                ),
                 Api::V3(a) => (
                     "fmi3GetFloat64",
-                    (a.get_float64)(self.handle, vr.as_ptr(), vr.len(), out.as_mut_ptr(), out.len()),
+                    (a.get_float64)(
+                        self.handle,
+                        vr.as_ptr(),
+                        vr.len(),
+                        out.as_mut_ptr(),
+                        out.len(),
+                    ),
                 ),
             }
         };
@@ -340,8 +377,14 @@ impl Instance {
         unsafe {
             match &self.fmu.api {
                 Api::V2(a) => {
-                    self.check("fmi2SetupExperiment", (a.setup_experiment)(self.handle, 0, 0.0, start, 0, 0.0))?;
-                    self.check("fmi2EnterInitializationMode", (a.enter_initialization_mode)(self.handle))?;
+                    self.check(
+                        "fmi2SetupExperiment",
+                        (a.setup_experiment)(self.handle, 0, 0.0, start, 0, 0.0),
+                    )?;
+                    self.check(
+                        "fmi2EnterInitializationMode",
+                        (a.enter_initialization_mode)(self.handle),
+                    )?;
                 }
                 Api::V3(a) => self.check(
                     "fmi3EnterInitializationMode",
@@ -359,8 +402,14 @@ impl Instance {
         // SAFETY: a live instance.
         let (name, status) = unsafe {
             match &self.fmu.api {
-                Api::V2(a) => ("fmi2ExitInitializationMode", (a.exit_initialization_mode)(self.handle)),
-                Api::V3(a) => ("fmi3ExitInitializationMode", (a.exit_initialization_mode)(self.handle)),
+                Api::V2(a) => (
+                    "fmi2ExitInitializationMode",
+                    (a.exit_initialization_mode)(self.handle),
+                ),
+                Api::V3(a) => (
+                    "fmi3ExitInitializationMode",
+                    (a.exit_initialization_mode)(self.handle),
+                ),
             }
         };
         self.check(name, status)?;
@@ -427,8 +476,14 @@ impl Instance {
                 // SAFETY: a live instance in event mode.
                 let (name, status) = unsafe {
                     match &self.fmu.api {
-                        Api::V2(a) => ("fmi2EnterContinuousTimeMode", (me2(a).enter_continuous_time_mode)(self.handle)),
-                        Api::V3(a) => ("fmi3EnterContinuousTimeMode", (me3(a).enter_continuous_time_mode)(self.handle)),
+                        Api::V2(a) => (
+                            "fmi2EnterContinuousTimeMode",
+                            (me2(a).enter_continuous_time_mode)(self.handle),
+                        ),
+                        Api::V3(a) => (
+                            "fmi3EnterContinuousTimeMode",
+                            (me3(a).enter_continuous_time_mode)(self.handle),
+                        ),
                     }
                 };
                 self.check(name, status)?;
@@ -461,8 +516,14 @@ impl Instance {
         // SAFETY: `x` holds `x.len()` values.
         let (name, status) = unsafe {
             match &self.fmu.api {
-                Api::V2(a) => ("fmi2SetContinuousStates", (me2(a).set_continuous_states)(self.handle, x.as_ptr(), x.len())),
-                Api::V3(a) => ("fmi3SetContinuousStates", (me3(a).set_continuous_states)(self.handle, x.as_ptr(), x.len())),
+                Api::V2(a) => (
+                    "fmi2SetContinuousStates",
+                    (me2(a).set_continuous_states)(self.handle, x.as_ptr(), x.len()),
+                ),
+                Api::V3(a) => (
+                    "fmi3SetContinuousStates",
+                    (me3(a).set_continuous_states)(self.handle, x.as_ptr(), x.len()),
+                ),
             }
         };
         self.check(name, status)
@@ -470,23 +531,32 @@ impl Instance {
 
     /// Model exchange: `GetContinuousStates`.
     pub fn get_states(&mut self, x: &mut [f64]) -> Result<(), FmuError> {
-        self.read_vector(x, |a, h, p, n| unsafe { (me2(a).get_continuous_states)(h, p, n) }, |a, h, p, n| unsafe {
-            (me3(a).get_continuous_states)(h, p, n)
-        }, ["fmi2GetContinuousStates", "fmi3GetContinuousStates"])
+        self.read_vector(
+            x,
+            |a, h, p, n| unsafe { (me2(a).get_continuous_states)(h, p, n) },
+            |a, h, p, n| unsafe { (me3(a).get_continuous_states)(h, p, n) },
+            ["fmi2GetContinuousStates", "fmi3GetContinuousStates"],
+        )
     }
 
     /// Model exchange: `GetDerivatives` (2.0) / `GetContinuousStateDerivatives` (3.0).
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), FmuError> {
-        self.read_vector(dx, |a, h, p, n| unsafe { (me2(a).get_derivatives)(h, p, n) }, |a, h, p, n| unsafe {
-            (me3(a).get_derivatives)(h, p, n)
-        }, ["fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"])
+        self.read_vector(
+            dx,
+            |a, h, p, n| unsafe { (me2(a).get_derivatives)(h, p, n) },
+            |a, h, p, n| unsafe { (me3(a).get_derivatives)(h, p, n) },
+            ["fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"],
+        )
     }
 
     /// Model exchange: `GetEventIndicators`.
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), FmuError> {
-        self.read_vector(z, |a, h, p, n| unsafe { (me2(a).get_event_indicators)(h, p, n) }, |a, h, p, n| unsafe {
-            (me3(a).get_event_indicators)(h, p, n)
-        }, ["fmi2GetEventIndicators", "fmi3GetEventIndicators"])
+        self.read_vector(
+            z,
+            |a, h, p, n| unsafe { (me2(a).get_event_indicators)(h, p, n) },
+            |a, h, p, n| unsafe { (me3(a).get_event_indicators)(h, p, n) },
+            ["fmi2GetEventIndicators", "fmi3GetEventIndicators"],
+        )
     }
 
     /// One vector getter of either version (the closures make the unsafe call on `out`).
@@ -513,14 +583,23 @@ impl Instance {
             Api::V2(a) => {
                 let (mut event, mut terminate) = (0, 0);
                 // SAFETY: a live instance; valid out-pointers.
-                let s = unsafe { (me2(a).completed_integrator_step)(self.handle, 1, &mut event, &mut terminate) };
+                let s = unsafe {
+                    (me2(a).completed_integrator_step)(self.handle, 1, &mut event, &mut terminate)
+                };
                 self.check("fmi2CompletedIntegratorStep", s)?;
                 Ok((event != 0, terminate != 0))
             }
             Api::V3(a) => {
                 let (mut event, mut terminate) = (false, false);
                 // SAFETY: a live instance; valid out-pointers.
-                let s = unsafe { (me3(a).completed_integrator_step)(self.handle, true, &mut event, &mut terminate) };
+                let s = unsafe {
+                    (me3(a).completed_integrator_step)(
+                        self.handle,
+                        true,
+                        &mut event,
+                        &mut terminate,
+                    )
+                };
                 self.check("fmi3CompletedIntegratorStep", s)?;
                 Ok((event, terminate))
             }
@@ -542,7 +621,16 @@ impl Instance {
                 let mut last = 0.0;
                 // SAFETY: a live co-simulation instance; valid out-pointers.
                 let s = unsafe {
-                    (a.do_step.expect("loaded"))(self.handle, t, h, true, &mut event, &mut terminate, &mut early, &mut last)
+                    (a.do_step.expect("loaded"))(
+                        self.handle,
+                        t,
+                        h,
+                        true,
+                        &mut event,
+                        &mut terminate,
+                        &mut early,
+                        &mut last,
+                    )
                 };
                 self.check("fmi3DoStep", s)?;
                 Ok(terminate)
@@ -583,7 +671,10 @@ impl Drop for Instance {
             self.handle = std::ptr::null_mut();
         }
         if let Some(id) = self.only_once.take() {
-            ONLY_ONCE.lock().unwrap_or_else(|e| e.into_inner()).remove(&id);
+            ONLY_ONCE
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .remove(&id);
         }
     }
 }

@@ -86,14 +86,13 @@ impl Fmu {
     /// (`None`: model exchange where offered, else co-simulation).
     pub fn open(path: &Path, interface: Option<Interface>) -> Result<Fmu, FmuError> {
         let folder = archive::unpack(path)?;
-        let text = std::fs::read_to_string(folder.path().join("modelDescription.xml")).map_err(
-            |e| {
+        let text =
+            std::fs::read_to_string(folder.path().join("modelDescription.xml")).map_err(|e| {
                 FmuError::Description(format!(
                     "{} has no readable modelDescription.xml: {e}",
                     path.display()
                 ))
-            },
-        )?;
+            })?;
         let description = ModelDescription::parse(&text).map_err(|e| {
             FmuError::Description(format!("{}: modelDescription.xml: {e}", path.display()))
         })?;
@@ -110,8 +109,12 @@ impl Fmu {
                 offered_interfaces(&description)
             ))
         })?;
-        let binary = binary_path(folder.path(), description.version, &offered.model_identifier)
-            .map_err(|e| FmuError::Platform(format!("{}: {e}", path.display())))?;
+        let binary = binary_path(
+            folder.path(),
+            description.version,
+            &offered.model_identifier,
+        )
+        .map_err(|e| FmuError::Platform(format!("{}: {e}", path.display())))?;
         // SAFETY: loading runs the library's initializers; an FMU's binary is code the user
         // chose to run, as with any plugin.
         let library = unsafe { libloading::Library::new(&binary) }.map_err(|e| {
@@ -238,9 +241,14 @@ fn binary_path(root: &Path, version: Version, identifier: &str) -> Result<PathBu
         )
     };
     let Some((folder, ext)) = platform(version) else {
-        return Err(format!("this platform has no FMI binary folder name; {listed}"));
+        return Err(format!(
+            "this platform has no FMI binary folder name; {listed}"
+        ));
     };
-    let file = root.join("binaries").join(folder).join(format!("{identifier}.{ext}"));
+    let file = root
+        .join("binaries")
+        .join(folder)
+        .join(format!("{identifier}.{ext}"));
     if file.is_file() {
         return Ok(file);
     }

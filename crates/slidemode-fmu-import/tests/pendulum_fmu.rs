@@ -25,8 +25,12 @@ fn variant(name: &str, edit: impl FnOnce(&mut Vec<(String, Vec<u8>)>)) -> std::p
         entries.push((f.name().to_string(), v));
     }
     edit(&mut entries);
-    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fmu-import/{name}.fmu"));
-    let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let out =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fmu-import/{name}.fmu"));
+    let refs: Vec<(&str, &[u8])> = entries
+        .iter()
+        .map(|(n, b)| (n.as_str(), b.as_slice()))
+        .collect();
     example::pack(&out, &refs).unwrap();
     out
 }
@@ -36,7 +40,11 @@ fn model_exchange_derivatives_are_the_pendulum_equation() {
     let fmu = Arc::new(Fmu::open(pendulum(), None).unwrap());
     assert_eq!(fmu.interface(), Interface::ModelExchange);
     let d = fmu.description();
-    let names: Vec<&str> = d.states.iter().map(|&i| d.variables[i].name.as_str()).collect();
+    let names: Vec<&str> = d
+        .states
+        .iter()
+        .map(|&i| d.variables[i].name.as_str())
+        .collect();
     assert_eq!(names, ["theta", "omega"]);
     let mut inst = Instance::new(fmu.clone(), "p").unwrap();
     inst.enter_initialization(0.0).unwrap();
@@ -67,7 +75,10 @@ fn co_simulation_steps_and_reports_a_failed_step() {
     assert!((x[0] - (-1.0 + 3.0 * 0.005)).abs() < 1e-3, "{x:?}");
     inst.do_step(0.005, 0.005).unwrap();
     let e = inst.do_step(0.01, 0.005).unwrap_err().to_string();
-    assert!(e.contains("fmi2DoStep returned Error") && e.contains("failed on request"), "{e}");
+    assert!(
+        e.contains("fmi2DoStep returned Error") && e.contains("failed on request"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -79,7 +90,9 @@ fn broken_fmus_are_refused_with_the_reason() {
     std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
     assert!(matches!(open(&cut), FmuError::Archive(m) if m.contains("zip")));
     // No binary at all, and one for another platform only.
-    let none = variant("no-binary", |e| e.retain(|(n, _)| !n.starts_with("binaries")));
+    let none = variant("no-binary", |e| {
+        e.retain(|(n, _)| !n.starts_with("binaries"))
+    });
     assert!(matches!(open(&none), FmuError::Platform(m) if m.contains("no binaries at all")));
     let win = variant("win64-only", |e| {
         for (n, _) in e.iter_mut() {
@@ -89,17 +102,29 @@ fn broken_fmus_are_refused_with_the_reason() {
         }
     });
     let m = open(&win).to_string();
-    assert!(m.contains("binaries/linux64/pendulum.so") && m.contains("binaries for win64"), "{m}");
+    assert!(
+        m.contains("binaries/linux64/pendulum.so") && m.contains("binaries for win64"),
+        "{m}"
+    );
     // A modelDescription whose derivative names no variable.
     let bad = variant("bad-description", |e| {
         for (n, b) in e.iter_mut() {
             if n == "modelDescription.xml" {
-                *b = String::from_utf8(b.clone()).unwrap().replace("<Unknown index=\"4\" dependencies=\"1 2 5 6\"/>", "<Unknown index=\"40\"/>").into_bytes();
+                *b = String::from_utf8(b.clone())
+                    .unwrap()
+                    .replace(
+                        "<Unknown index=\"4\" dependencies=\"1 2 5 6\"/>",
+                        "<Unknown index=\"40\"/>",
+                    )
+                    .into_bytes();
             }
         }
     });
     let m = open(&bad).to_string();
-    assert!(m.contains("Derivatives index 40 is not a variable index"), "{m}");
+    assert!(
+        m.contains("Derivatives index 40 is not a variable index"),
+        "{m}"
+    );
     // A binary that is not a shared library.
     let junk = variant("junk-binary", |e| {
         for (n, b) in e.iter_mut() {
@@ -110,7 +135,10 @@ fn broken_fmus_are_refused_with_the_reason() {
     });
     assert!(matches!(open(&junk), FmuError::Binary(m) if m.contains("cannot load")));
     // Not a file.
-    assert!(matches!(open(std::path::Path::new("/nonexistent.fmu")), FmuError::Io(_)));
+    assert!(matches!(
+        open(std::path::Path::new("/nonexistent.fmu")),
+        FmuError::Io(_)
+    ));
 }
 
 #[test]

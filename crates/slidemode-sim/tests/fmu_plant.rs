@@ -15,7 +15,9 @@ fn text(path: &str) -> String {
 /// The shipped FMU scenario as a table, its FMU built and its path made absolute.
 fn fmu_scenario() -> toml::Table {
     let fmu = slidemode_fmu_import::example::built("pendulum").unwrap();
-    let mut doc: toml::Table = text("scenarios/fmu_pendulum_super_twisting.toml").parse().unwrap();
+    let mut doc: toml::Table = text("scenarios/fmu_pendulum_super_twisting.toml")
+        .parse()
+        .unwrap();
     let plant = doc["plant"].as_table_mut().unwrap();
     plant.insert("path".into(), fmu.to_string_lossy().into_owned().into());
     doc
@@ -41,12 +43,19 @@ fn value(v: &str) -> toml::Value {
 fn column(r: &slidemode_sim::SimulationResult, name: &str) -> Vec<f64> {
     let s = &r.series;
     let width = s.columns.len();
-    let j = s.columns.iter().position(|c| c.name == name).unwrap_or_else(|| panic!("{name}"));
+    let j = s
+        .columns
+        .iter()
+        .position(|c| c.name == name)
+        .unwrap_or_else(|| panic!("{name}"));
     s.data.iter().skip(j).step_by(width).copied().collect()
 }
 
 fn run(text: &str) -> slidemode_sim::SimulationResult {
-    slidemode_sim::load(text).unwrap_or_else(|e| panic!("{e}")).run(&mut |_, _| {}).unwrap()
+    slidemode_sim::load(text)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .run(&mut |_, _| {})
+        .unwrap()
 }
 
 #[test]
@@ -73,20 +82,29 @@ fn the_model_exchange_pendulum_is_the_built_in_pendulum() {
     assert!(worst <= 1e-9, "{worst}");
     assert_eq!(fmu.metrics.errors.len(), 1);
     let final_error = fmu.metrics.errors["theta"].steady_state_max_abs;
-    assert!(final_error < 0.02, "the loop did not converge: {final_error}");
+    assert!(
+        final_error < 0.02,
+        "the loop did not converge: {final_error}"
+    );
 }
 
 #[test]
 fn the_ideal_velocity_sensor_reads_the_fmus_derivative() {
     let mut doc = fmu_scenario();
-    doc.insert("derivative".into(), toml::Value::Table("kind = \"measured\"".parse().unwrap()));
+    doc.insert(
+        "derivative".into(),
+        toml::Value::Table("kind = \"measured\"".parse().unwrap()),
+    );
     let r = run(&toml::to_string(&doc).unwrap());
     // d/dt of theta is omega: the error rate is omega minus the constant reference's zero rate.
     let (omega, rate) = (column(&r, "state.omega"), column(&r, "error_rate.theta"));
     assert_eq!(omega, rate);
     // An output that is not a state has no rate.
     let mut lost = fmu_scenario();
-    lost.insert("derivative".into(), toml::Value::Table("kind = \"measured\"".parse().unwrap()));
+    lost.insert(
+        "derivative".into(),
+        toml::Value::Table("kind = \"measured\"".parse().unwrap()),
+    );
     lost["plant"]["outputs"] = value("[\"omega\"]");
     let plant = lost["plant"].as_table_mut().unwrap();
     plant.insert("outputs".into(), value("[\"omega\"]"));
@@ -97,11 +115,14 @@ fn the_ideal_velocity_sensor_reads_the_fmus_derivative() {
 /// at 0.8 rad and a kick of 4 rad/s at t = 6 s.
 fn events_scenario() -> String {
     let mut doc = fmu_scenario();
-    doc["reference"][0].as_table_mut().unwrap().insert("value".into(), value("0.5"));
-    doc["controller"]
+    doc["reference"][0]
         .as_table_mut()
         .unwrap()
-        .insert("law".into(), value("{ kind = \"pid\", kp = [30.0], kd = [1.0] }"));
+        .insert("value".into(), value("0.5"));
+    doc["controller"].as_table_mut().unwrap().insert(
+        "law".into(),
+        value("{ kind = \"pid\", kp = [30.0], kd = [1.0] }"),
+    );
     doc["plant"].as_table_mut().unwrap().insert(
         "parameters".into(),
         value("{ stop_angle = 0.8, restitution = 0.5, kick_time = 6.0, kick = 4.0 }"),
@@ -112,14 +133,21 @@ fn events_scenario() -> String {
 #[test]
 fn a_state_event_and_a_time_event_are_handled_at_the_step_boundary() {
     let r = run(&events_scenario());
-    let (t, theta, omega) = (column(&r, "time"), column(&r, "state.theta"), column(&r, "state.omega"));
+    let (t, theta, omega) = (
+        column(&r, "time"),
+        column(&r, "state.theta"),
+        column(&r, "state.omega"),
+    );
     // Without the stop the first swing peaks at 1.59 rad. With it, the step in which theta
     // passes 0.8 ends with theta put back on the wall and omega reversed and halved.
     let peak = theta.iter().cloned().fold(f64::MIN, f64::max);
     assert!(peak > 0.79 && peak <= 0.8, "peak {peak}");
     let hit = theta.iter().position(|&v| v > 0.79).unwrap();
     let (before, after) = (omega[hit], omega[hit + 1]);
-    assert!(before > 1.0 && (after / before + 0.5).abs() < 0.05, "{before} -> {after}");
+    assert!(
+        before > 1.0 && (after / before + 0.5).abs() < 0.05,
+        "{before} -> {after}"
+    );
     // The kick: the step that ends at t = 6 s adds 4 rad/s to omega (recorded every 2 ms).
     let k = t.iter().position(|&v| v >= 6.0).unwrap();
     assert_eq!(t[k], 6.0);
@@ -139,15 +167,29 @@ fn sampled_pd(interface: &str) -> slidemode_sim::SimulationResult {
     if interface == "co_simulation" {
         plant.remove("initial_state");
     }
-    doc.insert("derivative".into(), value("{ kind = \"backward_difference\", sample_time = 1e-3 }"));
+    doc.insert(
+        "derivative".into(),
+        value("{ kind = \"backward_difference\", sample_time = 1e-3 }"),
+    );
     let controller = doc["controller"].as_table_mut().unwrap();
     controller.insert("sample_time".into(), value("1e-3"));
-    controller.insert("law".into(), value("{ kind = \"pid\", kp = [110.0], kd = [85.0] }"));
+    controller.insert(
+        "law".into(),
+        value("{ kind = \"pid\", kp = [110.0], kd = [85.0] }"),
+    );
     run(&toml::to_string(&doc).unwrap())
 }
 
-fn largest_difference(a: &slidemode_sim::SimulationResult, b: &slidemode_sim::SimulationResult, name: &str) -> f64 {
-    column(a, name).iter().zip(column(b, name)).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+fn largest_difference(
+    a: &slidemode_sim::SimulationResult,
+    b: &slidemode_sim::SimulationResult,
+    name: &str,
+) -> f64 {
+    column(a, name)
+        .iter()
+        .zip(column(b, name))
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -163,7 +205,10 @@ fn co_simulation_steps_the_fmu_over_each_loop_step() {
     // The shipped continuous law: co-simulation holds the torque and the disturbance over each
     // step where model exchange evaluates them at every RK4 stage.
     let me = run(&toml::to_string(&fmu_scenario()).unwrap());
-    let cs = run(&with_plant(&[("interface", value("\"co_simulation\""))], &["initial_state"]));
+    let cs = run(&with_plant(
+        &[("interface", value("\"co_simulation\""))],
+        &["initial_state"],
+    ));
     let continuous = largest_difference(&me, &cs, "state.theta");
     println!("super-twisting: largest |co-simulation - model exchange| theta: {continuous:e}");
     assert!(continuous > 0.0 && continuous < 5e-2, "{continuous}");
@@ -172,12 +217,20 @@ fn co_simulation_steps_the_fmu_over_each_loop_step() {
 #[test]
 fn failing_fmus_give_a_diverged_run_that_names_the_call() {
     for (interface, parameter, words) in [
-        ("model_exchange", "fail_after", "fmi2GetDerivatives returned Error"),
+        (
+            "model_exchange",
+            "fail_after",
+            "fmi2GetDerivatives returned Error",
+        ),
         ("model_exchange", "nan_after", "non-finite"),
         ("co_simulation", "fail_after", "fmi2DoStep returned Error"),
         ("co_simulation", "nan_after", "non-finite"),
     ] {
-        let drop: &[&str] = if interface == "co_simulation" { &["initial_state"] } else { &[] };
+        let drop: &[&str] = if interface == "co_simulation" {
+            &["initial_state"]
+        } else {
+            &[]
+        };
         let text = with_plant(
             &[
                 ("interface", value(&format!("\"{interface}\""))),
@@ -185,12 +238,22 @@ fn failing_fmus_give_a_diverged_run_that_names_the_call() {
             ],
             drop,
         );
-        let e = slidemode_sim::load(&text).unwrap().run(&mut |_, _| {}).unwrap_err();
+        let e = slidemode_sim::load(&text)
+            .unwrap()
+            .run(&mut |_, _| {})
+            .unwrap_err();
         let m = e.to_string();
         assert!(m.contains(words), "{interface} {parameter}: {m}");
-        assert!((e.time - 0.5).abs() < 1e-3, "{interface} {parameter}: at {}", e.time);
+        assert!(
+            (e.time - 0.5).abs() < 1e-3,
+            "{interface} {parameter}: at {}",
+            e.time
+        );
         if parameter == "fail_after" {
-            assert!(m.contains("failed on request"), "the FMU's log is quoted: {m}");
+            assert!(
+                m.contains("failed on request"),
+                "the FMU's log is quoted: {m}"
+            );
         }
     }
 }
@@ -198,19 +261,69 @@ fn failing_fmus_give_a_diverged_run_that_names_the_call() {
 #[test]
 fn bad_mappings_are_refused_with_the_key_path_and_the_fmus_variables() {
     use common::assert_refused;
-    let load = |edits: &[(&str, toml::Value)], drop: &[&str]| slidemode_sim::load(&with_plant(edits, drop));
-    assert_refused(load(&[("inputs", value("[\"tau\"]"))], &[]), "plant.inputs[0]", "its input variables are: torque, eta");
-    assert_refused(load(&[("inputs", value("[\"theta\"]"))], &[]), "plant.inputs[0]", "causality `output`");
-    assert_refused(load(&[("outputs", value("[\"torque\"]"))], &[]), "plant.outputs[0]", "its output variables are: theta, omega");
-    assert_refused(load(&[("disturbances", value("[\"torque\"]"))], &[]), "plant.disturbances[0]", "already connected at plant.inputs[0]");
-    assert_refused(load(&[("parameters", value("{ mass = 2.0 }"))], &[]), "plant.parameters.mass", "its parameter variables are: m, l, g");
-    assert_refused(load(&[("parameters", value("{ theta = 2.0 }"))], &[]), "plant.parameters.theta", "causality `output`");
-    assert_refused(load(&[("parameters", value("{ m = nan }"))], &[]), "plant.parameters.m", "finite");
-    assert_refused(load(&[("parameters", value("{ m = -1.0 }"))], &[]), "plant.path", "m, l and J must be positive");
-    assert_refused(load(&[("initial_state", value("[1.0]"))], &[]), "plant.path", "2 entries (theta, omega)");
-    assert_refused(load(&[("input_matrix", value("[1.0, 2.0]"))], &[]), "plant.input_matrix", "1 entries");
-    assert_refused(load(&[("path", value("\"/nonexistent/p.fmu\""))], &[]), "plant.path", "cannot read the FMU");
-    assert_refused(load(&[("interface", value("\"co_simulation\""))], &[]), "plant.initial_state", "co-simulation");
+    let load = |edits: &[(&str, toml::Value)], drop: &[&str]| {
+        slidemode_sim::load(&with_plant(edits, drop))
+    };
+    assert_refused(
+        load(&[("inputs", value("[\"tau\"]"))], &[]),
+        "plant.inputs[0]",
+        "its input variables are: torque, eta",
+    );
+    assert_refused(
+        load(&[("inputs", value("[\"theta\"]"))], &[]),
+        "plant.inputs[0]",
+        "causality `output`",
+    );
+    assert_refused(
+        load(&[("outputs", value("[\"torque\"]"))], &[]),
+        "plant.outputs[0]",
+        "its output variables are: theta, omega",
+    );
+    assert_refused(
+        load(&[("disturbances", value("[\"torque\"]"))], &[]),
+        "plant.disturbances[0]",
+        "already connected at plant.inputs[0]",
+    );
+    assert_refused(
+        load(&[("parameters", value("{ mass = 2.0 }"))], &[]),
+        "plant.parameters.mass",
+        "its parameter variables are: m, l, g",
+    );
+    assert_refused(
+        load(&[("parameters", value("{ theta = 2.0 }"))], &[]),
+        "plant.parameters.theta",
+        "causality `output`",
+    );
+    assert_refused(
+        load(&[("parameters", value("{ m = nan }"))], &[]),
+        "plant.parameters.m",
+        "finite",
+    );
+    assert_refused(
+        load(&[("parameters", value("{ m = -1.0 }"))], &[]),
+        "plant.path",
+        "m, l and J must be positive",
+    );
+    assert_refused(
+        load(&[("initial_state", value("[1.0]"))], &[]),
+        "plant.path",
+        "2 entries (theta, omega)",
+    );
+    assert_refused(
+        load(&[("input_matrix", value("[1.0, 2.0]"))], &[]),
+        "plant.input_matrix",
+        "1 entries",
+    );
+    assert_refused(
+        load(&[("path", value("\"/nonexistent/p.fmu\""))], &[]),
+        "plant.path",
+        "cannot read the FMU",
+    );
+    assert_refused(
+        load(&[("interface", value("\"co_simulation\""))], &[]),
+        "plant.initial_state",
+        "co-simulation",
+    );
     let message = |r: Result<slidemode_sim::Simulation, slidemode_sim::ScenarioError>| match r {
         Ok(_) => panic!("accepted"),
         Err(e) => e.to_string(),
@@ -224,8 +337,14 @@ fn bad_mappings_are_refused_with_the_key_path_and_the_fmus_variables() {
 #[test]
 fn a_sweep_over_the_fmus_mass_is_the_same_on_one_and_two_threads() {
     let mut base = fmu_scenario();
-    base["simulation"].as_table_mut().unwrap().insert("duration".into(), value("1.0"));
-    base["metrics"].as_table_mut().unwrap().insert("final_window".into(), value("0.5"));
+    base["simulation"]
+        .as_table_mut()
+        .unwrap()
+        .insert("duration".into(), value("1.0"));
+    base["metrics"]
+        .as_table_mut()
+        .unwrap()
+        .insert("final_window".into(), value("0.5"));
     let batch = Batch::from_table(base).unwrap();
     let key = KeyPath::parse("plant.parameters.m").unwrap();
     let variants: Vec<Variant> = (0..12)
@@ -245,10 +364,16 @@ fn a_sweep_over_the_fmus_mass_is_the_same_on_one_and_two_threads() {
     };
     let (one, two) = (run(1), run(2));
     let metrics = |o: &Vec<slidemode_sim::batch::RunOutcome>| -> Vec<String> {
-        o.iter().map(|r| serde_json::to_string(&r.metrics).unwrap()).collect()
+        o.iter()
+            .map(|r| serde_json::to_string(&r.metrics).unwrap())
+            .collect()
     };
     assert_eq!(metrics(&one), metrics(&two));
-    assert!(one.iter().all(|r| r.metrics.is_some()), "{:?}", one[0].message);
+    assert!(
+        one.iter().all(|r| r.metrics.is_some()),
+        "{:?}",
+        one[0].message
+    );
     assert_ne!(metrics(&one)[0], metrics(&one)[11]);
 }
 
@@ -266,17 +391,27 @@ fn the_fmi3_pendulum_is_the_fmi2_pendulum_bit_for_bit() {
     // The same C model behind the other standard's functions: model exchange (with its
     // events), co-simulation, and a failing call named by its FMI 3.0 name.
     let shipped = toml::to_string(&fmu_scenario()).unwrap();
-    let co_simulation = with_plant(&[("interface", value("\"co_simulation\""))], &["initial_state"]);
+    let co_simulation = with_plant(
+        &[("interface", value("\"co_simulation\""))],
+        &["initial_state"],
+    );
     for text in [shipped.clone(), events_scenario(), co_simulation] {
         let (two, three) = (run(&text), run(&as_fmi3(&text)));
         assert_eq!(two.series.data, three.series.data);
         assert_eq!(two.series.columns, three.series.columns);
     }
     for (interface, words) in [
-        ("model_exchange", "fmi3GetContinuousStateDerivatives returned Error"),
+        (
+            "model_exchange",
+            "fmi3GetContinuousStateDerivatives returned Error",
+        ),
         ("co_simulation", "fmi3DoStep returned Error"),
     ] {
-        let drop: &[&str] = if interface == "co_simulation" { &["initial_state"] } else { &[] };
+        let drop: &[&str] = if interface == "co_simulation" {
+            &["initial_state"]
+        } else {
+            &[]
+        };
         let text = with_plant(
             &[
                 ("interface", value(&format!("\"{interface}\""))),
@@ -284,7 +419,13 @@ fn the_fmi3_pendulum_is_the_fmi2_pendulum_bit_for_bit() {
             ],
             drop,
         );
-        let e = slidemode_sim::load(&as_fmi3(&text)).unwrap().run(&mut |_, _| {}).unwrap_err();
-        assert!(e.to_string().contains(words) && e.to_string().contains("failed on request"), "{e}");
+        let e = slidemode_sim::load(&as_fmi3(&text))
+            .unwrap()
+            .run(&mut |_, _| {})
+            .unwrap_err();
+        assert!(
+            e.to_string().contains(words) && e.to_string().contains("failed on request"),
+            "{e}"
+        );
     }
 }

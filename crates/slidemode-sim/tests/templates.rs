@@ -174,7 +174,10 @@ fn every_plant_but_the_external_one_has_a_template_that_validates() {
                 let text = if kind == "fmu" {
                     let fmu = slidemode_fmu_import::example::built("pendulum").unwrap();
                     assert!(text.contains("path = \"pendulum.fmu\""), "{text}");
-                    text.replace("path = \"pendulum.fmu\"", &format!("path = {:?}", fmu.display().to_string()))
+                    text.replace(
+                        "path = \"pendulum.fmu\"",
+                        &format!("path = {:?}", fmu.display().to_string()),
+                    )
                 } else {
                     text
                 };

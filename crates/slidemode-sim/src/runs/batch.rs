@@ -182,7 +182,11 @@ struct Held(Option<crate::kinds::plants::SharedResource>);
 
 impl std::fmt::Debug for Held {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(if self.0.is_some() { "Held(..)" } else { "Held(none)" })
+        f.write_str(if self.0.is_some() {
+            "Held(..)"
+        } else {
+            "Held(none)"
+        })
     }
 }
 

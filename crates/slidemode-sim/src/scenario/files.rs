@@ -27,14 +27,22 @@ mod tests {
 
     #[test]
     fn relative_fmu_paths_join_the_folder_and_nothing_else_changes() {
-        let mut t: toml::Table =
-            "[plant]\nkind = \"fmu\"\npath = \"bench.fmu\"\n".parse().unwrap();
+        let mut t: toml::Table = "[plant]\nkind = \"fmu\"\npath = \"bench.fmu\"\n"
+            .parse()
+            .unwrap();
         anchor_paths(&mut t, Path::new("/data/scenarios"));
-        assert_eq!(t["plant"]["path"].as_str(), Some("/data/scenarios/bench.fmu"));
-        let mut abs: toml::Table = "[plant]\nkind = \"fmu\"\npath = \"/x.fmu\"\n".parse().unwrap();
+        assert_eq!(
+            t["plant"]["path"].as_str(),
+            Some("/data/scenarios/bench.fmu")
+        );
+        let mut abs: toml::Table = "[plant]\nkind = \"fmu\"\npath = \"/x.fmu\"\n"
+            .parse()
+            .unwrap();
         anchor_paths(&mut abs, Path::new("/data"));
         assert_eq!(abs["plant"]["path"].as_str(), Some("/x.fmu"));
-        let mut other: toml::Table = "[plant]\nkind = \"pendulum\"\npath = \"p\"\n".parse().unwrap();
+        let mut other: toml::Table = "[plant]\nkind = \"pendulum\"\npath = \"p\"\n"
+            .parse()
+            .unwrap();
         anchor_paths(&mut other, Path::new("/data"));
         assert_eq!(other["plant"]["path"].as_str(), Some("p"));
     }

@@ -26,10 +26,16 @@ struct Inner {
 impl CoSimulationPlant {
     /// The plant from an instance in initialization mode; returns it with its outputs at
     /// `t = 0` as `x(0)`.
-    pub(crate) fn new(mut instance: Instance, map: Mapping) -> Result<(CoSimulationPlant, Vec<f64>), String> {
+    pub(crate) fn new(
+        mut instance: Instance,
+        mut map: Mapping,
+    ) -> Result<(CoSimulationPlant, Vec<f64>), String> {
+        map.states = map.outputs;
         instance.exit_initialization().map_err(|e| e.to_string())?;
         let mut x = vec![0.0; map.output_vr.len()];
-        instance.get_reals(&map.output_vr, &mut x).map_err(|e| e.to_string())?;
+        instance
+            .get_reals(&map.output_vr, &mut x)
+            .map_err(|e| e.to_string())?;
         let inner = Inner {
             instance,
             start: None,
@@ -37,7 +43,13 @@ impl CoSimulationPlant {
             w: vec![0.0; map.disturbances.len()],
             failure: None,
         };
-        Ok((CoSimulationPlant { map, inner: Mutex::new(inner) }, x))
+        Ok((
+            CoSimulationPlant {
+                map,
+                inner: Mutex::new(inner),
+            },
+            x,
+        ))
     }
 
     fn lock(&self) -> std::sync::MutexGuard<'_, Inner> {
@@ -46,9 +58,10 @@ impl CoSimulationPlant {
 }
 
 impl Plant<f64> for CoSimulationPlant {
-    /// The outputs, which a co-simulation FMU exposes in place of its states.
+    /// The outputs, which a co-simulation FMU exposes in place of its states (set so in
+    /// [`CoSimulationPlant::new`]).
     fn states(&self) -> &'static [SignalInfo] {
-        self.map.outputs
+        self.map.states
     }
     fn inputs(&self) -> &'static [SignalInfo] {
         self.map.inputs
@@ -69,7 +82,11 @@ impl Plant<f64> for CoSimulationPlant {
             inner.u.copy_from_slice(u);
             inner.w.copy_from_slice(w);
         }
-        dx.fill(if inner.failure.is_some() { f64::NAN } else { 0.0 });
+        dx.fill(if inner.failure.is_some() {
+            f64::NAN
+        } else {
+            0.0
+        });
     }
 
     fn output(&self, _t: f64, x: &[f64], _u: &[f64], y: &mut [f64]) {
@@ -99,9 +116,13 @@ impl Plant<f64> for CoSimulationPlant {
         if inner.failure.is_none() {
             let result = (|| -> Result<(), FmuError> {
                 inner.instance.set_reals(&self.map.input_vr, &inner.u)?;
-                inner.instance.set_reals(&self.map.disturbance_vr, &inner.w)?;
+                inner
+                    .instance
+                    .set_reals(&self.map.disturbance_vr, &inner.w)?;
                 if inner.instance.do_step(start, dt)? {
-                    return Err(FmuError::Call("the FMU asked to terminate the simulation".into()));
+                    return Err(FmuError::Call(
+                        "the FMU asked to terminate the simulation".into(),
+                    ));
                 }
                 inner.instance.get_reals(&self.map.output_vr, x)
             })();

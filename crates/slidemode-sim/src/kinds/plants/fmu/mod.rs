@@ -99,7 +99,8 @@ impl PlantKind for FmuSpec {
     const NAME: &'static str = "fmu";
     const SUMMARY: &'static str = "a plant from an FMI 2.0 or 3.0 FMU (model exchange or co-simulation), variables mapped by name: path, inputs, outputs, disturbances, parameters";
     const KEYS: &'static [KeyDoc] = generated_keys!(FmuSpec);
-    const GUIDE: &'static str = "Model exchange: the loop's integrator advances the FMU's states; events are \
+    const GUIDE: &'static str =
+        "Model exchange: the loop's integrator advances the FMU's states; events are \
 handled at the end of the step in which they occur (no root search inside a step). \
 Co-simulation: the FMU steps itself over each simulation.dt with the input held from the \
 step's start; the plant's states are its outputs. A relative path is relative to the \
@@ -119,9 +120,12 @@ scenario file's folder. Sweeps make one instance per run, on the run's thread.";
         let instance = self.initialized(&fmu, &map)?;
         match fmu.interface() {
             Interface::ModelExchange => {
-                let (plant, x0) =
-                    model_exchange::ModelExchangePlant::new(instance, map, self.initial_state.clone())
-                        .map_err(|e| ScenarioError::new("plant.path", e))?;
+                let (plant, x0) = model_exchange::ModelExchangePlant::new(
+                    instance,
+                    map,
+                    self.initial_state.clone(),
+                )
+                .map_err(|e| ScenarioError::new("plant.path", e))?;
                 Ok((Box::new(plant), x0))
             }
             Interface::CoSimulation => {
@@ -145,9 +149,10 @@ scenario file's folder. Sweeps make one instance per run, on the run's thread.";
         if fmu.interface() == Interface::CoSimulation {
             return Some("a co-simulation FMU exposes no derivatives of its outputs".into());
         }
-        let not_state = self.outputs.iter().find(|name| {
-            !d.states.iter().any(|&s| d.variables[s].name == **name)
-        })?;
+        let not_state = self
+            .outputs
+            .iter()
+            .find(|name| !d.states.iter().any(|&s| d.variables[s].name == **name))?;
         Some(format!(
             "the FMU output `{not_state}` is not one of its continuous states, so its rate is not \
              available"
@@ -184,7 +189,9 @@ impl FmuSpec {
         let mut instance = Instance::new(fmu.clone(), "slidemode").map_err(fail)?;
         instance
             .set_reals(&map.parameter_vr, &map.parameter_values)
-            .map_err(|e| ScenarioError::new("plant.parameters", format!("the FMU refused them: {e}")))?;
+            .map_err(|e| {
+                ScenarioError::new("plant.parameters", format!("the FMU refused them: {e}"))
+            })?;
         instance.enter_initialization(0.0).map_err(fail)?;
         Ok(instance)
     }
@@ -236,7 +243,10 @@ fn variable<'d>(
     let Some(v) = d.variable(name) else {
         return Err(ScenarioError::new(
             at,
-            format!("the FMU has no variable `{name}`; {}", listed(d, causality[0])),
+            format!(
+                "the FMU has no variable `{name}`; {}",
+                listed(d, causality[0])
+            ),
         ));
     };
     if !causality.contains(&v.causality.as_str()) {
@@ -293,10 +303,16 @@ impl Mapping {
                 format!("must name at least one output; {}", listed(d, "output")),
             ));
         }
-        let state_names: Vec<String> =
-            d.states.iter().map(|&s| d.variables[s].name.clone()).collect();
-        let state_units: Vec<String> =
-            d.states.iter().map(|&s| d.variables[s].unit.clone()).collect();
+        let state_names: Vec<String> = d
+            .states
+            .iter()
+            .map(|&s| d.variables[s].name.clone())
+            .collect();
+        let state_units: Vec<String> = d
+            .states
+            .iter()
+            .map(|&s| d.variables[s].unit.clone())
+            .collect();
         let output_states: Option<Vec<usize>> = spec
             .outputs
             .iter()
@@ -321,7 +337,10 @@ impl Mapping {
             if b.len() != want {
                 return Err(ScenarioError::new(
                     "plant.input_matrix",
-                    format!("must have inputs × outputs = {want} entries, got {}", b.len()),
+                    format!(
+                        "must have inputs × outputs = {want} entries, got {}",
+                        b.len()
+                    ),
                 ));
             }
             for (i, v) in b.iter().enumerate() {

@@ -70,7 +70,9 @@ impl ModelExchangePlant {
             instance.set_states(&x).map_err(|e| e.to_string())?;
         }
         let mut z = vec![0.0; map.event_indicators];
-        instance.get_event_indicators(&mut z).map_err(|e| e.to_string())?;
+        instance
+            .get_event_indicators(&mut z)
+            .map_err(|e| e.to_string())?;
         let inner = Inner {
             instance,
             z_new: z.clone(),
@@ -119,7 +121,11 @@ impl Plant<f64> for ModelExchangePlant {
                 .instance
                 .set_time(t)
                 .and_then(|()| inner.instance.set_states(x))
-                .and_then(|()| inner.instance.set_reals(&self.map.input_and_disturbance_vr, &inner.uw))
+                .and_then(|()| {
+                    inner
+                        .instance
+                        .set_reals(&self.map.input_and_disturbance_vr, &inner.uw)
+                })
                 .and_then(|()| inner.instance.get_derivatives(dx));
             match result {
                 Ok(()) => return,
@@ -186,7 +192,9 @@ impl Plant<f64> for ModelExchangePlant {
             inner.instance.set_states(x)?;
             let (asked, terminate) = inner.instance.completed_integrator_step()?;
             if terminate {
-                return Err(FmuError::Call("the FMU asked to terminate the simulation".into()));
+                return Err(FmuError::Call(
+                    "the FMU asked to terminate the simulation".into(),
+                ));
             }
             inner.instance.get_event_indicators(&mut inner.z_new)?;
             let crossed = inner
