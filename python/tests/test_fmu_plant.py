@@ -162,3 +162,15 @@ def test_a_pythonfmu_co_simulation_fmu_is_a_plant(example_fmus, tmp_path):
     assert np.array_equal(ours["state.theta"], c["state.theta"])
     assert np.array_equal(ours["input.torque"], c["input.torque"])
     assert abs(ours["state.theta"][-1] - 1.5707963267948966) < 0.05
+
+
+def test_the_fmus_linear_model_for_python_control_is_the_built_in_pendulums(example_fmus):
+    control = pytest.importorskip("control")
+    at = {"x": [0.3, -0.2], "u": [0.5], "w": [0.1]}
+    fmu = slidemode.to_control(SCENARIO, part="linear", at=at)
+    builtin = tomllib.loads(SCENARIO.read_text())
+    builtin["plant"] = {"kind": "pendulum", "mass": 1.1, "length": 1.0, "gravity": 9.81, "viscous_friction": 0.18, "inertia": 1.1, "initial_state": [-1.0, 3.0]}
+    exact = slidemode.to_control(builtin, part="linear", at=at)
+    assert isinstance(fmu, control.StateSpace)
+    for m in ("A", "B", "C", "D"):
+        assert np.allclose(getattr(fmu, m), getattr(exact, m), rtol=0, atol=1e-8), m

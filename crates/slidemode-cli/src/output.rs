@@ -484,9 +484,10 @@ pub fn linearization_text(lin: &slidemode_sim::linearize::Linearization) -> Stri
             .join(", ")
     };
     let mut out = format!(
-        "plant `{}` linearized at t = {} s\n  x = [{}]\n  u = [{}]\n",
+        "plant `{}` linearized at t = {} s ({})\n  x = [{}]\n  u = [{}]\n",
         lin.plant,
         lin.t,
+        lin.method,
         named(&lin.states, &lin.x),
         named(&lin.inputs, &lin.u)
     );

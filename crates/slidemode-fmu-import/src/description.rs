@@ -65,7 +65,8 @@ pub struct Variable {
     pub causality: String,
     /// `constant`, `fixed`, `tunable`, `discrete`, `continuous`.
     pub variability: String,
-    /// `Real` (2.0) or `Float64`/`Float32` (3.0) are real; anything else is not.
+    /// `Real` (2.0) or `Float64` (3.0): the importer reads and writes it as a double. (FMI
+    /// 3.0's `Float32` is not: its getters differ.)
     pub real: bool,
     /// The type's element name as written (`Real`, `Integer`, `Float64`, ...).
     pub type_name: String,
@@ -306,7 +307,7 @@ fn variables(
         };
         let name = required(v, "name", "a variable")?.to_string();
         let type_name = typed.tag_name().name().to_string();
-        let real = matches!(type_name.as_str(), "Real" | "Float64" | "Float32");
+        let real = matches!(type_name.as_str(), "Real" | "Float64");
         let value_reference = number(v, "valueReference", required(v, "valueReference", &name)?)?;
         let unit = typed
             .attribute("unit")

@@ -156,6 +156,8 @@ pub struct Instance {
     log: Box<Log>,
     _callbacks: Option<Box<fmi2::Callbacks>>,
     initialized: bool,
+    /// A call returned Error or Fatal: the standard then allows only freeing the instance.
+    failed: std::cell::Cell<bool>,
     only_once: Option<String>,
     fmu: Arc<Fmu>,
 }
@@ -280,6 +282,7 @@ impl Instance {
             log,
             _callbacks: callbacks,
             initialized: false,
+            failed: std::cell::Cell::new(false),
             only_once,
             fmu,
         };
@@ -307,6 +310,9 @@ impl Instance {
     fn check(&self, function: &str, status: c_int) -> Result<(), FmuError> {
         if status <= 1 {
             return Ok(());
+        }
+        if status >= 3 {
+            self.failed.set(true);
         }
         Err(FmuError::Call(format!(
             "{function} returned {}{}",
@@ -651,17 +657,18 @@ impl Drop for Instance {
     fn drop(&mut self) {
         if !self.handle.is_null() {
             // SAFETY: the handle is live; terminate (ignoring its status) before freeing, as
-            // the state machines of both versions allow from any state after initialization.
+            // the state machines of both versions allow after initialization unless a call
+            // failed (then only freeing is allowed).
             unsafe {
                 match &self.fmu.api {
                     Api::V2(a) => {
-                        if self.initialized {
+                        if self.initialized && !self.failed.get() {
                             (a.terminate)(self.handle);
                         }
                         (a.free_instance)(self.handle);
                     }
                     Api::V3(a) => {
-                        if self.initialized {
+                        if self.initialized && !self.failed.get() {
                             (a.terminate)(self.handle);
                         }
                         (a.free_instance)(self.handle);

@@ -429,3 +429,60 @@ fn the_fmi3_pendulum_is_the_fmi2_pendulum_bit_for_bit() {
         );
     }
 }
+
+#[test]
+fn a_model_exchange_fmu_linearizes_by_central_differences() {
+    use slidemode_sim::linearize::{linearize, OperatingPoint};
+    use slidemode_sim::scenario::Scenario;
+    let at = OperatingPoint {
+        x: Some(vec![0.3, -0.2]),
+        u: Some(vec![0.5]),
+        w: Some(vec![0.1]),
+    };
+    let fmu = Scenario::from_toml(&toml::to_string(&fmu_scenario()).unwrap()).unwrap();
+    let lin = linearize(&fmu, &at).unwrap();
+    assert_eq!(lin.method, "central differences");
+    let mut builtin = fmu_scenario();
+    builtin.insert(
+        "plant".into(),
+        toml::Value::Table(
+            "kind = \"pendulum\"\nmass = 1.1\nlength = 1.0\ngravity = 9.81\nviscous_friction = 0.18\ninertia = 1.1\ninitial_state = [-1.0, 3.0]"
+                .parse()
+                .unwrap(),
+        ),
+    );
+    let exact = linearize(
+        &Scenario::from_toml(&toml::to_string(&builtin).unwrap()).unwrap(),
+        &at,
+    )
+    .unwrap();
+    assert_eq!(exact.method, "automatic differentiation");
+    let mut worst: f64 = 0.0;
+    for (m, e) in [
+        (&lin.a, &exact.a),
+        (&lin.b, &exact.b),
+        (&lin.e, &exact.e),
+        (&lin.c, &exact.c),
+        (&lin.d, &exact.d),
+    ] {
+        for (r, s) in m.iter().zip(e.iter()) {
+            for (x, y) in r.iter().zip(s) {
+                worst = worst.max((x - y).abs());
+            }
+        }
+    }
+    println!("largest |central differences - automatic differentiation|: {worst:e}");
+    assert!(worst < 1e-8, "{worst}");
+    assert_eq!(lin.f, exact.f);
+    // A co-simulation FMU has no derivatives to difference.
+    let cs = with_plant(
+        &[("interface", value("\"co_simulation\""))],
+        &["initial_state"],
+    );
+    let e = linearize(&Scenario::from_toml(&cs).unwrap(), &at).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("co-simulation FMU exposes no derivatives"),
+        "{e}"
+    );
+}

@@ -6,8 +6,11 @@
 //!
 //! Each column is one evaluation of the plant over dual numbers
 //! ([`slidemode_core::dual::Dual`]) with that input seeded: the plant's own generic code
-//! (built-in or compiled equations) differentiated exactly, not by finite differences. A
-//! plant kind without a generic form (`external`) is refused with the reason.
+//! (built-in or compiled equations) differentiated exactly, not by finite differences. A plant
+//! whose model is compiled code behind a C interface (a model-exchange FMU) is differenced
+//! instead: central differences with the step `ε^(1/3)·max(1, |v|)` (relative error about
+//! `ε^(2/3)` ≈ 4·10⁻¹¹ for a smooth model), and `method` says so. A plant kind with neither
+//! (`external`, a co-simulation FMU) is refused with the reason.
 
 use serde::Serialize;
 use slidemode_core::analysis::eigen::eigenvalues;
@@ -35,11 +38,22 @@ pub struct Eigenvalue {
     pub im: f64,
 }
 
+/// How the columns are computed.
+enum Method {
+    /// Exactly, over dual numbers.
+    Dual(crate::kinds::plants::GenericPlant<Dual>),
+    /// By central differences of the scalar plant.
+    Differences,
+}
+
 /// The linear model at a point.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Linearization {
     /// The plant kind.
     pub plant: String,
+    /// `automatic differentiation`, or `central differences` for a plant whose model is
+    /// compiled code (an FMU).
+    pub method: String,
     /// `x`'s channels.
     pub states: Vec<Channel>,
     /// `u`'s.
@@ -123,14 +137,21 @@ fn point(
 /// The linear model of `scenario`'s plant at `at`.
 pub fn linearize(scenario: &Scenario, at: &OperatingPoint) -> Result<Linearization, ScenarioError> {
     let (plant, x0) = scenario.plant.build(None)?;
-    let Some(dual) = scenario.plant.dual() else {
-        return Err(ScenarioError::new(
-            "plant.kind",
-            format!(
-                "`{}` has no model over a generic scalar, so it cannot be differentiated automatically",
-                scenario.plant.kind()
-            ),
-        ));
+    let method = match scenario.plant.dual() {
+        Some(dual) => Method::Dual(dual),
+        None => {
+            scenario.plant.differences().map_err(|why| {
+                ScenarioError::new(
+                    "plant.kind",
+                    format!(
+                        "`{}` has no model over a generic scalar, so it cannot be differentiated \
+                         automatically, and {why}",
+                        scenario.plant.kind()
+                    ),
+                )
+            })?;
+            Method::Differences
+        }
     };
     let states = channels(plant.states());
     let inputs = channels(plant.inputs());
@@ -145,55 +166,92 @@ pub fn linearize(scenario: &Scenario, at: &OperatingPoint) -> Result<Linearizati
     let x = point("--at", at.x.as_ref(), x0, &states)?;
     let u = point("--input", at.u.as_ref(), vec![0.0; m], &inputs)?;
     let w = point("--disturbance", at.w.as_ref(), vec![0.0; q], &disturbances)?;
-    let t = Dual::constant(0.0);
-
-    // One evaluation per direction: seed entry `j` of `x`, `u` or `w`.
-    let seeded = |v: &[f64], j: Option<usize>| -> Vec<Dual> {
-        v.iter()
-            .enumerate()
-            .map(|(i, r)| {
-                if Some(i) == j {
-                    Dual::variable(*r)
-                } else {
-                    Dual::constant(*r)
-                }
-            })
-            .collect()
-    };
     let mut a = vec![vec![0.0; n]; n];
     let mut b = vec![vec![0.0; m]; n];
     let mut e = vec![vec![0.0; q]; n];
     let mut c = vec![vec![0.0; n]; p];
     let mut d = vec![vec![0.0; m]; p];
     let mut f = vec![0.0; n];
-    let mut dx = vec![Dual::constant(0.0); n];
-    let mut dy = vec![Dual::constant(0.0); p];
+    if matches!(method, Method::Differences) {
+        plant.rhs(0.0, &x, &u, &w, &mut f);
+    }
+    // One column per direction: entry `j` of `x` (0), `u` (1) or `w` (2).
     let directions = (0..n)
         .map(|j| (0, j))
         .chain((0..m).map(|j| (1, j)))
         .chain((0..q).map(|j| (2, j)));
+    let (mut dx_col, mut dy_col) = (vec![0.0; n], vec![0.0; p]);
     for (which, j) in directions {
-        let pick = |k: usize| (which == k).then_some(j);
-        let (xs, us, ws) = (
-            seeded(&x, pick(0)),
-            seeded(&u, pick(1)),
-            seeded(&w, pick(2)),
-        );
-        dual.rhs(t, &xs, &us, &ws, &mut dx);
+        match &method {
+            Method::Dual(dual) => {
+                let seeded = |v: &[f64], k: usize| -> Vec<Dual> {
+                    v.iter()
+                        .enumerate()
+                        .map(|(i, r)| {
+                            if k == which && i == j {
+                                Dual::variable(*r)
+                            } else {
+                                Dual::constant(*r)
+                            }
+                        })
+                        .collect()
+                };
+                let (xs, us, ws) = (seeded(&x, 0), seeded(&u, 1), seeded(&w, 2));
+                let t = Dual::constant(0.0);
+                let mut dx = vec![Dual::constant(0.0); n];
+                let mut dy = vec![Dual::constant(0.0); p];
+                dual.rhs(t, &xs, &us, &ws, &mut dx);
+                dual.output(t, &xs, &us, &mut dy);
+                for i in 0..n {
+                    dx_col[i] = dx[i].du;
+                    f[i] = dx[i].re;
+                }
+                for i in 0..p {
+                    dy_col[i] = dy[i].du;
+                }
+            }
+            Method::Differences => {
+                // Central differences with the step ε^(1/3)·max(1, |v|), which balances
+                // truncation (h²) and rounding (ε/h); the divisor is the step as represented.
+                let shifted = |delta: f64| {
+                    let (mut xs, mut us, mut ws) = (x.clone(), u.clone(), w.clone());
+                    let v = match which {
+                        0 => &mut xs,
+                        1 => &mut us,
+                        _ => &mut ws,
+                    };
+                    v[j] += delta;
+                    let value = v[j];
+                    let (mut dx, mut dy) = (vec![0.0; n], vec![0.0; p]);
+                    plant.rhs(0.0, &xs, &us, &ws, &mut dx);
+                    plant.output(0.0, &xs, &us, &mut dy);
+                    (value, dx, dy)
+                };
+                let v = [&x, &u, &w][which][j];
+                let h = f64::EPSILON.cbrt() * v.abs().max(1.0);
+                let (hi, dx_hi, dy_hi) = shifted(h);
+                let (lo, dx_lo, dy_lo) = shifted(-h);
+                let span = hi - lo;
+                for i in 0..n {
+                    dx_col[i] = (dx_hi[i] - dx_lo[i]) / span;
+                }
+                for i in 0..p {
+                    dy_col[i] = (dy_hi[i] - dy_lo[i]) / span;
+                }
+            }
+        }
         let into = match which {
             0 => &mut a,
             1 => &mut b,
             _ => &mut e,
         };
         for i in 0..n {
-            into[i][j] = dx[i].du;
-            f[i] = dx[i].re;
+            into[i][j] = dx_col[i];
         }
         if which < 2 {
-            dual.output(t, &xs, &us, &mut dy);
             let into = if which == 0 { &mut c } else { &mut d };
             for i in 0..p {
-                into[i][j] = dy[i].du;
+                into[i][j] = dy_col[i];
             }
         }
     }
@@ -222,6 +280,11 @@ pub fn linearize(scenario: &Scenario, at: &OperatingPoint) -> Result<Linearizati
     }
     Ok(Linearization {
         plant: scenario.plant.kind().to_string(),
+        method: match method {
+            Method::Dual(_) => "automatic differentiation",
+            Method::Differences => "central differences",
+        }
+        .to_string(),
         states,
         inputs,
         disturbances,

@@ -79,6 +79,13 @@ pub trait PlantKind:
         None
     }
 
+    /// Whether `slidemode linearize` may difference the built plant's `rhs` and `output` when
+    /// the kind has no generic form: `Ok(())` for a smooth model behind compiled code (an
+    /// FMU's model exchange), else why not (the default).
+    fn differences(&self) -> Result<(), String> {
+        Err("its right-hand side is not one slidemode can difference".into())
+    }
+
     /// The plant over any scalar `T` from the parameters of the runs `each`, each numeric
     /// parameter lifted by `lift` (lanes: lane `j` from `each[j]`, the lockstep's plant; a
     /// dual number's constant from one run, `slidemode linearize`'s), for the kinds whose
@@ -115,6 +122,7 @@ trait AnyPlant: fmt::Debug + Send + Sync {
     fn initial_state(&self) -> &[f64];
     fn supplied(&self, plant: ExternalPlant) -> Result<BoxedPlant, ScenarioError>;
     fn output_rate_undefined(&self) -> Option<String>;
+    fn differences(&self) -> Result<(), String>;
     fn lanes(&self, each: &[&PlantSpec]) -> Option<LanePlant>;
     fn dual(&self) -> Option<GenericPlant<Dual>>;
 }
@@ -135,6 +143,9 @@ impl<K: PlantKind> AnyPlant for K {
     }
     fn output_rate_undefined(&self) -> Option<String> {
         PlantKind::output_rate_undefined(self)
+    }
+    fn differences(&self) -> Result<(), String> {
+        PlantKind::differences(self)
     }
     fn lanes(&self, each: &[&PlantSpec]) -> Option<LanePlant> {
         let each: Vec<&K> = each.iter().map(|s| s.get::<K>()).collect::<Option<_>>()?;
@@ -241,6 +252,11 @@ impl PlantSpec {
     /// See [`PlantKind::output_rate_undefined`].
     pub fn output_rate_undefined(&self) -> Option<String> {
         self.0.output_rate_undefined()
+    }
+
+    /// See [`PlantKind::differences`].
+    pub fn differences(&self) -> Result<(), String> {
+        self.0.differences()
     }
 }
 

@@ -14,7 +14,7 @@
 //!
 //! Variables are mapped by name: `inputs` and `disturbances` must have causality `input`,
 //! `outputs` causality `output`, `parameters` causality `parameter` (fixed or tunable); every
-//! one must be real (`Real` in 2.0, `Float64`/`Float32` in 3.0). Each parameter is a key path
+//! one must be real (`Real` in 2.0, `Float64` in 3.0). Each parameter is a key path
 //! (`plant.parameters.m`) for `--set`, sweeps and Python overrides. Units are the FMU's.
 //!
 //! **Model exchange** (the FMU's states are the plant's states, its derivatives the right-hand
@@ -159,6 +159,13 @@ scenario file's folder. Sweeps make one instance per run, on the run's thread.";
         ))
     }
 
+    fn differences(&self) -> Result<(), String> {
+        match self.open().map_err(|e| e.to_string())?.interface() {
+            Interface::ModelExchange => Ok(()),
+            Interface::CoSimulation => Err("a co-simulation FMU exposes no derivatives".into()),
+        }
+    }
+
     fn shared(&self) -> Result<Option<Arc<dyn std::any::Any + Send + Sync>>, ScenarioError> {
         Ok(Some(self.open()?))
     }
@@ -264,8 +271,8 @@ fn variable<'d>(
         return Err(ScenarioError::new(
             at,
             format!(
-                "`{name}` is a {} variable; only real variables (Real, Float64, Float32) can be \
-                 connected",
+                "`{name}` is a {} variable; only real variables (FMI 2.0 Real, FMI 3.0 Float64) \
+                 can be connected",
                 v.type_name
             ),
         ));
