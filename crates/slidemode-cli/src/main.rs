@@ -682,7 +682,8 @@ fn print_table(rows: &[CheckRow]) {
 }
 
 fn check_file(file: &Path, json: bool, strict: bool) -> Result<(), Failure> {
-    let (text, _job) = read_job(file)?;
+    let (text, job) = read_job(file)?;
+    drop(job); // its plant (an FMU instance) is not needed for the checks
     let (table, _) = scenario_with_set(file, &text, &[])?;
     let parsed = ScenarioFile::from_table(table).map_err(|e| scenario_failure(file, e))?;
     let rows = check(&parsed);

@@ -103,6 +103,9 @@ pub struct ModelDescription {
     pub default_step: Option<f64>,
 }
 
+/// A bound on FMI 2.0's `numberOfEventIndicators` (the importer allocates that many values).
+const MAX_EVENT_INDICATORS: usize = 1_000_000;
+
 fn malformed(what: impl Into<String>) -> FmuError {
     FmuError::Description(what.into())
 }
@@ -184,8 +187,11 @@ impl ModelDescription {
             match root.children().find(|n| n.has_tag_name(element)) {
                 None => Ok(None),
                 Some(n) => Ok(Some(Offer {
-                    model_identifier: required(n, "modelIdentifier", &format!("<{element}>"))?
-                        .to_string(),
+                    model_identifier: identifier(required(
+                        n,
+                        "modelIdentifier",
+                        &format!("<{element}>"),
+                    )?)?,
                     only_once_per_process: boolean(n, "canBeInstantiatedOnlyOncePerProcess")?,
                     needs_execution_tool: boolean(n, "needsExecutionTool")?,
                 })),
@@ -256,6 +262,22 @@ impl ModelDescription {
     }
 }
 
+/// A `modelIdentifier`: a C identifier (it names the binary's file and prefixes functions).
+fn identifier(text: &str) -> Result<String, FmuError> {
+    let mut chars = text.chars();
+    let valid = chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if valid {
+        Ok(text.to_string())
+    } else {
+        Err(malformed(format!(
+            "modelIdentifier `{text}` is not a C identifier (letters, digits, `_`)"
+        )))
+    }
+}
+
 /// `TypeDefinitions/SimpleType name → unit` (2.0) and `Float64Type name → unit` (3.0).
 fn declared_type_units(root: roxmltree::Node) -> HashMap<String, String> {
     let mut units = HashMap::new();
@@ -306,8 +328,14 @@ fn variables(
             Version::Fmi3 => v,
         };
         let name = required(v, "name", "a variable")?.to_string();
-        let type_name = typed.tag_name().name().to_string();
-        let real = matches!(type_name.as_str(), "Real" | "Float64");
+        // FMI 3.0 arrays (`<Dimension>` children) are not scalars: not connectable.
+        let array = typed.children().any(|c| c.has_tag_name("Dimension"));
+        let type_name = if array {
+            format!("{} array", typed.tag_name().name())
+        } else {
+            typed.tag_name().name().to_string()
+        };
+        let real = !array && matches!(type_name.as_str(), "Real" | "Float64");
         let value_reference = number(v, "valueReference", required(v, "valueReference", &name)?)?;
         let unit = typed
             .attribute("unit")
@@ -409,6 +437,11 @@ fn fmi2_structure(
         None => 0,
         Some(t) => number(root, "numberOfEventIndicators", t)?,
     };
+    if indicators > MAX_EVENT_INDICATORS {
+        return Err(malformed(format!(
+            "numberOfEventIndicators = {indicators} is more than {MAX_EVENT_INDICATORS}"
+        )));
+    }
     Ok((states, derivatives, indicators))
 }
 
@@ -431,8 +464,9 @@ fn fmi3_structure(
     let lookup = |n: roxmltree::Node, text: &str, what: &str| -> Result<usize, FmuError> {
         let vr: u32 = number(n, what, text)?;
         by_reference.get(&vr).copied().ok_or_else(|| {
-            malformed(format!(
-                "{what} {vr} is not the value reference of a Float64 variable (line {})",
+            FmuError::Unsupported(format!(
+                "{what} {vr} (line {}) is not the value reference of a scalar Float64 variable \
+                 (array states and event indicators are not supported)",
                 line_of(n)
             ))
         })
@@ -460,6 +494,11 @@ fn fmi3_structure(
             states.push(s);
             derivatives.push(d);
         } else if n.has_tag_name("EventIndicator") {
+            lookup(
+                n,
+                required(n, "valueReference", "an EventIndicator")?,
+                "valueReference",
+            )?;
             indicators += 1;
         }
     }

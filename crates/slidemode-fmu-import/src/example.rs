@@ -55,10 +55,15 @@ pub fn build(name: &str, out_dir: &Path) -> Result<PathBuf, String> {
         .arg(&library)
         .arg(source.join(format!("{name}.c")))
         .arg("-lm")
-        .status()
-        .map_err(|e| format!("cannot run the C compiler `{cc}`: {e}"))?;
-    if !status.success() {
-        return Err(format!("`{cc}` failed on {}", source.display()));
+        .status();
+    let compiled = match status {
+        Ok(s) if s.success() => Ok(()),
+        Ok(_) => Err(format!("`{cc}` failed on {}", source.display())),
+        Err(e) => Err(format!("cannot run the C compiler `{cc}`: {e}")),
+    };
+    if let Err(e) = compiled {
+        let _ = std::fs::remove_dir_all(&work);
+        return Err(e);
     }
     let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
     let out = out_dir.join(format!("{name}.fmu"));
@@ -89,4 +94,35 @@ pub fn pack(out: &Path, entries: &[(&str, &[u8])]) -> Result<(), String> {
     }
     zip.finish().map_err(|e| fail(&e))?;
     std::fs::rename(&partial, out).map_err(|e| fail(&e))
+}
+
+/// The entries (path, bytes) of the FMU at `path`, for tests that make broken variants.
+pub fn unpack_entries(path: &Path) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut entries = Vec::new();
+    for i in 0..zip.len() {
+        let mut f = zip
+            .by_index(i)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut f, &mut bytes).map_err(|e| e.to_string())?;
+        entries.push((f.name().to_string(), bytes));
+    }
+    Ok(entries)
+}
+
+/// A copy of the FMU `from` with its entries edited by `edit`, written to `out`.
+pub fn variant(
+    from: &Path,
+    out: &Path,
+    edit: impl FnOnce(&mut Vec<(String, Vec<u8>)>),
+) -> Result<(), String> {
+    let mut entries = unpack_entries(from)?;
+    edit(&mut entries);
+    let refs: Vec<(&str, &[u8])> = entries
+        .iter()
+        .map(|(n, b)| (n.as_str(), b.as_slice()))
+        .collect();
+    pack(out, &refs)
 }

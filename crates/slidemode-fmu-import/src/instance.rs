@@ -151,10 +151,12 @@ static ONLY_ONCE: Mutex<BTreeSet<String>> = Mutex::new(BTreeSet::new());
 
 /// One instance of an [`Fmu`].
 pub struct Instance {
-    // Dropped by hand (`Drop`): the handle before the log and callbacks it points to.
+    // Freed by hand (`Drop`): the handle before the log and callbacks it points to, which are
+    // raw boxes so that the pointers the FMU keeps stay valid however `Instance` moves.
     handle: *mut c_void,
-    log: Box<Log>,
-    _callbacks: Option<Box<fmi2::Callbacks>>,
+    log: *mut Log,
+    callbacks: *mut fmi2::Callbacks,
+    /// Past ExitInitializationMode: Terminate is allowed (not in initialization mode).
     initialized: bool,
     /// A call returned Error or Fatal: the standard then allows only freeing the instance.
     failed: std::cell::Cell<bool>,
@@ -189,7 +191,7 @@ impl Instance {
                 return Err(FmuError::Call(format!(
                     "{}: the FMU can be instantiated only once per process \
                      (canBeInstantiatedOnlyOncePerProcess) and an instance is live; run \
-                     sweeps of it with one thread (--threads 1)",
+                     sweeps of it on one thread (slidemode sweep --jobs 1, Python threads=1)",
                     fmu.source.display()
                 )));
             }
@@ -200,25 +202,20 @@ impl Instance {
         let c = |s: &str| CString::new(s).unwrap_or_default();
         let name = c(name);
         let token = c(&fmu.description.token);
-        let log = Box::new(Log::default());
-        let environment = &*log as *const Log as *mut c_void;
-        let mut callbacks = None;
+        let log = Box::into_raw(Box::new(Log::default()));
+        let environment = log.cast::<c_void>();
+        let mut callbacks: *mut fmi2::Callbacks = std::ptr::null_mut();
         let handle = match &fmu.api {
             Api::V2(api) => {
                 let resources = fmu.resources();
-                // An RFC 8089 file URI; the temporary folder's path has no characters to escape
-                // besides spaces.
-                let uri = c(&format!(
-                    "file://{}",
-                    resources.to_string_lossy().replace(' ', "%20")
-                ));
-                let boxed = Box::new(fmi2::Callbacks {
+                let uri = c(&file_uri(&resources));
+                let boxed = Box::into_raw(Box::new(fmi2::Callbacks {
                     logger: slidemode_fmu_logger,
                     allocate,
                     free: release,
                     step_finished: None,
                     environment,
-                });
+                }));
                 let kind = match fmu.interface {
                     Interface::ModelExchange => fmi2::MODEL_EXCHANGE,
                     Interface::CoSimulation => fmi2::CO_SIMULATION,
@@ -231,12 +228,12 @@ impl Instance {
                         kind,
                         token.as_ptr(),
                         uri.as_ptr(),
-                        &*boxed,
+                        boxed,
                         0,
                         0,
                     )
                 };
-                callbacks = Some(boxed);
+                callbacks = boxed;
                 h
             }
             Api::V3(api) => {
@@ -280,7 +277,7 @@ impl Instance {
         let instance = Instance {
             handle,
             log,
-            _callbacks: callbacks,
+            callbacks,
             initialized: false,
             failed: std::cell::Cell::new(false),
             only_once,
@@ -296,7 +293,7 @@ impl Instance {
             return Err(FmuError::Call(format!(
                 "{}: instantiation failed{tool}{}",
                 instance.fmu.source.display(),
-                instance.log.recent()
+                instance.log().recent()
             )));
         }
         Ok(instance)
@@ -305,6 +302,11 @@ impl Instance {
     /// The FMU it was made from.
     pub fn fmu(&self) -> &Arc<Fmu> {
         &self.fmu
+    }
+
+    fn log(&self) -> &Log {
+        // SAFETY: `log` is a live box until `Drop`.
+        unsafe { &*self.log }
     }
 
     fn check(&self, function: &str, status: c_int) -> Result<(), FmuError> {
@@ -317,7 +319,7 @@ impl Instance {
         Err(FmuError::Call(format!(
             "{function} returned {}{}",
             status_name(status),
-            self.log.recent()
+            self.log().recent()
         )))
     }
 
@@ -398,7 +400,6 @@ impl Instance {
                 )?,
             }
         }
-        self.initialized = true;
         Ok(())
     }
 
@@ -419,6 +420,7 @@ impl Instance {
             }
         };
         self.check(name, status)?;
+        self.initialized = true;
         if self.fmu.interface == Interface::CoSimulation {
             return Ok(EventUpdate::default());
         }
@@ -478,7 +480,10 @@ impl Instance {
             update.values_changed |= changed;
             update.terminate |= terminate;
             update.next_time = next;
-            if terminate || !again {
+            if terminate {
+                return Ok(update); // the caller ends the run: Terminate, not continuous time
+            }
+            if !again {
                 // SAFETY: a live instance in event mode.
                 let (name, status) = unsafe {
                     match &self.fmu.api {
@@ -498,7 +503,7 @@ impl Instance {
         }
         Err(FmuError::Call(format!(
             "the event iteration did not settle in 1000 updates{}",
-            self.log.recent()
+            self.log().recent()
         )))
     }
 
@@ -645,6 +650,20 @@ impl Instance {
     }
 }
 
+/// An RFC 8089 `file:` URI of an absolute path, every byte outside the unreserved set and `/`
+/// percent-encoded.
+fn file_uri(path: &std::path::Path) -> String {
+    let mut uri = String::from("file://");
+    for b in path.to_string_lossy().bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~/".contains(&b) {
+            uri.push(b as char);
+        } else {
+            uri.push_str(&format!("%{b:02X}"));
+        }
+    }
+    uri
+}
+
 fn me2(a: &fmi2::Api) -> &fmi2::ModelExchangeApi {
     a.me.as_ref().expect("a model-exchange instance")
 }
@@ -676,6 +695,13 @@ impl Drop for Instance {
                 }
             }
             self.handle = std::ptr::null_mut();
+        }
+        // SAFETY: made by `Box::into_raw` in `new`; the instance that used them is freed.
+        unsafe {
+            drop(Box::from_raw(self.log));
+            if !self.callbacks.is_null() {
+                drop(Box::from_raw(self.callbacks));
+            }
         }
         if let Some(id) = self.only_once.take() {
             ONLY_ONCE

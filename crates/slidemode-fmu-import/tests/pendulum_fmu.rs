@@ -15,23 +15,9 @@ fn pendulum() -> &'static std::path::Path {
 }
 
 fn variant(name: &str, edit: impl FnOnce(&mut Vec<(String, Vec<u8>)>)) -> std::path::PathBuf {
-    let bytes = std::fs::read(pendulum()).unwrap();
-    let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes)).unwrap();
-    let mut entries = Vec::new();
-    for i in 0..zip.len() {
-        let mut f = zip.by_index(i).unwrap();
-        let mut v = Vec::new();
-        std::io::Read::read_to_end(&mut f, &mut v).unwrap();
-        entries.push((f.name().to_string(), v));
-    }
-    edit(&mut entries);
     let out =
         std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fmu-import/{name}.fmu"));
-    let refs: Vec<(&str, &[u8])> = entries
-        .iter()
-        .map(|(n, b)| (n.as_str(), b.as_slice()))
-        .collect();
-    example::pack(&out, &refs).unwrap();
+    example::variant(pendulum(), &out, edit).unwrap();
     out
 }
 

@@ -486,3 +486,74 @@ fn a_model_exchange_fmu_linearizes_by_central_differences() {
         "{e}"
     );
 }
+
+/// An FMU that may be instantiated only once per process sweeps on one thread, in lockstep
+/// mode too (its runs are not prepared in groups of eight), and refuses a second live instance.
+#[test]
+fn an_only_once_fmu_sweeps_on_one_thread() {
+    let once = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("pendulum-once.fmu");
+    slidemode_fmu_import::example::variant(
+        &slidemode_fmu_import::example::built("pendulum").unwrap(),
+        &once,
+        |entries| {
+            for (name, bytes) in entries.iter_mut() {
+                if name == "modelDescription.xml" {
+                    *bytes = String::from_utf8(bytes.clone())
+                        .unwrap()
+                        .replace(
+                            "<ModelExchange modelIdentifier=\"pendulum\"",
+                            "<ModelExchange modelIdentifier=\"pendulum\" canBeInstantiatedOnlyOncePerProcess=\"true\"",
+                        )
+                        .into_bytes();
+                }
+            }
+        },
+    )
+    .unwrap();
+    let mut base = fmu_scenario();
+    base["plant"]
+        .as_table_mut()
+        .unwrap()
+        .insert("path".into(), once.to_string_lossy().into_owned().into());
+    base["simulation"]
+        .as_table_mut()
+        .unwrap()
+        .insert("duration".into(), value("0.2"));
+    base["metrics"]
+        .as_table_mut()
+        .unwrap()
+        .insert("final_window".into(), value("0.1"));
+    let batch = Batch::from_table(base.clone()).unwrap();
+    let key = KeyPath::parse("plant.parameters.m").unwrap();
+    let variants: Vec<Variant> = (0..20)
+        .map(|i| Variant {
+            overrides: vec![(key.clone(), toml::Value::Float(0.8 + 0.01 * i as f64))],
+            seed: None,
+        })
+        .collect();
+    struct Quiet;
+    impl RunHook for Quiet {}
+    let options = BatchOptions {
+        threads: 1,
+        ..BatchOptions::default()
+    };
+    assert!(options.lockstep);
+    let out = batch.run(&variants, &options, &Quiet).unwrap();
+    assert!(
+        out.iter().all(|r| r.metrics.is_some()),
+        "{}",
+        out.iter()
+            .map(|r| r.message.clone())
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
+    // Two at once: the second is refused with the reason.
+    let text = toml::to_string(&base).unwrap();
+    let first = slidemode_sim::load(&text).unwrap();
+    let second = slidemode_sim::load(&text);
+    let Err(e) = second else {
+        panic!("a second instance was made")
+    };
+    assert!(e.to_string().contains("--jobs 1"), "{e}");
+    drop(first);
+}

@@ -174,6 +174,9 @@ pub struct Batch {
     supplier: Option<PlantSupplier>,
     /// What the base scenario's plant shares between runs (an FMU), held for the batch's life.
     held: Held,
+    /// Whether the base scenario's plant has a lane form: without one no group of runs is
+    /// prepared together (an FMU's runs would hold eight live instances per thread).
+    plant_in_lanes: bool,
 }
 
 /// [`crate::kinds::plants::PlantKind::shared`] of the base scenario's plant.
@@ -235,19 +238,24 @@ impl Batch {
             name: String::new(),
             supplier,
             held: Held::default(),
+            plant_in_lanes: false,
         };
-        batch.name =
-            match ScenarioFile::from_table(batch.base.clone())? {
-                ScenarioFile::ClosedLoop(s) => {
-                    batch.held = Held(s.plant.shared()?);
-                    batch.build(&s)?;
-                    s.name
-                }
-                ScenarioFile::Differentiation(_) => return Err(ScenarioError::new(
+        batch.name = match ScenarioFile::from_table(batch.base.clone())? {
+            ScenarioFile::ClosedLoop(s) => {
+                batch.held = Held(s.plant.shared()?);
+                let each: Vec<&dyn crate::engine::lane_blocks::PlantLanes> = vec![&s.plant; LANES];
+                batch.plant_in_lanes =
+                    crate::engine::lane_blocks::PlantLanes::lanes(&s.plant, &each).is_some();
+                batch.build(&s)?;
+                s.name
+            }
+            ScenarioFile::Differentiation(_) => {
+                return Err(ScenarioError::new(
                     "type",
                     "batches and sweeps run closed-loop scenarios; this is a differentiation study",
-                )),
-            };
+                ))
+            }
+        };
         Ok(batch)
     }
 
@@ -332,7 +340,8 @@ impl Batch {
             // twice as fast per run as a run alone, but one core runs it: with fewer groups
             // than threads, runs alone finish first.
             let threads = rayon::current_num_threads();
-            let lanes = options.lockstep && variants.len() >= LANES * threads;
+            let lanes =
+                options.lockstep && self.plant_in_lanes && variants.len() >= LANES * threads;
             let group = if lanes { LANES } else { 1 };
             let groups: Vec<Vec<T>> = variants
                 .par_chunks(group)

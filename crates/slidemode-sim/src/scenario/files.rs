@@ -1,7 +1,9 @@
 //! Files a scenario names (`plant.path` of an FMU plant) are relative to the scenario file's
-//! folder. The scenario's text is kept as written (it is recorded with every run); the table
-//! that is built has them anchored by [`anchor_paths`], which every reader of a scenario file
-//! (the CLI, the Python package) calls with the file's folder.
+//! folder. The CLI keeps the scenario's text as written (it is recorded with every run) and
+//! builds from a table anchored by [`anchor_paths`] (after `--set`, so a path given there is
+//! relative to the scenario's folder too; a path a sweep sets is relative to the working
+//! folder). The Python package anchors a scenario file's path in the same way, in the table it
+//! passes on (so its recorded scenario names the absolute path).
 
 use std::path::Path;
 

@@ -258,6 +258,16 @@ pub fn linearize(scenario: &Scenario, at: &OperatingPoint) -> Result<Linearizati
     if n == 0 {
         return Err(ScenarioError::new("plant", "has no state to linearize"));
     }
+    let mut failure = String::new();
+    if plant.failure(&mut failure) {
+        return Err(ScenarioError::new("plant", failure));
+    }
+    if f.iter().any(|v| !v.is_finite()) {
+        return Err(ScenarioError::new(
+            "--at",
+            "f(t, x, u, w) is not finite at this point; pick another point",
+        ));
+    }
     for (name, rows) in [("A", &a), ("B", &b), ("E", &e), ("C", &c), ("D", &d)] {
         if rows.iter().flatten().any(|v| !v.is_finite()) {
             return Err(ScenarioError::new(

@@ -33,9 +33,11 @@
 //! continuous states integrates them against the outputs held over the step.
 //!
 //! The FMU file is unpacked into a temporary folder that is removed when the last run using
-//! it ends; a batch keeps it open for all its runs ([`PlantKind::shared`]). Every run makes its
-//! own instance, on the thread that runs it, so a sweep on `n` threads has at most `n` live
-//! instances and none is shared between threads.
+//! it ends (a process killed by a signal leaves its `slidemode-fmu-*` folder behind); a batch
+//! keeps it open for all its runs ([`PlantKind::shared`]). Every run makes its own instance, on
+//! the thread that runs it, and a batch of a plant without a lane form prepares one run at a
+//! time per thread, so a sweep on `n` threads has at most `n` live instances and none is shared
+//! between threads.
 
 mod co_simulation;
 mod model_exchange;
@@ -117,6 +119,37 @@ scenario file's folder. Sweeps make one instance per run, on the run's thread.";
     fn build_initial(&self) -> Result<(BoxedPlant, Vec<f64>), ScenarioError> {
         let fmu = self.open()?;
         let map = Mapping::resolve(self, fmu.description())?;
+        if fmu.interface() == Interface::CoSimulation && self.initial_state.is_some() {
+            return Err(ScenarioError::new(
+                "plant.initial_state",
+                "a co-simulation FMU keeps its state to itself; set its start values through \
+                 plant.parameters instead",
+            ));
+        }
+        if fmu.interface() == Interface::ModelExchange {
+            // A discrete input may change only in event mode; the loop sets inputs at every
+            // stage.
+            let d = fmu.description();
+            for (key, names) in [
+                ("inputs", &self.inputs),
+                ("disturbances", &self.disturbances),
+            ] {
+                for (i, name) in names.iter().enumerate() {
+                    if d.variable(name)
+                        .is_some_and(|v| v.variability == "discrete")
+                    {
+                        return Err(ScenarioError::new(
+                            format!("plant.{key}[{i}]"),
+                            format!(
+                                "`{name}` is a discrete input, which a model-exchange FMU takes \
+                                 only at events; use interface = \"co_simulation\" or a \
+                                 continuous input"
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
         let instance = self.initialized(&fmu, &map)?;
         match fmu.interface() {
             Interface::ModelExchange => {
@@ -129,13 +162,6 @@ scenario file's folder. Sweeps make one instance per run, on the run's thread.";
                 Ok((Box::new(plant), x0))
             }
             Interface::CoSimulation => {
-                if self.initial_state.is_some() {
-                    return Err(ScenarioError::new(
-                        "plant.initial_state",
-                        "a co-simulation FMU keeps its state to itself; set its start values \
-                         through plant.parameters instead",
-                    ));
-                }
                 let (plant, x0) = co_simulation::CoSimulationPlant::new(instance, map)
                     .map_err(|e| ScenarioError::new("plant.path", e))?;
                 Ok((Box::new(plant), x0))

@@ -204,8 +204,13 @@ impl Plant<f64> for ModelExchangePlant {
                 .any(|(a, b)| (*a > 0.0) != (*b > 0.0));
             // A time event at `t` itself, allowing for `k dt` not hitting it exactly.
             let slack = 8.0 * f64::EPSILON * t.abs().max(1.0);
-            let timed = inner.next_time.is_some_and(|te| te <= t + slack);
-            if asked || crossed || timed {
+            let timed = inner.next_time.filter(|te| *te <= t + slack);
+            if let Some(te) = timed.filter(|te| *te > t) {
+                // Within rounding of the step's end: the event at its own time, so that the
+                // FMU's `time >= te` holds.
+                inner.instance.set_time(te)?;
+            }
+            if asked || crossed || timed.is_some() {
                 let update = inner.instance.handle_event()?;
                 if update.terminate {
                     return Err(FmuError::Call(
