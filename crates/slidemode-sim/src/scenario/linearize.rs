@@ -38,6 +38,9 @@ pub struct Eigenvalue {
     pub im: f64,
 }
 
+/// `ε^(1/3)` of `f64` (a constant: the run-computing crates call no platform function).
+const CUBE_ROOT_EPSILON: f64 = 6.055_454_452_393_339_5e-6;
+
 /// How the columns are computed.
 enum Method {
     /// Exactly, over dual numbers.
@@ -228,7 +231,7 @@ pub fn linearize(scenario: &Scenario, at: &OperatingPoint) -> Result<Linearizati
                     (value, dx, dy)
                 };
                 let v = [&x, &u, &w][which][j];
-                let h = f64::EPSILON.cbrt() * v.abs().max(1.0);
+                let h = CUBE_ROOT_EPSILON * v.abs().max(1.0);
                 let (hi, dx_hi, dy_hi) = shifted(h);
                 let (lo, dx_lo, dy_lo) = shifted(-h);
                 let span = hi - lo;
