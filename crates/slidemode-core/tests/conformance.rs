@@ -281,14 +281,7 @@ impl<const ORDER: usize, const TAYLOR: bool> Subject for LevantSubject<ORDER, TA
     /// error of Levant's noise law `L^(i/(n+1)) ε^((n+1−i)/(n+1))` in `z_i` (field 0 is z0 − f,
     /// field i + 1 is z_i).
     fn f32_allowance(field: usize, scale: f64) -> f64 {
-        let i = if field == 0 || field > ORDER + 1 {
-            0
-        } else {
-            field - 1
-        };
-        let (n1, eps) = ((ORDER + 1) as f64, f32::EPSILON as f64 * 0.713);
-        let noise_law = 600.0_f64.powf(i as f64 / n1) * eps.powf((n1 - i as f64) / n1);
-        Self::F32_TOLERANCE * scale + Self::RELAY_STEP + 4.0 * noise_law
+        Self::F32_TOLERANCE * scale + Self::RELAY_STEP + noise_law_allowance(ORDER, field)
     }
     fn make<T: Real>() -> LevantDifferentiator<T> {
         let discretization = if TAYLOR {
@@ -306,10 +299,28 @@ impl<const ORDER: usize, const TAYLOR: bool> Subject for LevantSubject<ORDER, TA
         })
         .unwrap()
     }
-    /// f = 0.7 sin 3t + 0.013: |f^(6)| ≤ 510 ≤ L for every order.
     fn input<T: Real>(k: usize, scale: f64) -> T {
-        T::lit(scale * (0.7 * (3e-3 * k as f64).sin() + 0.013))
+        slow_sine(k, scale)
     }
+}
+
+/// Four times Levant's noise law `L^(i/(n+1)) ε^((n+1−i)/(n+1))` for `L = 600` and ε the f32
+/// rounding of the samples (ε32 |f| ≈ 6e-8 · 0.71), in field `field` of a differentiator of
+/// order `order` (field 0 is z0 − f, field i + 1 is z_i).
+fn noise_law_allowance(order: usize, field: usize) -> f64 {
+    let i = if field == 0 || field > order + 1 {
+        0
+    } else {
+        field - 1
+    };
+    let (n1, eps) = ((order + 1) as f64, f32::EPSILON as f64 * 0.713);
+    4.0 * 600.0_f64.powf(i as f64 / n1) * eps.powf((n1 - i as f64) / n1)
+}
+
+/// f = 0.7 sin 3t + 0.013 sampled at 1 ms: |f^(k)| ≤ 0.7 · 3^k, so |f^(6)| ≤ 510 ≤ L = 600 for
+/// every order the differentiators' subjects use.
+fn slow_sine<T: Real>(k: usize, scale: f64) -> T {
+    T::lit(scale * (0.7 * (3e-3 * k as f64).sin() + 0.013))
 }
 
 struct FilteredDerivativeSubject;
@@ -942,14 +953,7 @@ impl<const CASE: usize> Subject for HomogeneousSubject<CASE> {
     /// As Levant's: f32's rounding of the samples, ε32 |f|, reaches z_i by the noise law.
     fn f32_allowance(field: usize, scale: f64) -> f64 {
         let order = Self::config::<f64>().0;
-        let i = if field == 0 || field > order + 1 {
-            0
-        } else {
-            field - 1
-        };
-        let (n1, eps) = ((order + 1) as f64, f32::EPSILON as f64 * 0.713);
-        let noise_law = 600.0_f64.powf(i as f64 / n1) * eps.powf((n1 - i as f64) / n1);
-        Self::F32_TOLERANCE * scale + Self::RELAY_STEP + 4.0 * noise_law
+        Self::F32_TOLERANCE * scale + Self::RELAY_STEP + noise_law_allowance(order, field)
     }
     fn make<T: Real>() -> HomogeneousDifferentiator<T> {
         let (order, filter_order, degree, gains, discretization) = Self::config::<T>();
@@ -964,9 +968,8 @@ impl<const CASE: usize> Subject for HomogeneousSubject<CASE> {
         })
         .unwrap()
     }
-    /// f = 0.7 sin 3t + 0.013: |f^(n+1)| ≤ 510 ≤ L.
     fn input<T: Real>(k: usize, scale: f64) -> T {
-        T::lit(scale * (0.7 * (3e-3 * k as f64).sin() + 0.013))
+        slow_sine(k, scale)
     }
 }
 

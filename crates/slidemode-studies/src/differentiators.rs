@@ -69,6 +69,37 @@ fn error<'a>(runs: &'a [Run], name: &str, label: &str, order: usize) -> Option<&
         .get(&format!("d{order}"))
 }
 
+/// The steady error `3 max|f'''| / r²` of the linear (`degree = 0`, `order = 2`) differentiator
+/// `label` of the scenario `text`, with f''' the constant third derivative of each cubic
+/// `signal.pieces` entry that overlaps `window`. `None` when the scenario is not of that form.
+fn linear_floor_predicted(text: &str, label: &str, window: [f64; 2]) -> Option<f64> {
+    let table: toml::Table = text.parse().ok()?;
+    let number = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+    let block = table.get("differentiator")?.as_array()?.iter().find(|d| {
+        d.get("label").and_then(toml::Value::as_str) == Some(label)
+            && d.get("order").and_then(toml::Value::as_integer) == Some(2)
+    })?;
+    let r = number(block.get("r")?)?;
+    let pieces = table.get("signal")?.get("pieces")?.as_array()?;
+    let starts: Vec<f64> = pieces
+        .iter()
+        .map(|p| p.get("start").and_then(number))
+        .collect::<Option<_>>()?;
+    let mut worst = 0.0_f64;
+    for (i, piece) in pieces.iter().enumerate() {
+        let end = starts.get(i + 1).copied().unwrap_or(f64::INFINITY);
+        let coefficients = piece.get("coefficients")?.as_array()?;
+        if coefficients.len() > 4 {
+            return None; // f''' would not be constant
+        }
+        if starts[i] < window[1] && end > window[0] {
+            let third = coefficients.get(3).map_or(Some(0.0), number)? * 6.0;
+            worst = worst.max(third.abs());
+        }
+    }
+    (r > 0.0).then(|| 3.0 * worst / (r * r))
+}
+
 /// Least-squares slope of `log10 y` over `log10 x` (`None` with fewer than two positive pairs).
 fn log_slope(points: &[(f64, f64)]) -> Option<f64> {
     let logs: Vec<(f64, f64)> = points
@@ -326,16 +357,11 @@ fn evaluate(runs: &[Run], _options: &Options) -> Vec<Claim> {
         let linear = error(runs, "linear_floor", "linear_exact", 1).map(|e| e.max_abs_error);
         let levant = error(runs, "linear_floor", "levant_taylor", 1).map(|e| e.max_abs_error);
         // Steady state of the linear error system with poles at −r under f''' = c:
-        // z_1 − f' = −3c/r² (n = 2); the window's worst piece has |c| = 0.2.
+        // z_1 − f' = −3c/r² (n = 2), at the window's worst piece; c and r are the run's own.
         let window = study(runs, "linear_floor").map(|m| m.window);
-        let worst_c = window.map(|[a, b]| {
-            [(0.0, 4.0, 0.2), (4.0, 7.0, 0.1), (7.0, f64::INFINITY, 0.05)]
-                .iter()
-                .filter(|(s, e, _)| *s < b && *e > a)
-                .map(|(_, _, c)| *c)
-                .fold(0.0, f64::max)
-        });
-        let floor = worst_c.map(|c| 3.0 * c / 25.0);
+        let floor = run(runs, "linear_floor")
+            .zip(window)
+            .and_then(|(r, w)| linear_floor_predicted(&r.text, "linear_exact", w));
         let values = linear.zip(levant).zip(floor).map(|((l, s), f)| (l, s, f));
         let verdict = Verdict::judge(values, |(l, s, f)| *l >= 0.5 * f && *s <= 0.01 * l);
         claims.push(Claim::new(

@@ -328,9 +328,12 @@ pub(crate) fn complex_solve(a: &mut ComplexMatrix, b: &mut ComplexMatrix) -> boo
     true
 }
 
-/// Solves the real system `A x = b` (n ≤ 55 unknowns, row-major `a` of n·n) in place by Gaussian
-/// elimination with partial pivoting; `false` when singular to working precision.
-pub(crate) fn real_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
+/// Solves the real system `A x = b` (row-major `a` of n·n; `b` becomes x) in place by Gaussian
+/// elimination with partial pivoting and back substitution; `false` when A is singular to
+/// working precision (a pivot below `1e-14` of its largest entry). The project's one real
+/// solver: the Lyapunov equation, the Savitzky–Golay fit, the exact discretization's gains and
+/// the study metrics' least squares use it.
+pub fn real_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
     let scale = a[..n * n]
         .iter()
         .fold(0.0_f64, |s, v| s.max(Float::abs(*v)));

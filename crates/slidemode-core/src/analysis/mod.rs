@@ -10,6 +10,8 @@ pub mod gains;
 pub mod hurwitz;
 pub mod lyapunov;
 pub mod matrix;
+pub mod powers;
 pub mod riccati;
 
 pub use condition::Condition;
+pub use matrix::real_solve;

@@ -125,6 +125,8 @@
 //! ```
 
 use super::estimates::ERROR_AND_ESTIMATE_FIELDS;
+use crate::analysis::powers::{powi, taylor_term};
+use crate::analysis::real_solve;
 use crate::diagnostics::{Diagnostics, Field};
 use crate::discretization::Discretization;
 use crate::error::{ensure_finite, ensure_in_range, ensure_positive, ParamError};
@@ -619,42 +621,30 @@ fn solve_increasing<T: Real>(target: T, c: &[T], p: &[T]) -> T {
 /// `Φ`'s first row, `O⁻¹ e_{N+1}` and `b_D` for step `h` (in f64).
 fn exact_form<T: Real>(total: usize, nf: usize, h: f64) -> ExactForm<T> {
     let m = total + 1;
-    let factorial = |k: usize| (1..=k).fold(1.0, |a, v| a * v as f64);
-    let pow = |x: f64, k: usize| (0..k).fold(1.0, |a, _| a * x);
     let mut taylor = [T::zero(); S];
     for k in 0..m {
-        taylor[k] = T::lit(pow(h, k) / factorial(k));
+        taylor[k] = T::lit(taylor_term(h, k));
     }
     // O = U V, U_ij = i^j / j!, V = diag(h^j): solve U y = e_{N+1}, then v_j = y_j / h^j.
-    let mut u = [[0.0; S + 1]; S];
+    let mut u = [0.0; S * S];
     for i in 0..m {
         for j in 0..m {
-            u[i][j] = pow(i as f64, j) / factorial(j);
-        }
-        u[i][m] = if i == m - 1 { 1.0 } else { 0.0 };
-    }
-    for col in 0..m {
-        let pivot = (col..m)
-            .max_by(|&a, &b| u[a][col].abs().total_cmp(&u[b][col].abs()))
-            .unwrap_or(col);
-        u.swap(col, pivot);
-        for r in 0..m {
-            if r != col {
-                let factor = u[r][col] / u[col][col];
-                for k in col..=m {
-                    u[r][k] -= factor * u[col][k];
-                }
-            }
+            u[i * m + j] = taylor_term(i as f64, j);
         }
     }
+    let mut y = [0.0; S];
+    y[m - 1] = 1.0;
+    // U is the (invertible) Vandermonde matrix of 0 … N scaled by 1/j! per column.
+    let solved = real_solve(&mut u[..m * m], &mut y[..m], m);
+    debug_assert!(solved, "U is invertible for N <= 7");
     let mut v = [T::zero(); S];
     for j in 0..m {
-        v[j] = T::lit(u[j][m] / u[j][j] / pow(h, j));
+        v[j] = T::lit(y[j] / powi(h, j));
     }
     // b = −e_{n_f−1}: b_D[i] = −h^{n_f−i}/(n_f−i)! for i < n_f.
     let mut b = [T::zero(); S];
     for i in 0..nf {
-        b[i] = T::lit(-pow(h, nf - i) / factorial(nf - i));
+        b[i] = T::lit(-taylor_term(h, nf - i));
     }
     ExactForm { taylor, v, b }
 }

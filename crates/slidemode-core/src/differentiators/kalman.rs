@@ -49,6 +49,7 @@
 //! ```
 
 use super::estimates::{Estimates, MAX_ESTIMATE_ORDER};
+use crate::analysis::powers::{factorial, powi, taylor_term};
 use crate::error::{ensure_positive, ParamError};
 use crate::{DiscreteBlock, Real};
 
@@ -100,14 +101,6 @@ pub struct KalmanDifferentiator<T: Real> {
     state: KalmanDifferentiatorState<T>,
 }
 
-fn factorial(k: usize) -> f64 {
-    (1..=k).map(|v| v as f64).product()
-}
-
-fn pow_int(x: f64, k: usize) -> f64 {
-    (0..k).fold(1.0, |a, _| a * x)
-}
-
 impl<T: Real> KalmanDifferentiator<T> {
     /// Validates the parameters and discretizes the model exactly.
     pub fn new(params: KalmanDifferentiatorParams<T>) -> Result<Self, ParamError> {
@@ -131,18 +124,18 @@ impl<T: Real> KalmanDifferentiator<T> {
         for i in 0..=n {
             for j in 0..=n {
                 if j >= i {
-                    phi[i][j] = T::lit(pow_int(h, j - i) / factorial(j - i));
+                    phi[i][j] = T::lit(taylor_term(h, j - i));
                 }
                 let (a, b) = (n - i, n - j);
                 qm[i][j] = T::lit(
-                    q * pow_int(h, a + b + 1) / (factorial(a) * factorial(b) * (a + b + 1) as f64),
+                    q * powi(h, a + b + 1) / (factorial(a) * factorial(b) * (a + b + 1) as f64),
                 );
             }
         }
         if qm.iter().flatten().any(|v| !v.as_f64().is_finite()) {
             return Err(ParamError::NotFinite {
                 name: "process_noise",
-                value: q * pow_int(h, 2 * n + 1),
+                value: q * powi(h, 2 * n + 1),
             });
         }
         Ok(KalmanDifferentiator {

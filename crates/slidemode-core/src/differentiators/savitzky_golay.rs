@@ -15,7 +15,7 @@
 //! `lag = 0` evaluates at the newest sample (no delay, the real-time use; the noisiest point of
 //! the window), `lag = (M−1)/2` at its centre (the original symmetric filter, delayed by
 //! `(M−1)h/2`). Scaling the abscissa to [−1, 1] keeps `VᵀV` well conditioned, so the f64
-//! Gaussian elimination with partial pivoting loses only a few digits (`M ≤ 256`, `p ≤ 5`).
+//! Gaussian elimination with partial pivoting (`analysis::real_solve`) loses only a few digits (`M ≤ 256`, `p ≤ 5`).
 //!
 //! | symbol | field | unit | constraint |
 //! |---|---|---|---|
@@ -50,6 +50,8 @@
 //! ```
 
 use super::estimates::{Estimates, MAX_ESTIMATE_ORDER};
+use crate::analysis::powers::{falling_factorial, powi};
+use crate::analysis::real_solve;
 use crate::error::{ensure_positive, ParamError};
 use crate::{DiscreteBlock, Real};
 
@@ -139,7 +141,11 @@ impl<T: Real> SavitzkyGolayDifferentiator<T> {
         range("lag", 0, window - 1, lag)?;
         ensure_positive("sample_time", sample_time)?;
         let h = sample_time.as_f64();
-        let w = weights(window, degree, order, lag, h);
+        let w = weights(window, degree, order, lag, h).ok_or(ParamError::Unsupported {
+            name: "window",
+            value: "this window and degree",
+            valid: "a window whose normal matrix is not singular in f64 (fewer samples or a lower degree)",
+        })?;
         let mut weights = [[T::zero(); MAX_WINDOW]; MAX_DEGREE + 1];
         for i in 0..=order {
             for m in 0..window {
@@ -172,18 +178,19 @@ impl<T: Real> SavitzkyGolayDifferentiator<T> {
     }
 }
 
-/// The weights in f64: rows `i = 0 … n`, columns `m = 0 … M−1`.
+/// The weights in f64: rows `i = 0 … n`, columns `m = 0 … M−1` (`None`: the normal matrix is
+/// singular to working precision).
 fn weights(
     window: usize,
     degree: usize,
     order: usize,
     lag: usize,
     h: f64,
-) -> [[f64; MAX_WINDOW]; MAX_DEGREE + 1] {
+) -> Option<[[f64; MAX_WINDOW]; MAX_DEGREE + 1]> {
     let p1 = degree + 1;
     let half = (window - 1) as f64 / 2.0;
     let u = |m: usize| (half - m as f64) / half;
-    // Normal matrix G = VᵀV (p+1 square), solved against Vᵀ column by column: C = G⁻¹ Vᵀ.
+    // Normal matrix G = VᵀV (p+1 square).
     let mut g = [[0.0; MAX_DEGREE + 1]; MAX_DEGREE + 1];
     let mut power = [0.0; 2 * MAX_DEGREE + 1];
     for m in 0..window {
@@ -198,73 +205,35 @@ fn weights(
             *v = power[r + c];
         }
     }
-    let inverse = invert(&g, p1);
-    // z_i = Σ_j a_j d^i/dτ^i u^j at u* = (half − lag)/half, with a = G⁻¹ Vᵀ f.
+    let mut flat = [0.0; (MAX_DEGREE + 1) * (MAX_DEGREE + 1)];
+    // z_i = Σ_j a_j d^i/dτ^i u^j at u* = (half − lag)/half, with a = G⁻¹ Vᵀ f: z_i = cᵀ G⁻¹ Vᵀ f,
+    // so with G symmetric, y = G⁻¹ c and w_{i,m} = yᵀ v_m, v_m = (1, u_m, …, u_m^p).
     let at = u(lag);
     let mut out = [[0.0; MAX_WINDOW]; MAX_DEGREE + 1];
     for (i, row) in out.iter_mut().enumerate().take(order + 1) {
         // c_j = d^i/du^i u^j at u* = j!/(j−i)! u*^(j−i), then 1/(half h)^i for d/dτ.
-        let scale = 1.0 / pow_int(half * h, i);
-        let mut c = [0.0; MAX_DEGREE + 1];
-        for (j, cj) in c.iter_mut().enumerate().take(p1).skip(i) {
-            let falling: f64 = ((j - i + 1)..=j).map(|v| v as f64).product();
-            *cj = falling * pow_int(at, j - i) * scale;
+        let scale = 1.0 / powi(half * h, i);
+        let mut y = [0.0; MAX_DEGREE + 1];
+        for (j, yj) in y.iter_mut().enumerate().take(p1).skip(i) {
+            *yj = falling_factorial(j, i) * powi(at, j - i) * scale;
+        }
+        for r in 0..p1 {
+            flat[r * p1..(r + 1) * p1].copy_from_slice(&g[r][..p1]);
+        }
+        if !real_solve(&mut flat[..p1 * p1], &mut y[..p1], p1) {
+            return None;
         }
         for (m, w) in row.iter_mut().enumerate().take(window) {
-            // w_{i,m} = Σ_j c_j (G⁻¹ Vᵀ)_{j,m} = Σ_j c_j Σ_l G⁻¹_{j,l} u_m^l.
             let mut acc = 0.0;
-            for j in i..p1 {
-                let mut row_dot = 0.0;
-                let mut x = 1.0;
-                for l in 0..p1 {
-                    row_dot += inverse[j][l] * x;
-                    x *= u(m);
-                }
-                acc += c[j] * row_dot;
+            let mut x = 1.0;
+            for yl in &y[..p1] {
+                acc += yl * x;
+                x *= u(m);
             }
             *w = acc;
         }
     }
-    out
-}
-
-fn pow_int(x: f64, k: usize) -> f64 {
-    (0..k).fold(1.0, |a, _| a * x)
-}
-
-/// `G⁻¹` of the leading `n × n` block by Gauss–Jordan elimination with partial pivoting (G is
-/// symmetric positive definite: `M > p` distinct abscissae).
-fn invert(
-    g: &[[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1],
-    n: usize,
-) -> [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1] {
-    let mut a = *g;
-    let mut inv = [[0.0; MAX_DEGREE + 1]; MAX_DEGREE + 1];
-    for (i, row) in inv.iter_mut().enumerate().take(n) {
-        row[i] = 1.0;
-    }
-    for col in 0..n {
-        let pivot = (col..n)
-            .max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))
-            .unwrap_or(col);
-        a.swap(col, pivot);
-        inv.swap(col, pivot);
-        let d = a[col][col];
-        for k in 0..n {
-            a[col][k] /= d;
-            inv[col][k] /= d;
-        }
-        for r in 0..n {
-            if r != col {
-                let f = a[r][col];
-                for k in 0..n {
-                    a[r][k] -= f * a[col][k];
-                    inv[r][k] -= f * inv[col][k];
-                }
-            }
-        }
-    }
-    inv
+    Some(out)
 }
 
 impl<T: Real> DiscreteBlock<T> for SavitzkyGolayDifferentiator<T> {

@@ -86,18 +86,13 @@ impl Sensor {
     pub fn sample(&mut self, k: u64, y: &[f64]) {
         if let Some(noise) = &mut self.noise {
             if k % noise.period_steps == 0 {
-                let even = (k / noise.period_steps) % 2 == 0;
                 for (held, rng) in noise.held.iter_mut().zip(noise.streams.iter_mut()) {
                     *held = match noise.kind {
                         NoiseKind::Uniform(a) => a * rng.symmetric(),
                         NoiseKind::Gaussian(s) => s * rng.gaussian(),
-                        NoiseKind::Alternating(a) => {
-                            if even {
-                                a
-                            } else {
-                                -a
-                            }
-                        }
+                        // +a on even updates, −a on odd ones: zero mean over every two.
+                        NoiseKind::Alternating(a) if (k / noise.period_steps) % 2 == 0 => a,
+                        NoiseKind::Alternating(a) => -a,
                     };
                 }
             }

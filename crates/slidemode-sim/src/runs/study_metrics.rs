@@ -65,36 +65,17 @@ impl Accumulator {
     /// THD plus noise from the fit's normal equations (`None`: no fundamental in the estimate).
     pub(crate) fn thd_n(&self) -> Option<f64> {
         let [g00, g10, g11, g20, g21, g22] = self.gram;
-        let m = [[g00, g10, g20], [g10, g11, g21], [g20, g21, g22]];
-        let beta = solve3(m, self.projections)?;
+        let mut m = [g00, g10, g20, g10, g11, g21, g20, g21, g22];
+        let mut beta = self.projections;
+        if !slidemode_core::analysis::real_solve(&mut m, &mut beta, 3) {
+            return None;
+        }
         let fitted: f64 = beta.iter().zip(&self.projections).map(|(b, p)| b * p).sum();
         let n = g00;
         let residual = (self.squares_in_periods - fitted).max(0.0) / n;
         let fundamental = 0.5 * (beta[1] * beta[1] + beta[2] * beta[2]);
         (fundamental > 0.0).then(|| (residual / fundamental).sqrt())
     }
-}
-
-/// `m x = b` for a symmetric 3×3 `m` by Cramer's rule (`None`: singular).
-fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
-    let det = |m: [[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(m);
-    if d == 0.0 || !d.is_finite() {
-        return None;
-    }
-    let mut x = [0.0; 3];
-    for (i, xi) in x.iter_mut().enumerate() {
-        let mut mi = m;
-        for r in 0..3 {
-            mi[r][i] = b[r];
-        }
-        *xi = det(mi) / d;
-    }
-    Some(x)
 }
 
 /// One differentiator's errors, per derivative order (`d0` = the signal itself, `d1`, ...).

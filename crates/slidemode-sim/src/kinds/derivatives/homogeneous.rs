@@ -7,9 +7,10 @@ use serde::Deserialize;
 use slidemode_core::analysis::hurwitz::routh_hurwitz;
 use slidemode_core::analysis::Condition;
 use slidemode_core::differentiators::{
-    levant_lambdas, HomogeneousDifferentiator as HomogeneousBlock, HomogeneousDifferentiatorParams,
+    HomogeneousDifferentiator as HomogeneousBlock, HomogeneousDifferentiatorParams,
     HomogeneousGains, MAX_TOTAL_ORDER,
 };
+use slidemode_core::discretization::Discretization;
 
 use super::{BuiltDerivative, DerivativeContext, DerivativeKind, SAMPLE_TIME, START};
 use super::{DerivativeStart, InitialStateSpec};
@@ -157,77 +158,19 @@ impl DerivativeKind for Homogeneous {
         let (mode, ts) = ctx.timing(self.sample_time)?;
         let disc = ctx.discretization(self.sample_time, self.discretization, DISCRETIZATIONS)?;
         let filter_order = self.filter_order.unwrap_or(0);
-        let total = self.order + filter_order;
-        if total > MAX_TOTAL_ORDER || self.order == 0 {
-            let (key, max) = if self.order == 0 || self.order > MAX_TOTAL_ORDER {
-                ("order", MAX_TOTAL_ORDER)
-            } else {
-                ("filter_order", MAX_TOTAL_ORDER - self.order)
-            };
-            let value = if key == "order" {
-                self.order
-            } else {
-                filter_order
-            };
-            return Err(ScenarioError::new(
-                ctx.at(key),
-                format!(
-                    "must be in {}..={max}, got {value} (order + filter_order <= {MAX_TOTAL_ORDER}: \
-                     the gain table ends at order 7)",
-                    if key == "order" { 1 } else { 0 }
-                ),
-            ));
+        // An order outside the block's range is refused by the block below (with the valid
+        // range); size the start within it.
+        let total = (self.order.clamp(1, MAX_TOTAL_ORDER))
+            .saturating_add(filter_order)
+            .min(MAX_TOTAL_ORDER);
+        if let Some(given) = &self.lambdas {
+            for (i, v) in given.iter().enumerate() {
+                finite(&format!("{}[{i}]", ctx.at("lambdas")), *v)?;
+            }
         }
-        if self.mu.is_some() && self.r.is_none() {
-            return Err(ScenarioError::new(
-                ctx.at("mu"),
-                "needs `r`: the uniform term scales the equal eigenvalues -r |sigma|^(-1/(N+1))",
-            ));
-        }
-        let gains =
-            match (self.lipschitz, self.r) {
-                (Some(lipschitz), None) => {
-                    let lambdas = match &self.lambdas {
-                        None => None,
-                        Some(given) => {
-                            if given.len() != total + 1 {
-                                return Err(ScenarioError::new(
-                                    ctx.at("lambdas"),
-                                    format!(
-                                        "must have order + filter_order + 1 = {} entries \
-                                     (lambda_0 .. lambda_{total}), got {}",
-                                        total + 1,
-                                        given.len()
-                                    ),
-                                ));
-                            }
-                            let mut l = [0.0; MAX_TOTAL_ORDER + 1];
-                            for (i, v) in given.iter().enumerate() {
-                                l[i] = finite(&format!("{}[{i}]", ctx.at("lambdas")), *v)?;
-                            }
-                            Some(l)
-                        }
-                    };
-                    HomogeneousGains::Levant { lipschitz, lambdas }
-                }
-                (None, Some(r)) => {
-                    if self.lambdas.is_some() {
-                        return Err(ScenarioError::new(
-                            ctx.at("lambdas"),
-                            "applies to Levant's gains (with `lipschitz`); `r` sets every gain",
-                        ));
-                    }
-                    match self.mu {
-                        None => HomogeneousGains::Eigenvalue { r },
-                        Some(mu) => HomogeneousGains::Uniform { r, mu },
-                    }
-                }
-                _ => return Err(ScenarioError::new(
-                    ctx.path,
-                    "give either `lipschitz` (Levant's gains, k_j = lambda_(N-j) L^((j+1)/(N+1))) \
-                     or `r` (equal eigenvalues, k_j = C(N+1, j+1) r^(j+1)), not both",
-                )),
-            };
+        let gains = self.gain_rule(total).map_err(|(key, message)| {
+            ScenarioError::new(key.map_or(ctx.path.to_string(), |k| ctx.at(k)), message)
+        })?;
         let len = total + 1;
         let names = format!(
             "order + filter_order + 1: w_1 … w_{filter_order}, z0 … z{}",
@@ -276,54 +219,46 @@ impl DerivativeKind for Homogeneous {
     /// `|f^(n+1)| ≤ L`), Routh–Hurwitz of the linear error system at `d = 0` (necessary and
     /// sufficient), and no published condition between.
     fn conditions(&self, block: &str, _a: &AssumptionsSpec, out: &mut Vec<CheckRow>) {
-        let n_f = self.filter_order.unwrap_or(0);
-        let total = self.order + n_f;
+        let filter_order = self.filter_order.unwrap_or(0);
+        let total = self.order.saturating_add(filter_order);
         let degree = self.degree.unwrap_or(-1.0);
-        if total > MAX_TOTAL_ORDER || self.order == 0 {
+        if total > MAX_TOTAL_ORDER {
             return;
         }
-        // k_0 … k_N as the block builds them.
-        let gains: Vec<f64> = match (self.lipschitz, self.r, &self.lambdas) {
-            (Some(l), None, given) => {
-                let table = levant_lambdas(total).expect("total order checked above");
-                let lambdas: Vec<f64> = given.clone().unwrap_or_else(|| table[..=total].to_vec());
-                if lambdas.len() != total + 1 {
-                    return;
-                }
-                if degree == -1.0 {
-                    let published = given.is_none();
-                    out.push(CheckRow {
-                        block: block.to_string(),
-                        id: "levant_table".into(),
-                        inequality: "lambda_0 .. lambda_N are Levant's published set of order N = n + n_f (Levant 2003; Levant & Livne 2020): with L >= |f^(n+1)| the differentiator is exact".into(),
-                        verdict: if published { "holds" } else { "not_checkable" }.into(),
-                        lhs: None,
-                        rhs: None,
-                        margin: None,
-                        note: if published {
-                            format!("the table of order {total}; L = {l} (the signal_bound row compares it with a study's signal)")
-                        } else {
-                            "given lambdas: no published condition certifies them".into()
-                        },
-                        kind: kind_of("levant_table").to_string(),
-                    });
-                }
-                (0..=total)
-                    .map(|j| {
-                        lambdas[total - j]
-                            * slidemode_core::math::powf(l, (j + 1) as f64 / (total + 1) as f64)
-                    })
-                    .collect()
-            }
-            (None, Some(r), None) => (0..=total)
-                .map(|j| {
-                    let c =
-                        (0..j + 1).fold(1.0, |a, i| a * (total + 1 - i) as f64 / (i + 1) as f64);
-                    c * r.powi(j as i32 + 1)
-                })
-                .collect(),
-            _ => return,
+        // k_0 … k_N from the block itself (the discretization does not change them).
+        let Ok(rule) = self.gain_rule(total) else {
+            return;
         };
+        let Ok(built) = HomogeneousBlock::new(HomogeneousDifferentiatorParams {
+            order: self.order,
+            filter_order,
+            degree,
+            gains: rule,
+            sample_time: 1.0,
+            discretization: Discretization::ExplicitEuler,
+            initial_state: [0.0; MAX_TOTAL_ORDER + 1],
+        }) else {
+            return;
+        };
+        let gains = built.gains()[..=total].to_vec();
+        if let (HomogeneousGains::Levant { lipschitz: l, .. }, true) = (rule, degree == -1.0) {
+            let published = self.lambdas.is_none();
+            out.push(CheckRow {
+                block: block.to_string(),
+                id: "levant_table".into(),
+                inequality: "lambda_0 .. lambda_N are Levant's published set of order N = n + n_f (Levant 2003; Levant & Livne 2020): with L >= |f^(n+1)| the differentiator is exact".into(),
+                verdict: if published { "holds" } else { "not_checkable" }.into(),
+                lhs: None,
+                rhs: None,
+                margin: None,
+                note: if published {
+                    format!("the table of order {total}; L = {l} (the signal_bound row compares it with a study's signal)")
+                } else {
+                    "given lambdas: no published condition certifies them".into()
+                },
+                kind: kind_of("levant_table").to_string(),
+            });
+        }
         if degree == 0.0 {
             let (hurwitz, smallest) = routh_hurwitz(&gains);
             let c = Condition {
@@ -347,6 +282,67 @@ impl DerivativeKind for Homogeneous {
                 note: "no published gain condition covers -1 < d < 0; Levant's table and the equal-eigenvalue gains are checked numerically for d = -1, -0.75, -0.5, -0.25, 0 and N <= 7 (crates/slidemode-core/tests/homogeneous_family.rs), and by homogeneous approximation gains Hurwitz at d = 0 stabilize d near 0".into(),
                 kind: kind_of("homogeneous_degree").to_string(),
             });
+        }
+    }
+}
+
+impl Homogeneous {
+    /// The gain rule the keys give, for orders `total = n + n_f`; an error names its key
+    /// (`None`: the section) and says what would be valid.
+    fn gain_rule(
+        &self,
+        total: usize,
+    ) -> Result<HomogeneousGains<f64>, (Option<&'static str>, String)> {
+        if self.mu.is_some() && self.r.is_none() {
+            return Err((
+                Some("mu"),
+                "needs `r`: the uniform term scales the equal eigenvalues -r |sigma|^(-1/(N+1))"
+                    .into(),
+            ));
+        }
+        match (self.lipschitz, self.r) {
+            (Some(lipschitz), None) => {
+                let lambdas = match &self.lambdas {
+                    None => None,
+                    Some(given) if given.len() != total + 1 => {
+                        return Err((
+                            Some("lambdas"),
+                            format!(
+                                "must have order + filter_order + 1 = {} entries \
+                                 (lambda_0 .. lambda_{total}), got {}",
+                                total + 1,
+                                given.len()
+                            ),
+                        ))
+                    }
+                    Some(given) => {
+                        let mut l = [0.0; MAX_TOTAL_ORDER + 1];
+                        for (slot, v) in l.iter_mut().zip(given) {
+                            *slot = *v;
+                        }
+                        Some(l)
+                    }
+                };
+                Ok(HomogeneousGains::Levant { lipschitz, lambdas })
+            }
+            (None, Some(r)) => {
+                if self.lambdas.is_some() {
+                    return Err((
+                        Some("lambdas"),
+                        "applies to Levant's gains (with `lipschitz`); `r` sets every gain".into(),
+                    ));
+                }
+                Ok(match self.mu {
+                    None => HomogeneousGains::Eigenvalue { r },
+                    Some(mu) => HomogeneousGains::Uniform { r, mu },
+                })
+            }
+            _ => Err((
+                None,
+                "give either `lipschitz` (Levant's gains, k_j = lambda_(N-j) L^((j+1)/(N+1))) \
+                 or `r` (equal eigenvalues, k_j = C(N+1, j+1) r^(j+1)), not both"
+                    .into(),
+            )),
         }
     }
 }
