@@ -140,14 +140,43 @@ class Run:
     scenario: dict[str, Any]
     units: dict[str, str] = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        """One line: the scenario, its horizon, the record's size and each output's RMS error."""
+        name = self.metrics.get("scenario", "?")
+        window = self.metrics.get("window") or [0.0, 0.0]
+        columns = len(self.timeseries.columns)
+        errors = self.metrics.get("errors") or {}
+        shown = ", ".join(
+            f"rms {k} {v['rms']:.4g} {(self.metrics.get('units') or {}).get(f'output.{k}.rms', '')}".rstrip()
+            for k, v in list(errors.items())[:3]
+            if isinstance(v, dict) and isinstance(v.get("rms"), (int, float))
+        )
+        more = f" (+{len(errors) - 3} more)" if len(errors) > 3 else ""
+        return (
+            f"Run({name!r}, t = {window[0]:g}..{window[1]:g} s, {len(self.timeseries)} rows x {columns} columns"
+            + (f"; {shown}{more}" if shown else "")
+            + ")"
+        )
+
     def plot(self):
-        """A matplotlib figure: outputs against references, and the applied inputs."""
-        import matplotlib.pyplot as plt
+        """A matplotlib figure: outputs against references, their errors, and the applied inputs.
+
+        Needs matplotlib (``pip install .[plot]``)."""
+        try:
+            import matplotlib.pyplot as plt
+        except ImportError:
+            raise ImportError(
+                "Run.plot() draws with matplotlib, which is not installed: pip install 'slidemode[plot]' "
+                "(or pip install matplotlib)"
+            ) from None
 
         df = self.timeseries
+        if df.empty:
+            raise ValueError("this run kept no time series (outputs left out \"timeseries\"): nothing to plot")
         outputs = [c for c in df.columns if c.startswith("output.")]
+        errors = [c for c in df.columns if c.startswith("error.")]
         inputs = [c for c in df.columns if c.startswith("input.")]
-        panels = len(outputs) + (1 if inputs else 0)
+        panels = len(outputs) + (1 if errors else 0) + (1 if inputs else 0)
         fig, axes = plt.subplots(max(panels, 1), 1, sharex=True, figsize=(8, 2.6 * max(panels, 1)))
         axes = np.atleast_1d(axes)
         for ax, c in zip(axes, outputs):
@@ -158,8 +187,15 @@ class Run:
                 ax.plot(df["time"], df[ref], "--", color="0.3", label="reference")
             ax.set_ylabel(f"{name} [{self.units.get(c, '')}]")
             ax.legend(loc="best", framealpha=0.6)
-        if inputs:
+        if errors:
             ax = axes[len(outputs)]
+            for c in errors:
+                ax.plot(df["time"], df[c], label=c.split(".", 1)[1])
+            ax.axhline(0.0, color="0.6", linewidth=0.8)
+            ax.set_ylabel(f"error [{self.units.get(errors[0], '')}]")
+            ax.legend(loc="best", framealpha=0.6)
+        if inputs:
+            ax = axes[len(outputs) + (1 if errors else 0)]
             for c in inputs:
                 ax.plot(df["time"], df[c], label=c.split(".", 1)[1])
             ax.set_ylabel(f"input [{self.units.get(inputs[0], '')}]")
@@ -404,11 +440,17 @@ def relative(fraction: float) -> Distribution:
     return Distribution("relative", (fraction,))
 
 
-def _sweep_text(parameters: Mapping[str, Any], runs: Optional[int], seed: int) -> str:
+def _sweep_text(
+    parameters: Mapping[str, Any], runs: Optional[int], seed: int, common_draws: Optional[bool] = None
+) -> str:
     lines = []
     if runs is not None:
         lines.append(f"runs = {int(runs)}")
     lines.append(f"seed = {int(seed)}")
+    if common_draws is not None:
+        if not isinstance(common_draws, bool):
+            raise TypeError(f"common_draws must be True or False, not {common_draws!r}")
+        lines.append(f"common_draws = {'true' if common_draws else 'false'}")
     for key, spec in parameters.items():
         lines.append("")
         lines.append("[[parameter]]")
@@ -472,6 +514,7 @@ def sweep(
     chunk_size: Optional[int] = None,
     threads: int = 0,
     plant: Optional[Union["Plant", CallablePlant]] = None,
+    common_draws: Optional[bool] = None,
 ) -> pd.DataFrame:
     """Runs a sweep and returns the rows of ``summary.csv`` as a DataFrame.
 
@@ -486,6 +529,9 @@ def sweep(
     :class:`Plant`, or a :class:`CallablePlant` with a compiled right-hand side) replaces the
     scenario's ``[plant]`` table; its parameters are key paths (``"plant.parameters.m"``). On
     Dask, a compiled plant must be an ``@njit`` function: each worker compiles its own.
+    ``common_draws`` is the sweep file's key: ``True`` (the default with ``runs``) gives every
+    grid point the same draws and noise seeds (common random numbers), ``False`` draws afresh
+    for every run.
     """
     text = _scenario_text(scenario)
     native = None
@@ -493,7 +539,7 @@ def sweep(
         text, native = _sweep_plant(text, plant, client)
     args = native[0] if native is not None else None
     sets = _assignments(overrides)
-    sweep_text = _sweep_text(parameters, runs, seed)
+    sweep_text = _sweep_text(parameters, runs, seed, common_draws)
     if client is None:
         csv = _call(_native.sweep, text, sets, sweep_text, int(threads), args)
     else:

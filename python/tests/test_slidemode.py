@@ -141,6 +141,30 @@ def test_sweeps_match_the_cli_row_for_row(tmp_path):
         pd.testing.assert_frame_equal(table, slidemode.read_summary(out / "summary.csv"))
 
 
+def test_sweep_common_draws_as_the_cli(tmp_path):
+    path = ROOT / "scenarios/pendulum_pd.toml"
+    fresh = slidemode.sweep(path, GRID, runs=3, seed=5, overrides=SHORT, common_draws=False)
+    common = slidemode.sweep(path, GRID, runs=3, seed=5, overrides=SHORT, common_draws=True)
+    # Common draws repeat the masses and the noise seeds at both grid points; fresh ones do not.
+    pd.testing.assert_frame_equal(common, slidemode.sweep(path, GRID, runs=3, seed=5, overrides=SHORT))
+    assert np.array_equal(common["plant.mass"][:3].to_numpy(), common["plant.mass"][3:].to_numpy())
+    assert not np.any(fresh["plant.mass"][:3].to_numpy() == fresh["plant.mass"][3:].to_numpy())
+    assert fresh["seed"].nunique() == 6
+    with pytest.raises(TypeError, match="common_draws must be True or False"):
+        slidemode.sweep(path, GRID, runs=3, overrides=SHORT, common_draws="yes")
+    if CLI:
+        sweep_file = tmp_path / "sweep.toml"
+        sweep_file.write_text(
+            "runs = 3\nseed = 5\ncommon_draws = false\n[[parameter]]\nkey = \"controller.law.kp[0]\"\n"
+            "values = [60.0, 110.0]\n[[parameter]]\nkey = \"plant.mass\"\nrelative = 0.2\n"
+            "[set]\n\"simulation.duration\" = 0.5\n\"metrics.final_window\" = 0.2\n"
+        )
+        out = tmp_path / "out"
+        done = cli("sweep", str(path), "--sweep", str(sweep_file), "--out", str(out), "--quiet")
+        assert done.returncode == 0, done.stderr
+        pd.testing.assert_frame_equal(fresh, slidemode.read_summary(out / "summary.csv"))
+
+
 def test_a_failing_variant_is_a_row():
     table = slidemode.sweep(
         ROOT / "scenarios/pendulum_pd.toml",
@@ -197,7 +221,26 @@ def test_run_plot_draws_outputs_and_inputs():
     matplotlib = pytest.importorskip("matplotlib")
     matplotlib.use("Agg")
     fig = slidemode.run(ROOT / "scenarios/pendulum_pd.toml", overrides=SHORT).plot()
-    assert len(fig.axes) == 2
+    # theta against its reference, the error, the torque.
+    assert len(fig.axes) == 3
+    assert fig.axes[1].get_ylabel() == "error [rad]"
+
+
+def test_run_plot_without_matplotlib_says_how_to_get_it(monkeypatch):
+    result = slidemode.run(ROOT / "scenarios/pendulum_pd.toml", overrides=SHORT)
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    monkeypatch.setitem(sys.modules, "matplotlib.pyplot", None)
+    with pytest.raises(ImportError, match=r"slidemode\[plot\]"):
+        result.plot()
+
+
+def test_a_run_reads_in_one_line():
+    result = slidemode.run(ROOT / "scenarios/pendulum_pd.toml", overrides=SHORT)
+    text = repr(result)
+    assert "\n" not in text
+    rms = result.metrics["errors"]["theta"]["rms"]
+    assert text.startswith("Run('pendulum_pd', t = 0..0.5 s, "), text
+    assert f"rms theta {rms:.4g} rad" in text, text
 
 
 def pendulum_rhs(t, x, u, w):

@@ -356,8 +356,12 @@ fn run(
     // folder; a diverged closed loop is committed with its files up to the divergence
     // (metrics.json says so) for the user to inspect.
     let staging = output::Staging::new(out, force, &[file])?;
-    let count = run_into_folder(file, out, staging, &text, &name, job, &mut bar, outputs)?;
+    let (count, summary) =
+        run_into_folder(file, out, staging, &text, &name, job, &mut bar, outputs)?;
     if !quiet {
+        for line in summary {
+            eprintln!("{}", printable(&line));
+        }
         eprintln!(
             "wrote {count} files to {}",
             printable(&out.display().to_string())
@@ -417,7 +421,7 @@ fn run_into_folder(
     job: Job,
     bar: &mut progress::Bar,
     outputs: &[OutputKind],
-) -> Result<usize, Failure> {
+) -> Result<(usize, Vec<String>), Failure> {
     let wants = |k: OutputKind| outputs.contains(&k);
     let mut diverged: Option<(String, slidemode_sim::DivergenceError)> = None;
     let result = match job {
@@ -512,12 +516,16 @@ fn run_into_folder(
     }
     let count = staging.len();
     staging.commit().map_err(Failure::Io)?;
+    let summary = match &result {
+        JobOutput::ClosedLoop(r) => r.metrics.summary_lines(),
+        _ => Vec::new(),
+    };
     match diverged {
         Some((message, _)) => Err(Failure::Diverged(format!(
             "{message}\n(wrote {count} files up to the divergence to {})",
             out.display()
         ))),
-        None => Ok(count),
+        None => Ok((count, summary)),
     }
 }
 

@@ -174,13 +174,13 @@ impl Staging {
         staging.clean_leftovers(&parent, &name);
         let occupied = fs::read_dir(&target).is_ok_and(|mut d| d.next().is_some());
         if target.exists() && !target.is_dir() {
-            return Err(Failure::Scenario(format!(
+            return Err(Failure::Io(format!(
                 "--out {}: exists and is not a folder",
                 target.display()
             )));
         }
         if occupied && !force {
-            return Err(Failure::Scenario(format!(
+            return Err(Failure::Io(format!(
                 "--out {}: the folder exists and holds files (an earlier run?); pass --force to \
                  replace it whole, or choose another folder",
                 target.display()

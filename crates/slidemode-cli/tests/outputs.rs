@@ -28,7 +28,7 @@ fn an_existing_folder_is_refused_unless_forced_and_then_replaced_whole() {
     assert!(run(&out, &[]).status.success());
     std::fs::write(out.join("estimates.png"), b"stale").unwrap();
     let o = run(&out, &[]);
-    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(o.status.code(), Some(1), "an output problem is I/O");
     assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
     assert!(
         out.join("estimates.png").exists(),
@@ -134,7 +134,7 @@ fn dead_writers_leftovers_are_cleaned_and_a_moved_aside_run_restored() {
     let out = dir.join("run");
     let o = run(&out, &[]);
     // The earlier run is back in place, whole, so this writer needs --force.
-    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(o.status.code(), Some(1));
     assert_eq!(names(&out), ["metrics.json"]);
     assert_eq!(names(&dir), ["run"]);
     let _ = std::fs::remove_dir_all(&dir);

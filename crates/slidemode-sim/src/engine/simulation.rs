@@ -69,6 +69,49 @@ impl Metrics {
         json
     }
 
+    /// One line per output channel for a run's summary: the RMS and steady errors and the time
+    /// to the band, or why there is none (no band; the steady error above the band; the error
+    /// outside the band at the window's end).
+    pub fn summary_lines(&self) -> Vec<String> {
+        let unit = |name: &str| {
+            self.units
+                .get(&format!("output.{name}.rms"))
+                .filter(|u| u.as_str() != "-")
+                .map_or(String::new(), |u| format!(" {u}"))
+        };
+        self.errors
+            .iter()
+            .map(|(name, e)| {
+                let u = unit(name);
+                let band = match (self.band, e.time_to_band, e.settling_time) {
+                    (None, _, _) => "no band (set metrics.band for the time to band)".to_string(),
+                    (Some(b), Some(t), Some(s)) => {
+                        format!(
+                            "in the band ±{b}{u} at {} s, settled from {} s",
+                            digits(t),
+                            digits(s)
+                        )
+                    }
+                    (Some(b), _, _) if e.steady_state_max_abs > b => format!(
+                        "never settles in the band ±{b}{u}: the steady error reaches {}{u} \
+                         (metrics.band below the steady error)",
+                        digits(e.steady_state_max_abs)
+                    ),
+                    (Some(b), Some(t), None) => format!(
+                        "in the band ±{b}{u} at {} s, outside it again at the window's end",
+                        digits(t)
+                    ),
+                    (Some(b), None, _) => format!("never in the band ±{b}{u}"),
+                };
+                format!(
+                    "{name}: RMS error {}{u}, steady max |e| {}{u}; {band}",
+                    digits(e.rms),
+                    digits(e.steady_state_max_abs)
+                )
+            })
+            .collect()
+    }
+
     /// Every metric flattened to `output.<channel>.<metric>` / `input.<channel>.<metric>`, in a
     /// fixed order (channel name, then the metric's place in `metrics.json`): the columns of a
     /// sweep's summary.
@@ -685,4 +728,28 @@ pub(crate) fn accumulate<L: Pipeline>(
         steps_info,
         plant_projections,
     })
+}
+
+/// `x` to four significant digits, in plain notation between 1e-3 and 1e5.
+fn digits(x: f64) -> String {
+    let magnitude = x.abs();
+    if x == 0.0 || !x.is_finite() {
+        format!("{x}")
+    } else if (1e-3..1e5).contains(&magnitude) {
+        // Decimals for four significant digits (no platform log10: the sources that compute a
+        // run call none).
+        let mut decimals = 3_usize;
+        let mut scaled = magnitude;
+        while scaled >= 10.0 && decimals > 0 {
+            scaled /= 10.0;
+            decimals -= 1;
+        }
+        while scaled < 1.0 {
+            scaled *= 10.0;
+            decimals += 1;
+        }
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.3e}")
+    }
 }

@@ -41,8 +41,58 @@ pub(crate) fn deserialize_table<T: serde::de::DeserializeOwned>(
             }
             _ => {}
         }
+        let message = hinted(&path, message);
         ScenarioError::new(path, message)
     })
+}
+
+/// serde's message with what would fix it: the closest valid name to an unknown one ("did you
+/// mean"), and the list form of a number written where a list is expected.
+pub(crate) fn hinted(path: &str, message: String) -> String {
+    if let Some(suggestion) = closest_valid(&message) {
+        return format!("{message}; did you mean `{suggestion}`?");
+    }
+    let scalar = ["invalid type: floating point `", "invalid type: integer `"]
+        .iter()
+        .find_map(|prefix| message.strip_prefix(prefix));
+    if let Some(rest) = scalar.filter(|r| r.ends_with("expected a sequence")) {
+        let value = rest.split('`').next().unwrap_or_default();
+        let key = path.rsplit('.').next().unwrap_or(path);
+        let key = key.split('[').next().unwrap_or(key);
+        let each = if key == "initial_state" {
+            "one value per state"
+        } else {
+            "one value per channel"
+        };
+        return format!("{message}; write `{key} = [{value}]` (a list: {each})");
+    }
+    message
+}
+
+/// In "unknown field `x`, expected one of `a`, `b`" (or "unknown variant"), the valid name
+/// nearest `x` when it is near enough to be a typo: within a third of its length in edits, or
+/// `x` a case or separator variant of it.
+fn closest_valid(message: &str) -> Option<String> {
+    let rest = message
+        .strip_prefix("unknown field `")
+        .or_else(|| message.strip_prefix("unknown variant `"))?;
+    let (given, valid) = rest.split_once('`')?;
+    let normalized = |s: &str| s.to_lowercase().replace(['-', ' '], "_");
+    valid
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(|candidate| {
+            let distance = if normalized(candidate) == normalized(given) {
+                0
+            } else {
+                strsim::damerau_levenshtein(given, candidate)
+            };
+            (distance, candidate)
+        })
+        .filter(|(d, c)| *d <= (given.len().max(c.len()) / 3).max(1))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c.to_string())
 }
 
 /// The top-level tables a scenario holds once (`[simulation]`) and the arrays of tables it

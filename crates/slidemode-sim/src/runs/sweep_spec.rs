@@ -7,7 +7,7 @@ use serde::Deserialize;
 use crate::engine::rng::Rng;
 use crate::language::error::ScenarioError;
 use crate::language::overrides::{finite_value, KeyPath};
-use crate::language::parse::key_path;
+use crate::language::parse::{hinted, key_path};
 use crate::runs::batch::Variant;
 use crate::scenario::ScenarioFile;
 
@@ -196,9 +196,10 @@ impl SweepSpec {
                 let raw = err.into_inner().to_string();
                 let message = raw.split("\nin `").next().unwrap_or_default().trim_end();
                 let message = if message.starts_with("unknown field") {
+                    let message = hinted(&path, message.to_string());
                     format!("{message} (a sweep file has runs, seed, common_draws, [set] and [[parameter]] tables of key and one of relative, uniform, normal, values)")
                 } else {
-                    message.to_string()
+                    hinted(&path, message.to_string())
                 };
                 sweep_error(path, message)
             })?;

@@ -47,7 +47,13 @@ pub(crate) fn build_sensor(
                 distribution: kind,
                 sample_time: period,
             } = n.build()?;
-            // Noise is redrawn with its sensor's samples unless it has its own period.
+            // Noise is redrawn with its sensor's samples unless it has its own period; an
+            // error names the key the period came from.
+            let from = if period.is_some() {
+                "sensor.noise.sample_time"
+            } else {
+                "sensor.sample_time"
+            };
             let period = period.or(spec.sample_time).ok_or_else(|| {
                 err(
                     "sensor.noise.sample_time",
@@ -57,7 +63,7 @@ pub(crate) fn build_sensor(
             })?;
             Some(Noise {
                 kind,
-                period_steps: steps_of("sensor.noise.sample_time", period, dt)?,
+                period_steps: steps_of(from, period, dt)?,
                 streams: (0..ny).map(|i| Rng::new(seed, i as u64)).collect(),
                 held: vec![0.0; ny],
             })
