@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import sys
 from typing import Any, Mapping, Optional, Sequence, Union
 
@@ -54,7 +55,8 @@ def from_control(
     """A python-control system as a slidemode plant (pass it as ``plant=`` to :func:`run`).
 
     - A continuous ``control.StateSpace`` becomes the built-in ``state_space`` plant (compiled,
-      SIMD lanes in sweeps; its signals are named ``x1…``, ``u1…``, ``y1…``, ``d1…``): ``A``,
+      SIMD lanes in sweeps; its signals take the system's state, input and output labels when
+      they are names, ``states=["x", "v"]``, else ``x1…``, ``u1…``, ``y1…``, ``d1…``): ``A``,
       ``B``, ``C``, ``D`` as they are; the inputs named in ``disturbances`` become its
       disturbance channels (``E``: their columns of ``B``), else ``E = B``.
     - A continuous ``control.NonlinearIOSystem`` (``nlsys``) becomes a
@@ -107,7 +109,24 @@ def _state_space(sys: Any, x0: list[float], controls: list[int], channels: list[
         if np.any(d[:, channels] != 0.0):
             raise ValueError("disturbances: slidemode's state_space plant has no feedthrough of a disturbance (D of those inputs must be 0)")
         table["e"] = _rows(b[:, channels])
+    inputs = list(sys.input_labels)
+    for key, labels in (
+        ("states", list(sys.state_labels)),
+        ("inputs", [inputs[i] for i in controls]),
+        ("outputs", list(sys.output_labels)),
+        ("disturbances", [inputs[i] for i in channels]),
+    ):
+        names = _names(labels)
+        if names:
+            table[key] = names
     return Plant(table)
+
+
+def _names(labels: list[str]) -> Optional[list[str]]:
+    """The labels when every one is a slidemode name (python-control's defaults ``x[0]`` are not:
+    the plant keeps ``x1 …`` then)."""
+    valid = all(re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", label) for label in labels)
+    return labels if valid and len(set(labels)) == len(labels) else None
 
 
 def _state_outputs(sys: Any, outputs: Optional[Sequence[Union[int, str]]]) -> list[int]:

@@ -128,6 +128,24 @@ def test_the_linear_model_of_a_state_space_plant_from_python_control_is_the_syst
     )
 
 
+def test_a_labelled_state_space_system_keeps_its_names():
+    a, b = [[0.0, 1.0], [-20.0, -0.5]], [[0.0], [1.0]]
+    named = ct.ss(a, b, [[1.0, 0.0]], [[0.0]], states=["x", "v"], inputs=["F"], outputs=["position"])
+    plant = slidemode.from_control(named, initial_state=[0.05, 0.0])
+    assert plant.table["states"] == ["x", "v"] and plant.table["outputs"] == ["position"]
+    assert plant.table["inputs"] == ["F"]
+    s = scenario()
+    s["plant"] = plant.table
+    s["controller"].pop("input_gain")
+    labelled = slidemode.run(s).timeseries
+    assert "output.position" in labelled and "state.v" in labelled and "input.F" in labelled
+    # python-control's default labels (x[0], ...) are not names: x1 ..., y1 ... then.
+    s["plant"] = slidemode.from_control(ct.ss(a, b, [[1.0, 0.0]], [[0.0]]), initial_state=[0.05, 0.0]).table
+    assert "states" not in s["plant"]
+    plain = slidemode.run(s).timeseries
+    assert np.array_equal(labelled["output.position"].to_numpy(), plain["output.y1"].to_numpy())
+
+
 def mass_spring_damper_nlsys(**kw):
     def updfcn(t, x, u, params):
         return [x[1], (u[0] + u[1] - params["k"] * x[0] - params["c"] * x[1]) / params["m"]]

@@ -14,7 +14,7 @@
 //!
 //! Row-major slices; at most [`MAX_STATES`] states and [`MAX_CHANNELS`] inputs, outputs and
 //! disturbances (fixed storage: the crate allocates nothing). Signals are named `x1 …`,
-//! `u1 …`, `y1 …`, `d1 …` and unitless. Equilibria solve `A x* + B u* + E d* = 0`; the
+//! `u1 …`, `y1 …`, `d1 …` and unitless unless [`StateSpace::with_channels`] names them. Equilibria solve `A x* + B u* + E d* = 0`; the
 //! linearization is the plant itself. The output rate is `C (A x + B u)`: it leaves out `C E d`
 //! (the trait's rate does not see the disturbance) and is not defined with a feedthrough `D ≠ 0`
 //! (it would need `u̇`), which [`StateSpace::has_feedthrough`] reports so that a simulator can
@@ -67,6 +67,21 @@ pub struct StateSpace<T: Real> {
     c: [T; MAX_CHANNELS * MAX_STATES],
     d: [T; MAX_CHANNELS * MAX_CHANNELS],
     feedthrough: bool,
+    /// The channels' names and units: states, inputs, outputs, disturbances.
+    channels: [&'static [SignalInfo]; 4],
+}
+
+/// Names and units of a [`StateSpace`]'s channels; `None` keeps `x1 …`, `u1 …`, `y1 …`, `d1 …`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Channels {
+    /// `n` entries.
+    pub states: Option<&'static [SignalInfo]>,
+    /// `m` entries.
+    pub inputs: Option<&'static [SignalInfo]>,
+    /// `p` entries.
+    pub outputs: Option<&'static [SignalInfo]>,
+    /// `q` entries.
+    pub disturbances: Option<&'static [SignalInfo]>,
 }
 
 macro_rules! names {
@@ -137,6 +152,7 @@ impl<T: Real> StateSpace<T> {
             c: [zero; MAX_CHANNELS * MAX_STATES],
             d: [zero; MAX_CHANNELS * MAX_CHANNELS],
             feedthrough: false,
+            channels: [&X[..n], &U[..m], &Y[..outputs], &D[..q]],
         };
         copy("a", p.a, n * n, &mut s.a)?;
         copy("b", p.b, n * m, &mut s.b)?;
@@ -147,6 +163,29 @@ impl<T: Real> StateSpace<T> {
             s.feedthrough = s.d[..outputs * m].iter().any(|v| *v != zero);
         }
         Ok(s)
+    }
+
+    /// Names the channels (each table as long as its dimension).
+    pub fn with_channels(mut self, channels: Channels) -> Result<Self, ParamError> {
+        let given = [
+            ("states", channels.states, self.n),
+            ("inputs", channels.inputs, self.m),
+            ("outputs", channels.outputs, self.p),
+            ("disturbances", channels.disturbances, self.q),
+        ];
+        for (slot, (name, table, expected)) in self.channels.iter_mut().zip(given) {
+            if let Some(table) = table {
+                if table.len() != expected {
+                    return Err(ParamError::WrongLength {
+                        name,
+                        expected,
+                        found: table.len(),
+                    });
+                }
+                *slot = table;
+            }
+        }
+        Ok(self)
     }
 
     /// Whether `D ≠ 0` (the output rate then needs `u̇`, which the plant does not have).
@@ -162,16 +201,16 @@ impl<T: Real> StateSpace<T> {
 
 impl<T: Real> Plant<T> for StateSpace<T> {
     fn states(&self) -> &'static [SignalInfo] {
-        &X[..self.n]
+        self.channels[0]
     }
     fn inputs(&self) -> &'static [SignalInfo] {
-        &U[..self.m]
+        self.channels[1]
     }
     fn outputs(&self) -> &'static [SignalInfo] {
-        &Y[..self.p]
+        self.channels[2]
     }
     fn disturbances(&self) -> &'static [SignalInfo] {
-        &D[..self.q]
+        self.channels[3]
     }
     fn rhs(&self, _t: T, x: &[T], u: &[T], w: &[T], dx: &mut [T]) {
         let (n, m, q) = (self.n, self.m, self.q);

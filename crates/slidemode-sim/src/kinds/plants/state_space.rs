@@ -9,7 +9,10 @@ use crate::language::error::ScenarioError;
 use crate::language::keys::KeyDoc;
 use crate::kinds::registry::generated_keys;
 use crate::engine::lane_blocks::same;
-use slidemode_plants::{StateSpace, StateSpaceParams};
+use super::equations::syntax::is_name;
+use super::signal_tables::intern;
+use slidemode_plants::state_space::Channels;
+use slidemode_plants::{SignalInfo, StateSpace, StateSpaceParams};
 
 /// `[plant] kind = "state_space"`: P7, `ẋ = A x + B u + E d`, `y = C x + D u`; matrices as
 /// arrays of rows.
@@ -30,6 +33,89 @@ pub struct StateSpaceSpec {
     pub d: Option<Vec<Vec<f64>>>,
     /// `x(0)`, n entries.
     pub initial_state: Vec<f64>,
+    /// Names of the n states: a letter or `_`, then letters, digits or `_` (default `x1 …`).
+    #[serde(default)]
+    pub states: Option<Vec<String>>,
+    /// Units of the n states, e.g. `"m/s"` (default `-`).
+    #[serde(default)]
+    pub state_units: Option<Vec<String>>,
+    /// Names of the m inputs (default `u1 …`).
+    #[serde(default)]
+    pub inputs: Option<Vec<String>>,
+    /// Units of the m inputs (default `-`).
+    #[serde(default)]
+    pub input_units: Option<Vec<String>>,
+    /// Names of the p outputs (default `y1 …`).
+    #[serde(default)]
+    pub outputs: Option<Vec<String>>,
+    /// Units of the p outputs (default `-`).
+    #[serde(default)]
+    pub output_units: Option<Vec<String>>,
+    /// Names of the q disturbances (default `d1 …`).
+    #[serde(default)]
+    pub disturbances: Option<Vec<String>>,
+    /// Units of the q disturbances (default `-`).
+    #[serde(default)]
+    pub disturbance_units: Option<Vec<String>>,
+}
+
+/// The names and units of one group of channels (`states`/`state_units`, ...), `count` of
+/// them, checked: names are identifiers and distinct, units printable ASCII without `[`, `]`,
+/// `,` or `"` (they land in CSV headers `x [m]`). `None` when neither key is given.
+fn channel_table(
+    (names_key, units_key, prefix): (&str, &str, &str),
+    names: Option<&[String]>,
+    units: Option<&[String]>,
+    count: usize,
+) -> Result<Option<&'static [SignalInfo]>, ScenarioError> {
+    if names.is_none() && units.is_none() {
+        return Ok(None);
+    }
+    for (key, list) in [(names_key, names), (units_key, units)] {
+        if let Some(list) = list.filter(|l| l.len() != count) {
+            return Err(ScenarioError::new(
+                format!("plant.{key}"),
+                format!("has {} entries; the matrices give {count} {names_key}", list.len()),
+            ));
+        }
+    }
+    let names: Vec<String> = match names {
+        Some(given) => {
+            for (i, name) in given.iter().enumerate() {
+                if !is_name(name) {
+                    return Err(ScenarioError::new(
+                        format!("plant.{names_key}[{i}]"),
+                        format!("'{name}' is not a name: a letter or `_`, then letters, digits or `_`"),
+                    ));
+                }
+                if let Some(j) = given[..i].iter().position(|n| n == name) {
+                    return Err(ScenarioError::new(
+                        format!("plant.{names_key}[{i}]"),
+                        format!("'{name}' is already {names_key}[{j}]; every name must be unique"),
+                    ));
+                }
+            }
+            given.to_vec()
+        }
+        None => (1..=count).map(|i| format!("{prefix}{i}")).collect(),
+    };
+    let units: Vec<String> = match units {
+        Some(given) => {
+            for (i, unit) in given.iter().enumerate() {
+                let printable = unit.bytes().all(|b| (b' '..=b'~').contains(&b))
+                    && !unit.contains(['[', ']', ',', '"']);
+                if unit.trim().is_empty() || !printable {
+                    return Err(ScenarioError::new(
+                        format!("plant.{units_key}[{i}]"),
+                        format!("'{unit}' is not a unit: printable ASCII without [ ] , or \" (e.g. \"m/s\", \"N m\"; \"-\" for none)"),
+                    ));
+                }
+            }
+            given.to_vec()
+        }
+        None => Vec::new(),
+    };
+    Ok(Some(intern(&names, &units)))
 }
 
 /// A matrix given as rows, flattened row-major after checking its shape: `rows` rows (when
@@ -134,6 +220,37 @@ fn model<T: Real>(
 }
 
 impl StateSpaceSpec {
+    /// The channels' names and units, for the dimensions of `f`.
+    fn channels(&self, f: &Flat) -> Result<Channels, ScenarioError> {
+        let (n, m, p, q) = f.dims;
+        Ok(Channels {
+            states: channel_table(
+                ("states", "state_units", "x"),
+                self.states.as_deref(),
+                self.state_units.as_deref(),
+                n,
+            )?,
+            inputs: channel_table(
+                ("inputs", "input_units", "u"),
+                self.inputs.as_deref(),
+                self.input_units.as_deref(),
+                m,
+            )?,
+            outputs: channel_table(
+                ("outputs", "output_units", "y"),
+                self.outputs.as_deref(),
+                self.output_units.as_deref(),
+                p,
+            )?,
+            disturbances: channel_table(
+                ("disturbances", "disturbance_units", "d"),
+                self.disturbances.as_deref(),
+                self.disturbance_units.as_deref(),
+                q,
+            )?,
+        })
+    }
+
     /// The matrices, flattened and checked.
     fn flat(&self) -> Result<Flat, ScenarioError> {
         flat(
@@ -153,8 +270,10 @@ impl PlantKind for StateSpaceSpec {
 
     fn build(&self) -> Result<BoxedPlant, ScenarioError> {
         let f = self.flat()?;
+        let channels = self.channels(&f)?;
         Ok(Box::new(
             model(&f, &f.a, &f.b, f.e.as_deref(), &f.c, f.d.as_deref())
+                .and_then(|plant| plant.with_channels(channels))
                 .map_err(super::on_plant)?,
         ))
     }
@@ -178,8 +297,16 @@ impl PlantKind for StateSpaceSpec {
             .map(|s| s.flat().ok())
             .collect::<Option<_>>()?;
         let f: Vec<&Flat> = fs.iter().collect();
-        // The same shapes (and the same E and D given or not) in every run.
+        // The same shapes (and the same E and D given or not) and channels in every run.
         same(&f, |f| (f.dims, f.e.is_some(), f.d.is_some()))?;
+        same(each, |s| {
+            [
+                &s.states, &s.state_units, &s.inputs, &s.input_units, &s.outputs,
+                &s.output_units, &s.disturbances, &s.disturbance_units,
+            ]
+            .map(Clone::clone)
+        })?;
+        let channels = each[0].channels(f[0]).ok()?;
         let lifted = |entries: fn(&Flat) -> &[f64]| -> Vec<T> {
             (0..entries(f[0]).len())
                 .map(|i| lift.gather(&f, |f| entries(f)[i]))
@@ -191,7 +318,9 @@ impl PlantKind for StateSpaceSpec {
         let c = lifted(|f| &f.c);
         let d = f[0].d.is_some().then(|| lifted(|f| f.d.as_deref().unwrap_or(&[])));
         Some(Box::new(
-            model(f[0], &a, &b, e.as_deref(), &c, d.as_deref()).ok()?,
+            model(f[0], &a, &b, e.as_deref(), &c, d.as_deref())
+                .and_then(|plant| plant.with_channels(channels))
+                .ok()?,
         ))
     }
 }
