@@ -17,6 +17,19 @@ pub fn sig4(x: f64) -> String {
     }
 }
 
+/// Why a metric has no value in any finished run, by what the metric needs.
+fn undefined_because(name: &str) -> &'static str {
+    if name.contains(".step_info.") {
+        "no set-point step: python-control's step_info needs a constant reference over the window"
+    } else if name.ends_with(".time_to_band") || name.ends_with(".settling_time") {
+        "the error never stays in metrics.band: no band set, or the band below the steady error"
+    } else if name.ends_with(".high_frequency_power_share") {
+        "no metrics.chattering_cutoff in the scenario"
+    } else {
+        "never defined"
+    }
+}
+
 fn quantile(sorted: &[f64], q: f64) -> f64 {
     let pos = q * (sorted.len() - 1) as f64;
     let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
@@ -48,7 +61,7 @@ pub fn render(
     // The varied keys (sorted, as summary.json lists them), with their range over the runs.
     let _ = writeln!(
         md,
-        "## Parameters\n\n| key | min | max | distinct values |\n|---|---|---|---|"
+        "## Parameters\n\n| key | unit | min | max | distinct values |\n|---|---|---|---|---|"
     );
     let mut keys: Vec<(String, usize)> = spec
         .parameters
@@ -68,20 +81,47 @@ pub fn render(
         xs.sort_by(f64::total_cmp);
         let mut distinct = xs.clone();
         distinct.dedup();
+        let unit = &spec.parameters[*i].unit;
         if let (Some(lo), Some(hi)) = (xs.first(), xs.last()) {
             let _ = writeln!(
                 md,
-                "| `{k}` | {} | {} | {} |",
+                "| `{k}` | {unit} | {} | {} | {} |",
                 sig4(*lo),
                 sig4(*hi),
                 distinct.len()
+            );
+        } else {
+            // Values that are not numbers (a table, a list, a string): each distinct one, in
+            // run order.
+            let mut seen: Vec<String> = Vec::new();
+            for run in 0..table.len() {
+                let text = table.values(run)[*i].to_string();
+                if !seen.contains(&text) {
+                    seen.push(text);
+                }
+            }
+            let shown: Vec<String> = seen
+                .iter()
+                .take(6)
+                .map(|v| format!("`{}`", v.replace('|', "\\|")))
+                .collect();
+            let more = if seen.len() > 6 {
+                format!(", … ({} more)", seen.len() - 6)
+            } else {
+                String::new()
+            };
+            let _ = writeln!(
+                md,
+                "| `{k}` | {unit} | — | — | {}: {}{more} |",
+                seen.len(),
+                shown.join(", ")
             );
         }
     }
     // Every metric over the finished runs (the first finished run's, sorted).
     let _ = writeln!(
         md,
-        "\n## Metrics over the finished runs\n\n| metric | min | 5 % | median | 95 % | max | runs with a value |\n|---|---|---|---|---|---|---|"
+        "\n## Metrics over the finished runs\n\n| metric | unit | min | 5 % | median | 95 % | max | runs with a value |\n|---|---|---|---|---|---|---|---|"
     );
     let ok = |run: usize| table.status(run) == RunStatus::Ok;
     let mut names = (0..table.len())
@@ -98,16 +138,18 @@ pub fn render(
             .filter_map(|(_, v)| v)
             .collect();
         xs.sort_by(f64::total_cmp);
+        let unit = slidemode_plot::sweep::unit(table, name);
         if xs.is_empty() {
             let _ = writeln!(
                 md,
-                "| `{name}` | — | — | — | — | — | 0 (never defined, e.g. a band never reached) |"
+                "| `{name}` | {unit} | — | — | — | — | — | 0 ({}) |",
+                undefined_because(name)
             );
             continue;
         }
         let _ = writeln!(
             md,
-            "| `{name}` | {} | {} | {} | {} | {} | {} |",
+            "| `{name}` | {unit} | {} | {} | {} | {} | {} | {} |",
             sig4(xs[0]),
             sig4(quantile(&xs, 0.05)),
             sig4(quantile(&xs, 0.5)),

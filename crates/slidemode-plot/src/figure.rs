@@ -15,6 +15,8 @@ pub struct Series {
     pub dashed: bool,
     /// Palette index, to keep one colour per quantity across panels; `None`: next in turn.
     pub colour: Option<usize>,
+    /// Drawn as points, not joined (a scatter: runs of a sweep have no order).
+    pub markers: bool,
 }
 
 /// One stacked panel with its own y axis.

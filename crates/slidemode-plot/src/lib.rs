@@ -44,6 +44,7 @@ mod tests {
                         y,
                         dashed: false,
                         colour: None,
+                        markers: false,
                     },
                     Series {
                         label: "r".into(),
@@ -51,6 +52,7 @@ mod tests {
                         y: vec![0.0; 20_000],
                         dashed: true,
                         colour: None,
+                        markers: false,
                     },
                 ],
             }],

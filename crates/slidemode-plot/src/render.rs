@@ -8,7 +8,7 @@ use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 
 use crate::axis;
-use crate::figure::{colours, envelope, Figure, Frame};
+use crate::figure::{colours, envelope, Figure, Frame, Series};
 
 /// The font every PNG text is drawn with.
 const FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
@@ -206,7 +206,14 @@ pub(crate) fn draw<DB: DrawingBackend>(
             let legend = move |(x, y): (i32, i32)| {
                 PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(3))
             };
-            let anno = if s.dashed {
+            let anno = if s.markers {
+                chart
+                    .draw_series(
+                        markers(s, (x0, x1), (y0, y1))
+                            .map(|p| Circle::new(p, 2, colour.mix(0.7).filled())),
+                    )
+                    .map_err(err)?
+            } else if s.dashed {
                 chart
                     .draw_series(DashedLineSeries::new(points, 7, 5, colour.stroke_width(2)))
                     .map_err(err)?
@@ -220,7 +227,10 @@ pub(crate) fn draw<DB: DrawingBackend>(
                     .map_err(err)?
             };
             // Unlabelled series (the overlay's many runs) stay out of the legend.
-            if !s.label.is_empty() {
+            if !s.label.is_empty() && s.markers {
+                anno.label(s.label.as_str())
+                    .legend(move |(x, y)| Circle::new((x + 11, y), 3, colour.filled()));
+            } else if !s.label.is_empty() {
                 anno.label(s.label.as_str()).legend(legend);
             }
         }
@@ -349,7 +359,15 @@ fn inset<DB: DrawingBackend>(
             .into_iter()
             .map(|(t, v)| (t, axis::clamp((y.lo, y.hi), v)))
             .collect();
-        if s.dashed {
+        if s.markers {
+            let colour = RGBColor(r, g, b);
+            chart
+                .draw_series(
+                    markers(s, (t.lo, t.hi), (y.lo, y.hi))
+                        .map(|p| Circle::new(p, 2, colour.filled())),
+                )
+                .map_err(err)?;
+        } else if s.dashed {
             chart
                 .draw_series(DashedLineSeries::new(points, 5, 4, style))
                 .map_err(err)?;
@@ -406,6 +424,19 @@ pub(crate) fn render_svg(fig: &Figure) -> String {
         }
     }
     out
+}
+
+/// Most points a scatter draws; a larger one is thinned evenly (every k-th point).
+const MAX_MARKERS: usize = 20_000;
+
+/// A scatter's finite points inside (clamped to) the axes' ranges, thinned to [`MAX_MARKERS`].
+fn markers(s: &Series, x: (f64, f64), y: (f64, f64)) -> impl Iterator<Item = (f64, f64)> + '_ {
+    let step = s.x.len().div_ceil(MAX_MARKERS).max(1);
+    s.x.iter()
+        .zip(&s.y)
+        .step_by(step)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(move |(a, b)| (axis::clamp(x, *a), axis::clamp(y, *b)))
 }
 
 #[cfg(test)]

@@ -21,6 +21,7 @@ fn series(ts: &TimeSeries, time: &[f64], name: &str, label: &str, dashed: bool) 
         y: ts.column(name)?,
         dashed,
         colour: None,
+        markers: false,
     })
 }
 
@@ -121,7 +122,8 @@ pub fn standard_figures(ts: &TimeSeries, scenario: &str) -> Vec<(String, Figure)
         figure(&format!("{scenario}: tracking errors"), panels),
     ));
 
-    // Controller internals, one panel per (channel, unit), `u` left out (it is in control).
+    // Controller internals, one panel per (channel, unit), `u` left out (it is in control), and
+    // every quantity zero throughout.
     let mut by_panel: BTreeMap<(String, String), Vec<Series>> = BTreeMap::new();
     for c in group("controller") {
         let rest = channel(&c.name);
@@ -131,7 +133,11 @@ pub fn standard_figures(ts: &TimeSeries, scenario: &str) -> Vec<(String, Figure)
         if field == "u" {
             continue;
         }
-        if let Some(s) = series(ts, &time, &c.name, field, false) {
+        // A quantity that is zero throughout (a PD's integral term, a flag never raised) says
+        // nothing a reader needs from a panel: left out.
+        if let Some(s) =
+            series(ts, &time, &c.name, field, false).filter(|s| s.y.iter().any(|v| *v != 0.0))
+        {
             by_panel
                 .entry((ch.to_string(), c.unit.clone()))
                 .or_default()

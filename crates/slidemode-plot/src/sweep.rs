@@ -55,11 +55,16 @@ fn headline(result: &SweepTable) -> Vec<String> {
         .collect()
 }
 
-/// The unit of a metric column, from the unit of its channel in the recorded runs.
-fn unit(result: &SweepTable, column: &str) -> String {
+/// The unit of a metric column (`output.theta.rms`, `output.theta.step_info.peak`), from the
+/// unit of its channel in the recorded runs.
+pub fn unit(result: &SweepTable, column: &str) -> String {
     let mut parts = column.rsplitn(2, '.');
     let metric = parts.next().unwrap_or_default();
     let channel = parts.next().unwrap_or_default();
+    let (channel, step_info) = match channel.strip_suffix(".step_info") {
+        Some(c) => (c, true),
+        None => (channel, false),
+    };
     let base = result
         .records()
         .find_map(|(_, _, r)| {
@@ -74,6 +79,13 @@ fn unit(result: &SweepTable, column: &str) -> String {
     } else {
         base
     };
+    if step_info {
+        return match metric {
+            "rise_time" | "peak_time" | "settling_time" => "s".into(),
+            "overshoot" => "%".into(),
+            _ => u,
+        };
+    }
     match metric {
         "mse" => format!("{u}^2"),
         "ise" | "energy" => format!("{u}^2 s"),
@@ -116,6 +128,18 @@ pub fn sweep_figures(result: &SweepTable) -> Vec<(String, Plot)> {
         for m in &metrics {
             if let Some(f) = histogram(result, m) {
                 out.push((format!("histogram-{m}"), Plot::Lines(f)));
+            }
+        }
+    }
+    // Each drawn parameter against each headline metric, one point per run (runs have no
+    // order: points, never a line), one colour per grid point.
+    if spec.draws() > 1 && !metrics.is_empty() {
+        for (i, p) in spec.parameters.iter().enumerate() {
+            if !matches!(p.distribution, Distribution::Values(_)) {
+                out.push((
+                    format!("scatter-{}", p.key),
+                    Plot::Lines(scatter(result, i, &metrics)),
+                ));
             }
         }
     }
@@ -217,6 +241,7 @@ fn histogram(result: &SweepTable, column: &str) -> Option<Figure> {
             y,
             dashed: false,
             colour: None,
+            markers: false,
         });
     }
     let failed = result.failures().count();
@@ -241,6 +266,59 @@ fn histogram(result: &SweepTable, column: &str) -> Option<Figure> {
         shade: None,
         zoom: None,
     })
+}
+
+/// The metrics against drawn parameter `param`, a point per finished run.
+fn scatter(result: &SweepTable, param: usize, metrics: &[String]) -> Figure {
+    let key = result.spec.parameters[param].key.to_string();
+    let points = grid_points(result);
+    let x: Vec<Option<f64>> = (0..result.len())
+        .map(|run| number_of(&result.values(run)[param]))
+        .collect();
+    let panels: Vec<Panel> = metrics
+        .iter()
+        .map(|m| {
+            let v = result.metric(m);
+            let series = points
+                .iter()
+                .enumerate()
+                .map(|(g, (label, runs))| {
+                    let (xs, ys): (Vec<f64>, Vec<f64>) =
+                        runs.iter().filter_map(|&run| x[run].zip(v[run])).unzip();
+                    Series {
+                        label: if points.len() > 1 {
+                            label.clone()
+                        } else {
+                            "run".into()
+                        },
+                        x: xs,
+                        y: ys,
+                        dashed: false,
+                        colour: Some(g),
+                        markers: true,
+                    }
+                })
+                .collect();
+            Panel {
+                y_label: axis_label(result, m),
+                series,
+            }
+        })
+        .collect();
+    let x_unit = &result.spec.parameters[param].unit;
+    let n = panels.len() as u32;
+    Figure {
+        title: format!(
+            "{}: metrics against the drawn {key}, one point per run",
+            result.scenario
+        ),
+        x_label: format!("{key} [{x_unit}]"),
+        panels,
+        width: 1000,
+        height: 110 + 230 * n,
+        shade: None,
+        zoom: None,
+    }
 }
 
 fn against_axis(result: &SweepTable, metrics: &[String]) -> Figure {
@@ -279,6 +357,7 @@ fn against_axis(result: &SweepTable, metrics: &[String]) -> Figure {
                     .collect(),
                 dashed,
                 colour: None,
+                markers: false,
             };
             let series = if draws > 1 {
                 vec![
@@ -297,7 +376,7 @@ fn against_axis(result: &SweepTable, metrics: &[String]) -> Figure {
         .collect::<Vec<_>>();
     let key = spec.parameters[param].key.to_string();
     let x_label = match numeric {
-        Some(_) => key,
+        Some(_) => format!("{key} [{}]", spec.parameters[param].unit),
         None => format!(
             "{key} (index: {})",
             values.iter().map(text_of).collect::<Vec<_>>().join(", ")
@@ -349,8 +428,8 @@ fn heatmap(result: &SweepTable, column: &str) -> Heatmap {
     };
     Heatmap {
         title: format!("{}: {column}{averaged}", result.scenario),
-        x_label: spec.parameters[px].key.to_string(),
-        y_label: spec.parameters[py].key.to_string(),
+        x_label: format!("{} [{}]", spec.parameters[px].key, spec.parameters[px].unit),
+        y_label: format!("{} [{}]", spec.parameters[py].key, spec.parameters[py].unit),
         x_values: ticks(px),
         y_values: ticks(py),
         z,
@@ -392,6 +471,7 @@ fn overlay(result: &SweepTable) -> Option<Figure> {
                     y,
                     dashed: false,
                     colour: Some(0),
+                    markers: false,
                 });
             }
             if let (Some(t), Some(r)) = (
@@ -404,6 +484,7 @@ fn overlay(result: &SweepTable) -> Option<Figure> {
                     y: r,
                     dashed: true,
                     colour: None,
+                    markers: false,
                 });
             }
             Panel {

@@ -358,6 +358,7 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                 y,
                 dashed: false,
                 colour: Some(2),
+                markers: false,
             });
         }
     }

@@ -230,6 +230,7 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                             y,
                             dashed: false,
                             colour: Some(k),
+                            markers: false,
                         }
                     })
                     .collect()

@@ -917,6 +917,7 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
                                     y: y.iter().zip(&x).map(|(y, x)| y - x).collect(),
                                     dashed: false,
                                     colour: Some(colour),
+                                    markers: false,
                                 })
                             })
                         },
@@ -951,6 +952,7 @@ fn figures(runs: &[Run]) -> Vec<(String, slidemode_plot::Figure)> {
                                     y: v.iter().map(|v| v / nominal[k]).collect(),
                                     dashed: false,
                                     colour: Some(j),
+                                    markers: false,
                                 })
                             });
                             panel(&format!("theta{} / nominal", k + 1), lines)

@@ -72,7 +72,8 @@ pub fn evaluate_conventions(
 ) -> Result<Vec<AlternativeRuns>, String> {
     let evaluate = def.evaluate;
     let mut out = Vec::new();
-    for c in conventions {
+    let count = conventions.len();
+    for (k, c) in conventions.iter().enumerate() {
         let scenarios: Vec<(String, String)> = runs
             .iter()
             .filter(|r| (c.applies)(&r.name))
@@ -82,7 +83,15 @@ pub fn evaluate_conventions(
                     .map_err(|e| format!("convention {}: {}.toml: {e}", c.id, r.name))
             })
             .collect::<Result<_, _>>()?;
-        let mut alternative = run_all(&scenarios, options, def.full_resolution, &mut *progress)
+        // The phase in the progress line: these runs repeat the paper's under the convention.
+        let mut phase = |name: &str, i: usize, n: usize| {
+            progress(
+                &format!("convention {} ({} of {count}): {name}", c.id, k + 1),
+                i,
+                n,
+            )
+        };
+        let mut alternative = run_all(&scenarios, options, def.full_resolution, &mut phase)
             .map_err(|e| format!("convention {} ({}): {e}", c.id, c.alternative))?;
         let swap = |runs: &mut [Run], alternative: &mut [Run]| {
             for a in alternative.iter_mut() {

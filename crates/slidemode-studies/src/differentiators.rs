@@ -537,6 +537,7 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                     y,
                     dashed: false,
                     colour: Some(i),
+                    markers: false,
                 })
             })
             .collect()

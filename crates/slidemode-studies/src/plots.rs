@@ -49,6 +49,7 @@ pub fn line(
         y,
         dashed,
         colour: Some(colour),
+        markers: false,
     })
 }
 

@@ -34,6 +34,70 @@ fn cell(s: &str) -> String {
     s.replace('|', "\\|").replace('\n', " ")
 }
 
+/// The summary's number: a scalar value with its unit, or a composite value's first entry.
+fn key_number(c: &Claim) -> String {
+    if crate::values::is_composite(&c.value) {
+        let text = crate::values::compact(&c.value, 1);
+        match &c.unit {
+            Some(u) => format!("{text} [{u}]"),
+            None => text,
+        }
+    } else {
+        claim_value(c)
+    }
+}
+
+/// A claim's collapsible detail: source, criterion, value (a table for a composite one), the
+/// study's details, and its verdict under each convention.
+fn claim_detail(md: &mut String, c: &Claim, with_conventions: bool) {
+    let _ = writeln!(
+        md,
+        "<details><summary><code>{}</code>: {}</summary>\n\n| | |\n|---|---|",
+        c.id,
+        c.verdict.as_str()
+    );
+    let _ = writeln!(md, "| claim | {} |", cell(&c.claim));
+    let _ = writeln!(md, "| source | {} |", cell(&c.source));
+    let _ = writeln!(md, "| criterion | {} |", cell(&c.metric));
+    if !crate::values::is_composite(&c.value) {
+        let _ = writeln!(md, "| value | {} |", cell(&claim_value(c)));
+    }
+    if !c.details.is_empty() {
+        let _ = writeln!(md, "| details | {} |", cell(&c.details));
+    }
+    if with_conventions {
+        for o in &c.conventions {
+            let _ = writeln!(
+                md,
+                "| under the alternative of `{}` | {}{} |",
+                o.convention,
+                o.verdict.as_str(),
+                if o.changes_verdict {
+                    " (the verdict changes)"
+                } else {
+                    ""
+                }
+            );
+        }
+    }
+    if crate::values::is_composite(&c.value) {
+        let leaves = crate::values::flatten(&c.value);
+        let unit = c.unit.as_ref().map_or(String::new(), |u| format!(" [{u}]"));
+        let _ = writeln!(md, "\n| quantity | value{unit} |\n|---|---|");
+        for (k, v) in leaves.iter().take(VALUE_ROWS) {
+            let _ = writeln!(md, "| {} | {} |", cell(k), cell(v));
+        }
+        if leaves.len() > VALUE_ROWS {
+            let _ = writeln!(
+                md,
+                "| … | {} more in `claims.json` |",
+                leaves.len() - VALUE_ROWS
+            );
+        }
+    }
+    let _ = writeln!(md, "\n</details>\n");
+}
+
 /// Runs the study and renders its files. `folder`: a user's copy of the scenarios instead of the
 /// embedded ones.
 pub fn run_study(
@@ -175,51 +239,55 @@ fn report(
         def.source
     );
     let with_conventions = !alternatives.is_empty();
-    if with_conventions {
-        let _ = writeln!(md, "## Claims\n\n| id | claim | source | metric | value | verdict | verdict rests on |\n|---|---|---|---|---|---|---|");
-    } else {
-        let _ = writeln!(md, "## Claims\n\n| id | claim | source | metric | value | verdict |\n|---|---|---|---|---|---|");
-    }
+    // The summary: one short line per claim (the whole row fits a 1280 px page); what each row
+    // rests on (source, criterion, every number, the conventions) is in its detail below.
+    let _ = writeln!(
+        md,
+        "## Claims\n\n| id | claim | key number | verdict |\n|---|---|---|---|"
+    );
     for c in claims {
-        let depends = if with_conventions {
-            let d = verdict_depends_on(c);
-            let text = if d.is_empty() {
-                "no convention below".to_string()
-            } else {
-                c.conventions
-                    .iter()
-                    .filter(|o| o.changes_verdict)
-                    .map(|o| format!("`{}` (alternative: {})", o.convention, o.verdict.as_str()))
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            };
-            format!(" {} |", cell(&text))
-        } else {
+        let depends = verdict_depends_on(c);
+        let rests = if depends.is_empty() {
             String::new()
+        } else {
+            format!(
+                " (rests on {})",
+                depends
+                    .iter()
+                    .map(|d| format!("`{d}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
         };
         let _ = writeln!(
             md,
-            "| `{}` | {} | {} | {} | {} | **{}** |{depends}",
+            "| `{}` | {} | {} | **{}**{rests} |",
             c.id,
             cell(&c.claim),
-            cell(&c.source),
-            cell(&c.metric),
-            cell(&claim_value(c)),
+            cell(&key_number(c)),
             c.verdict.as_str()
         );
     }
     let _ = writeln!(
         md,
-        "\nDetails of each row are in `claims.json` (`details`); numbers are shown at 4 significant \
-         digits (`claims.json` has them in full), in the units the metric column names.\n"
+        "\nNumbers at 4 significant digits (`claims.json` has them in full). Each claim's source, \
+         criterion, values{} are in its detail:\n",
+        if with_conventions {
+            " and verdicts under each convention"
+        } else {
+            ""
+        }
     );
+    for c in claims {
+        claim_detail(&mut md, c, with_conventions);
+    }
     // Why each failing claim fails, in one line: its criterion against what was measured.
     let failing: Vec<&Claim> = claims
         .iter()
         .filter(|c| c.verdict == Verdict::DoesNotHold)
         .collect();
     if !failing.is_empty() {
-        let _ = writeln!(md, "### Why these claims do not hold\n");
+        let _ = writeln!(md, "\n### Why these claims do not hold\n");
         for c in failing {
             let _ = writeln!(
                 md,
@@ -229,35 +297,8 @@ fn report(
                 claim_value(c)
             );
         }
-        let _ = writeln!(md);
     }
-    // Values too large or too nested for their cell get a table of their own.
-    let composite: Vec<&Claim> = claims
-        .iter()
-        .filter(|c| {
-            let leaves = crate::values::flatten(&c.value);
-            crate::values::is_composite(&c.value)
-                && (leaves.len() > 6 || leaves.iter().any(|(k, _)| k.contains(['.', '['])))
-        })
-        .collect();
-    if !composite.is_empty() {
-        let _ = writeln!(md, "### Composite values\n");
-        for c in composite {
-            let leaves = crate::values::flatten(&c.value);
-            let _ = writeln!(md, "`{}`\n\n| quantity | value |\n|---|---|", c.id);
-            for (k, v) in leaves.iter().take(VALUE_ROWS) {
-                let _ = writeln!(md, "| {} | {} |", cell(k), cell(v));
-            }
-            if leaves.len() > VALUE_ROWS {
-                let _ = writeln!(
-                    md,
-                    "| … | {} more in `claims.json` |",
-                    leaves.len() - VALUE_ROWS
-                );
-            }
-            let _ = writeln!(md);
-        }
-    }
+    let _ = writeln!(md);
     if !with_conventions {
         let _ = writeln!(
             md,

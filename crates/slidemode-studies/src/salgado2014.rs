@@ -467,6 +467,7 @@ fn line(
         y,
         dashed: false,
         colour: Some(colour),
+        markers: false,
     })
 }
 
@@ -491,6 +492,7 @@ fn cumulative_energy(
         y,
         dashed: false,
         colour: Some(colour),
+        markers: false,
     })
 }
 
@@ -512,6 +514,7 @@ fn error_norm(
         y,
         dashed: false,
         colour: Some(colour),
+        markers: false,
     })
 }
 
@@ -546,6 +549,7 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                     y,
                     dashed: true,
                     colour: None,
+                    markers: false,
                 });
             }
         }
@@ -622,6 +626,7 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                 y: y.clone(),
                 dashed: true,
                 colour: None,
+                markers: false,
             });
             q2.push(Series {
                 label: "reference".into(),
@@ -629,6 +634,7 @@ fn figures(runs: &[Run]) -> Vec<(String, Figure)> {
                 y,
                 dashed: true,
                 colour: None,
+                markers: false,
             });
         }
     }

@@ -64,7 +64,14 @@ fn every_study_writes_a_complete_claims_file() {
             assert!(!r.to_string().contains("NaN"));
         }
         let report = String::from_utf8(file("report.md").expect("report.md")).unwrap();
-        assert!(report.contains("| id | claim | source | metric | value | verdict |"));
+        // The summary first, then one collapsible detail per claim.
+        assert!(report.contains("| id | claim | key number | verdict |"));
+        assert_eq!(
+            report.matches("<details><summary>").count(),
+            claims.len(),
+            "{}: one detail per claim",
+            def.name
+        );
         assert!(report.contains("Fast variant"));
         for (name, _) in def.scenarios {
             assert!(
@@ -113,7 +120,7 @@ fn conventions_both_parts_and_premises_are_reported() {
     let report = files.iter().find(|(n, _)| n == "report.md").unwrap();
     let report = String::from_utf8(report.1.clone()).unwrap();
     assert!(report.contains("## Conventions"));
-    assert!(report.contains("| verdict rests on |"));
+    assert!(report.contains("| under the alternative of `differentiator_start` |"));
     // Every reading of (23) is enumerated; the printed P2 comes from one of them.
     let p2 = claims
         .iter()

@@ -120,6 +120,8 @@ pub struct Parameter {
     pub key: KeyPath,
     /// How it varies.
     pub distribution: Distribution,
+    /// Its unit, as `slidemode list` documents the key (`-` when none is documented).
+    pub unit: String,
 }
 
 /// A validated sweep file.
@@ -474,7 +476,14 @@ impl SweepSpec {
                     }
                 }
             }
-            parameters.push(Parameter { key, distribution });
+            let unit = crate::scenario::catalog::unit_of(base, key.as_str())
+                .unwrap_or("-")
+                .to_string();
+            parameters.push(Parameter {
+                key,
+                distribution,
+                unit,
+            });
         }
         let spec = SweepSpec {
             runs,

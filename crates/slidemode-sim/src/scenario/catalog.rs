@@ -144,3 +144,93 @@ pub const CATALOG: &[Entry] = &[
     e("assumptions", "input_gain_min/max", "phi_m, phi_M of the sliding dynamics (C3), default 1"),
     e("assumptions", "observer_p", "p in (0, 1) of the B1 gain rule"),
 ];
+
+/// The unit the catalog documents for the scenario value at `path` (`plant.mass`,
+/// `controller.law.kp[0]`, `reference[0].amplitude`, `simulation.dt`), reading in `table` the
+/// kind each tagged table holds; `None` where no documented key matches.
+pub fn unit_of(table: &toml::Table, path: &str) -> Option<&'static str> {
+    let raw: Vec<&str> = path.split('.').collect();
+    let (name, parents) = raw.split_last()?;
+    let name = name.split('[').next()?;
+    // The table that holds the key, following indices into arrays of tables.
+    let mut at = table;
+    for segment in parents {
+        let (key, index) = match segment.split_once('[') {
+            Some((k, i)) => (k, i.trim_end_matches(']').parse::<usize>().ok()),
+            None => (*segment, None),
+        };
+        let value = at.get(key)?;
+        at = match (value, index) {
+            (toml::Value::Table(t), None) => t,
+            (toml::Value::Array(a), Some(i)) => a.get(i)?.as_table()?,
+            (toml::Value::Array(a), None) => a.first()?.as_table()?,
+            _ => return None,
+        };
+    }
+    let names: Vec<&str> = parents
+        .iter()
+        .map(|s| s.split('[').next().unwrap_or(s))
+        .collect();
+    let holder = names.join(".");
+    let keys = match at.get("kind").and_then(toml::Value::as_str) {
+        Some(kind) => {
+            let law = table
+                .get("controller")
+                .and_then(|c| c.get("law"))
+                .and_then(|l| l.get("kind"))
+                .and_then(toml::Value::as_str);
+            // A law's nested choice is catalogued under its law: controller.law.smc.surface.
+            let nested = match (names.as_slice(), law) {
+                ([_, _, rest @ ..], Some(law)) if holder.starts_with("controller.law.") => {
+                    Some(format!("controller.law.{law}.{}.kind", rest.join(".")))
+                }
+                _ => None,
+            };
+            let signal = matches!(
+                names.first(),
+                Some(&("reference" | "disturbance" | "signal"))
+            );
+            catalog()
+                .iter()
+                .find(|e| {
+                    e.kind == kind
+                        && (e.key == format!("{holder}.kind")
+                            || nested.as_deref() == Some(e.key)
+                            || (signal && e.key.starts_with("reference")))
+                })?
+                .keys
+        }
+        None => {
+            let fixed = if holder.is_empty() {
+                "scenario"
+            } else {
+                holder.as_str()
+            };
+            catalog()
+                .iter()
+                .find(|e| e.key == "table" && e.kind == fixed)?
+                .keys
+        }
+    };
+    keys.iter().find(|k| k.name == name).map(|k| k.unit)
+}
+
+#[cfg(test)]
+mod unit_tests {
+    use super::unit_of;
+
+    #[test]
+    fn units_come_from_the_kind_each_table_holds() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenarios/pendulum_pd.toml"
+        ))
+        .unwrap();
+        let table: toml::Table = text.parse().unwrap();
+        assert_eq!(unit_of(&table, "plant.mass"), Some("kg"));
+        assert_eq!(unit_of(&table, "simulation.dt"), Some("s"));
+        assert_eq!(unit_of(&table, "plant.no_such_key"), None);
+        assert!(unit_of(&table, "controller.law.kp[0]").is_some());
+        assert!(unit_of(&table, "reference[0].value").is_some());
+    }
+}
