@@ -583,8 +583,9 @@ fn study(args: StudyArgs) -> Result<(), Failure> {
     let started = std::time::Instant::now();
     let mut progress = |run: &str, i: usize, n: usize| {
         if terminal {
+            // `run` names the phase when it is not the paper's runs ("convention ID (k of K): ").
             eprint!(
-                "\r\x1b[2K{}: run {i}/{n} {run} ({:.1} s)",
+                "\r\x1b[2K{}: {run}, run {i} of {n} ({:.1} s)",
                 def.name,
                 started.elapsed().as_secs_f64()
             );

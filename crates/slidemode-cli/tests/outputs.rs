@@ -107,7 +107,8 @@ fn two_writers_never_both_succeed() {
             String::from_utf8_lossy(&a.stderr),
             String::from_utf8_lossy(&b.stderr)
         );
-        assert!(codes.iter().all(|c| matches!(c, Some(0..=2))), "{codes:?}");
+        // The loser's is I/O either way: the lock held, or the folder written by then.
+        assert!(codes.iter().all(|c| matches!(c, Some(0 | 1))), "{codes:?}");
         assert_eq!(names(&out), ["metrics.json"]);
     }
     let left: Vec<String> = names(&dir)
