@@ -32,7 +32,7 @@ fn escape(s: &str) -> String {
 }
 
 const STYLE: &str = "body{font-family:system-ui,sans-serif;max-width:72rem;margin:2rem auto;padding:0 1rem;line-height:1.45;color:#222}\
-table{border-collapse:collapse;font-size:.85rem;margin:1rem 0}td,th{border:1px solid #ccc;padding:.25rem .5rem;vertical-align:top}\
+table{border-collapse:collapse;font-size:.8rem;margin:1rem 0}td,th{border:1px solid #ccc;padding:.2rem .35rem;vertical-align:top}\
 th{background:#f3f3f3}code{background:#f5f5f5;padding:0 .2rem}figure{margin:1.5rem 0}figure img{max-width:100%;border:1px solid #ddd}\
 figcaption{font-size:.9rem;color:#555;margin-top:.3rem}.banner{background:#fff3cd;border:1px solid #e0c36a;padding:.6rem 1rem}\
 .provenance td:nth-child(2){font-family:monospace}details{margin:.2rem 0}summary{cursor:pointer}details table{margin:.4rem 0 .8rem 1rem}";
