@@ -65,50 +65,55 @@ fn every_row_of_the_readme_exit_code_table_is_what_its_case_exits_with() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `slidemode run` of the pendulum PD writing metrics only, with `extra` arguments: its
+/// summary line for `theta` and its metrics.json.
+fn theta_summary(out: &std::path::Path, extra: &[&str]) -> (String, serde_json::Value) {
+    let file = root().join("scenarios/pendulum_pd.toml");
+    let mut args = vec![
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend(["--outputs", "metrics"]);
+    args.extend(extra);
+    let o = slidemode(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let line = String::from_utf8_lossy(&o.stderr)
+        .lines()
+        .find(|l| l.starts_with("theta: "))
+        .expect("a line for theta")
+        .to_string();
+    let metrics = std::fs::read_to_string(out.join("metrics.json")).unwrap();
+    (line, serde_json::from_str(&metrics).unwrap())
+}
+
 #[test]
 fn a_runs_summary_says_why_there_is_no_time_to_band() {
     // The pendulum PD's steady error (about 0.048 rad) stays above its band of 0.02 rad.
     let dir = tmp("summary");
-    let file = root().join("scenarios/pendulum_pd.toml");
-    let out = dir.join("run");
-    let o = slidemode(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--outputs",
-        "metrics",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    let metrics: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
-    assert!(metrics["errors"]["theta"]["time_to_band"].is_null());
-    let line = stderr
-        .lines()
-        .find(|l| l.starts_with("theta: "))
-        .expect("a line for theta");
+    let (line, metrics) = theta_summary(&dir.join("run"), &[]);
+    let theta = &metrics["errors"]["theta"];
+    assert!(theta["time_to_band"].is_null());
     assert!(
-        line.contains("never settles in the band ±0.02 rad: the steady error reaches 0.04816 rad"),
+        line.contains("never settles in the band ±0.02 rad: the steady error reaches "),
         "{line}"
     );
+    // The number the line gives is metrics.json's, to its four digits.
+    let reaches: f64 = line
+        .split("reaches ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .expect("the steady error in the line");
+    let steady = theta["steady_state_max_abs"].as_f64().unwrap();
+    assert!(
+        (reaches - steady).abs() <= 5e-4 * steady,
+        "{reaches} against {steady}"
+    );
     // With a band above the steady error the line gives the times instead.
-    let out = dir.join("wide");
-    let o = slidemode(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--outputs",
-        "metrics",
-        "--set",
-        "metrics.band=0.1",
-    ]);
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    let line = stderr
-        .lines()
-        .find(|l| l.starts_with("theta: "))
-        .expect("a line for theta");
+    let (line, metrics) = theta_summary(&dir.join("wide"), &["--set", "metrics.band=0.1"]);
+    assert!(!metrics["errors"]["theta"]["time_to_band"].is_null());
     assert!(
         line.contains("in the band ±0.1 rad at ") && line.contains("settled from"),
         "{line}"

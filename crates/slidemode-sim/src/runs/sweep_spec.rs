@@ -197,12 +197,11 @@ impl SweepSpec {
                 let path = key_path(err.path());
                 let raw = err.into_inner().to_string();
                 let message = raw.split("\nin `").next().unwrap_or_default().trim_end();
-                let message = if message.starts_with("unknown field") {
-                    let message = hinted(&path, message.to_string());
-                    format!("{message} (a sweep file has runs, seed, common_draws, [set] and [[parameter]] tables of key and one of relative, uniform, normal, values)")
-                } else {
-                    hinted(&path, message.to_string())
-                };
+                let unknown = message.starts_with("unknown field");
+                let mut message = hinted(&path, message.to_string());
+                if unknown {
+                    message.push_str(" (a sweep file has runs, seed, common_draws, [set] and [[parameter]] tables of key and one of relative, uniform, normal, values)");
+                }
                 sweep_error(path, message)
             })?;
         for key in ["runs", "common_draws", "parameter"] {

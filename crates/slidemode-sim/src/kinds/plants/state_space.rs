@@ -223,31 +223,25 @@ impl StateSpaceSpec {
     /// The channels' names and units, for the dimensions of `f`.
     fn channels(&self, f: &Flat) -> Result<Channels, ScenarioError> {
         let (n, m, p, q) = f.dims;
-        Ok(Channels {
-            states: channel_table(
-                ("states", "state_units", "x"),
-                self.states.as_deref(),
-                self.state_units.as_deref(),
-                n,
-            )?,
-            inputs: channel_table(
-                ("inputs", "input_units", "u"),
-                self.inputs.as_deref(),
-                self.input_units.as_deref(),
-                m,
-            )?,
-            outputs: channel_table(
-                ("outputs", "output_units", "y"),
-                self.outputs.as_deref(),
-                self.output_units.as_deref(),
-                p,
-            )?,
-            disturbances: channel_table(
+        let [states, inputs, outputs, disturbances] = [
+            (("states", "state_units", "x"), &self.states, &self.state_units, n),
+            (("inputs", "input_units", "u"), &self.inputs, &self.input_units, m),
+            (("outputs", "output_units", "y"), &self.outputs, &self.output_units, p),
+            (
                 ("disturbances", "disturbance_units", "d"),
-                self.disturbances.as_deref(),
-                self.disturbance_units.as_deref(),
+                &self.disturbances,
+                &self.disturbance_units,
                 q,
-            )?,
+            ),
+        ]
+        .map(|(keys, names, units, count)| {
+            channel_table(keys, names.as_deref(), units.as_deref(), count)
+        });
+        Ok(Channels {
+            states: states?,
+            inputs: inputs?,
+            outputs: outputs?,
+            disturbances: disturbances?,
         })
     }
 
